@@ -1,0 +1,99 @@
+"""Batched SE(3): homogeneous 4x4 matrices, (xyz, quaternion xyzw) pairs and 6D vectors.
+
+The 6D form is the one the SparTa method fits its Gaussians on: ``(x, y, z, rx, ry, rz)``
+where ``(rx, ry, rz)`` is the rotation vector, the logarithm of the rotation matrix.
+Every function accepts any number of leading batch dimensions (``(..., 4, 4)``,
+``(..., 3)`` + ``(..., 4)``, ``(..., 6)``) and returns arrays with the same leading shape.
+Rotations go through :class:`scipy.spatial.transform.Rotation`, which handles rotations
+close to pi (where the rotation vector's direction flips) without special cases here.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+__all__ = [
+    "from_xyz_quat",
+    "to_xyz_quat",
+    "from_6d",
+    "to_6d",
+    "inverse",
+    "compose",
+    "relative",
+    "rotation_log",
+]
+
+
+def _rotations(matrices: np.ndarray) -> Rotation:
+    return Rotation.from_matrix(np.asarray(matrices, dtype=float).reshape(-1, 3, 3))
+
+
+def _assemble(rot: np.ndarray, xyz: np.ndarray, lead: tuple[int, ...]) -> np.ndarray:
+    out = np.zeros(lead + (4, 4))
+    out[..., :3, :3] = rot.reshape(lead + (3, 3))
+    out[..., :3, 3] = xyz.reshape(lead + (3,))
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def from_xyz_quat(xyz, quat) -> np.ndarray:
+    """Poses ``(..., 4, 4)`` from positions ``(..., 3)`` and quaternions ``(..., 4)`` (x, y, z, w).
+
+    Quaternions are normalised by scipy; validating that they were unit to begin with is
+    the caller's job (the demonstration reader does it with a line number).
+    """
+    xyz = np.asarray(xyz, dtype=float)
+    quat = np.asarray(quat, dtype=float)
+    lead = quat.shape[:-1]
+    rot = Rotation.from_quat(quat.reshape(-1, 4)).as_matrix()
+    return _assemble(rot, xyz, lead)
+
+
+def to_xyz_quat(poses) -> tuple[np.ndarray, np.ndarray]:
+    """Positions ``(..., 3)`` and unit quaternions ``(..., 4)`` (x, y, z, w, with w >= 0)."""
+    poses = np.asarray(poses, dtype=float)
+    lead = poses.shape[:-2]
+    quat = _rotations(poses[..., :3, :3]).as_quat(canonical=True).reshape(lead + (4,))
+    return poses[..., :3, 3].copy(), quat
+
+
+def rotation_log(rotations) -> np.ndarray:
+    """Rotation vectors ``(..., 3)`` (axis times angle, angle in [0, pi]) of ``(..., 3, 3)`` matrices."""
+    rotations = np.asarray(rotations, dtype=float)
+    lead = rotations.shape[:-2]
+    return _rotations(rotations).as_rotvec().reshape(lead + (3,))
+
+
+def to_6d(poses) -> np.ndarray:
+    """The 6D form ``(x, y, z, rx, ry, rz)`` of poses ``(..., 4, 4)``."""
+    poses = np.asarray(poses, dtype=float)
+    return np.concatenate([poses[..., :3, 3], rotation_log(poses[..., :3, :3])], axis=-1)
+
+
+def from_6d(vectors) -> np.ndarray:
+    """Poses ``(..., 4, 4)`` from 6D vectors ``(..., 6)`` (position, rotation vector)."""
+    vectors = np.asarray(vectors, dtype=float)
+    lead = vectors.shape[:-1]
+    rot = Rotation.from_rotvec(vectors.reshape(-1, 6)[:, 3:]).as_matrix()
+    return _assemble(rot, vectors[..., :3], lead)
+
+
+def inverse(poses) -> np.ndarray:
+    """Inverse of rigid transforms ``(..., 4, 4)``: ``[R^T, -R^T p]``."""
+    poses = np.asarray(poses, dtype=float)
+    rt = np.swapaxes(poses[..., :3, :3], -1, -2)
+    out = np.zeros_like(poses)
+    out[..., :3, :3] = rt
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", rt, poses[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def compose(a, b) -> np.ndarray:
+    """``a @ b`` for batches of transforms (broadcasting over leading dimensions)."""
+    return np.matmul(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+
+
+def relative(a, b) -> np.ndarray:
+    """``a_T_b = inverse(w_T_a) @ w_T_b``: the pose of frame b expressed in frame a."""
+    return compose(inverse(a), b)

@@ -1,0 +1,76 @@
+"""Figures a person would rather look at than read: demonstrations over time."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def speeds(demo) -> np.ndarray:
+    """Per-object linear speed ``(T, O)`` in m/s; NaN where a frame or its predecessor is hidden."""
+    pos = demo.poses[..., :3, 3]
+    v = np.full(demo.visible.shape, np.nan)
+    if demo.n_frames > 1:
+        d = np.linalg.norm(np.diff(pos, axis=0), axis=-1) / np.diff(demo.t)[:, None]
+        ok = demo.visible[1:] & demo.visible[:-1]
+        v[1:] = np.where(ok, d, np.nan)
+    return v
+
+
+def _spans(mask: np.ndarray):
+    """(start, stop) index pairs of the runs of True in a 1-D mask."""
+    m = np.concatenate([[False], mask, [False]]).astype(int)
+    d = np.diff(m)
+    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
+
+
+def plot_demo(demo, out) -> Path:
+    """Speed of every object over time (top), visibility per object (bottom), labels as marks."""
+    plt = _pyplot()
+    out = Path(out)
+    O = demo.n_objects
+    fig, (ax, axv) = plt.subplots(2, 1, figsize=(11, 4 + 0.22 * O), sharex=True,
+                                  gridspec_kw={"height_ratios": [2, max(1, O * 0.12)]})
+    v = speeds(demo)
+    for i, name in enumerate(demo.names):
+        ax.plot(demo.t, v[:, i], lw=1.6 if demo.manipulator[i] else 0.9,
+                ls="--" if demo.manipulator[i] else "-", label=name)
+    ax.set_ylabel("speed [m/s]")
+    ax.set_title(Path(demo.source).name if demo.source else "demonstration")
+    if O <= 14:
+        ax.legend(fontsize=7, ncol=2, loc="upper right")
+    for i in range(O):
+        for a, b in _spans(~demo.visible[:, i]):
+            t0 = demo.t[a]
+            t1 = demo.t[b] if b < demo.n_frames else demo.t[-1]
+            axv.broken_barh([(t0, max(t1 - t0, 1e-3))], (i - 0.4, 0.8), color="0.8")
+        for a, b in _spans(demo.visible[:, i]):
+            t1 = demo.t[b - 1]
+            axv.broken_barh([(demo.t[a], max(t1 - demo.t[a], 1e-3))], (i - 0.4, 0.8),
+                            color="tab:blue" if demo.manipulator[i] else "tab:green")
+    axv.set_yticks(range(O))
+    axv.set_yticklabels(demo.names, fontsize=7)
+    axv.set_ylim(-0.6, O - 0.4)
+    axv.invert_yaxis()
+    axv.set_xlabel("time [s]  (bars: visible; grey: hidden; red marks: labelled events)")
+    for ev in demo.events:
+        if ev.t is None:
+            continue
+        for a in (ax, axv):
+            a.axvline(ev.t, color="tab:red", lw=0.8, alpha=0.7)
+        ax.annotate(str(ev).split(" @")[0], (ev.t, 1.0), xycoords=("data", "axes fraction"),
+                    rotation=90, fontsize=6, va="top", ha="right", color="tab:red")
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out

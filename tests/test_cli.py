@@ -1,0 +1,81 @@
+import argparse
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, boxed_scenes, requires_boxed
+from sparta_bt import cli
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "sparta_bt.cli", *args], capture_output=True, text=True)
+
+
+def commands(parser, prefix=()):
+    """Every command path of the parser, e.g. ('demos', 'info')."""
+    yield prefix
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from commands(sub, prefix + (name,))
+
+
+def test_help_on_every_command():
+    paths = list(commands(cli.build_parser()))
+    assert ("demos", "import") in paths and ("run",) in paths
+    for path in paths:
+        r = run(*path, "--help")
+        assert r.returncode == 0, (path, r.stderr)
+        assert "usage: sparta-bt" in r.stdout
+
+
+def test_version():
+    r = run("--version")
+    assert r.returncode == 0 and re.match(r"sparta-bt \d+\.\d+", r.stdout)
+
+
+def test_run_says_it_is_not_available(tmp_path):
+    r = run("run", "tasks/toast.yaml", "--sim")
+    assert r.returncode != 0
+    assert "not available yet" in r.stderr and r.stdout == ""
+
+
+def test_bad_file_is_one_located_error_line(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("t,object,manipulator,visible,x,y,z,qx,qy,qz,qw\n0,a,0,1,1,2,3,0,0,0,2\n")
+    r = run("demos", "info", str(p))
+    assert r.returncode == 2
+    assert r.stderr.strip() == f"error: {p}:2: column 'qx,qy,qz,qw': quaternion norm 2 is not 1 (tolerance 0.001)"
+    assert "Traceback" not in r.stderr
+
+
+def test_bench_demo_io_small(tmp_path):
+    out = tmp_path / "b.json"
+    r = run("bench", "demo-io", "--small", "--json", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "read CSV" in r.stdout and "CSV/NPZ read ratio" in r.stdout
+    assert out.exists()
+
+
+@requires_boxed
+def test_import_info_plot(tmp_path):
+    scene = boxed_scenes()[1]
+    r = run("demos", "import", "boxed", str(scene), "-o", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    csv = tmp_path / f"{scene.name}.csv"
+    r = run("demos", "info", str(tmp_path))
+    assert r.returncode == 0 and scene.name in r.stdout and "right_hand" in r.stdout
+    r = run("demos", "plot", str(csv), "-o", str(tmp_path / "p.png"))
+    assert r.returncode == 0 and (tmp_path / "p.png").stat().st_size > 10_000
+
+
+def test_readme_commands_are_what_ci_runs():
+    readme = (ROOT / "README.md").read_text()
+    ci = (ROOT / ".ci" / "run").read_text()
+    for marker in ("ci:install", "ci:test"):
+        assert f"<!-- {marker} -->" in readme
+        assert marker in ci
+    assert "set -euo pipefail" in ci

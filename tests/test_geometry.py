@@ -1,0 +1,66 @@
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+from scipy.spatial.transform import Rotation
+
+from sparta_bt import geometry as g
+
+finite = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
+quats = arrays(float, (5, 4), elements=st.floats(-1, 1, allow_nan=False)).filter(
+    lambda q: np.all(np.linalg.norm(q, axis=1) > 0.1))
+xyzs = arrays(float, (5, 3), elements=finite)
+
+
+@given(xyzs, quats)
+def test_xyz_quat_round_trip(xyz, q):
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    T = g.from_xyz_quat(xyz, q)
+    xyz2, q2 = g.to_xyz_quat(T)
+    assert np.allclose(xyz2, xyz, atol=1e-9)
+    # q and -q are the same rotation
+    assert np.allclose(np.abs(np.sum(q * q2, axis=1)), 1.0, atol=1e-9)
+    assert np.allclose(g.from_xyz_quat(xyz2, q2), T, atol=1e-9)
+
+
+@given(xyzs, arrays(float, (5, 3), elements=st.floats(-1, 1, allow_nan=False)),
+       st.floats(0, np.pi - 1e-6))
+def test_6d_round_trip(xyz, axes, angle):
+    axes = axes + np.array([1e-3, 0, 0])
+    rv = axes / np.linalg.norm(axes, axis=1, keepdims=True) * angle
+    v = np.concatenate([xyz, rv], axis=1)
+    T = g.from_6d(v)
+    assert np.allclose(g.to_6d(T), v, atol=1e-9)
+    assert np.allclose(g.from_6d(g.to_6d(T)), T, atol=1e-9)
+
+
+@given(arrays(float, (3,), elements=st.floats(-1, 1, allow_nan=False)).filter(lambda a: np.linalg.norm(a) > 0.1),
+       st.floats(-1e-7, 1e-7))
+def test_rotations_near_pi(axis, eps):
+    axis = axis / np.linalg.norm(axis)
+    R = Rotation.from_rotvec(axis * (np.pi + eps)).as_matrix()
+    T = np.eye(4)
+    T[:3, :3] = R
+    v = g.to_6d(T)
+    assert np.linalg.norm(v[3:]) <= np.pi + 1e-12
+    assert np.allclose(g.from_6d(v), T, atol=1e-9)  # +axis*pi and -axis*pi are the same rotation
+    assert np.allclose(abs(np.dot(v[3:] / np.linalg.norm(v[3:]), axis)), 1.0, atol=1e-6)
+
+
+@settings(max_examples=50)
+@given(xyzs, quats, xyzs, quats)
+def test_inverse_compose_relative(xa, qa, xb, qb):
+    A, B = g.from_xyz_quat(xa, qa), g.from_xyz_quat(xb, qb)
+    assert np.allclose(g.compose(A, g.inverse(A)), np.eye(4), atol=1e-9)
+    aTb = g.relative(A, B)
+    assert np.allclose(g.compose(A, aTb), B, atol=1e-9)
+    assert np.allclose(g.relative(B, A), g.inverse(aTb), atol=1e-9)
+
+
+def test_batch_shapes():
+    T = np.broadcast_to(np.eye(4), (2, 3, 4, 4))
+    assert g.to_6d(T).shape == (2, 3, 6)
+    assert g.from_6d(np.zeros((2, 3, 6))).shape == (2, 3, 4, 4)
+    xyz, q = g.to_xyz_quat(T)
+    assert xyz.shape == (2, 3, 3) and q.shape == (2, 3, 4)
+    assert np.allclose(q[..., 3], 1.0)
