@@ -1,0 +1,276 @@
+"""Segment one demonstration into manipulation graphs and events (SparTa IV-A and IV-B).
+
+The pipeline, per demonstration:
+
+1. f(T) per object (position and unwrapped rotation vector, or position only) and the
+   windowed MVN mutual information of every object pair (:mod:`.mi`); no pairs of two
+   manipulators.
+2. Edges. A run of frames with MI >= alpha_MI collects the pair's distances Z; once
+   |Z| > alpha_Z, a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
+   least ``min_edge_std``, so a perfectly rigid pair does not get a zero spread), and
+   ``p_e = exp(-z^2 / 2)`` (the model's likelihood relative to its peak, in [0, 1]) scores
+   every frame. The edge runs from the first high-MI frame until ``p_e < alpha_e``; later
+   high-MI runs inside it add to Z and refine the model. Hidden frames neither end nor
+   extend an edge: it ends at the last visible frame that still fits the model.
+3. Back-propagation: the edge's start moves back while both objects are visible and
+   ``p_e >= alpha_e`` (the grasp closes before the object moves), never into the pair's
+   previous edge.
+4. Resting distributions: an object rests in the visible frames where no path of edges
+   joins it to a manipulator; the observational noise of its resting frames (robust
+   second-difference estimate) is its resting distribution.
+5. Pruning: an edge between a manipulator and an object ends where the object came to
+   rest: its end moves back while the object's pose stays within its resting distribution
+   around its final pose (chi-square p-value >= alpha_rest). The manipulator itself is not
+   tested: after a release the hand may linger and then leave, and it is the object that
+   defines the effective end of the manipulation.
+6. G_t for every frame from the active edges, sparsified into G_s: the frames where some
+   manipulator's subgraph H_m changes.
+7. Events between consecutive G_s: Merge / Split when two manipulators' graphs join or
+   part; Add(G', H_m) for objects that join a manipulator's graph without coming from a
+   graph that shares a manipulator with it; Add(G', world) for objects that leave every
+   manipulator graph. Objects that change membership in the same transition and to the
+   same graph form one G'. An object that joins a merged graph of several manipulators is
+   added to the first of them in name order.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.stats import chi2
+
+from sparta_bt.events import WORLD, Event
+
+from . import mi as mi_mod
+
+
+@dataclass(frozen=True)
+class SegmentParams:
+    alpha_w: int = 8
+    alpha_Z: int = 3
+    alpha_MI: float = 0.18
+    alpha_e: float = 0.1
+    alpha_rest: float = 0.01
+    positions_only: bool = False
+    floor_scale: float = mi_mod.FLOOR_SCALE
+    min_floor_pos: float = mi_mod.POS_MIN_FLOOR
+    min_floor_rot: float = mi_mod.ROT_MIN_FLOOR
+    min_edge_std: float = 0.005
+
+
+@dataclass
+class Edge:
+    i: int
+    j: int
+    start: int      # a': after back-propagation
+    onset: int      # a: first frame with MI >= alpha_MI
+    raw_end: int    # b: last frame with p_e >= alpha_e
+    end: int        # b': after pruning (== raw_end for object-object edges)
+    mu: float
+    sigma: float
+
+
+@dataclass
+class Segmentation:
+    """Everything segmentation found in one demonstration (what ``sparta-bt segment`` draws)."""
+
+    demo: object
+    pairs: np.ndarray            # (P, 2) object indices
+    mi: np.ndarray               # (T, P)
+    floor: np.ndarray            # (O, d)
+    edges: list[Edge]
+    resting: np.ndarray          # (T, O) bool
+    steps: list[tuple[int, dict]] = field(default_factory=list)   # G_s: (first frame, {manipulator: members})
+    events: list[Event] = field(default_factory=list)
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    m = np.concatenate([[False], mask, [False]]).astype(np.int8)
+    d = np.diff(m)
+    return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist()))
+
+
+def _fit(z: np.ndarray, min_std: float) -> tuple[float, float]:
+    z = z[np.isfinite(z)]
+    return float(z.mean()), float(max(z.std(ddof=1) if len(z) > 1 else 0.0, min_std))
+
+
+def _pe(dist: np.ndarray, mu: float, sigma: float) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return np.exp(-0.5 * ((dist - mu) / sigma) ** 2)
+
+
+def _extend(dist, s, mu, sigma, alpha_e) -> int:
+    """Last visible frame from s on that fits the model before the first visible one that does not."""
+    pe = _pe(dist[s:], mu, sigma)
+    vis = np.isfinite(dist[s:])
+    fails = np.flatnonzero(vis & (pe < alpha_e))
+    stop = fails[0] if len(fails) else len(pe)
+    ok = np.flatnonzero(vis[:stop])
+    return s + int(ok[-1]) if len(ok) else s
+
+
+def _back(dist, s, lo, mu, sigma, alpha_e) -> int:
+    """Move the start back from s while visible and fitting, never to lo or before."""
+    if s <= lo + 1:
+        return s
+    seg = dist[lo + 1 : s]
+    ok = np.isfinite(seg) & (_pe(seg, mu, sigma) >= alpha_e)
+    bad = np.flatnonzero(~ok)
+    return lo + 1 + (int(bad[-1]) + 1 if len(bad) else 0)
+
+
+def pair_edges(mi_p, dist, i, j, prm: SegmentParams) -> list[Edge]:
+    """The edges of one object pair from its MI signal and its distances (NaN where hidden)."""
+    hi = mi_p >= prm.alpha_MI
+    runs = _runs(hi)
+    edges: list[Edge] = []
+    prev_end = -1
+    k = 0
+    while k < len(runs):
+        s, e = runs[k]
+        k += 1
+        if s <= prev_end or (e - s) <= prm.alpha_Z:
+            continue
+        z = [dist[s:e]]
+        mu, sigma = _fit(z[0], prm.min_edge_std)
+        b = _extend(dist, s, mu, sigma, prm.alpha_e)
+        while k < len(runs) and runs[k][0] <= b:   # later high-MI runs inside the edge refine it
+            z.append(dist[runs[k][0]:runs[k][1]])
+            k += 1
+            mu, sigma = _fit(np.concatenate(z), prm.min_edge_std)
+            b = max(b, _extend(dist, s, mu, sigma, prm.alpha_e))
+        a = _back(dist, s, prev_end, mu, sigma, prm.alpha_e)
+        edges.append(Edge(i, j, a, s, b, b, mu, sigma))
+        prev_end = b
+    return edges
+
+
+def _components(n: int, links: list[tuple[int, int]]) -> np.ndarray:
+    parent = list(range(n))
+
+    def root(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for a, b in links:
+        ra, rb = root(a), root(b)
+        if ra != rb:
+            parent[ra] = rb
+    return np.array([root(a) for a in range(n)])
+
+
+def _change_frames(edges: list[Edge], T: int) -> list[int]:
+    frames = {0}
+    for e in edges:
+        frames.add(e.start)
+        if e.end + 1 < T:
+            frames.add(e.end + 1)
+    return sorted(frames)
+
+
+def _states(edges: list[Edge], T: int, O: int):
+    """(frame, component labels (O,)) at every frame where the set of active edges changes."""
+    out = []
+    for f in _change_frames(edges, T):
+        links = [(e.i, e.j) for e in edges if e.start <= f <= e.end]
+        out.append((f, _components(O, links)))
+    return out
+
+
+def manipulated(edges: list[Edge], manip: np.ndarray, T: int) -> np.ndarray:
+    """(T, O) bool: the object is joined to some manipulator by a path of active edges."""
+    O = len(manip)
+    out = np.zeros((T, O), bool)
+    states = _states(edges, T, O)
+    for (f, comp), nxt in zip(states, states[1:] + [(T, None)]):
+        held = np.isin(comp, comp[manip]) & ~manip
+        out[f : nxt[0]] = held
+    return out
+
+
+def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
+    """Segment ``demo`` into edges, G_s and events (see the module docstring)."""
+    T, O = demo.visible.shape
+    manip = np.asarray(demo.manipulator)
+    x, mask = mi_mod.features(demo, prm.positions_only)
+    floor = mi_mod.noise_floor(x, mask, prm.floor_scale, (prm.min_floor_pos, prm.min_floor_rot))
+    iu, ju = np.triu_indices(O, 1)
+    keep = ~(manip[iu] & manip[ju])
+    pairs = np.stack([iu[keep], ju[keep]], axis=1)
+    mi = mi_mod.windowed_mi(x, mask, floor, prm.alpha_w, pairs, threshold=prm.alpha_MI)
+    pos = x[..., :3]
+    edges: list[Edge] = []
+    for p in np.flatnonzero((mi >= prm.alpha_MI).any(axis=0)):
+        i, j = pairs[p]
+        both = mask[:, i] & mask[:, j]
+        dist = np.where(both, np.linalg.norm(pos[:, i] - pos[:, j], axis=-1), np.nan)
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm)
+
+    held = manipulated(edges, manip, T)
+    resting = mask & ~held & ~manip[None, :]
+    rest_var = mi_mod.noise_variance(x, resting)
+    d = x.shape[-1]
+    sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
+    limit = chi2.isf(prm.alpha_rest, d)
+    for e in edges:
+        if manip[e.i] == manip[e.j]:
+            continue
+        o = e.j if manip[e.i] else e.i
+        seg = slice(e.start, e.raw_end + 1)
+        dev = np.sum((x[seg, o] - x[e.raw_end, o]) ** 2 / (2 * sig2[o]), axis=-1)
+        moving = np.flatnonzero(~(mask[seg, o] & (dev <= limit)))
+        e.end = e.start + int(moving[-1]) if len(moving) else e.start
+
+    seg_ = Segmentation(demo, pairs, mi, floor, edges, resting)
+    seg_.steps, seg_.events = graph_events(demo, edges)
+    return seg_
+
+
+def graph_events(demo, edges: list[Edge]):
+    """G_s (frames where some manipulator's subgraph changes) and the events between them."""
+    T, O = demo.visible.shape
+    names = demo.names
+    manip = np.asarray(demo.manipulator)
+    midx = np.flatnonzero(manip)
+    steps: list[tuple[int, dict]] = []
+    for f, comp in _states(edges, T, O):
+        state = {names[m]: frozenset(names[k] for k in np.flatnonzero(comp == comp[m])) for m in midx}
+        if not steps or steps[-1][1] != state:
+            steps.append((f, state))
+    events: list[Event] = []
+    for (_, prev), (f, cur) in zip(steps, steps[1:]):
+        events += transition_events(prev, cur, names, manip, f, float(demo.t[f]))
+    return steps, events
+
+
+def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float) -> list[Event]:
+    mset = {n for n, m in zip(names, manip) if m}
+    objects = [n for n, m in zip(names, manip) if not m]
+
+    def owners(state, o):
+        return frozenset(m for m, members in state.items() if o in members)
+
+    events: list[Event] = []
+    ms = sorted(mset)
+    for a_i, a in enumerate(ms):
+        for b in ms[a_i + 1:]:
+            was, now = b in prev[a], b in cur[a]
+            if now and not was:
+                events.append(Event("merge", manipulators=frozenset([a, b]), t=t, frame=frame, graph=cur[a]))
+            elif was and not now:
+                events.append(Event("split", manipulators=frozenset([a, b]), t=t, frame=frame, graph=prev[a]))
+    adds: dict[str, set] = {}
+    for o in objects:
+        po, co = owners(prev, o), owners(cur, o)
+        if po == co or (po & co):
+            continue
+        dest = min(co) if co else WORLD
+        adds.setdefault(dest, set()).add(o)
+    world = frozenset(o for o in objects if not owners(cur, o))
+    for dest in sorted(adds, key=lambda d: (d != WORLD, d)):
+        graph = world if dest == WORLD else cur[dest]
+        events.append(Event("add", frozenset(adds[dest]), dest, t=t, frame=frame, graph=graph))
+    return events
