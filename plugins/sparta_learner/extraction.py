@@ -1,0 +1,251 @@
+"""From events and an object match to a task skeleton (SparTa IV-D).
+
+1. Every event is translated into matched (global) objects; objects outside the match are
+   dropped from it.
+2. The activated set A_T: objects added to a manipulator graph in more than alpha_A of the
+   demonstrations. Other objects are removed from every Add's G' and from manipulator
+   graphs (Adds left empty disappear).
+3. E^-: the demonstration with the fewest events, taken as the task's sequence.
+4. For every Add in E^-, in order, the candidate events of every other demonstration:
+   same G' and same receiving graph H_m for a manipulator Add; same G' and an overlapping
+   world graph for an Add to the world (``H_W,i ∩ H_W,j ≠ ∅``). A record of the objects
+   currently held filters the G' of world Adds, and an event serves one step at most.
+   Merge and Split are commutative in the matching but, as in the paper, only Adds become
+   steps.
+5. Among the combinations of candidates (one per demonstration), the one whose relative-
+   pose distributions (l_T_o and o_T_l for l in H, o in G') have the lowest average
+   entropy probability is chosen: over all combinations' distributions, the mean and
+   spread of the entropies give each distribution a z-score, clamped to <= 0, and its
+   normal CDF; the combination with the lowest mean CDF wins (it holds the most
+   distinctly low-entropy relations). Beyond ``max_combinations`` the combination is found
+   by coordinate descent on the mean entropy instead.
+6. The step keeps, per moved object, the references whose entropy is at most the mean over
+   its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
+   A step seen in no more than alpha_A of the demonstrations is dropped (when there are
+   several demonstrations).
+"""
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import norm
+
+from sparta_bt import geometry
+from sparta_bt.events import WORLD
+from sparta_bt.skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton, entropy, fit_gaussian
+
+
+@dataclass(frozen=True)
+class GEvent:
+    """An event in matched-object ids (ints); ``to`` is an id or WORLD."""
+
+    type: str
+    objects: frozenset
+    to: object
+    manipulators: frozenset
+    graph: frozenset
+    demo: int
+    frame: int
+
+
+def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
+    out = []
+    for e in events:
+        objs = frozenset(gid[demo.index(o)] for o in e.objects if demo.index(o) in gid)
+        graph = frozenset(gid[demo.index(o)] for o in e.graph if demo.index(o) in gid)
+        if e.type == "add":
+            to = WORLD if e.to == WORLD else gid.get(demo.index(e.to))
+            if to is None or not objs:
+                continue
+            out.append(GEvent("add", objs, to, frozenset(), graph, n, e.frame))
+        else:
+            ms = frozenset(gid[demo.index(m)] for m in e.manipulators if demo.index(m) in gid)
+            if len(ms) == 2:
+                out.append(GEvent(e.type, frozenset(), None, ms, graph, n, e.frame))
+    return out
+
+
+def _pose_at(demo, frame: int, o: int, search: int = 10):
+    """The pose of object o at frame, or at the nearest visible frame within ``search``."""
+    vis = demo.visible[:, o]
+    for d in range(search + 1):
+        for f in (frame - d, frame + d):
+            if 0 <= f < demo.n_frames and vis[f]:
+                return demo.poses[f, o]
+    return None
+
+
+class Extractor:
+    def __init__(self, demos, events, phi, alpha_A=0.5, minimize=False,
+                 goal_floor=(1e-5, 1e-4), max_combinations=256):
+        self.demos = demos
+        self.N = len(demos)
+        self.alpha_A = alpha_A
+        self.minimize = minimize
+        self.floor = goal_floor
+        self.max_combinations = max_combinations
+        self.phi = phi
+        self.gid = [{int(phi[g, n]): g for g in range(len(phi))} for n in range(self.N)]
+        self.gmanip = {g for g in range(len(phi)) if demos[0].manipulator[phi[g, 0]]}
+        self.gevents = [translate(ev, d, n, self.gid[n]) for n, (ev, d) in enumerate(zip(events, demos))]
+        self._filter_activated()
+
+    # -- 2. activated objects -----------------------------------------------------------------
+    def _filter_activated(self):
+        counts = Counter()
+        for evs in self.gevents:
+            counts.update({o for e in evs if e.type == "add" and e.to != WORLD for o in e.objects})
+        self.activated = {o for o, c in counts.items() if c / self.N > self.alpha_A}
+        keep = self.activated | self.gmanip
+        out = []
+        for evs in self.gevents:
+            new = []
+            for e in evs:
+                if e.type == "add":
+                    objs = e.objects & self.activated
+                    if not objs:
+                        continue
+                    graph = e.graph if e.to == WORLD else (e.graph & keep)
+                    e = GEvent("add", objs, e.to, e.manipulators, graph, e.demo, e.frame)
+                new.append(e)
+            out.append(new)
+        self.gevents = out
+
+    # -- 4. candidates ----------------------------------------------------------------------------
+    @staticmethod
+    def _psi(e: GEvent, f: GEvent, objs: frozenset, held: set) -> bool:
+        if f.type != "add" or f.to != e.to:
+            return False
+        fobjs = f.objects & held if e.to == WORLD else f.objects
+        if fobjs != objs:
+            return False
+        return bool(f.graph & e.graph) if e.to == WORLD else f.graph == e.graph
+
+    def _references(self, combo: list[GEvent], objs) -> list:
+        refs = None
+        for e in combo:
+            h = set(e.graph) - set(e.objects)
+            refs = h if refs is None else refs & h
+        return sorted(refs or ())
+
+    def _relative(self, e: GEvent, l: int, o: int):
+        d = self.demos[e.demo]
+        Tl = _pose_at(d, e.frame, int(self.phi[l, e.demo]))
+        To = _pose_at(d, e.frame, int(self.phi[o, e.demo]))
+        if Tl is None or To is None:
+            return None
+        return geometry.relative(Tl, To)
+
+    def _entropies(self, combo, objs) -> dict:
+        """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination."""
+        out = {}
+        for o in sorted(objs):
+            for l in self._references(combo, objs):
+                rel = [self._relative(e, l, o) for e in combo]
+                if any(r is None for r in rel):
+                    continue
+                rel = np.stack(rel)
+                _, c1 = fit_gaussian(rel, self.floor)
+                _, c2 = fit_gaussian(geometry.inverse(rel), self.floor)
+                out[(o, l)] = (entropy(c1), entropy(c2), rel)
+        return out
+
+    def _choose(self, e: GEvent, options: list[list[GEvent]], objs):
+        if not options:
+            combos = [[e]]
+        else:
+            sizes = [len(o) for o in options]
+            if np.prod(sizes, dtype=float) <= self.max_combinations:
+                combos = [[e, *c] for c in itertools.product(*options)]
+            else:
+                return self._descend(e, options, objs)
+        ents = [self._entropies(c, objs) for c in combos]
+        pool = np.array([s for en in ents for v in en.values() for s in v[:2]])
+        if len(combos) == 1 or len(pool) < 2:
+            return combos[0], ents[0]
+        mu, sd = pool.mean(), max(pool.std(), 1e-9)
+        scores = [np.mean([norm.cdf(min(0.0, (s - mu) / sd)) for v in en.values() for s in v[:2]]) if en else np.inf
+                  for en in ents]
+        best = int(np.argmin(scores))
+        return combos[best], ents[best]
+
+    def _descend(self, e, options, objs):
+        choice = [o[0] for o in options]
+
+        def score(ch):
+            en = self._entropies([e, *ch], objs)
+            return np.mean([s for v in en.values() for s in v[:2]]) if en else np.inf
+
+        best = score(choice)
+        for _ in range(3):
+            changed = False
+            for i, opts in enumerate(options):
+                for cand in opts:
+                    trial = choice[:i] + [cand] + choice[i + 1:]
+                    sc = score(trial)
+                    if sc < best - 1e-12:
+                        best, choice, changed = sc, trial, True
+            if not changed:
+                break
+        combo = [e, *choice]
+        return combo, self._entropies(combo, objs)
+
+    # -- 3-6 -------------------------------------------------------------------------------------
+    def run(self, learner_name="", hyper=None) -> TaskSkeleton:
+        nminus = int(np.argmin([len(ev) for ev in self.gevents])) if self.N else 0
+        self.nminus = nminus
+        names = self.demos[nminus].names if self.N else ()
+        gname = {g: names[int(self.phi[g, nminus])] for g in range(len(self.phi))}
+        used = [set() for _ in range(self.N)]
+        held: set = set()
+        steps = []
+        for e in (self.gevents[nminus] if self.N else []):
+            if e.type != "add":
+                continue
+            objs = (e.objects & held) if e.to == WORLD else e.objects
+            if not objs:
+                continue
+            options = []
+            for n in range(self.N):
+                if n == nminus:
+                    continue
+                opts = [f for j, f in enumerate(self.gevents[n]) if j not in used[n] and self._psi(e, f, objs, held)]
+                if opts:
+                    options.append(opts)
+            support = 1 + len(options)
+            if self.N > 1 and support / self.N <= self.alpha_A:
+                continue
+            combo, ents = self._choose(e, options, objs)
+            for f in combo:
+                used[f.demo].add(self.gevents[f.demo].index(f))
+            goals = []
+            for o in sorted(objs):
+                cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
+                if not cands:
+                    continue
+                cands.sort(key=lambda c: c[0])
+                if self.minimize and e.to == WORLD:
+                    cands = cands[:1]
+                else:
+                    mean_s = np.mean([c[0] for c in cands])
+                    cands = [c for c in cands if c[0] <= mean_s + 1e-12]
+                goals += [RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor) for _, l, rel in cands]
+            to = WORLD if e.to == WORLD else gname[e.to]
+            steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, tuple(goals), support))
+            if e.to == WORLD:
+                held -= objs
+            else:
+                held |= objs
+        used_names = {o for s in steps for o in s.objects} | {g.reference for s in steps for g in s.goals} \
+            | {s.to for s in steps if s.to != WORLD} | {gname[g] for g in self.gmanip}
+        objects = []
+        for g in range(len(self.phi)):
+            if gname[g] not in used_names:
+                continue
+            feats = np.mean([self.demos[n].features[self.phi[g, n]] for n in range(self.N)], axis=0)
+            objects.append(SkeletonObject(gname[g], "manipulator" if g in self.gmanip else "object",
+                                          tuple(float(v) for v in feats)))
+        return TaskSkeleton(tuple(objects), tuple(steps), learner_name, dict(hyper or {}), self.N)

@@ -1,0 +1,145 @@
+"""Matching objects across demonstrations: the k-assignment problem (SparTa IV-C).
+
+Given k partites (demonstrations) with n_p elements (objects) each and pairwise cost
+matrices C[a, b] (n_a x n_b), choose m = min n_p disjoint k-tuples (one element of every
+partite each) minimising the total cost, the sum of C[a, b][t_a, t_b] over all tuples t and
+all partite pairs a < b. With costs -log(similarity) this maximises the paper's score
+s(Phi), the sum of log feature similarities. The problem is NP-hard for k >= 3.
+
+Solvers (``method``):
+
+- ``"A"``: *algorithm A* of Gabrovsek et al. (2020). Start from the smallest partite, one
+  tuple per element, then fold in the other partites one at a time: each fold is a
+  Hungarian assignment (``scipy.optimize.linear_sum_assignment``) whose cost between a
+  tuple and a new element is the sum of that element's cost rows to the tuple's members.
+- ``"local"``: algorithm A from several partite orders (all of them up to 5 partites, else
+  ``n_orders`` random ones, always smallest first), each improved by local search: every
+  partite in turn is taken out of all tuples and re-assigned by a Hungarian step against the
+  rest of the tuples, until no re-assignment lowers the cost. Never worse than ``"A"``.
+- ``"exact"``: enumeration, for tiny problems and tests.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+
+def _cost(costs, a: int, b: int) -> np.ndarray:
+    return costs[(a, b)] if (a, b) in costs else costs[(b, a)].T
+
+
+def total_cost(costs, tuples: np.ndarray) -> float:
+    """Total cost of ``tuples`` (m, k)."""
+    k = tuples.shape[1]
+    return float(sum(_cost(costs, a, b)[tuples[:, a], tuples[:, b]].sum()
+                     for a in range(k) for b in range(a + 1, k)))
+
+
+def _fold(costs, sizes, order) -> np.ndarray:
+    k = len(sizes)
+    first = order[0]
+    tuples = np.full((sizes[first], k), -1)
+    tuples[:, first] = np.arange(sizes[first])
+    done = [first]
+    for p in order[1:]:
+        c = sum(_cost(costs, q, p)[tuples[:, q]] for q in done)       # (m, n_p)
+        rows, cols = linear_sum_assignment(c)
+        tuples = tuples[rows]
+        tuples[:, p] = cols
+        done.append(p)
+    return tuples
+
+
+def _improve(costs, sizes, tuples: np.ndarray, max_rounds: int = 50) -> np.ndarray:
+    k = len(sizes)
+    best = total_cost(costs, tuples)
+    for _ in range(max_rounds):
+        improved = False
+        for p in range(k):
+            others = [q for q in range(k) if q != p]
+            c = sum(_cost(costs, q, p)[tuples[:, q]] for q in others)  # (m, n_p)
+            _, cols = linear_sum_assignment(c)
+            trial = tuples.copy()
+            trial[:, p] = cols
+            tc = total_cost(costs, trial)
+            if tc < best - 1e-12:
+                tuples, best, improved = trial, tc, True
+        if not improved:
+            break
+    return tuples
+
+
+def _exact(costs, sizes) -> np.ndarray:
+    m = min(sizes)
+    base = int(np.argmin(sizes))
+    others = [p for p in range(len(sizes)) if p != base]
+    best, best_t = np.inf, None
+    for perms in itertools.product(*[itertools.permutations(range(sizes[p]), m) for p in others]):
+        t = np.empty((m, len(sizes)), int)
+        t[:, base] = np.arange(m)
+        for p, perm in zip(others, perms):
+            t[:, p] = perm
+        c = total_cost(costs, t)
+        if c < best:
+            best, best_t = c, t
+    return best_t
+
+
+def k_assignment(costs: dict, sizes, method: str = "A", n_orders: int = 24, seed: int = 0) -> np.ndarray:
+    """Tuples ``(min(sizes), k)``: row r holds, per partite, the index of r's element.
+
+    ``costs[(a, b)]`` for a < b (either direction is accepted) is the ``(n_a, n_b)`` cost.
+    """
+    sizes = [int(s) for s in sizes]
+    k = len(sizes)
+    if k == 0 or min(sizes) == 0:
+        return np.zeros((0, k), int)
+    if k == 1:
+        return np.arange(sizes[0])[:, None]
+    smallest = int(np.argmin(sizes))
+    rest = [p for p in range(k) if p != smallest]
+    if method == "A":
+        return _fold(costs, sizes, [smallest] + rest)
+    if method == "exact":
+        return _exact(costs, sizes)
+    if method != "local":
+        raise ValueError(f"unknown k-assignment method {method!r}; expected 'A', 'local' or 'exact'")
+    if len(rest) <= 4:
+        orders = [[smallest] + list(p) for p in itertools.permutations(rest)]
+    else:
+        rng = np.random.default_rng(seed)
+        orders = [[smallest] + rest] + [[smallest] + list(rng.permutation(rest)) for _ in range(n_orders - 1)]
+    best, best_c = None, np.inf
+    for order in orders:
+        t = _improve(costs, sizes, _fold(costs, sizes, order))
+        c = total_cost(costs, t)
+        if c < best_c - 1e-12:
+            best, best_c = t, c
+    return best
+
+
+MISMATCH_COST = 1e6  # a manipulator is never matched to an object that is not one
+
+
+def object_costs(demos) -> dict:
+    """Pairwise costs -log(similarity) between the objects of every two demonstrations."""
+    from sparta_bt.features import similarity
+
+    costs = {}
+    for a, b in itertools.combinations(range(len(demos)), 2):
+        da, db = demos[a], demos[b]
+        if da.features.shape[1] != db.features.shape[1]:
+            raise ValueError(
+                f"feature vectors of {da.source or 'demonstration %d' % a} and {db.source or 'demonstration %d' % b} "
+                f"differ in length ({da.features.shape[1]} vs {db.features.shape[1]})")
+        c = -np.log(similarity(da.features, db.features))
+        c = c + MISMATCH_COST * (np.asarray(da.manipulator)[:, None] != np.asarray(db.manipulator)[None, :])
+        costs[(a, b)] = c
+    return costs
+
+
+def match_objects(demos, method: str = "A") -> np.ndarray:
+    """Phi: ``(|O^-|, N)`` object indices, one row per object matched across all demonstrations."""
+    return k_assignment(object_costs(demos), [d.n_objects for d in demos], method=method)

@@ -1,0 +1,236 @@
+"""The task skeleton: what a learner learned, as steps with Gaussian relative-pose goals.
+
+A :class:`TaskSkeleton` lists the task's objects (name, role, features) and its ordered
+steps. A :class:`Step` says which objects change membership (``objects``), into which graph
+(``to``: a manipulator, or ``"world"``), and, per moved object and reference object, a
+:class:`RelativePoseGoal`: a normal distribution over the relative pose ``l_T_o`` of the
+moved object o in the frame of the reference l, and one over its inverse ``o_T_l``.
+
+Gaussians on poses live in the tangent space at their mean: for a pose X and a mean M the
+residual is ``r = (p_X - p_M, log(R_M^T R_X))`` (position in the reference frame, rotation
+vector of the rotation error in the mean's frame), and ``r ~ N(0, cov)``. The mean is stored
+in 6D form (xyz, rotation vector). Skeletons are written as YAML with a ``format_version``.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.spatial.transform import Rotation
+
+from . import geometry
+
+FORMAT_VERSION = 1
+LOG_2PI = float(np.log(2 * np.pi))
+
+
+class SkeletonFormatError(ValueError):
+    """A skeleton file that cannot be read: names the file, the field and what was expected."""
+
+    def __init__(self, path, where: str, reason: str):
+        self.path, self.where, self.reason = str(path), where, reason
+        super().__init__(f"{path}: {where}: {reason}")
+
+
+def residuals(poses, mean6) -> np.ndarray:
+    """Tangent-space residuals ``(..., 6)`` of poses ``(..., 4, 4)`` about a 6D mean."""
+    M = geometry.from_6d(mean6)
+    poses = np.asarray(poses, float)
+    dp = poses[..., :3, 3] - M[:3, 3]
+    dR = np.einsum("ji,...jk->...ik", M[:3, :3], poses[..., :3, :3])
+    return np.concatenate([dp, geometry.rotation_log(dR)], axis=-1)
+
+
+def mean_pose(poses) -> np.ndarray:
+    """6D mean of poses ``(N, 4, 4)``: mean position, chordal mean rotation."""
+    poses = np.asarray(poses, float)
+    rot = Rotation.from_matrix(poses[:, :3, :3]).mean()
+    return np.concatenate([poses[:, :3, 3].mean(axis=0), rot.as_rotvec()])
+
+
+def fit_gaussian(poses, floor=(1e-5, 1e-4)) -> tuple[np.ndarray, np.ndarray]:
+    """Mean (6D) and tangent covariance (6x6) of poses, plus a diagonal floor (m^2, rad^2).
+
+    With N samples the covariance has rank at most N - 1; the floor keeps it positive
+    definite and stands for the precision a goal needs no more than.
+    """
+    mean = mean_pose(poses)
+    r = residuals(poses, mean)
+    cov = (r.T @ r) / max(len(r) - 1, 1) if len(r) > 1 else np.zeros((6, 6))
+    cov = cov + np.diag([floor[0]] * 3 + [floor[1]] * 3)
+    return mean, 0.5 * (cov + cov.T)
+
+
+def entropy(cov) -> float:
+    """Differential entropy of a normal with covariance ``cov``."""
+    d = cov.shape[0]
+    return float(0.5 * (d * (1 + LOG_2PI) + np.linalg.slogdet(cov)[1]))
+
+
+@dataclass(frozen=True)
+class RelativePoseGoal:
+    """N(l_T_o; mean, cov) and N(o_T_l; inv_mean, inv_cov) for moved object o and reference l."""
+
+    object: str
+    reference: str
+    mean: np.ndarray
+    cov: np.ndarray
+    inv_mean: np.ndarray
+    inv_cov: np.ndarray
+    entropy: float = 0.0
+
+    @classmethod
+    def fit(cls, obj: str, ref: str, rel_poses, floor=(1e-5, 1e-4)) -> "RelativePoseGoal":
+        """From samples ``(N, 4, 4)`` of l_T_o."""
+        mean, cov = fit_gaussian(rel_poses, floor)
+        imean, icov = fit_gaussian(geometry.inverse(rel_poses), floor)
+        return cls(obj, ref, mean, cov, imean, icov, 0.5 * (entropy(cov) + entropy(icov)))
+
+    def nll(self, rel_pose) -> np.ndarray:
+        """Negative log-likelihood of l_T_o ``(..., 4, 4)`` under both Gaussians (product)."""
+        rel_pose = np.asarray(rel_pose, float)
+        total = 0.0
+        for mean, cov, X in ((self.mean, self.cov, rel_pose), (self.inv_mean, self.inv_cov, geometry.inverse(rel_pose))):
+            r = residuals(X, mean)
+            sol = np.linalg.solve(cov, r[..., None])[..., 0]
+            total = total + 0.5 * (np.sum(r * sol, axis=-1) + np.linalg.slogdet(cov)[1] + 6 * LOG_2PI)
+        return total
+
+    def to_dict(self) -> dict:
+        return {
+            "object": self.object, "reference": self.reference,
+            "mean": [float(v) for v in self.mean], "cov": np.asarray(self.cov).tolist(),
+            "inv_mean": [float(v) for v in self.inv_mean], "inv_cov": np.asarray(self.inv_cov).tolist(),
+            "entropy": float(self.entropy),
+        }
+
+
+@dataclass(frozen=True)
+class Step:
+    """``objects`` join graph ``to`` (a manipulator or ``"world"``), with goals per reference."""
+
+    objects: tuple[str, ...]
+    to: str
+    goals: tuple[RelativePoseGoal, ...] = ()
+    support: int = 0          # how many demonstrations showed this step
+    type: str = "add"
+
+    @property
+    def references(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(g.reference for g in self.goals))
+
+    def to_dict(self) -> dict:
+        return {"type": self.type, "objects": list(self.objects), "to": self.to, "support": self.support,
+                "goals": [g.to_dict() for g in self.goals]}
+
+    def describe(self) -> str:
+        what = ", ".join(self.objects)
+        verb = f"place {what}" if self.to == "world" else f"grasp {what} with {self.to}"
+        refs = f" relative to {', '.join(self.references)}" if self.references else ""
+        return verb + refs
+
+
+@dataclass(frozen=True)
+class SkeletonObject:
+    name: str
+    role: str                     # "manipulator" or "object"
+    features: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class TaskSkeleton:
+    objects: tuple[SkeletonObject, ...]
+    steps: tuple[Step, ...]
+    learner: str = ""
+    hyperparameters: dict = field(default_factory=dict)
+    n_demos: int = 0
+
+    def object(self, name: str) -> SkeletonObject:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(f"no object {name!r} in this skeleton")
+
+    def to_dict(self) -> dict:
+        return {
+            "format_version": FORMAT_VERSION, "learner": self.learner,
+            "hyperparameters": dict(self.hyperparameters), "n_demos": self.n_demos,
+            "objects": [{"name": o.name, "role": o.role, "features": [float(v) for v in o.features]} for o in self.objects],
+            "steps": [s.to_dict() for s in self.steps],
+        }
+
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None, width=120)
+
+    def save(self, path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+        with os.fdopen(fd, "w") as fh:
+            fh.write(self.to_yaml())
+        os.replace(tmp, path)
+        return path
+
+    @classmethod
+    def from_dict(cls, d: dict, path="<skeleton>") -> "TaskSkeleton":
+        if not isinstance(d, dict):
+            raise SkeletonFormatError(path, "top level", "expected a mapping")
+        v = d.get("format_version")
+        if v is None:
+            raise SkeletonFormatError(path, "format_version", "missing")
+        if not isinstance(v, int) or v > FORMAT_VERSION:
+            raise SkeletonFormatError(path, "format_version", f"{v!r} is not a version this sparta-bt reads (<= {FORMAT_VERSION})")
+        try:
+            objects = tuple(SkeletonObject(str(o["name"]), str(o["role"]), tuple(float(x) for x in o.get("features", ())))
+                            for o in d.get("objects", []))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise SkeletonFormatError(path, "objects", f"each object needs a name and a role ({exc})") from None
+        names = {o.name for o in objects}
+        steps = []
+        for i, s in enumerate(d.get("steps", []) or []):
+            where = f"steps[{i}]"
+            try:
+                goals = []
+                for j, g in enumerate(s.get("goals", []) or []):
+                    arr = {k: np.asarray(g[k], float) for k in ("mean", "cov", "inv_mean", "inv_cov")}
+                    for k, shape in (("mean", (6,)), ("cov", (6, 6)), ("inv_mean", (6,)), ("inv_cov", (6, 6))):
+                        if arr[k].shape != shape:
+                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", f"expected shape {shape}, got {arr[k].shape}")
+                    for k in ("cov", "inv_cov"):
+                        if not np.all(np.isfinite(arr[k])) or np.any(np.linalg.eigvalsh(0.5 * (arr[k] + arr[k].T)) <= 0):
+                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", "expected a positive definite covariance")
+                    for k in ("object", "reference"):
+                        if g[k] not in names:
+                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", f"unknown object {g[k]!r}")
+                    goals.append(RelativePoseGoal(g["object"], g["reference"], arr["mean"], arr["cov"],
+                                                  arr["inv_mean"], arr["inv_cov"], float(g.get("entropy", 0.0))))
+                objs = tuple(str(o) for o in s["objects"])
+                for o in objs:
+                    if o not in names:
+                        raise SkeletonFormatError(path, f"{where}.objects", f"unknown object {o!r}")
+                to = str(s["to"])
+                if to != "world" and to not in names:
+                    raise SkeletonFormatError(path, f"{where}.to", f"expected 'world' or an object of the skeleton, got {to!r}")
+                steps.append(Step(objs, to, tuple(goals), int(s.get("support", 0)), str(s.get("type", "add"))))
+            except SkeletonFormatError:
+                raise
+            except (KeyError, TypeError, ValueError, AttributeError) as exc:
+                raise SkeletonFormatError(path, where, f"malformed step ({exc!r})") from None
+        return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
+                   int(d.get("n_demos", 0)))
+
+    @classmethod
+    def load(cls, path) -> "TaskSkeleton":
+        path = Path(path)
+        try:
+            d = yaml.safe_load(path.read_text())
+        except FileNotFoundError:
+            raise SkeletonFormatError(path, "file", "no such file") from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            raise SkeletonFormatError(path, f"line {mark.line + 1}" if mark else "file", f"malformed YAML: {exc}") from None
+        return cls.from_dict(d, path)
