@@ -33,7 +33,7 @@ from scipy.spatial.transform import Rotation
 
 POS_MIN_FLOOR = 1e-6   # m^2: (1 mm)^2
 ROT_MIN_FLOOR = 1e-4   # rad^2: (0.57 deg)^2
-FLOOR_SCALE = 4.0
+FLOOR_SCALE = 10.0
 
 
 def unwrap_rotvec(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:

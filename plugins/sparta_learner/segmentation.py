@@ -9,7 +9,7 @@ The pipeline, per demonstration:
    |Z| > alpha_Z, a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
    least ``min_edge_std``, so a perfectly rigid pair does not get a zero spread), and
    ``p_e = exp(-z^2 / 2)`` (the model's likelihood relative to its peak, in [0, 1]) scores
-   every frame. The edge runs from the first high-MI frame until ``p_e < alpha_e``; later
+   every frame's windowed distance (the mean over a centred window of alpha_w frames). The edge runs from the first high-MI frame until ``p_e < alpha_e``; later
    high-MI runs inside it add to Z and refine the model. Hidden frames neither end nor
    extend an edge: it ends at the last visible frame that still fits the model.
 3. Back-propagation: the edge's start moves back while both objects are visible and
@@ -20,7 +20,10 @@ The pipeline, per demonstration:
    second-difference estimate) is its resting distribution.
 5. Pruning: an edge between a manipulator and an object ends where the object came to
    rest: its end moves back while the object's pose stays within its resting distribution
-   around its final pose (chi-square p-value >= alpha_rest). The manipulator itself is not
+   around its final pose (the median of its last alpha_w frames; chi-square p-value
+   >= alpha_rest). Only runs of at least two frames outside the distribution count as
+   motion, since a per-frame test at p = alpha_rest is bound to fail somewhere in a long
+   rest. The manipulator itself is not
    tested: after a release the hand may linger and then leave, and it is the object that
    defines the effective end of the manipulation.
 6. G_t for every frame from the active edges, sparsified into G_s: the frames where some
@@ -42,6 +45,9 @@ from scipy.stats import chi2
 from sparta_bt.events import WORLD, Event
 
 from . import mi as mi_mod
+
+
+MOVING_RUN = 2  # frames in a row outside the resting distribution that count as motion
 
 
 @dataclass(frozen=True)
@@ -120,8 +126,24 @@ def _back(dist, s, lo, mu, sigma, alpha_e) -> int:
     return lo + 1 + (int(bad[-1]) + 1 if len(bad) else 0)
 
 
-def pair_edges(mi_p, dist, i, j, prm: SegmentParams) -> list[Edge]:
-    """The edges of one object pair from its MI signal and its distances (NaN where hidden)."""
+def smooth(dist: np.ndarray, w: int) -> np.ndarray:
+    """Mean of the visible distances in a centred window of ``w`` frames (NaN where hidden)."""
+    ok = np.isfinite(dist)
+    kernel = np.ones(w)
+    num = np.convolve(np.where(ok, dist, 0.0), kernel, mode="same")
+    cnt = np.convolve(ok.astype(float), kernel, mode="same")
+    return np.where(ok, num / np.maximum(cnt, 1.0), np.nan)
+
+
+def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None) -> list[Edge]:
+    """The edges of one object pair from its MI signal and its distances (NaN where hidden).
+
+    The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
+    ``scored``, the distances averaged over a centred window (the windowed observation of
+    the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
+    """
+    z_dist = dist
+    dist = dist if scored is None else scored
     hi = mi_p >= prm.alpha_MI
     runs = _runs(hi)
     edges: list[Edge] = []
@@ -132,11 +154,11 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams) -> list[Edge]:
         k += 1
         if s <= prev_end or (e - s) <= prm.alpha_Z:
             continue
-        z = [dist[s:e]]
+        z = [z_dist[s:e]]
         mu, sigma = _fit(z[0], prm.min_edge_std)
         b = _extend(dist, s, mu, sigma, prm.alpha_e)
         while k < len(runs) and runs[k][0] <= b:   # later high-MI runs inside the edge refine it
-            z.append(dist[runs[k][0]:runs[k][1]])
+            z.append(z_dist[runs[k][0]:runs[k][1]])
             k += 1
             mu, sigma = _fit(np.concatenate(z), prm.min_edge_std)
             b = max(b, _extend(dist, s, mu, sigma, prm.alpha_e))
@@ -207,7 +229,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         i, j = pairs[p]
         both = mask[:, i] & mask[:, j]
         dist = np.where(both, np.linalg.norm(pos[:, i] - pos[:, j], axis=-1), np.nan)
-        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm)
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w))
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]
@@ -220,9 +242,14 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
             continue
         o = e.j if manip[e.i] else e.i
         seg = slice(e.start, e.raw_end + 1)
-        dev = np.sum((x[seg, o] - x[e.raw_end, o]) ** 2 / (2 * sig2[o]), axis=-1)
-        moving = np.flatnonzero(~(mask[seg, o] & (dev <= limit)))
-        e.end = e.start + int(moving[-1]) if len(moving) else e.start
+        tail = np.flatnonzero(mask[seg, o])[-prm.alpha_w:] + e.start
+        if not len(tail):
+            continue
+        ref = np.median(x[tail, o], axis=0)          # the final pose, robust to one noisy frame
+        dev = np.sum((x[seg, o] - ref) ** 2 / sig2[o], axis=-1)
+        moving = ~(mask[seg, o] & (dev <= limit))
+        runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
+        e.end = e.start + runs[-1][1] - 1 if runs else e.start
 
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting)
     seg_.steps, seg_.events = graph_events(demo, edges)
