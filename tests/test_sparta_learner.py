@@ -1,0 +1,216 @@
+import numpy as np
+import pytest
+
+from scenes import TOAST_REFERENCE, toast, two_hand_carry
+from sparta_bt import learners
+from sparta_bt.demo import Demonstration
+from sparta_bt.features import NameFeatures, class_name, similarity
+from sparta_bt.metrics import eds, sd, structural_accuracy
+from sparta_bt.skeleton import TaskSkeleton
+from sparta_bt.synthetic import Script
+from sparta_learner import SegmentParams, SpartaLearner, mi, segment
+from sparta_learner.matching import k_assignment, match_objects, total_cost
+
+
+def noisy_carry(seed=0):
+    rng = np.random.default_rng(seed)
+    s = Script(noise_pos=0.002, noise_rot=np.deg2rad(1), seed=seed)
+    for k in range(5):
+        s.add(f"static_{k}", rng.uniform(-0.5, 0.5, 3))
+    s.add("carried", [0.5, 0, 0.8]).add_hand("hand", [0.5, 0, 0.85]).grasp("hand", "carried")
+    for _ in range(10):
+        s.move("hand", rng.uniform(-0.5, 0.5, 3) + [0, 0, 1], rng.uniform(0.6, 1.5))
+    return s.demonstration()
+
+
+def test_mi_rises_for_co_moving_objects_and_stays_near_zero_for_static_ones():
+    d = noisy_carry()
+    x, mask = mi.features(d)
+    floor = mi.noise_floor(x, mask)
+    O = d.n_objects
+    pairs = [(k, O - 1) for k in range(5)] + [(0, 1), (2, 3), (O - 2, O - 1)]
+    m = mi.windowed_mi(x, mask, floor, 8, pairs)[7:]
+    static_hand, static_static, carried = m[:, :5], m[:, 5:7], m[:, 7]
+    assert np.percentile(static_hand, 99) < 0.18 and np.percentile(static_static, 99) < 0.18
+    # high while the pair moves; it dips only where the hand turns round (speed ~ 0 in the window)
+    assert np.median(carried) > 1.0 and np.mean(carried > 0.18) > 0.8
+
+
+def test_without_the_floor_static_pairs_look_informative():
+    d = noisy_carry()
+    x, mask = mi.features(d)
+    m = mi.windowed_mi(x, mask, np.full((d.n_objects, 6), 1e-12), 8, [(0, 1), (2, 3)])[7:]
+    assert np.median(m) > 0.18  # the reason for the floor (docs: plugins/sparta_learner/mi.py)
+
+
+def test_fast_mi_equals_the_per_window_definition():
+    d = noisy_carry(1).resample(15)
+    x, mask = mi.features(d)
+    mask = mask.copy()
+    mask[20:25, 2] = False
+    floor = mi.noise_floor(x, mask)
+    pairs = [(0, 1), (2, 6), (5, 6)]
+    fast = mi.windowed_mi(x, mask, floor, 8, pairs)
+    slow = mi.windowed_mi_naive(x, mask, floor, 8, pairs)
+    assert np.allclose(fast, slow, atol=1e-8)
+    assert (fast[20:32, 1] == 0).all()  # undefined while a window is not fully visible
+    # the pruning bound never hides an MI above the threshold
+    pruned = mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18)
+    assert np.array_equal(pruned >= 0.18, slow >= 0.18)
+
+
+def test_back_propagation_finds_the_grasp_onset_and_pruning_the_release():
+    s = Script(noise_pos=0.002, noise_rot=np.deg2rad(1), seed=4)
+    s.add("cup", [0.5, 0, 0.8]).add_hand("hand", [0.2, -0.3, 1.0]).wait(0.5)
+    s.move("hand", [0.5, 0, 0.85], 1.0)
+    arrived = s.t
+    s.wait(0.8).grasp("hand", "cup")
+    lift = s.t
+    s.move("hand", [0.8, 0.2, 1.0], 1.0).move("hand", [0.8, 0.2, 0.85], 0.8)
+    placed = s.t
+    s.release("hand").wait(0.8)
+    s.move("hand", [0.2, -0.3, 1.0], 1.0).wait(0.5)
+    d = s.demonstration()
+    seg = segment(d)
+    (edge,) = seg.edges
+    t = d.t
+    assert t[edge.onset] > lift                      # MI only sees the grasp once the cup moves
+    assert abs(t[edge.start] - arrived) < 0.3        # back-propagation: the hand's arrival
+    assert t[edge.raw_end] > placed + 0.7            # the distance model lasts while the hand lingers
+    assert abs(t[edge.end] - placed) < 0.2           # pruning: where the cup came to rest
+    assert [e.key() for e in seg.events] == [e.key() for e in d.events]
+
+
+def test_merge_and_split_from_a_two_hand_carry():
+    d = two_hand_carry()
+    gen = segment(d).events
+    assert [e.type for e in gen] == ["add", "merge", "split", "add"]
+    assert eds(d.events, gen) == 1 and sd(d.events, gen) == 0
+
+
+@pytest.mark.parametrize("kw", [{}, {"hide": True}, {"distractor": True}, {"noise": 0.004}])
+def test_segmentation_of_noisy_toast_demonstrations(kw):
+    scores = []
+    for seed in range(6):
+        d = toast(seed, **kw)
+        gen = segment(d).events
+        scores.append((eds(d.events, gen), sd(d.events, gen)))
+    e, s = np.mean(scores, axis=0)
+    assert e == 1.0 and -0.1 <= s <= 0.3
+
+
+def test_k_assignment_vector():
+    C = {(0, 1): np.array([[9, 6, 4], [4, 4, 6], [3, 9, 2]]),
+         (0, 2): np.array([[8, 2, 9], [5, 0, 4], [8, 7, 4]]),
+         (1, 2): np.array([[4, 0, 9], [9, 9, 6], [8, 9, 5]])}
+    assert total_cost(C, k_assignment(C, [3, 3, 3], "A")) == 44
+    assert total_cost(C, k_assignment(C, [3, 3, 3], "exact")) == 38
+    assert total_cost(C, k_assignment(C, [3, 3, 3], "local")) == 38
+
+
+def test_k_assignment_unequal_partites_matches_the_smallest_set():
+    rng = np.random.default_rng(0)
+    sizes = [4, 3, 5]
+    C = {(a, b): rng.uniform(0, 10, (sizes[a], sizes[b])) for a in range(3) for b in range(a + 1, 3)}
+    for method in ("A", "local", "exact"):
+        t = k_assignment(C, sizes, method)
+        assert t.shape == (3, 3)
+        for p in range(3):
+            assert len(set(t[:, p])) == 3 and t[:, p].max() < sizes[p]
+    assert total_cost(C, k_assignment(C, sizes, "local")) <= total_cost(C, k_assignment(C, sizes, "A")) + 1e-9
+    assert total_cost(C, k_assignment(C, sizes, "exact")) <= total_cost(C, k_assignment(C, sizes, "local")) + 1e-9
+
+
+def test_objects_are_matched_by_class_across_demonstrations():
+    a = toast(0)
+    b = toast(1)
+    perm = [3, 1, 4, 0, 2]  # same objects, other order, other instance suffixes
+    names = tuple(f"{a.names[i]}_{k + 1}" for k, i in enumerate(perm))
+    b2 = Demonstration(names, b.manipulator[perm], b.t, b.poses[:, perm], b.visible[:, perm])
+    phi = match_objects([a, b2])
+    for row in phi:
+        assert class_name(b2.names[row[1]]) == a.names[row[0]]
+
+
+def test_features_from_names():
+    f = NameFeatures()
+    s = similarity(f(["cup_1", "cup", "plate", "cup_22"]), f(["cup_2"]))[:, 0]
+    assert np.allclose(s[[0, 1, 3]], 1.0) and 0 < s[2] < 0.6
+    assert np.array_equal(f(["toast"]), NameFeatures()(["toast"]))  # deterministic
+
+
+@pytest.mark.parametrize("n", [2, 5, 8])
+def test_structural_accuracy_on_toast(n):
+    demos = [toast(s, distractor=s % 2 == 1, hide=s % 3 == 0) for s in range(n)]
+    sk = SpartaLearner().fit(demos)
+    assert structural_accuracy(sk, TOAST_REFERENCE) == 1
+    assert structural_accuracy(SpartaLearner(minimize=True).fit(demos), TOAST_REFERENCE, strict=True) == 1
+
+
+def test_skeleton_yaml_round_trip(tmp_path):
+    sk = SpartaLearner().fit([toast(s) for s in range(3)])
+    path = sk.save(tmp_path / "skeleton.yaml")
+    back = TaskSkeleton.load(path)
+    assert back.to_yaml() == sk.to_yaml()
+    assert back.steps[1].goals[0].reference == "toaster"
+    g = back.steps[1].goals[0]
+    assert np.isfinite(g.nll(np.eye(4)))
+
+
+def test_registry_lists_the_learner_with_its_defaults():
+    assert "sparta" in learners.available()
+    h = learners.hyperparameters("sparta")
+    assert (h["alpha_w"], h["alpha_Z"], h["alpha_MI"], h["alpha_e"], h["alpha_A"]) == (8, 3, 0.18, 0.1, 0.5)
+    with pytest.raises(learners.registry.PluginError, match="alpha_q"):
+        learners.create("sparta", alpha_q=1)
+
+
+# ---- bad input: a valid (possibly empty) skeleton or a clear error, never a crash -------------
+
+def test_one_demonstration():
+    sk = SpartaLearner().fit([toast(0)])
+    assert [s.to for s in sk.steps] == ["right_hand", "world", "right_hand", "world"]
+
+
+def test_demonstrations_with_different_object_sets():
+    a = toast(0)
+    b = toast(1)
+    keep = [0, 1, 2, 4]  # b has no cup
+    b = Demonstration(tuple(b.names[i] for i in keep), b.manipulator[keep], b.t, b.poses[:, keep], b.visible[:, keep])
+    sk = SpartaLearner().fit([a, b, toast(2)])
+    assert structural_accuracy(sk, TOAST_REFERENCE) == 1
+
+
+def test_an_object_never_visible():
+    d = toast(0)
+    vis = d.visible.copy()
+    vis[:, d.index("cup")] = False
+    d2 = Demonstration(d.names, d.manipulator, d.t, d.poses, vis)
+    sk = SpartaLearner().fit([d2, toast(1)])
+    assert len(sk.steps) == 4
+
+
+def static_demo(move_hand: bool):
+    s = Script(noise_pos=0.002, seed=1)
+    s.add("a", [0, 0, 0.8]).add("b", [0.3, 0, 0.8]).add_hand("hand", [0, 0.5, 1])
+    if move_hand:
+        s.move("hand", [0.5, 0.5, 1.0], 2.0)
+    s.wait(3.0)
+    return s.demonstration()
+
+
+@pytest.mark.parametrize("move_hand", [False, True])
+def test_nothing_is_manipulated(move_hand):
+    sk = SpartaLearner().fit([static_demo(move_hand), static_demo(move_hand)])
+    assert sk.steps == ()
+    assert TaskSkeleton.from_dict(sk.to_dict()).steps == ()
+
+
+def test_too_short_and_invalid_settings():
+    d = static_demo(False)
+    short = Demonstration(d.names, d.manipulator, d.t[:3], d.poses[:3], d.visible[:3])
+    assert SpartaLearner().fit([short]).steps == ()
+    with pytest.raises(ValueError, match="at least one demonstration"):
+        SpartaLearner().fit([])
+    with pytest.raises(ValueError, match="alpha_w"):
+        SpartaLearner(alpha_w=1).fit([d])
