@@ -72,7 +72,76 @@ def bench_demo_io(small: bool) -> dict:
     return r
 
 
-BENCHES = {"demo-io": bench_demo_io}
+def pick_place_demo(n_objects: int, n_frames: int, seed: int = 0, rate: float = 30.0):
+    """A noisy kinematic demonstration: one hand moves objects among static ones until n_frames."""
+    from .synthetic import Script
+
+    rng = np.random.default_rng(seed)
+    s = Script(rate=rate, noise_pos=0.002, noise_rot=np.deg2rad(1), seed=seed)
+    for k in range(n_objects - 1):
+        s.add(f"object_{k}", [*rng.uniform(-0.6, 0.6, 2), 0.8], [0, 0, rng.uniform(-3, 3)])
+    s.add_hand("right_hand", [0, -0.6, 1.1])
+    k = 0
+    while len(s.frames) < n_frames:
+        o = f"object_{k % (n_objects - 1)}"
+        k += 1
+        p0 = s.current[o][:3, 3]
+        s.move("right_hand", p0 + [0, 0, 0.05], rng.uniform(0.8, 1.5)).wait(0.3).grasp("right_hand", o)
+        goal = p0[:2]
+        while np.linalg.norm(goal - p0[:2]) < 0.2:  # a carry, not a nudge
+            goal = rng.uniform(-0.6, 0.6, 2)
+        s.move("right_hand", [*goal, 0.85], rng.uniform(1.0, 2.0)).release("right_hand")
+        s.wait(0.3).move("right_hand", [0, -0.6, 1.1], 1.0).wait(rng.uniform(0.2, 1.0))
+    d = s.demonstration()
+    from .demo import Demonstration
+
+    return Demonstration(d.names, d.manipulator, d.t[:n_frames], d.poses[:n_frames], d.visible[:n_frames],
+                         events=tuple(e for e in d.events if e.t < d.t[n_frames - 1] - 1.0))
+
+
+def bench_learn(small: bool) -> dict:
+    from . import learners
+    from .metrics import eds
+
+    n_demos, n_objects, n_frames = (3, 8, 600) if small else (8, 20, 3000)
+    demos = [pick_place_demo(n_objects, n_frames, seed=s) for s in range(n_demos)]
+    learner = learners.create("sparta")
+    reps = 1 if small else 3
+    fit_s = _median_time(lambda: learner.fit(demos), reps)
+    serial_s = _median_time(lambda: learners.create("sparta", n_jobs=1).fit(demos), reps)
+    found = np.mean([eds(d.events, learner.segment(d)) for d in demos])
+
+    from sparta_learner import mi
+
+    d = demos[0]
+    cut = min(n_frames, 300)
+    x, mask = mi.features(d)
+    x, mask = x[:cut], mask[:cut]
+    floor = mi.noise_floor(x, mask)
+    iu, ju = np.triu_indices(d.n_objects, 1)
+    pairs = np.stack([iu, ju], axis=1)
+    windows = (cut - 7) * len(pairs)
+    naive_s = _median_time(lambda: mi.windowed_mi_naive(x, mask, floor, 8, pairs), 1)
+    exact_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs), 3)
+    pruned_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18), 3)
+    import os
+
+    r = {"demos": n_demos, "objects": n_objects, "frames": n_frames, "fit_s": fit_s, "fit_serial_s": serial_s,
+         "cores": os.cpu_count(), "target_fit_s": 2.0,
+         "eds": float(found), "mi_windows": windows, "mi_naive_us_per_window": naive_s / windows * 1e6,
+         "mi_vectorised_us_per_window": exact_s / windows * 1e6, "mi_pruned_us_per_window": pruned_s / windows * 1e6,
+         "vectorised_over_naive": naive_s / exact_s, "pruned_over_naive": naive_s / pruned_s}
+    print(f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
+          f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 2 s at 8 x 20 x 3000),"
+          f" {serial_s:.2f} s serial (n_jobs=1); EDS on them {found:.2f}")
+    print(f"  windowed MI on {windows} windows ({len(pairs)} pairs x {cut - 7} windows):")
+    print(f"    per-window np.cov + det  {r['mi_naive_us_per_window']:7.2f} us/window")
+    print(f"    vectorised, every window {r['mi_vectorised_us_per_window']:7.2f} us/window  ({r['vectorised_over_naive']:.0f}x faster)")
+    print(f"    vectorised + exact bound {r['mi_pruned_us_per_window']:7.2f} us/window  ({r['pruned_over_naive']:.0f}x faster)")
+    return r
+
+
+BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn}
 
 
 def main(args) -> int:

@@ -12,6 +12,9 @@ alpha_e=0.1, alpha_A=0.5); the others are this implementation's and documented w
 """
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 from .extraction import Extractor
 from .matching import match_objects
 from .segmentation import SegmentParams, segment
@@ -34,6 +37,8 @@ class SpartaLearner:
       orders plus local search); ``minimize``: reduce world references to the lowest-entropy
       one; ``goal_floor_pos`` / ``goal_floor_rot``: variance floors of goal Gaussians
       (m^2, rad^2); ``rate``: resample demonstrations to this rate (Hz) first, or keep them.
+    - ``n_jobs``: demonstrations segmented in parallel threads (numpy releases the GIL in
+      its array work); None uses every available core, 1 is serial. Results do not depend on it.
     """
 
     name = "sparta"
@@ -42,7 +47,7 @@ class SpartaLearner:
                  alpha_A: float = 0.5, alpha_rest: float = 0.01, positions_only: bool = False,
                  floor_scale: float = 10.0, min_edge_std: float = 0.005, matching: str = "A",
                  minimize: bool = False, goal_floor_pos: float = 1e-5, goal_floor_rot: float = 1e-4,
-                 rate: float | None = None):
+                 rate: float | None = None, n_jobs: int | None = None):
         self.alpha_w = alpha_w
         self.alpha_Z = alpha_Z
         self.alpha_MI = alpha_MI
@@ -57,11 +62,13 @@ class SpartaLearner:
         self.goal_floor_pos = goal_floor_pos
         self.goal_floor_rot = goal_floor_rot
         self.rate = rate
+        self.n_jobs = n_jobs
 
     def get_params(self) -> dict:
         return {k: getattr(self, k) for k in (
             "alpha_w", "alpha_Z", "alpha_MI", "alpha_e", "alpha_A", "alpha_rest", "positions_only",
-            "floor_scale", "min_edge_std", "matching", "minimize", "goal_floor_pos", "goal_floor_rot", "rate")}
+            "floor_scale", "min_edge_std", "matching", "minimize", "goal_floor_pos", "goal_floor_rot", "rate",
+            "n_jobs")}
 
     def _params(self) -> SegmentParams:
         if int(self.alpha_w) < 3:
@@ -87,11 +94,19 @@ class SpartaLearner:
         if not demos:
             raise ValueError("fit needs at least one demonstration")
         prm = self._params()
-        events = []
-        for d in demos:
-            events.append(segment(d, prm).events)
+
+        def one(d):
+            ev = segment(d, prm).events
             if progress:
                 progress(1)
+            return ev
+
+        workers = self.n_jobs if self.n_jobs else (os.cpu_count() or 1)
+        if workers > 1 and len(demos) > 1:
+            with ThreadPoolExecutor(max_workers=min(workers, len(demos))) as pool:
+                events = list(pool.map(one, demos))
+        else:
+            events = [one(d) for d in demos]
         phi = match_objects(demos, method=self.matching)
         ex = Extractor(demos, events, phi, alpha_A=self.alpha_A, minimize=self.minimize,
                        goal_floor=(self.goal_floor_pos, self.goal_floor_rot))

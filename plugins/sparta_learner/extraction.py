@@ -35,7 +35,7 @@ from scipy.stats import norm
 
 from sparta_bt import geometry
 from sparta_bt.events import WORLD
-from sparta_bt.skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton, entropy, fit_gaussian
+from sparta_bt.skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton
 
 
 @dataclass(frozen=True)
@@ -78,6 +78,28 @@ def _pose_at(demo, frame: int, o: int, search: int = 10):
     return None
 
 
+def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
+    """Entropies ``(L,)`` of the tangent Gaussians of L sets of N poses ``(L, N, 4, 4)``.
+
+    The same model as :func:`sparta_bt.skeleton.fit_gaussian` (mean position, chordal mean
+    rotation, residual covariance plus the floor), vectorised over the L sets.
+    """
+    L, N = rel.shape[:2]
+    pos = rel[..., :3, 3]
+    dp = pos - pos.mean(axis=1, keepdims=True)
+    U, _, Vt = np.linalg.svd(rel[..., :3, :3].sum(axis=1))            # chordal mean: project the sum onto SO(3)
+    D = np.ones((L, 3))
+    D[:, 2] = np.sign(np.linalg.det(U @ Vt))
+    Rm = U @ (D[:, :, None] * Vt)
+    dR = np.einsum("lji,lnjk->lnik", Rm, rel[..., :3, :3])
+    from scipy.spatial.transform import Rotation
+
+    dr = Rotation.from_matrix(dR.reshape(-1, 3, 3)).as_rotvec().reshape(L, N, 3)
+    r = np.concatenate([dp, dr], axis=-1)
+    cov = np.einsum("lni,lnj->lij", r, r) / max(N - 1, 1) + np.diag([floor[0]] * 3 + [floor[1]] * 3)
+    return 0.5 * (6 * (1 + np.log(2 * np.pi)) + np.linalg.slogdet(cov)[1])
+
+
 class Extractor:
     def __init__(self, demos, events, phi, alpha_A=0.5, minimize=False,
                  goal_floor=(1e-5, 1e-4), max_combinations=256):
@@ -91,6 +113,7 @@ class Extractor:
         self.gid = [{int(phi[g, n]): g for g in range(len(phi))} for n in range(self.N)]
         self.gmanip = {g for g in range(len(phi)) if demos[0].manipulator[phi[g, 0]]}
         self.gevents = [translate(ev, d, n, self.gid[n]) for n, (ev, d) in enumerate(zip(events, demos))]
+        self._pose_cache: dict = {}
         self._filter_activated()
 
     # -- 2. activated objects -----------------------------------------------------------------
@@ -131,26 +154,37 @@ class Extractor:
             refs = h if refs is None else refs & h
         return sorted(refs or ())
 
-    def _relative(self, e: GEvent, l: int, o: int):
-        d = self.demos[e.demo]
-        Tl = _pose_at(d, e.frame, int(self.phi[l, e.demo]))
-        To = _pose_at(d, e.frame, int(self.phi[o, e.demo]))
-        if Tl is None or To is None:
-            return None
-        return geometry.relative(Tl, To)
+    def _poses(self, e: GEvent) -> np.ndarray:
+        """World poses ``(G, 4, 4)`` of every matched object at the event (NaN where not seen near it)."""
+        key = (e.demo, e.frame)
+        if key not in self._pose_cache:
+            d = self.demos[e.demo]
+            P = np.full((len(self.phi), 4, 4), np.nan)
+            for g in range(len(self.phi)):
+                T = _pose_at(d, e.frame, int(self.phi[g, e.demo]))
+                if T is not None:
+                    P[g] = T
+            self._pose_cache[key] = P
+        return self._pose_cache[key]
 
     def _entropies(self, combo, objs) -> dict:
         """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination."""
         out = {}
+        refs = np.array(self._references(combo, objs), dtype=int)
+        if not len(refs):
+            return out
+        P = np.stack([self._poses(e) for e in combo])                     # (N, G, 4, 4)
+        inv_refs = geometry.inverse(P[:, refs])                           # (N, L, 4, 4)
         for o in sorted(objs):
-            for l in self._references(combo, objs):
-                rel = [self._relative(e, l, o) for e in combo]
-                if any(r is None for r in rel):
-                    continue
-                rel = np.stack(rel)
-                _, c1 = fit_gaussian(rel, self.floor)
-                _, c2 = fit_gaussian(geometry.inverse(rel), self.floor)
-                out[(o, l)] = (entropy(c1), entropy(c2), rel)
+            rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)   # (L, N, 4, 4)
+            ok = np.isfinite(rel).all(axis=(1, 2, 3))
+            if not ok.any():
+                continue
+            rel = rel[ok]
+            h1 = batch_entropy(rel, self.floor)
+            h2 = batch_entropy(geometry.inverse(rel), self.floor)
+            for k, l in enumerate(refs[ok]):
+                out[(o, int(l))] = (float(h1[k]), float(h2[k]), rel[k])
         return out
 
     def _choose(self, e: GEvent, options: list[list[GEvent]], objs):
@@ -167,8 +201,8 @@ class Extractor:
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
         mu, sd = pool.mean(), max(pool.std(), 1e-9)
-        scores = [np.mean([norm.cdf(min(0.0, (s - mu) / sd)) for v in en.values() for s in v[:2]]) if en else np.inf
-                  for en in ents]
+        scores = [float(np.mean(norm.cdf(np.minimum(0.0, (np.array([s for v in en.values() for s in v[:2]]) - mu) / sd))))
+                  if en else np.inf for en in ents]
         best = int(np.argmin(scores))
         return combos[best], ents[best]
 

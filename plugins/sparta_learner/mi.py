@@ -18,11 +18,10 @@ recording's rate hardly disturbs), and never below ``min_floor``. With this floo
 unrelated static objects is near 0 while a carried object and its hand stay far above
 alpha_MI (``tests/test_mi.py`` measures both on noisy trajectories).
 
-**Exact pruning.** Under the floor, MI(i, j) <= 1/2 log det(I + D_i^-1 S_i) <=
-d/2 log(1 + tr(D_i^-1 S_i) / d) (the conditional covariance of i given j is at least its
-floor D_i). Windows where this bound is below the threshold for either object cannot reach
-it, so only the others are computed (``threshold``); pass ``threshold=None`` to compute MI
-for every visible window. :func:`windowed_mi_naive` is the straightforward per-window
+**Exact pruning.** :func:`mi_bound` bounds the floored MI of a pair from each object's
+own window statistics (how far its sample covariance rises above its floor). Windows where
+the bound is below the threshold cannot reach it, so only the others are computed
+(``threshold``); pass ``threshold=None`` to compute MI for every visible window. :func:`windowed_mi_naive` is the straightforward per-window
 implementation the benchmark compares against.
 """
 from __future__ import annotations
@@ -70,14 +69,24 @@ def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """f(T) per frame and object, ``(T, O, 3 or 6)``, zero where hidden; and the visibility mask."""
+    """f(T) per frame and object, ``(T, O, 3 or 6)``, zero where hidden; and the visibility mask.
+
+    The rotation part is the rotation vector of each object's orientation relative to its
+    first observed orientation, ``log(R_0^T R_t)``: the same rotation vector chart as
+    ``log(R_t)`` up to a fixed rotation of the object's frames, but centred on where the
+    object starts, so that resting objects sit far from the chart's cut at pi and the
+    window statistics do not depend on how the world frame happens to be oriented.
+    """
     mask = np.asarray(demo.visible)
     poses = np.where(mask[..., None, None], demo.poses, np.eye(4))
     pos = poses[..., :3, 3]
     if positions_only:
         return np.where(mask[..., None], pos, 0.0), mask
     T, O = mask.shape
-    rv = Rotation.from_matrix(poses[..., :3, :3].reshape(-1, 3, 3)).as_rotvec().reshape(T, O, 3)
+    first = np.argmax(mask, axis=0)                     # each object's first visible frame
+    R0 = poses[first, np.arange(O), :3, :3]             # (O, 3, 3)
+    rel = np.einsum("oji,tojk->toik", R0, poses[..., :3, :3])
+    rv = Rotation.from_matrix(rel.reshape(-1, 3, 3)).as_rotvec().reshape(T, O, 3)
     rv = unwrap_rotvec(rv, mask)
     x = np.concatenate([pos, rv], axis=-1)
     return np.where(mask[..., None], x, 0.0), mask
@@ -119,16 +128,22 @@ def noise_floor(x: np.ndarray, mask: np.ndarray, floor_scale: float = FLOOR_SCAL
 
 
 def window_stats(x: np.ndarray, mask: np.ndarray, w: int):
-    """Centred windows, per-object covariances and whole-window visibility, for windows ending at t.
+    """Per-object window covariances and whole-window visibility, for windows ending at t.
 
-    Returns ``xc (T-w+1, O, w, d)``, ``cov (T-w+1, O, d, d)`` and ``full (T-w+1, O)``; row k
-    is the window ending at frame ``k + w - 1``.
+    Returns ``cov (T-w+1, O, d, d)`` (sample covariances, 1/(w-1)) and ``full (T-w+1, O)``;
+    row k is the window ending at frame ``k + w - 1``. Computed from prefix sums of x and
+    x x^T (x centred per object first, which keeps the differences of sums accurate).
     """
-    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)   # (K, O, w, d)
-    full = sliding_window_view(mask, w, axis=0).all(axis=-1)      # (K, O)
-    xc = xw - xw.mean(axis=2, keepdims=True)
-    cov = np.einsum("kowi,kowj->koij", xc, xc) / (w - 1)
-    return xc, cov, full
+    T, O, d = x.shape
+    xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
+    xm = np.where(mask[..., None], xm, 0.0)
+    c1 = np.concatenate([np.zeros((1, O, d)), np.cumsum(xm, axis=0)])
+    c2 = np.concatenate([np.zeros((1, O, d, d)), np.cumsum(xm[..., :, None] * xm[..., None, :], axis=0)])
+    s1 = c1[w:] - c1[:-w]
+    s2 = c2[w:] - c2[:-w]
+    cov = (s2 - s1[..., :, None] * s1[..., None, :] / w) / (w - 1)
+    full = sliding_window_view(mask, w, axis=0).all(axis=-1)
+    return cov, full
 
 
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
@@ -138,26 +153,74 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    xc, cov, full = window_stats(x, mask, w)
-    K = xc.shape[0]
-    D = floor[None, :, :]                                            # (1, O, d)
-    covf = cov + np.einsum("koi,ij->koij", np.broadcast_to(D, (K, O, d)), np.eye(d))
-    ld_i = np.linalg.slogdet(covf)[1]                               # (K, O)
+    cov, full = window_stats(x, mask, w)
+    K = cov.shape[0]
     i, j = pairs[:, 0], pairs[:, 1]
     cand = full[:, i] & full[:, j]
     if threshold is not None:
-        bound = 0.5 * d * np.log1p(np.einsum("koii->ko", cov / D[..., None]) / d)   # (K, O)
-        cand &= (bound[:, i] >= threshold) & (bound[:, j] >= threshold)
+        cand &= mi_bound(cov, floor, i, j) >= threshold
     k, p = np.nonzero(cand)
     if not len(k):
         return out
-    a, b = xc[k, i[p]], xc[k, j[p]]                                  # (n, w, d)
-    joint = np.concatenate([a, b], axis=-1)
-    cj = np.einsum("nwi,nwj->nij", joint, joint) / (w - 1)
-    cj += np.einsum("ni,ij->nij", np.concatenate([floor[i[p]], floor[j[p]]], axis=-1), np.eye(2 * d))
+    need = np.zeros((K, O), bool)                                    # per-object log-determinants
+    need[k, i[p]] = need[k, j[p]] = True
+    kk, oo = np.nonzero(need)
+    covf = cov[kk, oo]
+    diag = np.arange(d)
+    covf[:, diag, diag] += floor[oo]
+    ld_i = np.zeros((K, O))
+    ld_i[kk, oo] = np.linalg.slogdet(covf)[1]
+    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)      # (K, O, w, d), a view
+    joint = np.concatenate([xw[k, i[p]], xw[k, j[p]]], axis=-1)      # (n, w, 2d)
+    joint = joint - joint.mean(axis=1, keepdims=True)
+    cj = np.matmul(np.swapaxes(joint, -1, -2), joint) / (w - 1)
+    d2 = np.arange(2 * d)
+    cj[:, d2, d2] += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - np.linalg.slogdet(cj)[1])
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
+
+
+QUIET_TRACE = 1.0  # tr(D^-1/2 S D^-1/2) at or below which an object-window counts as quiet
+
+
+def mi_bound(cov: np.ndarray, floor: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """An upper bound ``(K, P)`` on the floored MI of pairs (i, j), from per-object statistics only.
+
+    In whitened coordinates the joint covariance is [[I, Q], [Q^T, I]] with
+    Q = Z_i^T Z_j, Z = X_c Sigma^-1/2 / sqrt(w - 1), and MI = -1/2 sum_k log(1 - rho_k^2) over
+    the singular values rho_k of Q. The eigenvalues of Z Z^T are g = l / (1 + l) for the
+    eigenvalues l of M = D^-1/2 S D^-1/2 (S the sample covariance, D the floor), so
+    rho_k^2 <= g1_i g1_j =: r and, by von Neumann's trace inequality,
+    sum_k rho_k^2 = tr(Z_i Z_i^T Z_j Z_j^T) <= sum_k g_k,i g_k,j <= g1_i g1_j + g2_i (tr G_j - g1_j) =: F
+    (either way round). -log(1 - x) is convex, so the MI is at most that of floor(F / r)
+    values at r plus the remainder in one more.
+
+    Eigenvalues are computed only for object-windows that are not quiet (tr M > QUIET_TRACE);
+    for quiet ones l1 <= ||M||_F, l2 <= ||M||_F / sqrt 2 and tr G <= d tau / (d + tau)
+    (concavity, tau = tr M), and a pair with a quiet member uses the exact spectrum of the
+    other (or, if both are quiet, g1_i tr G_j). Every step keeps the bound above the MI.
+    """
+    K, O, d, _ = cov.shape
+    Mn = cov / np.sqrt(floor[None, :, :, None] * floor[None, :, None, :])
+    tau = np.einsum("koii->ko", Mn)
+    f = np.sqrt(np.sum(Mn * Mn, axis=(-1, -2)))
+    l1, l2 = f.copy(), f / np.sqrt(2.0)
+    gtr = d * tau / (d + tau)
+    exact = tau > QUIET_TRACE
+    if exact.any():
+        lam = np.clip(np.linalg.eigvalsh(Mn[exact]), 0.0, None)       # ascending
+        l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
+        gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
+    g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
+    tail = np.where(exact, np.clip(gtr - g1, 0.0, None), 0.0)        # sum of g_k, k >= 2 (used where exact)
+    r = np.minimum(g1[:, i] * g1[:, j], 1 - 1e-12)
+    Fi = np.where(exact[:, j], r + g2[:, i] * tail[:, j], g1[:, i] * gtr[:, j])
+    Fj = np.where(exact[:, i], r + g2[:, j] * tail[:, i], g1[:, j] * gtr[:, i])
+    F = np.minimum(np.minimum(Fi, Fj), np.minimum(g1[:, i] * gtr[:, j], g1[:, j] * gtr[:, i]))
+    m = np.floor(F / np.maximum(r, 1e-300))
+    rest = np.clip(F - m * r, 0.0, 1 - 1e-12)
+    return -0.5 * (m * np.log1p(-r) + np.log1p(-rest))
 
 
 def windowed_mi_naive(x, mask, floor, w: int, pairs) -> np.ndarray:

@@ -86,6 +86,7 @@ class Segmentation:
     floor: np.ndarray            # (O, d)
     edges: list[Edge]
     resting: np.ndarray          # (T, O) bool
+    alpha_MI: float = 0.18
     steps: list[tuple[int, dict]] = field(default_factory=list)   # G_s: (first frame, {manipulator: members})
     events: list[Event] = field(default_factory=list)
 
@@ -251,7 +252,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
         e.end = e.start + runs[-1][1] - 1 if runs else e.start
 
-    seg_ = Segmentation(demo, pairs, mi, floor, edges, resting)
+    seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges)
     return seg_
 

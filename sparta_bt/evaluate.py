@@ -1,0 +1,161 @@
+"""Evaluation runs: learners on sets of labelled demonstrations, tabulated (``sparta-bt eval``).
+
+For every demonstration with labels: EDS, SD and the event counts of each learner's
+segmentation. For a set with a reference skeleton (a task file's ``reference:``), the
+structural accuracy of skeletons fitted on random training subsets of 2 to 8
+demonstrations, and the held-out log-likelihood of the remaining demonstrations under them
+(the protocol of the SparTa paper's Figs. 3-4). Results are plain dicts, written as JSON by
+the CLI (documented in ``docs/formats.md``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from . import geometry, learners, metrics
+from .events import WORLD
+from .features import similarity
+
+
+@dataclass
+class DemoSet:
+    """A named set of demonstrations, with a reference skeleton when a task file gives one."""
+
+    name: str
+    demos: list
+    reference: list | None = None
+    learner_params: dict = field(default_factory=dict)
+
+
+def segmentation_rows(demo_set: DemoSet, learner_name: str, learner) -> list[dict]:
+    rows = []
+    for d in demo_set.demos:
+        if not d.events:
+            continue
+        gen = learner.segment(d)
+        rows.append({"set": demo_set.name, "file": str(d.source), "learner": learner_name,
+                     "eds": metrics.eds(d.events, gen), "sd": metrics.sd(d.events, gen),
+                     "events_generated": len(gen), "events_labelled": len(d.events)})
+    return rows
+
+
+def _object_map(skeleton, demo) -> dict[str, int]:
+    """Skeleton object name -> object index in ``demo`` (by features, manipulators to manipulators)."""
+    if not skeleton.objects:
+        return {}
+    fs = np.array([o.features for o in skeleton.objects])
+    if fs.shape[1] != demo.features.shape[1]:
+        return {o.name: demo.names.index(o.name) for o in skeleton.objects if o.name in demo.names}
+    cost = -np.log(similarity(fs, demo.features))
+    role = np.array([o.role == "manipulator" for o in skeleton.objects])
+    cost = cost + 1e6 * (role[:, None] != np.asarray(demo.manipulator)[None, :])
+    rows, cols = linear_sum_assignment(cost)
+    return {skeleton.objects[r].name: int(c) for r, c in zip(rows, cols) if cost[r, c] < 1e5}
+
+
+def heldout_loglik(skeleton, demo, learner) -> float | None:
+    """Mean log-likelihood of ``demo``'s relative poses at its matching events under the skeleton's goals.
+
+    Each skeleton step is matched, in order, to the first later event of the demonstration's
+    own segmentation with the same moved objects and receiving graph; goals are evaluated
+    at that event's frame. None when no step can be matched.
+    """
+    omap = _object_map(skeleton, demo)
+    inv = {v: k for k, v in omap.items()}
+    events = [e for e in learner.segment(demo) if e.type == "add"]
+    logs, pos = [], 0
+    for step in skeleton.steps:
+        want = (frozenset(step.objects), step.to)
+        for k in range(pos, len(events)):
+            e = events[k]
+            objs = frozenset(inv.get(demo.index(o)) for o in e.objects)
+            to = WORLD if e.to == WORLD else inv.get(demo.index(e.to))
+            if (objs, to) == want:
+                pos = k + 1
+                for g in step.goals:
+                    if g.object not in omap or g.reference not in omap:
+                        continue
+                    f = e.frame
+                    o, l = omap[g.object], omap[g.reference]
+                    if demo.visible[f, o] and demo.visible[f, l]:
+                        rel = geometry.relative(demo.poses[f, l], demo.poses[f, o])
+                        logs.append(-float(g.nll(rel)))
+                break
+    return float(np.mean(logs)) if logs else None
+
+
+def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2, 9),
+               repeats: int = 10, seed: int = 0, progress=None) -> dict:
+    """Structural accuracy and held-out log-likelihood by training-set size."""
+    rng = np.random.default_rng(seed)
+    N = len(demo_set.demos)
+    sa, ll = {}, {}
+    for n in sizes:
+        if n > N:
+            break
+        accs, lls = [], []
+        for _ in range(repeats):
+            idx = rng.choice(N, size=n, replace=False)
+            learner = learners.create(learner_name, **params)
+            sk = learner.fit([demo_set.demos[i] for i in idx])
+            if demo_set.reference is not None:
+                accs.append(metrics.structural_accuracy(sk, demo_set.reference))
+            held = [demo_set.demos[i] for i in range(N) if i not in set(idx)]
+            vals = [v for v in (heldout_loglik(sk, d, learner) for d in held) if v is not None]
+            if vals:
+                lls.append(float(np.mean(vals)))
+            if progress:
+                progress(1)
+        if accs:
+            sa[n] = float(np.mean(accs))
+        if lls:
+            ll[n] = float(np.mean(lls))
+    return {"task": demo_set.name, "learner": learner_name, "structural_accuracy_by_n": sa,
+            "heldout_loglik_by_n": ll}
+
+
+def summary(rows: list[dict]) -> list[dict]:
+    """Mean EDS / SD per (set, learner)."""
+    out: dict[tuple, list] = {}
+    for r in rows:
+        out.setdefault((r["set"], r["learner"]), []).append(r)
+    return [{"set": s, "learner": l, "demos": len(rs), "eds": float(np.mean([r["eds"] for r in rs])),
+             "sd": float(np.mean([r["sd"] for r in rs]))} for (s, l), rs in out.items()]
+
+
+def plot(summ: list[dict], models: list[dict], out) -> Path:
+    from .plots import _pyplot
+
+    plt = _pyplot()
+    out = Path(out)
+    fig, axes = plt.subplots(1, 3 if models else 2, figsize=(13 if models else 9, 3.8))
+    sets = sorted({r["set"] for r in summ})
+    lrn = sorted({r["learner"] for r in summ})
+    w = 0.8 / max(len(lrn), 1)
+    for k, name in enumerate(lrn):
+        vals = {r["set"]: r for r in summ if r["learner"] == name}
+        x = np.arange(len(sets)) + k * w
+        axes[0].bar(x, [vals[s]["eds"] if s in vals else 0 for s in sets], w, label=name)
+        axes[1].bar(x, [vals[s]["sd"] if s in vals else 0 for s in sets], w, label=name)
+    for ax, title in zip(axes[:2], ("event detection success", "segmentation divergence")):
+        ax.set_xticks(np.arange(len(sets)) + 0.4 - w / 2)
+        ax.set_xticklabels(sets, rotation=30, ha="right", fontsize=7)
+        ax.set_title(title)
+    axes[0].set_ylim(0, 1.05)
+    axes[0].legend(fontsize=7)
+    if models:
+        for m in models:
+            sa = m["structural_accuracy_by_n"]
+            if sa:
+                axes[2].plot(list(map(int, sa)), list(sa.values()), marker="o", label=f"{m['task']} ({m['learner']})")
+        axes[2].set_title("structural accuracy by training demos")
+        axes[2].set_ylim(-0.05, 1.05)
+        axes[2].legend(fontsize=6)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
