@@ -1,0 +1,47 @@
+# sparta-bt's description of the PR2 for planning and control (joint names as in pr2.urdf).
+urdf: pr2.urdf
+base_link: base_footprint
+groups:
+  torso: [torso_lift_joint]
+  right_arm: [r_shoulder_pan_joint, r_shoulder_lift_joint, r_upper_arm_roll_joint, r_elbow_flex_joint,
+              r_forearm_roll_joint, r_wrist_flex_joint, r_wrist_roll_joint]
+  left_arm: [l_shoulder_pan_joint, l_shoulder_lift_joint, l_upper_arm_roll_joint, l_elbow_flex_joint,
+             l_forearm_roll_joint, l_wrist_flex_joint, l_wrist_roll_joint]
+arms:
+  right: {group: right_arm, tool_frame: r_gripper_tool_frame, gripper: right_gripper}
+  left: {group: left_arm, tool_frame: l_gripper_tool_frame, gripper: left_gripper}
+grippers:
+  right_gripper:
+    joint: r_gripper_l_finger_joint            # drives the mimics below
+    mimics: [r_gripper_r_finger_joint, r_gripper_l_finger_tip_joint, r_gripper_r_finger_tip_joint]
+    open: 0.548                                 # rad of the finger joint
+    closed: 0.0
+    fingers: [r_gripper_l_finger_tip_link, r_gripper_r_finger_tip_link]
+  left_gripper:
+    joint: l_gripper_l_finger_joint
+    mimics: [l_gripper_r_finger_joint, l_gripper_l_finger_tip_joint, l_gripper_r_finger_tip_joint]
+    open: 0.548
+    closed: 0.0
+    fingers: [l_gripper_l_finger_tip_link, l_gripper_r_finger_tip_link]
+# The tool frame's +x is the approach direction (0.18 m ahead of the palm).
+home:
+  torso_lift_joint: 0.2
+  r_shoulder_pan_joint: -0.9
+  r_shoulder_lift_joint: -0.25
+  r_upper_arm_roll_joint: -1.2
+  r_elbow_flex_joint: -1.9
+  r_forearm_roll_joint: 0.0
+  r_wrist_flex_joint: -0.6
+  r_wrist_roll_joint: 0.0
+  l_shoulder_pan_joint: 0.9
+  l_shoulder_lift_joint: -0.25
+  l_upper_arm_roll_joint: 1.2
+  l_elbow_flex_joint: -1.9
+  l_forearm_roll_joint: 0.0
+  l_wrist_flex_joint: -0.6
+  l_wrist_roll_joint: 0.0
+# Soft limits: the URDF's safety-controller limits are used where it has them; these margins
+# (rad or m) are kept inside the hard limits of joints that have none.
+soft_limit_margin: 0.02
+# In simulation the torso may move faster than the real PR2's 0.013 m/s (see docs/robot.md).
+sim_velocity_scale: {torso_lift_joint: 1.0}
