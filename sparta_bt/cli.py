@@ -12,9 +12,12 @@ from pathlib import Path
 from . import __version__
 from .demo import DemoFormatError
 from .registry import PluginError
+from .robot.model import RobotConfigError
 from .skeleton import SkeletonFormatError
+from .task import TaskError
 
-USER_ERRORS: tuple[type[Exception], ...] = (DemoFormatError, PluginError, SkeletonFormatError, FileNotFoundError)
+USER_ERRORS: tuple[type[Exception], ...] = (DemoFormatError, PluginError, SkeletonFormatError, TaskError,
+                                            RobotConfigError, FileNotFoundError)
 
 
 def _progress():
@@ -105,6 +108,33 @@ def cmd_demos_import(args) -> int:
     written = boxed.import_scenes(args.scenes, args.output, rate=args.rate,
                                   progress=lambda p: print(f"wrote {p}"))
     print(f"{len(written)} scene(s) converted into {args.output}")
+    return 0
+
+
+def cmd_demos_generate(args) -> int:
+    from .sim.demonstrator import generate
+    from .task import load_task
+
+    task = load_task(args.task)
+    n = args.n if args.n is not None else task.demos["count"]
+    seed = args.seed if args.seed is not None else task.demos["seed"]
+    out = Path(args.output) if args.output else task.demo_dir
+    with _progress() as bar:
+        job = bar.add_task(f"{task.name}: demonstrating", total=n)
+        files = generate(task, n, seed, out, progress=lambda p: bar.advance(job, 1))
+    print(f"wrote {len(files)} demonstrations (seeds {seed}..{seed + n - 1}) into {out}")
+    return 0
+
+
+def cmd_sim_show(args) -> int:
+    from .sim.world import World
+    from .task import load_task
+
+    task = load_task(args.task)
+    with World(task) as world:
+        world.settle(0.3)
+        out = world.save_image(args.output, width=args.width, height=args.height)
+    print(f"wrote {out}")
     return 0
 
 
@@ -315,6 +345,23 @@ def build_parser() -> argparse.ArgumentParser:
                     help="also fit models on training subsets for sets without a reference (held-out likelihood)")
     ev.add_argument("--repeats", type=int, default=10, help="random training subsets per size (default 10)")
     ev.set_defaults(func=cmd_eval)
+
+    gen = dsub.add_parser("generate", help="record demonstrations of a task with the scripted demonstrator")
+    gen.add_argument("task", metavar="TASK.yaml")
+    gen.add_argument("-n", type=int, default=None, help="how many (default: the task's demos.count)")
+    gen.add_argument("--seed", type=int, default=None, help="first seed (default: the task's demos.seed)")
+    gen.add_argument("-o", "--output", default=None, metavar="DIR", help="default: the task's demos.dir")
+    gen.set_defaults(func=cmd_demos_generate)
+
+    sim = sub.add_parser("sim", help="the PyBullet world of a task")
+    simsub = sim.add_subparsers(dest="sim_command", metavar="SUBCOMMAND")
+    simsub.required = True
+    sshow = simsub.add_parser("show", help="render the initial scene with the robot (TinyRenderer)")
+    sshow.add_argument("task", metavar="TASK.yaml")
+    sshow.add_argument("-o", "--output", required=True, metavar="scene.png")
+    sshow.add_argument("--width", type=int, default=800)
+    sshow.add_argument("--height", type=int, default=600)
+    sshow.set_defaults(func=cmd_sim_show)
 
     run = sub.add_parser("run", help="learn a task and execute it on the PR2 (not available yet)")
     run.add_argument("task", metavar="TASK.yaml")

@@ -475,8 +475,13 @@ def _atomic_write(path: Path, writer) -> None:
         raise
 
 
-def csv_text(demo: Demonstration) -> str:
-    """The CSV long form of ``demo``: a row per object per frame, empty pose fields when hidden."""
+def csv_text(demo: Demonstration, decimals: int | None = None) -> str:
+    """The CSV long form of ``demo``: a row per object per frame, empty pose fields when hidden.
+
+    Floats are written in their shortest exact form, or rounded to ``decimals`` places (for
+    recordings whose noise makes further digits meaningless; quaternions are then
+    renormalised on reading).
+    """
     poses = np.where(demo.visible[..., None, None], demo.poses, np.eye(4))
     xyz, quat = geometry.to_xyz_quat(poses.reshape(-1, 4, 4))
     vals = np.concatenate([xyz, quat], axis=1)
@@ -486,18 +491,27 @@ def csv_text(demo: Demonstration) -> str:
     O = demo.n_objects
     for k in range(len(vis)):
         f, o = divmod(k, O)
-        head = f"{float(demo.t[f])!r},{demo.names[o]},{int(demo.manipulator[o])},{int(vis[k])},"
-        buf.write(head + (",".join(repr(float(v)) for v in vals[k]) if vis[k] else ",,,,,,") + "\n")
+        tf = repr(float(demo.t[f])) if decimals is None else f"{demo.t[f]:.6f}"
+        head = f"{tf},{demo.names[o]},{int(demo.manipulator[o])},{int(vis[k])},"
+        if not vis[k]:
+            buf.write(head + ",,,,,,\n")
+        elif decimals is None:
+            buf.write(head + ",".join(repr(float(v)) for v in vals[k]) + "\n")
+        else:
+            buf.write(head + ",".join(f"{v:.{decimals}f}" for v in vals[k]) + "\n")
     return buf.getvalue()
 
 
-def write_csv(demo: Demonstration, path, sidecars: bool = True) -> None:
-    """Write ``demo`` as CSV; with ``sidecars``, also its features and (if any) its labels."""
+def write_csv(demo: Demonstration, path, sidecars: bool = True, decimals: int | None = None,
+              features: bool = True) -> None:
+    """Write ``demo`` as CSV; with ``sidecars``, also its features (unless ``features=False``,
+    for features that come from names anyway) and, if any, its labels."""
     path = Path(path)
-    _atomic_write(path, lambda fh: fh.write(csv_text(demo).encode()))
+    _atomic_write(path, lambda fh: fh.write(csv_text(demo, decimals).encode()))
     if sidecars:
         fpath, epath = sidecar_paths(path)
-        write_features(demo, fpath)
+        if features:
+            write_features(demo, fpath)
         if demo.events:
             write_events(demo.events, epath)
 

@@ -6,7 +6,8 @@
   over-segmentation, negative under-segmentation.
 - Structural accuracy: 1 if a skeleton's steps are, in order, the reference steps (same
   moved objects, same receiving graph) and every reference object the reference names is
-  among the step's references (``strict``: exactly the step's references).
+  among the step's references (``strict``: exactly the step's references). A reference
+  may hold ``{unordered: [[steps], [steps]]}``: those groups may come in any order.
 """
 from __future__ import annotations
 
@@ -32,6 +33,22 @@ def step_matches(step, ref: dict, strict: bool = False) -> bool:
     return have == want if strict else want <= have
 
 
+def orderings(reference: Sequence[dict]):
+    """Every flat step sequence a reference admits (``{unordered: [[...], [...]]}`` in any order)."""
+    import itertools
+
+    if not reference:
+        yield []
+        return
+    head, rest = reference[0], reference[1:]
+    heads = ([sum(p, []) for p in itertools.permutations([list(next(orderings(g))) for g in head["unordered"]])]
+             if "unordered" in head else [[head]])
+    for h in heads:
+        for tail in orderings(rest):
+            yield h + tail
+
+
 def structural_accuracy(skeleton, reference: Sequence[dict], strict: bool = False) -> int:
     steps = list(skeleton.steps)
-    return int(len(steps) == len(reference) and all(step_matches(s, r, strict) for s, r in zip(steps, reference)))
+    return int(any(len(steps) == len(ref) and all(step_matches(s, r, strict) for s, r in zip(steps, ref))
+                   for ref in orderings(reference)))

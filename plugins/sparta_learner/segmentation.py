@@ -26,6 +26,9 @@ The pipeline, per demonstration:
    rest. The manipulator itself is not
    tested: after a release the hand may linger and then leave, and it is the object that
    defines the effective end of the manipulation.
+   An object-object edge starts no earlier than a hand's release of either object when
+   its MI onset comes after that release (an object set down on another joins it when the
+   hand lets go, not in the last frames of the placement).
 6. G_t for every frame from the active edges, sparsified into G_s: the frames where some
    manipulator's subgraph H_m changes.
 7. Events between consecutive G_s: Merge / Split when two manipulators' graphs join or
@@ -33,7 +36,8 @@ The pipeline, per demonstration:
    graph that shares a manipulator with it; Add(G', world) for objects that leave every
    manipulator graph. Objects that change membership in the same transition and to the
    same graph form one G'. An object that joins a merged graph of several manipulators is
-   added to the first of them in name order.
+   added to the first of them in name order. Within one transition the order is: Adds to
+   manipulators, Merges and Splits, Adds to the world.
 """
 from __future__ import annotations
 
@@ -169,6 +173,25 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None) -> list[Edge]:
     return edges
 
 
+def _after_releases(edges: list[Edge], manip: np.ndarray) -> None:
+    """Start object-object edges no earlier than a hand's release of either object (in place).
+
+    Back-propagation moves an object-object edge back to where the two objects first sat
+    as they do now; for an object that a hand set down on another, that is the last frames
+    of the placement, while the hand still held it. An edge whose MI onset comes after a
+    manipulator edge of either object has ended starts only after that release: the object
+    joins the world (and so the other object) when the hand lets go of it.
+    """
+    held = [e for e in edges if manip[e.i] != manip[e.j]]
+    for e in edges:
+        if manip[e.i] or manip[e.j]:
+            continue
+        for m in held:
+            o = m.j if manip[m.i] else m.i
+            if o in (e.i, e.j) and m.end < e.onset and m.end >= e.start:
+                e.start = m.end + 1
+
+
 def _components(n: int, links: list[tuple[int, int]]) -> np.ndarray:
     parent = list(range(n))
 
@@ -252,6 +275,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
         e.end = e.start + runs[-1][1] - 1 if runs else e.start
 
+    _after_releases(edges, manip)
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges)
     return seg_
@@ -281,15 +305,15 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
     def owners(state, o):
         return frozenset(m for m, members in state.items() if o in members)
 
-    events: list[Event] = []
+    merges: list[Event] = []
     ms = sorted(mset)
     for a_i, a in enumerate(ms):
         for b in ms[a_i + 1:]:
             was, now = b in prev[a], b in cur[a]
             if now and not was:
-                events.append(Event("merge", manipulators=frozenset([a, b]), t=t, frame=frame, graph=cur[a]))
+                merges.append(Event("merge", manipulators=frozenset([a, b]), t=t, frame=frame, graph=cur[a]))
             elif was and not now:
-                events.append(Event("split", manipulators=frozenset([a, b]), t=t, frame=frame, graph=prev[a]))
+                merges.append(Event("split", manipulators=frozenset([a, b]), t=t, frame=frame, graph=prev[a]))
     adds: dict[str, set] = {}
     for o in objects:
         po, co = owners(prev, o), owners(cur, o)
@@ -298,7 +322,6 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
         dest = min(co) if co else WORLD
         adds.setdefault(dest, set()).add(o)
     world = frozenset(o for o in objects if not owners(cur, o))
-    for dest in sorted(adds, key=lambda d: (d != WORLD, d)):
-        graph = world if dest == WORLD else cur[dest]
-        events.append(Event("add", frozenset(adds[dest]), dest, t=t, frame=frame, graph=graph))
-    return events
+    grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds) if d != WORLD]
+    releases = [Event("add", frozenset(adds[WORLD]), WORLD, t=t, frame=frame, graph=world)] if WORLD in adds else []
+    return grasps + merges + releases

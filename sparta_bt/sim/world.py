@@ -1,0 +1,336 @@
+"""The PyBullet world of a task: table, objects, the PR2 and (for demonstrations) free hands.
+
+``World(task)`` builds the scene in a private PyBullet client (DIRECT unless ``gui=True``).
+Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
+table and the floor are static. Physics runs at ``dt`` (default 1/240 s).
+
+**The PR2 holds its pose.** The URDF's efforts (30 Nm at the shoulder) cannot hold the arm
+under gravity: the real robot carries a spring counterbalance. The world emulates it: every
+joint runs PyBullet's (implicit, stable) position controller towards its target, with a
+force limit of the URDF effort *plus* the gravity torque that joint must hold in the
+current configuration (|g(q)|, PyBullet's inverse dynamics at zero velocity and
+acceleration, recomputed every step). The counterbalance is thus not taken out of the
+URDF's effort: what the motors have for motion is exactly that effort. ``set_joint_targets``
+sets the targets.
+
+**Grasping never happens through thin air.** ``close_gripper`` closes the fingers and
+attaches an object by a fixed constraint only if that object is between the fingers: within
+``grasp_margin`` (default 5 mm) of both finger tips, or touching them. ``open_gripper``
+releases it.
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .. import geometry
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Silence PyBullet's C-level prints (URDF warnings, build time)."""
+    import ctypes
+    import sys
+
+    libc = ctypes.CDLL(None)
+    sys.stdout.flush()
+    fd = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+        yield
+    finally:
+        libc.fflush(None)
+        os.dup2(fd, 1)
+        os.close(fd)
+
+
+def _pb():
+    with _quiet():
+        import pybullet
+
+    return pybullet
+
+
+class World:
+    def __init__(self, task, gui: bool = False, robot=None, dt: float = 1.0 / 240.0, seed: int | None = None,
+                 hands: tuple[str, ...] = (), with_robot: bool = True, initial_poses: dict | None = None):
+        self.p = p = _pb()
+        self.task = task
+        self.dt = dt
+        with _quiet():
+            self.cid = p.connect(p.GUI if gui else p.DIRECT)
+        self.kw = {"physicsClientId": self.cid}
+        p.setGravity(0, 0, -9.81, **self.kw)
+        p.setTimeStep(dt, **self.kw)
+        p.setPhysicsEngineParameter(numSolverIterations=60, **self.kw)
+        self.t = 0.0
+        floor = p.createCollisionShape(p.GEOM_PLANE, **self.kw)
+        self.floor = p.createMultiBody(0, floor, **self.kw)
+        tx, ty, th = task.table["size"]
+        cx, cy = task.table["center"]
+        self.table = self._box_body([tx, ty, 0.04], [cx, cy, th - 0.02], 0.0, (0.62, 0.48, 0.33, 1))
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                self._box_body([0.05, 0.05, th - 0.04], [cx + sx * (tx / 2 - 0.05), cy + sy * (ty / 2 - 0.05),
+                                                          (th - 0.04) / 2], 0.0, (0.5, 0.38, 0.26, 1))
+        self.bodies: dict[str, int] = {}
+        poses = initial_poses or {o.name: o.pose for o in task.objects}
+        for o in task.objects:
+            self.bodies[o.name] = self._object(o, poses[o.name])
+        self.robot = None
+        self.hands: dict[str, int] = {}
+        self.hand_constraints: dict[str, int] = {}
+        self.attached: dict[str, tuple[int, str]] = {}
+        if with_robot:
+            self._add_robot(robot)
+        for h in hands:
+            self._add_hand(h)
+
+    # ---- building ---------------------------------------------------------------------------
+    def _box_body(self, size, pos, mass, colour):
+        p = self.p
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in size], **self.kw)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[s / 2 for s in size], rgbaColor=colour, **self.kw)
+        return p.createMultiBody(mass, col, vis, basePosition=pos, **self.kw)
+
+    def _object(self, o, pose) -> int:
+        p = self.p
+        shapes, vshapes = [], []
+        for part in o.parts:
+            xyz, q = geometry.to_xyz_quat(part.offset)
+            if part.shape == "box":
+                kw = {"halfExtents": [s / 2 for s in part.size]}
+                g = p.GEOM_BOX
+            elif part.shape == "cylinder":
+                kw = {"radius": part.size[0], "height": part.size[1]}
+                g = p.GEOM_CYLINDER
+            else:
+                kw = {"radius": part.size[0]}
+                g = p.GEOM_SPHERE
+            shapes.append((g, kw, xyz, q))
+        if len(shapes) == 1:
+            g, kw, xyz, q = shapes[0]
+            ckw = dict(kw)
+            if g == p.GEOM_CYLINDER:
+                ckw = {"radius": kw["radius"], "height": kw["height"]}
+            col = p.createCollisionShape(g, collisionFramePosition=xyz.tolist(), collisionFrameOrientation=q.tolist(),
+                                         **ckw, **self.kw)
+            vkw = {"length": kw["height"], "radius": kw["radius"]} if g == p.GEOM_CYLINDER else kw
+            vis = p.createVisualShape(g, visualFramePosition=xyz.tolist(), visualFrameOrientation=q.tolist(),
+                                      rgbaColor=o.colour, **vkw, **self.kw)
+        else:
+            types = [s[0] for s in shapes]
+            half = [s[1].get("halfExtents", [0, 0, 0]) for s in shapes]
+            radii = [s[1].get("radius", 0.0) for s in shapes]
+            lengths = [s[1].get("height", 0.0) for s in shapes]
+            pos = [s[2].tolist() for s in shapes]
+            orn = [s[3].tolist() for s in shapes]
+            col = p.createCollisionShapeArray(types, radii=radii, halfExtents=half, lengths=lengths,
+                                              collisionFramePositions=pos, collisionFrameOrientations=orn, **self.kw)
+            vis = p.createVisualShapeArray(types, radii=radii, halfExtents=half, lengths=lengths,
+                                           visualFramePositions=pos, visualFrameOrientations=orn,
+                                           rgbaColors=[o.colour] * len(types), **self.kw)
+        xyz, q = geometry.to_xyz_quat(pose)
+        body = p.createMultiBody(o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(),
+                                 baseOrientation=q.tolist(), **self.kw)
+        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=0.001, spinningFriction=0.001, **self.kw)
+        return body
+
+    def _add_robot(self, robot):
+        from ..robot import load_robot
+
+        p = self.p
+        cfg = self.task.robot.get("config")
+        self.model = robot or load_robot(self.task.path.parent / cfg if cfg else "pr2")
+        base = self.task.robot.get("base", [0.0, 0.0, 0.0])
+        with _quiet():
+            self.robot = p.loadURDF(str(self.model.urdf_path), basePosition=[base[0], base[1], 0.0],
+                                    baseOrientation=p.getQuaternionFromEuler([0, 0, base[2] if len(base) > 2 else 0.0]),
+                                    useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, **self.kw)
+        n = p.getNumJoints(self.robot, **self.kw)
+        self.joint_index, self.link_index = {}, {}
+        for i in range(n):
+            info = p.getJointInfo(self.robot, i, **self.kw)
+            self.joint_index[info[1].decode()] = i
+            self.link_index[info[12].decode()] = i
+        self.movable = [i for i in range(n) if p.getJointInfo(self.robot, i, **self.kw)[2] != p.JOINT_FIXED]
+        self.movable_names = [p.getJointInfo(self.robot, i, **self.kw)[1].decode() for i in self.movable]
+        # torque mode: switch the default velocity motors off
+        p.setJointMotorControlArray(self.robot, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable), **self.kw)
+        self.targets = np.zeros(len(self.movable))
+        home = {**self.model.home}
+        for g in self.model.grippers.values():
+            for j in [g.joint, *g.mimics]:
+                home[j] = g.open
+        self.reset_joints(home)
+        self.base_pose = geometry.from_xyz_quat(*p.getBasePositionAndOrientation(self.robot, **self.kw))
+        self.effort = np.array([self.model.joints[nm].effort if nm in self.model.joints else 30.0 for nm in self.movable_names])
+        self.effort = np.where(np.isfinite(self.effort), self.effort, 100.0)
+
+    def _add_hand(self, name):
+        p = self.p
+        colour = (0.95, 0.75, 0.6, 1) if name.startswith("right") else (0.9, 0.7, 0.55, 1)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], rgbaColor=colour, **self.kw)
+        body = p.createMultiBody(0.5, -1, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw)
+        c = p.createConstraint(body, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
+                               [0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw)
+        p.changeConstraint(c, maxForce=2000, **self.kw)
+        self.hands[name] = body
+        self.hand_constraints[name] = c
+
+    # ---- robot --------------------------------------------------------------------------------
+    def reset_joints(self, values: dict):
+        p = self.p
+        for name, v in values.items():
+            if name in self.joint_index:
+                p.resetJointState(self.robot, self.joint_index[name], float(v), 0.0, **self.kw)
+                k = self.movable_names.index(name)
+                self.targets[k] = float(v)
+
+    def set_joint_targets(self, values: dict):
+        for name, v in values.items():
+            self.targets[self.movable_names.index(name)] = float(v)
+
+    def joint_state(self) -> tuple[dict, dict]:
+        p = self.p
+        states = p.getJointStates(self.robot, self.movable, **self.kw)
+        q = {n: s[0] for n, s in zip(self.movable_names, states)}
+        v = {n: s[1] for n, s in zip(self.movable_names, states)}
+        return q, v
+
+    def _robot_torques(self):
+        p = self.p
+        states = p.getJointStates(self.robot, self.movable, **self.kw)
+        q = [s[0] for s in states]
+        g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * len(q), [0.0] * len(q), **self.kw))
+        p.setJointMotorControlArray(self.robot, self.movable, p.POSITION_CONTROL, targetPositions=self.targets.tolist(),
+                                    forces=(self.effort + g).tolist(), positionGains=[0.2] * len(q),
+                                    velocityGains=[1.0] * len(q), **self.kw)
+
+    def link_pose(self, link: str) -> np.ndarray:
+        s = self.p.getLinkState(self.robot, self.link_index[link], computeForwardKinematics=True, **self.kw)
+        return geometry.from_xyz_quat(s[4], s[5])
+
+    # ---- grippers ----------------------------------------------------------------------------
+    def _gripper(self, side):
+        arm = self.model.arms[side]
+        return arm, self.model.grippers[arm.gripper]
+
+    def between_fingers(self, side: str, margin: float = 0.005) -> str | None:
+        """The object between the fingers of ``side``'s gripper (within ``margin`` of both tips)."""
+        p = self.p
+        _, g = self._gripper(side)
+        tips = [self.link_index[f] for f in g.fingers]
+        for name, body in self.bodies.items():
+            if all(p.getClosestPoints(self.robot, body, margin, linkIndexA=t, **self.kw) for t in tips):
+                return name
+        return None
+
+    def close_gripper(self, side: str, margin: float = 0.005) -> str | None:
+        """Close the fingers; attach and return the object between them, if there is one."""
+        arm, g = self._gripper(side)
+        obj = self.between_fingers(side, margin)
+        self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
+        if obj is not None and side not in self.attached:
+            self._attach(side, arm.tool_frame, obj)
+        return obj
+
+    def _attach(self, side, frame, obj):
+        p = self.p
+        T_tool = self.link_pose(frame)
+        T_obj = self.object_pose(obj)
+        rel = geometry.relative(T_tool, T_obj)
+        xyz, q = geometry.to_xyz_quat(rel)
+        c = p.createConstraint(self.robot, self.link_index[frame], self.bodies[obj], -1, p.JOINT_FIXED, [0, 0, 0],
+                               xyz.tolist(), [0, 0, 0], q.tolist(), [0, 0, 0, 1], **self.kw)
+        p.changeConstraint(c, maxForce=300, **self.kw)
+        self.attached[side] = (c, obj)
+
+    def open_gripper(self, side: str) -> str | None:
+        """Open the fingers and release what they held (its name, or None)."""
+        _, g = self._gripper(side)
+        self.set_joint_targets({j: g.open for j in [g.joint, *g.mimics]})
+        held = self.attached.pop(side, None)
+        if held is not None:
+            self.p.removeConstraint(held[0], **self.kw)
+            return held[1]
+        return None
+
+    # ---- hands (demonstrations) -------------------------------------------------------------
+    def move_hand(self, name: str, pose: np.ndarray):
+        xyz, q = geometry.to_xyz_quat(pose)
+        self.p.changeConstraint(self.hand_constraints[name], xyz.tolist(), q.tolist(), maxForce=2000, **self.kw)
+
+    def teleport_hand(self, name: str, pose: np.ndarray):
+        xyz, q = geometry.to_xyz_quat(pose)
+        self.p.resetBasePositionAndOrientation(self.hands[name], xyz.tolist(), q.tolist(), **self.kw)
+        self.move_hand(name, pose)
+
+    def hand_attach(self, hand: str, obj: str) -> int:
+        p = self.p
+        rel = geometry.relative(self.hand_pose(hand), self.object_pose(obj))
+        xyz, q = geometry.to_xyz_quat(rel)
+        c = p.createConstraint(self.hands[hand], -1, self.bodies[obj], -1, p.JOINT_FIXED, [0, 0, 0], xyz.tolist(),
+                               [0, 0, 0], q.tolist(), [0, 0, 0, 1], **self.kw)
+        p.changeConstraint(c, maxForce=500, **self.kw)
+        return c
+
+    def hand_release(self, constraint: int):
+        self.p.removeConstraint(constraint, **self.kw)
+
+    def hand_pose(self, name) -> np.ndarray:
+        return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.hands[name], **self.kw))
+
+    # ---- state ---------------------------------------------------------------------------------
+    def object_pose(self, name: str) -> np.ndarray:
+        return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.bodies[name], **self.kw))
+
+    def object_poses(self) -> dict[str, np.ndarray]:
+        return {n: self.object_pose(n) for n in self.bodies}
+
+    def step(self, n: int = 1):
+        for _ in range(n):
+            if self.robot is not None:
+                self._robot_torques()
+            self.p.stepSimulation(**self.kw)
+            self.t += self.dt
+
+    def settle(self, seconds: float = 0.5):
+        self.step(int(round(seconds / self.dt)))
+
+    def render(self, width=640, height=480, eye=(2.2, -1.6, 1.8), target=None, shadow=True) -> np.ndarray:
+        """An RGB image ``(height, width, 3)`` through PyBullet's TinyRenderer."""
+        p = self.p
+        cx, cy = self.task.table["center"]
+        target = target or (cx * 0.7, cy, self.task.table["height"])
+        view = p.computeViewMatrix(list(eye), list(target), [0, 0, 1], **self.kw)
+        proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, **self.kw)
+        _, _, rgb, _, _ = p.getCameraImage(width, height, view, proj, renderer=p.ER_TINY_RENDERER, shadow=int(shadow),
+                                           flags=p.ER_NO_SEGMENTATION_MASK, **self.kw)
+        return np.reshape(np.asarray(rgb, dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+    def save_image(self, path, **kw) -> Path:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        plt.imsave(path, self.render(**kw))
+        return path
+
+    def close(self):
+        if self.cid is not None:
+            self.p.disconnect(**self.kw)
+            self.cid = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

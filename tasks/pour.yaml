@@ -1,0 +1,36 @@
+# Pour: tilt the cup over the bowl, then put the cup back on its coaster.
+name: pour
+description: Tilt the cup over the bowl as if pouring, then put it back on the coaster.
+table: {size: [0.8, 1.2, 0.72], center: [0.9, 0.0]}
+robot: {config: ../robots/pr2/pr2.yaml, base: [0.2, 0.05, 0.0]}
+objects:
+  - {name: cup, class: cup, shape: cylinder, size: [0.035, 0.09], mass: 0.15, colour: [0.2, 0.35, 0.8],
+     pose: {xyz: [0.64, -0.3, 0.725]}, random: {x: 0.02, y: 0.02}}
+  - {name: coaster, class: coaster, shape: cylinder, size: [0.05, 0.005], mass: 0.05, colour: [0.3, 0.3, 0.3],
+     pose: {xyz: [0.64, -0.3, table]}, random: {x: 0.02, y: 0.02}}
+  - name: bowl
+    class: bowl
+    shape: compound
+    parts:
+      - {shape: cylinder, size: [0.06, 0.01], offset: [0, 0, 0.005]}
+      - {shape: box, size: [0.16, 0.02, 0.06], offset: [0, 0.07, 0.03]}
+      - {shape: box, size: [0.16, 0.02, 0.06], offset: [0, -0.07, 0.03]}
+      - {shape: box, size: [0.02, 0.12, 0.06], offset: [0.07, 0, 0.03]}
+      - {shape: box, size: [0.02, 0.12, 0.06], offset: [-0.07, 0, 0.03]}
+    mass: 0.4
+    colour: [0.9, 0.9, 0.85]
+    pose: {xyz: [0.78, 0.0, table]}
+    random: {x: 0.03, y: 0.03}
+demos: {dir: pour/demos, count: 8, seed: 6000, rate: 20}
+script:
+  - {grasp: cup, hand: right_hand}
+  - {tilt: cup, over: bowl, angle: 100, offset: [0.0, -0.1]}
+  - {place: cup, on: coaster, jitter: [0.005, 0.005, 0.0]}
+learner: {name: sparta}
+success:
+  - on(cup, coaster)
+  - upright(cup)
+reference:
+  - {objects: [cup], to: right_hand, reference: [right_hand]}
+  - {objects: [cup], to: world, reference: [coaster]}
+time_limit: 90

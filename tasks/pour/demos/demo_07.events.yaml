@@ -1,0 +1,3 @@
+events:
+  - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 4.05}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 15.85}

@@ -1,0 +1,148 @@
+"""Task files, the PyBullet world and the scripted demonstrator."""
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from sparta_bt import demo as dm
+from sparta_bt.robot.ik import solve
+from sparta_bt.task import TaskError, load_task
+
+TASKS = sorted((ROOT / "tasks").glob("*.yaml"))
+NAMES = [p.stem for p in TASKS]
+
+
+def test_the_shipped_tasks():
+    assert set(NAMES) == {"toast", "stack", "set_table", "tray_carry", "bimanual_box", "pour"}
+
+
+@pytest.mark.parametrize("path", TASKS, ids=NAMES)
+def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
+    task = load_task(path)
+    demos = task.load_demos()
+    assert 8 <= len(demos) <= 10
+    for d in demos:
+        assert d.events, d.source
+        for k, ev in enumerate(d.events):
+            if ev.type != "add" or ev.to == "world":
+                continue
+            # the next release of these objects closes the grasp interval
+            end = next(e.t for e in d.events[k + 1:] if e.type == "add" and e.objects == ev.objects and e.to == "world")
+            inside = (d.t > ev.t + 0.2) & (d.t < end - 0.2)
+            h = d.index(ev.to)
+            for name in ev.objects:
+                o = d.index(name)
+                ok = inside & d.visible[:, h] & d.visible[:, o]
+                dist = np.linalg.norm(d.poses[ok, h, :3, 3] - d.poses[ok, o, :3, 3], axis=1)
+                moved = np.linalg.norm(d.poses[ok, o, :3, 3] - d.poses[ok, o, :3, 3][0], axis=1).max()
+                assert moved > 0.05, (d.source, str(ev))              # it really moved
+                assert np.ptp(dist) < 0.03, (d.source, str(ev))       # ... with the hand (noise ~2 mm)
+
+
+@pytest.mark.parametrize("name", ["stack", "pour"])
+def test_demonstrations_regenerate_bit_identically(tmp_path, name):
+    from sparta_bt.sim.demonstrator import generate
+
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    (new,) = generate(task, 1, task.demos["seed"], tmp_path)
+    shipped = task.demo_dir / "demo_00.csv"
+    assert new.read_bytes() == shipped.read_bytes()
+    assert (tmp_path / "demo_00.events.yaml").read_bytes() == (task.demo_dir / "demo_00.events.yaml").read_bytes()
+
+
+def _top_grasp(task, obj, pose):
+    from scipy.spatial.transform import Rotation
+
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("y", np.pi / 2).as_matrix()   # the tool's approach axis (+x) points down
+    off = obj.grasp.get("offset", [0, 0, 0])
+    T[:3, 3] = pose[:3, 3] + [off[0], off[1], obj.height + off[2] - 0.01]
+    return T
+
+
+@pytest.mark.parametrize("path", [p for p in TASKS if p.stem != "bimanual_box"], ids=lambda p: p.stem)
+def test_the_pr2_reaches_every_grasp_over_the_randomisation_range(path):
+    from sparta_bt.robot import load_robot
+
+    task = load_task(path)
+    robot = load_robot(task.path.parent / task.robot["config"])
+    chain = robot.chain(["torso_lift_joint", *robot.groups["right_arm"]], "r_gripper_tool_frame")
+    bx, by, byaw = task.robot["base"]
+    base = np.eye(4)
+    base[:2, 3] = bx, by
+    grasped = {s.get("grasp") or s.get("pick_place") for s in _flat(task.script)} - {None}
+    for name in grasped:
+        obj = task.object(name)
+        for sx in (-1, 0, 1):
+            for sy in (-1, 0, 1):
+                pose = obj.pose.copy()
+                pose[0, 3] += sx * obj.random.get("x", 0.0)
+                pose[1, 3] += sy * obj.random.get("y", 0.0)
+                target = np.linalg.inv(base) @ _top_grasp(task, obj, pose)
+                q, ok, pe, re = solve(chain, target)
+                assert ok, (task.name, name, sx, sy, pe, np.degrees(re))
+                assert np.all(q >= chain.lower - 1e-9) and np.all(q <= chain.upper + 1e-9)
+
+
+def _flat(script):
+    for s in script:
+        if "unordered" in s:
+            for g in s["unordered"]:
+                yield from _flat(g)
+        else:
+            yield s
+
+
+@pytest.mark.parametrize("edit,line,message", [
+    ("  - on(toast, plat)", None, "unknown object 'plat'"),
+    ("    size: [0.10, -0.03, 0.11]", None, "sizes must be positive"),
+    ("    shape: blob", None, "unknown shape 'blob'"),
+    ("  - below(toast, plate)", None, "unknown predicate 'below'"),
+])
+def test_task_errors_are_located(tmp_path, edit, line, message):
+    robot_cfg = str(ROOT / "robots" / "pr2" / "pr2.yaml")
+    src = (ROOT / "tasks" / "toast.yaml").read_text().replace("../robots/pr2/pr2.yaml", robot_cfg).splitlines()
+    key = edit.strip().split(":")[0].split("(")[0]
+    targets = {"- on": "  - on(toast, plate)", "size": "    size: [0.10, 0.03, 0.11]", "shape": "    shape: box",
+               "- below": "  - on(toast, plate)"}
+    old = targets[key]
+    k = src.index(old)
+    src[k] = edit
+    p = tmp_path / "t.yaml"
+    p.write_text("\n".join(src) + "\n")
+    with pytest.raises(TaskError) as err:
+        load_task(p)
+    assert err.value.line == k + 1 and message in str(err.value)
+    assert str(err.value).startswith(f"{p}:{k + 1}:")
+
+
+def test_world_holds_the_arm_and_grasps_only_between_the_fingers():
+    from sparta_bt.sim.world import World
+
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    with World(task) as w:
+        q0, _ = w.joint_state()
+        w.settle(1.0)
+        q1, _ = w.joint_state()
+        arm = [n for n in w.model.groups["right_arm"] + w.model.groups["left_arm"]]
+        assert max(abs(q1[n] - q0[n]) for n in arm) < 0.01          # no sag under gravity
+        assert w.close_gripper("right") is None                     # nothing between the fingers: no attachment
+        assert "right" not in w.attached
+        w.open_gripper("right")
+        w.settle(0.3)
+        # put a block between the open fingers and close on it
+        T = w.link_pose("r_gripper_tool_frame")
+        body = w.bodies["green_block"]
+        xyz, quat = __import__("sparta_bt.geometry", fromlist=["x"]).to_xyz_quat(T)
+        w.p.resetBasePositionAndOrientation(body, xyz.tolist(), quat.tolist(), **w.kw)
+        w.p.changeDynamics(body, -1, mass=0.0, **w.kw)     # keep it there while the fingers close
+        assert w.between_fingers("right", margin=0.02) == "green_block"
+        assert w.close_gripper("right", margin=0.02) == "green_block"
+        assert w.open_gripper("right") == "green_block"
+
+
+def test_render_image():
+    from sparta_bt.sim.world import World
+
+    with World(load_task(ROOT / "tasks" / "toast.yaml")) as w:
+        img = w.render(160, 120)
+    assert img.shape == (120, 160, 3) and img.std() > 10
