@@ -256,7 +256,7 @@ def test_load_dir_and_errors(tmp_path):
 def test_failed_write_keeps_the_old_file(tmp_path, monkeypatch):
     p = write(tmp_path, GOOD)
     d = dm.read_csv(p)
-    monkeypatch.setattr(dm, "csv_text", lambda demo: (_ for _ in ()).throw(RuntimeError("disk full")))
+    monkeypatch.setattr(dm, "csv_text", lambda demo, decimals=None: (_ for _ in ()).throw(RuntimeError("disk full")))
     with pytest.raises(RuntimeError):
         dm.write_csv(d, p)
     assert p.read_text() == GOOD

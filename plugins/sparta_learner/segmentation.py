@@ -31,13 +31,7 @@ The pipeline, per demonstration:
    hand lets go, not in the last frames of the placement).
 6. G_t for every frame from the active edges, sparsified into G_s: the frames where some
    manipulator's subgraph H_m changes.
-7. Events between consecutive G_s: Merge / Split when two manipulators' graphs join or
-   part; Add(G', H_m) for objects that join a manipulator's graph without coming from a
-   graph that shares a manipulator with it; Add(G', world) for objects that leave every
-   manipulator graph. Objects that change membership in the same transition and to the
-   same graph form one G'. An object that joins a merged graph of several manipulators is
-   added to the first of them in name order. Within one transition the order is: Adds to
-   manipulators, Merges and Splits, Adds to the world.
+7. Events between consecutive G_s (:mod:`sparta_bt.graphs`).
 """
 from __future__ import annotations
 
@@ -46,7 +40,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import chi2
 
-from sparta_bt.events import WORLD, Event
+from sparta_bt.events import Event
+from sparta_bt.graphs import graph_events, manipulated
 
 from . import mi as mi_mod
 
@@ -192,51 +187,6 @@ def _after_releases(edges: list[Edge], manip: np.ndarray) -> None:
                 e.start = m.end + 1
 
 
-def _components(n: int, links: list[tuple[int, int]]) -> np.ndarray:
-    parent = list(range(n))
-
-    def root(a):
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for a, b in links:
-        ra, rb = root(a), root(b)
-        if ra != rb:
-            parent[ra] = rb
-    return np.array([root(a) for a in range(n)])
-
-
-def _change_frames(edges: list[Edge], T: int) -> list[int]:
-    frames = {0}
-    for e in edges:
-        frames.add(e.start)
-        if e.end + 1 < T:
-            frames.add(e.end + 1)
-    return sorted(frames)
-
-
-def _states(edges: list[Edge], T: int, O: int):
-    """(frame, component labels (O,)) at every frame where the set of active edges changes."""
-    out = []
-    for f in _change_frames(edges, T):
-        links = [(e.i, e.j) for e in edges if e.start <= f <= e.end]
-        out.append((f, _components(O, links)))
-    return out
-
-
-def manipulated(edges: list[Edge], manip: np.ndarray, T: int) -> np.ndarray:
-    """(T, O) bool: the object is joined to some manipulator by a path of active edges."""
-    O = len(manip)
-    out = np.zeros((T, O), bool)
-    states = _states(edges, T, O)
-    for (f, comp), nxt in zip(states, states[1:] + [(T, None)]):
-        held = np.isin(comp, comp[manip]) & ~manip
-        out[f : nxt[0]] = held
-    return out
-
-
 def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     """Segment ``demo`` into edges, G_s and events (see the module docstring)."""
     T, O = demo.visible.shape
@@ -279,49 +229,3 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges)
     return seg_
-
-
-def graph_events(demo, edges: list[Edge]):
-    """G_s (frames where some manipulator's subgraph changes) and the events between them."""
-    T, O = demo.visible.shape
-    names = demo.names
-    manip = np.asarray(demo.manipulator)
-    midx = np.flatnonzero(manip)
-    steps: list[tuple[int, dict]] = []
-    for f, comp in _states(edges, T, O):
-        state = {names[m]: frozenset(names[k] for k in np.flatnonzero(comp == comp[m])) for m in midx}
-        if not steps or steps[-1][1] != state:
-            steps.append((f, state))
-    events: list[Event] = []
-    for (_, prev), (f, cur) in zip(steps, steps[1:]):
-        events += transition_events(prev, cur, names, manip, f, float(demo.t[f]))
-    return steps, events
-
-
-def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float) -> list[Event]:
-    mset = {n for n, m in zip(names, manip) if m}
-    objects = [n for n, m in zip(names, manip) if not m]
-
-    def owners(state, o):
-        return frozenset(m for m, members in state.items() if o in members)
-
-    merges: list[Event] = []
-    ms = sorted(mset)
-    for a_i, a in enumerate(ms):
-        for b in ms[a_i + 1:]:
-            was, now = b in prev[a], b in cur[a]
-            if now and not was:
-                merges.append(Event("merge", manipulators=frozenset([a, b]), t=t, frame=frame, graph=cur[a]))
-            elif was and not now:
-                merges.append(Event("split", manipulators=frozenset([a, b]), t=t, frame=frame, graph=prev[a]))
-    adds: dict[str, set] = {}
-    for o in objects:
-        po, co = owners(prev, o), owners(cur, o)
-        if po == co or (po & co):
-            continue
-        dest = min(co) if co else WORLD
-        adds.setdefault(dest, set()).add(o)
-    world = frozenset(o for o in objects if not owners(cur, o))
-    grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds) if d != WORLD]
-    releases = [Event("add", frozenset(adds[WORLD]), WORLD, t=t, frame=frame, graph=world)] if WORLD in adds else []
-    return grasps + merges + releases
