@@ -50,8 +50,9 @@ class KinematicChain:
             self.segments.append(seg)
             pending = np.eye(4)
         self.tail = pending
-        self._fast = [(seg[0][:3, :3].copy(), seg[0][:3, 3].copy(), seg[1], seg[2], seg[3], seg[4], seg[5], seg[6],
-                       seg[7], seg[8]) for seg in self.segments]
+        self._fast = [(seg[0][:3, :3].copy(), seg[0][:3, 3].copy(), seg[1] == "prismatic", seg[0][:3, :3] @ seg[2],
+                       seg[0][:3, :3] @ seg[3], seg[0][:3, :3] @ seg[4], seg[5], seg[6], seg[7], seg[8])
+                      for seg in self.segments]
         self._cols = [(seg[5], seg[6], seg[1] == "prismatic") for seg in self.segments]
         self._tail_R, self._tail_t = pending[:3, :3].copy(), pending[:3, 3].copy()
         self.lower, self.upper = model.limits(self.joints, soft=False)
@@ -86,21 +87,25 @@ class KinematicChain:
         m = len(self.segments)
         A = np.empty((m, 3))
         O = np.empty((m, 3))
-        for i, (Ro, to, kind, axis, K, K2, k, mult, off, default) in enumerate(self._fast):
+        for i, (Ro, to, prismatic, Ra, RoK, RoK2, k, mult, off, default) in enumerate(self._fast):
             p = p + R @ to
-            R = R @ Ro
-            a = R @ axis
+            a = R @ Ra                                  # joint axis in the base frame
             A[i] = a
             O[i] = p
             qv = mult * (q[k] if k is not None else default) + off
-            if kind == "prismatic":
+            if prismatic:
                 p = p + a * qv
-            else:
-                R = R @ (_I3 + math.sin(qv) * K + (1.0 - math.cos(qv)) * K2)
+                R = R @ Ro
+            else:                                       # R Ro Rot(axis, qv), Rodrigues folded into Ro
+                R = R @ (Ro + math.sin(qv) * RoK + (1.0 - math.cos(qv)) * RoK2)
         p = p + R @ self._tail_t
         R = R @ self._tail_R
         J = np.zeros((6, self.n))
-        lin = np.cross(A, p - O)
+        D = p - O
+        lin = np.empty_like(A)  # A x D, row-wise (np.cross costs more than the rest of this loop)
+        lin[:, 0] = A[:, 1] * D[:, 2] - A[:, 2] * D[:, 1]
+        lin[:, 1] = A[:, 2] * D[:, 0] - A[:, 0] * D[:, 2]
+        lin[:, 2] = A[:, 0] * D[:, 1] - A[:, 1] * D[:, 0]
         for i, (k, mult, prismatic) in enumerate(self._cols):
             if k is None:
                 continue

@@ -1,0 +1,165 @@
+"""The negative log-likelihood of a step's goal and its Jacobian with respect to robot joints.
+
+A goal is a product over reference objects l of N(f(l_T_o); mu_l, Sigma_l), and, for the
+inverse terms of the SparTa skeleton, N(f(o_T_l); mu'_l, Sigma'_l), where o is the moved
+object. Residuals live in the tangent space at the mean (``sparta_bt.skeleton``):
+``r = (p - p_mu, log(R_mu^T R))``. Whitened by the Cholesky factor of each covariance,
+the NLL is ``1/2 ||r_w||^2`` plus a constant, and a Gauss-Newton step needs ``r_w`` and its
+Jacobian.
+
+The moved object o is rigidly attached to the tool frame of the moving chain (o is the tool
+frame itself while approaching a grasp): ``T_o = T_base . T_tool(q) . tool_T_o``. Its twist
+in the world is ``(v_o, w) = (v - [p_o - p_tool]x w, w)`` from the tool's twist
+``(v, w) = J(q) qdot``. For ``X = l_T_o`` the rotation error ``E = R_mu^T R_X`` moves by a
+left perturbation ``R_mu^T R_l^T w``, so ``d log(E) = J_l^-1(log E) R_mu^T R_l^T w`` with
+the inverse left Jacobian of SO(3) (:func:`so3_left_jacobian_inv`); the inverse term
+``o_T_l`` follows the same way. Tests hold both against finite differences.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import geometry
+
+
+def _skew(a):
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def so3_left_jacobian_inv(phi: np.ndarray) -> np.ndarray:
+    """J_l^-1(phi): maps a left perturbation of R = exp(phi) to the change of phi."""
+    th = float(np.linalg.norm(phi))
+    K = _skew(phi)
+    if th < 1e-6:
+        return np.eye(3) - 0.5 * K + K @ K / 12.0
+    half = 0.5 * th
+    c = (1.0 - half / np.tan(half)) / th**2
+    return np.eye(3) - 0.5 * K + c * (K @ K)
+
+
+def so3_log(R: np.ndarray) -> np.ndarray:
+    """Rotation vector of one rotation matrix (fast path for control; scipy's near pi)."""
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    if c > 1.0 - 1e-10:
+        return 0.5 * w
+    if c < -0.99:
+        return geometry.rotation_log(R)
+    th = math.acos(c)
+    return (0.5 * th / math.sin(th)) * w
+
+
+@dataclass
+class Term:
+    """One Gaussian of the goal: the relative pose of the object to reference ``l`` (or its inverse)."""
+
+    reference: str
+    mean: np.ndarray          # 6D (xyz, rotation vector)
+    cov: np.ndarray           # 6x6 tangent covariance
+    inverse: bool = False     # True: the Gaussian is over o_T_l
+
+    def __post_init__(self):
+        self.mean = np.asarray(self.mean, float)
+        self.cov = np.asarray(self.cov, float)
+        self.M = geometry.from_6d(self.mean)
+        L = np.linalg.cholesky(0.5 * (self.cov + self.cov.T))
+        self.Linv = np.linalg.inv(L)
+        self.const = float(np.sum(np.log(np.diag(L))) + 3 * np.log(2 * np.pi))
+
+
+class Goal:
+    """A product of relative-pose Gaussians for one moved object (from a skeleton step, or built)."""
+
+    def __init__(self, terms: list[Term]):
+        if not terms:
+            raise ValueError("a goal needs at least one term")
+        self.terms = terms
+        self.const = sum(t.const for t in terms)
+
+    @classmethod
+    def from_step(cls, step, obj: str, inverse_terms: bool = True) -> "Goal":
+        terms = []
+        for g in step.goals:
+            if g.object != obj:
+                continue
+            terms.append(Term(g.reference, g.mean, g.cov))
+            if inverse_terms:
+                terms.append(Term(g.reference, g.inv_mean, g.inv_cov, inverse=True))
+        return cls(terms)
+
+    def residuals(self, T_o: np.ndarray, refs: dict[str, np.ndarray]) -> np.ndarray:
+        """Whitened residuals (6 per term) of the object pose ``T_o`` given reference poses."""
+        out = []
+        for t in self.terms:
+            X = geometry.relative(refs[t.reference], T_o)
+            if t.inverse:
+                X = geometry.inverse(X)
+            r = np.concatenate([X[:3, 3] - t.M[:3, 3], so3_log(t.M[:3, :3].T @ X[:3, :3])])
+            out.append(t.Linv @ r)
+        return np.concatenate(out)
+
+    def nll(self, T_o, refs) -> float:
+        r = self.residuals(T_o, refs)
+        return float(0.5 * r @ r + self.const)
+
+    def residuals_and_twist_jacobian(self, T_o, refs) -> tuple[np.ndarray, np.ndarray]:
+        """Whitened residuals and their Jacobian with respect to the object's world twist (v_o, w)."""
+        m = len(self.terms)
+        r = np.empty(6 * m)
+        J = np.zeros((6 * m, 6))
+        Ro, po = T_o[:3, :3], T_o[:3, 3]
+        for k, t in enumerate(self.terms):
+            Tl = refs[t.reference]
+            Rl, pl = Tl[:3, :3], Tl[:3, 3]
+            Rm = t.M[:3, :3]
+            rk = np.empty(6)
+            Jk = np.zeros((6, 6))
+            if not t.inverse:
+                phi = so3_log(Rm.T @ (Rl.T @ Ro))
+                rk[:3] = Rl.T @ (po - pl) - t.M[:3, 3]
+                Jk[:3, :3] = Rl.T
+                Jk[3:, 3:] = so3_left_jacobian_inv(phi) @ (Rm.T @ Rl.T)
+            else:
+                phi = so3_log(Rm.T @ (Ro.T @ Rl))
+                rk[:3] = Ro.T @ (pl - po) - t.M[:3, 3]
+                Jk[:3, :3] = -Ro.T
+                Jk[:3, 3:] = Ro.T @ _skew(pl - po)
+                Jk[3:, 3:] = -so3_left_jacobian_inv(phi) @ (Rm.T @ Ro.T)
+            rk[3:] = phi
+            r[6 * k: 6 * k + 6] = t.Linv @ rk
+            J[6 * k: 6 * k + 6] = t.Linv @ Jk
+        return r, J
+
+
+class AttachedObject:
+    """The moved object o on a chain: ``T_o = base . fk(q) . tool_T_o``, with its joint Jacobian."""
+
+    def __init__(self, chain, base: np.ndarray | None = None, tool_T_o: np.ndarray | None = None):
+        self.chain = chain
+        self.base = np.eye(4) if base is None else np.asarray(base, float)
+        self.tool_T_o = np.eye(4) if tool_T_o is None else np.asarray(tool_T_o, float)
+
+    def pose(self, q) -> np.ndarray:
+        return self.base @ self.chain.fk(q) @ self.tool_T_o
+
+    def pose_and_jacobian(self, q, with_tool: bool = False):
+        """World pose of o and the 6 x n Jacobian of its twist (v_o, w) in the world frame
+        (and, with ``with_tool``, the tool frame's own world Jacobian)."""
+        T, J = self.chain.fk_jacobian(q)
+        Rb = self.base[:3, :3]
+        Jtool = np.vstack([Rb @ J[:3], Rb @ J[3:]])
+        Tw = self.base @ T
+        To = Tw @ self.tool_T_o
+        Jo = Jtool.copy()
+        Jo[:3] -= _skew(To[:3, 3] - Tw[:3, 3]) @ Jtool[3:]
+        return (To, Jo, Jtool) if with_tool else (To, Jo)
+
+
+def residuals_and_jacobian(goal: Goal, obj: AttachedObject, q, refs, with_tool: bool = False):
+    """Whitened residuals and their joint Jacobian for configuration ``q``; o's pose (and the tool Jacobian)."""
+    To, Jo, Jtool = obj.pose_and_jacobian(q, with_tool=True)
+    r, Jt = goal.residuals_and_twist_jacobian(To, refs)
+    return (r, Jt @ Jo, To, Jtool) if with_tool else (r, Jt @ Jo, To)

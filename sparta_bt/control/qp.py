@@ -1,0 +1,165 @@
+"""The likelihood QP: one control tick, and a step run until the likelihood anneals.
+
+Every tick solves, with piqp by default (its dense solver set up once and updated every tick,
+``solver="piqp-dense"``) or through qpsolvers with any installed backend by name
+(``solver="piqp"``, ``"quadprog"``, ...; :func:`solvers` lists them),
+
+    min_qdot  1/2 || r + J qdot dt ||^2 + lambda ||qdot||^2 + w_post || qdot - k (q_post - q) ||^2
+    s.t.      max(-v_max, (q_lo - q) / dt) <= qdot <= min(v_max, (q_hi - q) / dt)
+              -v_tool <= J_v qdot <= v_tool,   -w_tool <= J_w qdot <= w_tool   (per axis)
+
+where r and J are the goal's whitened residuals and their joint Jacobian
+(:mod:`.likelihood`): a damped Gauss-Newton step on the NLL that respects the joint
+position limits (as velocity bounds over one tick), the joint velocity limits and a tool
+speed limit. A step *anneals* when the NLL improved by less than ``anneal_tol`` over the
+last ``anneal_window`` ticks; it then says whether the goal was reached (the moved object
+within ``pos_tol`` / ``rot_tol`` of the mean of every term) or not, and why.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import qpsolvers
+
+from .. import geometry
+from .likelihood import AttachedObject, Goal, residuals_and_jacobian
+
+
+FAST_PIQP = "piqp-dense"
+
+
+def solvers() -> list[str]:
+    """The selectable QP backends: every qpsolvers backend installed, and piqp's dense solver directly."""
+    out = list(qpsolvers.available_solvers)
+    if "piqp" in out:
+        out.append(FAST_PIQP)
+    return out
+
+
+@dataclass
+class ControllerConfig:
+    dt: float = 0.01
+    damping: float = 1e-4
+    tool_linear_speed: float = 0.25     # m/s, per axis
+    tool_angular_speed: float = 1.0     # rad/s, per axis
+    posture_weight: float = 0.0
+    posture_gain: float = 1.0
+    solver: str = FAST_PIQP             # piqp without qpsolvers' per-call conversion; any of solvers()
+    anneal_window: int = 50
+    anneal_tol: float = 1e-3
+    pos_tol: float = 0.01
+    rot_tol: float = float(np.radians(3.0))
+    max_ticks: int = 3000
+    velocity_scale: dict = field(default_factory=dict)   # per joint name, e.g. a faster torso in simulation
+
+
+@dataclass
+class StepResult:
+    success: bool
+    reason: str
+    ticks: int
+    nll: float
+    pos_err: float
+    rot_err: float
+    path: np.ndarray             # (ticks + 1, n) joint positions
+
+
+def goal_errors(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[float, float]:
+    """Largest position (m) and rotation (rad) distance of the object from the terms' means."""
+    pe = re = 0.0
+    for t in goal.terms:
+        X = geometry.relative(refs[t.reference], T_o)
+        if t.inverse:
+            X = geometry.inverse(X)
+        pe = max(pe, float(np.linalg.norm(X[:3, 3] - t.M[:3, 3])))
+        re = max(re, float(np.linalg.norm(geometry.rotation_log(t.M[:3, :3].T @ X[:3, :3]))))
+    return pe, re
+
+
+class LikelihoodQP:
+    """Joint velocities that maximise a goal's likelihood, tick by tick, within the robot's limits."""
+
+    def __init__(self, chain, config: ControllerConfig | None = None, base: np.ndarray | None = None):
+        self.chain = chain
+        self.cfg = config or ControllerConfig()
+        self.base = np.eye(4) if base is None else base
+        scale = np.array([self.cfg.velocity_scale.get(n, 1.0) for n in chain.joints])
+        self.v_max = np.where(np.isfinite(chain.velocity), chain.velocity, 3.0) * scale
+        self.lo = chain.soft_lower
+        self.hi = chain.soft_upper
+        self._dense = None
+        if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
+            raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: "
+                             f"{', '.join(solvers())})")
+
+    def bounds(self, q) -> tuple[np.ndarray, np.ndarray]:
+        dt = self.cfg.dt
+        lb = np.maximum(-self.v_max, np.where(np.isfinite(self.lo), (self.lo - q) / dt, -np.inf))
+        ub = np.minimum(self.v_max, np.where(np.isfinite(self.hi), (self.hi - q) / dt, np.inf))
+        return np.minimum(lb, ub), np.maximum(lb, ub)
+
+    def tick(self, q, goal: Goal, obj: AttachedObject, refs: dict, posture=None):
+        """One tick: ``(qdot, nll, T_o)``; qdot is None when the QP has no solution."""
+        cfg = self.cfg
+        r, J, To, Jtool = residuals_and_jacobian(goal, obj, q, refs, with_tool=True)
+        n = len(q)
+        dt = cfg.dt
+        P = dt * dt * (J.T @ J) + 2 * cfg.damping * np.eye(n)
+        c = dt * (J.T @ r)
+        if cfg.posture_weight and posture is not None:
+            P += 2 * cfg.posture_weight * np.eye(n)
+            c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
+        G = np.vstack([Jtool, -Jtool])[[0, 1, 2, 6, 7, 8, 3, 4, 5, 9, 10, 11]]
+        h = np.concatenate([np.full(6, cfg.tool_linear_speed), np.full(6, cfg.tool_angular_speed)])
+        lb, ub = self.bounds(q)
+        if cfg.solver == FAST_PIQP:
+            qdot = self._piqp(P, c, G, h, lb, ub)
+        else:
+            qdot = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver=cfg.solver)
+        return qdot, float(0.5 * r @ r + goal.const), To
+
+    def _piqp(self, P, c, G, h, lb, ub):
+        """piqp's dense solver called directly, set up once and updated every tick."""
+        import piqp
+
+        n = len(c)
+        if self._dense is None:
+            s = piqp.DenseSolver()
+            s.settings.verbose = False
+            s.setup(P, c, np.zeros((0, n)), np.zeros(0), G, np.full(len(h), -np.inf), h, lb, ub)
+            self._dense = s
+        else:
+            self._dense.update(P=P, c=c, G=G, h_u=h, x_l=lb, x_u=ub)
+        status = self._dense.solve()
+        return self._dense.result.x.copy() if status == piqp.PIQP_SOLVED else None
+
+    def run(self, q0, goal: Goal, obj: AttachedObject, refs: dict, posture=None) -> StepResult:
+        """Tick (integrating qdot kinematically) until the likelihood anneals; never longer than max_ticks."""
+        cfg = self.cfg
+        q = np.asarray(q0, float).copy()
+        path = [q.copy()]
+        history: list[float] = []
+        for k in range(cfg.max_ticks):
+            qdot, nll, To = self.tick(q, goal, obj, refs, posture)
+            if qdot is None:
+                pe, re = goal_errors(goal, To, refs)
+                return StepResult(False, "the QP has no solution (limits cannot all be met)", k, nll, pe, re, np.array(path))
+            history.append(nll)
+            q = q + qdot * cfg.dt
+            path.append(q.copy())
+            w = cfg.anneal_window
+            if len(history) > w and history[-w - 1] - history[-1] < cfg.anneal_tol:
+                break
+        To = obj.pose(q)
+        pe, re = goal_errors(goal, To, refs)
+        nll = goal.nll(To, refs)
+        ok = pe <= cfg.pos_tol and re <= cfg.rot_tol
+        if ok:
+            reason = "goal reached"
+        elif len(history) >= cfg.max_ticks:
+            reason = f"no convergence in {cfg.max_ticks} ticks ({pe * 100:.1f} cm, {np.degrees(re):.1f} deg from the goal)"
+        else:
+            reason = (f"the likelihood annealed {pe * 100:.1f} cm and {np.degrees(re):.1f} deg from the goal: "
+                      "out of reach or blocked by joint limits")
+        return StepResult(ok, reason, len(history), nll, pe, re, np.array(path))

@@ -1,0 +1,91 @@
+"""Skills that tree nodes call: approach a grasp, lift-transport-lower a placement, retreat.
+
+Each skill is a short sequence of goals, each run through the likelihood QP
+(:class:`~.qp.LikelihoodQP`); in plan mode the ticks are integrated into a joint path that
+:func:`~.smoothing.retime` times with toppra. Via-points (the pre-grasp, the lift, the
+point above the placement) are tight Gaussians on the moved object's world pose; the last
+phase of a skill is the step's own goal, so the skill ends where its likelihood anneals.
+
+- ``approach``: the tool frame to ``offset`` behind the grasp pose along the tool's
+  approach axis (+x), then in along that axis to the grasp goal.
+- ``place``: lift the held object by ``lift``, carry it to ``lift`` above the placement the
+  goal's most certain term implies, then lower it to maximise the goal's likelihood.
+- ``retreat``: the tool back along its approach axis by ``distance``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import geometry
+from .likelihood import AttachedObject, Goal, Term
+from .qp import LikelihoodQP, StepResult
+from .smoothing import Trajectory, retime
+
+VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)    # 1 cm, 5 degrees
+
+
+@dataclass
+class SkillResult:
+    success: bool
+    reason: str
+    path: np.ndarray
+    phases: list[StepResult] = field(default_factory=list)
+    trajectory: Trajectory | None = None
+
+
+def world_goal(T: np.ndarray, cov=VIA_COV) -> Goal:
+    return Goal([Term("world", geometry.to_6d(T), cov)])
+
+
+def implied_pose(goal: Goal, refs: dict) -> np.ndarray:
+    """The object's world pose at the mean of the goal's most certain direct term."""
+    direct = [t for t in goal.terms if not t.inverse] or goal.terms
+    t = min(direct, key=lambda t: np.linalg.slogdet(t.cov)[1])
+    T = refs[t.reference] @ t.M
+    return geometry.inverse(T) if t.inverse else T
+
+
+class Skills:
+    def __init__(self, controller: LikelihoodQP, a_max=None, retime_paths: bool = True):
+        self.ctl = controller
+        n = controller.chain.n
+        self.a_max = np.full(n, 2.0) if a_max is None else np.asarray(a_max, float)
+        self.retime_paths = retime_paths
+
+    def _run(self, q, phases, obj: AttachedObject, refs) -> SkillResult:
+        refs = {"world": np.eye(4), **refs}
+        results, path = [], [np.asarray(q, float)[None]]
+        for goal in phases:
+            res = self.ctl.run(path[-1][-1], goal, obj, refs)
+            results.append(res)
+            path.append(res.path[1:])
+            if not res.success:
+                return SkillResult(False, res.reason, np.vstack(path), results)
+        full = np.vstack(path)
+        traj = retime(full, self.ctl.v_max, self.a_max, self.ctl.cfg.dt) if self.retime_paths and len(full) > 1 else None
+        return SkillResult(True, "done", full, results, traj)
+
+    def approach(self, q, grasp: Goal, tool: AttachedObject, refs, offset: float = 0.10) -> SkillResult:
+        refs_w = {"world": np.eye(4), **refs}
+        T = implied_pose(grasp, refs_w)
+        pre = T.copy()
+        pre[:3, 3] -= offset * T[:3, 0]              # back along the approach axis
+        return self._run(q, [world_goal(pre), grasp], tool, refs)
+
+    def place(self, q, goal: Goal, held: AttachedObject, refs, lift: float = 0.10) -> SkillResult:
+        refs_w = {"world": np.eye(4), **refs}
+        now = held.pose(q)
+        up = now.copy()
+        up[2, 3] += lift
+        target = implied_pose(goal, refs_w)
+        above = target.copy()
+        above[2, 3] += lift
+        return self._run(q, [world_goal(up), world_goal(above), goal], held, refs)
+
+    def retreat(self, q, tool: AttachedObject, distance: float = 0.10) -> SkillResult:
+        T = tool.pose(q)
+        back = T.copy()
+        back[:3, 3] -= distance * T[:3, 0]
+        return self._run(q, [world_goal(back)], tool, {})
