@@ -141,7 +141,81 @@ def bench_learn(small: bool) -> dict:
     return r
 
 
-BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn}
+def _stats(times) -> dict:
+    t = np.asarray(times) * 1e6
+    return {"median_us": float(np.median(t)), "p99_us": float(np.percentile(t, 99))}
+
+
+def _timed(fn, n):
+    out = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def bench_robot(small: bool) -> dict:
+    from .robot import load_robot
+
+    robot = load_robot("pr2")
+    joints = ["torso_lift_joint", *robot.groups["right_arm"]]
+    chain = robot.chain(joints, "r_gripper_tool_frame")
+    rng = np.random.default_rng(0)
+    Q = robot.home_vector(joints) + rng.uniform(-0.3, 0.3, (64, 8))
+    n = 500 if small else 5000
+    k = iter(range(10**9))
+    r = _stats(_timed(lambda: chain.fk_jacobian(Q[next(k) % 64]), n))
+    r["target_median_us"] = 100.0
+    print(f"robot: FK + 6x8 Jacobian, PR2 right arm + torso, {n} calls: median {r['median_us']:.1f} us "
+          f"(target <= 100 us), p99 {r['p99_us']:.1f} us")
+    return r
+
+
+def bench_control(small: bool) -> dict:
+    from . import geometry
+    from .control.likelihood import AttachedObject, Goal, Term
+    from .control.qp import ControllerConfig, LikelihoodQP, solvers
+    from .control.smoothing import Tracker, retime
+    from .robot import load_robot
+
+    robot = load_robot("pr2")
+    joints = ["torso_lift_joint", *robot.groups["right_arm"]]
+    chain = robot.chain(joints, "r_gripper_tool_frame")
+    home = robot.home_vector(joints)
+    T = chain.fk(home + np.r_[0.05, 0.3, 0.2, -0.2, 0.3, 0.1, 0.2, 0.1])
+    goal = Goal([Term("base", geometry.to_6d(T), np.diag([1e-4] * 3 + [1e-3] * 3))])
+    obj, refs = AttachedObject(chain), {"base": np.eye(4)}
+    n = 300 if small else 3000
+    out = {"ticks": {}}
+    print(f"control: one tick (FK, Jacobian, residuals, QP build and solve), 8 DOF, {n} ticks along a run")
+    for solver in solvers():
+        ctl = LikelihoodQP(chain, ControllerConfig(solver=solver))
+        q = home.copy()
+        times = []
+        for _ in range(n):
+            t0 = time.perf_counter()
+            qdot, _, _ = ctl.tick(q, goal, obj, refs)
+            times.append(time.perf_counter() - t0)
+            q = q + qdot * ctl.cfg.dt
+        out["ticks"][solver] = _stats(times)
+        print(f"  {solver:12s} median {out['ticks'][solver]['median_us']:7.1f} us   p99 {out['ticks'][solver]['p99_us']:7.1f} us")
+    out["target_median_us"] = 150.0
+    ctl = LikelihoodQP(chain, ControllerConfig(velocity_scale={"torso_lift_joint": 5.0}))
+    path = ctl.run(home, goal, obj, refs).path
+    a_max = np.full(8, 1.5)
+    reps = 3 if small else 20
+    out["toppra_ms_per_path"] = float(np.median(_timed(lambda: retime(path, ctl.v_max, a_max), reps))) * 1e3
+    tr = Tracker(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
+    tr.reset(home)
+    target = path[-1]
+    out["ruckig_update"] = _stats(_timed(lambda: tr.update(target), 200 if small else 2000))
+    print(f"  toppra retiming of a {len(path)}-tick QP path: {out['toppra_ms_per_path']:.1f} ms per path")
+    print(f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us")
+    return out
+
+
+BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn, "robot": bench_robot, "control": bench_control}
 
 
 def main(args) -> int:

@@ -369,7 +369,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=cmd_run)
 
     bench = sub.add_parser("bench", help="benchmarks that print their figures")
-    bench.add_argument("name", choices=["demo-io", "learn"], help="what to measure")
+    bench.add_argument("name", choices=["demo-io", "learn", "robot", "control"], help="what to measure")
     bench.add_argument("--small", action="store_true", help="a small size (as CI runs it)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.set_defaults(func=cmd_bench)

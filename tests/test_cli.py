@@ -52,12 +52,16 @@ def test_bad_file_is_one_located_error_line(tmp_path):
     assert "Traceback" not in r.stderr
 
 
-def test_bench_demo_io_small(tmp_path):
+@pytest.mark.parametrize("name,expect", [("demo-io", "CSV/NPZ read ratio"), ("learn", "x faster"),
+                                         ("robot", "Jacobian"), ("control", "ruckig update")])
+def test_benchmarks_run_small(tmp_path, name, expect):
+    import json
+
     out = tmp_path / "b.json"
-    r = run("bench", "demo-io", "--small", "--json", str(out))
+    r = run("bench", name, "--small", "--json", str(out))
     assert r.returncode == 0, r.stderr
-    assert "read CSV" in r.stdout and "CSV/NPZ read ratio" in r.stdout
-    assert out.exists()
+    assert expect in r.stdout
+    assert name in json.loads(out.read_text())
 
 
 @requires_boxed
