@@ -243,22 +243,23 @@ def cmd_eval(args) -> int:
                     models.append(model_rows(dset, name, params, sizes=sizes, repeats=args.repeats,
                                              progress=lambda k: bar.advance(task, k)))
     summ = summary(rows)
-    table = Table(title="segmentation (EDS: labelled events found in order; SD: (generated - labelled) / labelled)")
-    for col in ("set", "learner", "demos", "EDS", "SD"):
+    sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
+    table = Table(title="EDS: labelled events found in order; SD: (generated - labelled) / labelled; "
+                        "SA: structural accuracy by number of training demonstrations")
+    for col in ("set", "learner", "demos", "EDS", "SD", "SA (n: value)"):
         table.add_column(col)
     for r in summ:
-        table.add_row(r["set"], r["learner"], str(r["demos"]), f"{r['eds']:.2f}", f"{r['sd']:+.2f}")
+        by_n = sa.get((r["set"], r["learner"]), {})
+        table.add_row(r["set"], r["learner"], str(r["demos"]), f"{r['eds']:.2f}", f"{r['sd']:+.2f}",
+                      "  ".join(f"{n}: {v:.2f}" for n, v in by_n.items()) or "-")
     con = _console()
     con.print(table)
-    if models:
-        mt = Table(title="task models by number of training demonstrations")
-        mt.add_column("task")
-        mt.add_column("learner")
-        mt.add_column("structural accuracy (n: value)")
-        mt.add_column("held-out log-likelihood (n: value)")
+    if models and any(m["heldout_loglik_by_n"] for m in models):
+        mt = Table(title="held-out log-likelihood by number of training demonstrations")
+        for col in ("task", "learner", "n: mean log-likelihood of the held-out demonstrations"):
+            mt.add_column(col)
         for m in models:
             mt.add_row(m["task"], m["learner"],
-                       "  ".join(f"{n}: {v:.2f}" for n, v in m["structural_accuracy_by_n"].items()) or "-",
                        "  ".join(f"{n}: {v:.1f}" for n, v in m["heldout_loglik_by_n"].items()) or "-")
         con.print(mt)
     if args.json:

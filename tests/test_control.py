@@ -135,3 +135,26 @@ def test_solver_choice():
     assert np.allclose(a, b, atol=1e-6)
     with pytest.raises(ValueError, match="not installed"):
         LikelihoodQP(CHAIN, ControllerConfig(solver="no_such_solver"))
+
+
+def test_online_mode_follows_a_moving_reference():
+    from sparta_bt.control.skills import OnlineController
+
+    ctl = LikelihoodQP(CHAIN, FAST_SIM)
+    online = OnlineController(ctl, a_max=np.full(8, 1.5), j_max=np.full(8, 20.0))
+    online.reset(HOME)
+    box = CHAIN.fk(HOME + np.r_[0.0, 0.2, 0.1, -0.1, 0.2, 0.0, 0.1, 0.0])
+    rel = np.eye(4)                                    # the tool should sit at the box's frame
+    goal = Goal([Term("box", geometry.to_6d(rel), np.eye(6) * 1e-5)])
+    tool = AttachedObject(CHAIN)
+    prev_v = np.zeros(8)
+    for k in range(1500):
+        moving = box.copy()
+        moving[1, 3] += 0.1 * min(k, 300) / 300        # the box slides 10 cm during the first 3 s
+        q, v, annealed = online.tick(goal, tool, {"box": moving})
+        assert np.all(np.abs(v) <= ctl.v_max + 1e-6)
+        assert np.all(np.abs(v - prev_v) / ctl.cfg.dt <= 1.5 + 1e-6)   # acceleration-limited
+        prev_v = v
+        if annealed and k > 300:
+            break
+    assert np.linalg.norm(CHAIN.fk(q)[:3, 3] - moving[:3, 3]) < 0.01

@@ -38,7 +38,7 @@ def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
                 assert np.ptp(dist) < 0.03, (d.source, str(ev))       # ... with the hand (noise ~2 mm)
 
 
-@pytest.mark.parametrize("name", ["stack", "pour"])
+@pytest.mark.parametrize("name", NAMES)
 def test_demonstrations_regenerate_bit_identically(tmp_path, name):
     from sparta_bt.sim.demonstrator import generate
 
@@ -146,3 +146,15 @@ def test_render_image():
     with World(load_task(ROOT / "tasks" / "toast.yaml")) as w:
         img = w.render(160, 120)
     assert img.shape == (120, 160, 3) and img.std() > 10
+
+
+@pytest.mark.parametrize("name", ["toast", "stack", "set_table"])
+def test_structural_accuracy_from_five_shipped_demonstrations(name):
+    from sparta_bt import learners
+    from sparta_bt.metrics import structural_accuracy
+
+    task = load_task(ROOT / "tasks" / f"{name}.yaml")
+    demos = task.load_demos()
+    for start in (0, 3):
+        sk = learners.create("sparta").fit(demos[start:start + 5])
+        assert structural_accuracy(sk, task.reference) == 1, [s.describe() for s in sk.steps]

@@ -11,6 +11,10 @@ phase of a skill is the step's own goal, so the skill ends where its likelihood 
 - ``place``: lift the held object by ``lift``, carry it to ``lift`` above the placement the
   goal's most certain term implies, then lower it to maximise the goal's likelihood.
 - ``retreat``: the tool back along its approach axis by ``distance``.
+
+Plan mode is the skills above plus :func:`execute` (stream the retimed trajectory to a
+command callback); online mode is :class:`OnlineController` (QP every tick, ruckig
+tracking of its next state, so moving references are followed as they move).
 """
 from __future__ import annotations
 
@@ -89,3 +93,52 @@ class Skills:
         back = T.copy()
         back[:3, 3] -= distance * T[:3, 0]
         return self._run(q, [world_goal(back)], tool, {})
+
+
+def execute(trajectory: Trajectory, command) -> None:
+    """Plan mode: stream a retimed trajectory's positions and velocities to ``command(q, qd)``."""
+    for q, qd in zip(trajectory.q, trajectory.qd):
+        command(q, qd)
+
+
+class OnlineController:
+    """Online mode: every control tick, the QP's next state becomes ruckig's target.
+
+    The QP reads the reference objects' current poses at every tick, so a moving reference
+    moves the target (replanning is continuous); ruckig turns the sequence of targets into
+    jerk-limited motion at the control rate. ``tick`` returns the command for this period and
+    whether the goal's likelihood has annealed.
+    """
+
+    def __init__(self, controller: LikelihoodQP, a_max=None, j_max=None, lookahead: int = 5):
+        from .smoothing import Tracker
+
+        n = controller.chain.n
+        self.ctl = controller
+        self.tracker = Tracker(n, controller.cfg.dt, controller.v_max,
+                               np.full(n, 2.0) if a_max is None else a_max,
+                               np.full(n, 30.0) if j_max is None else j_max)
+        self.lookahead = lookahead
+        self.history: list[float] = []
+
+    def reset(self, q):
+        self.tracker.reset(q)
+        self.q = np.asarray(q, float).copy()
+        self.history = []
+
+    def tick(self, goal: Goal, obj: AttachedObject, refs: dict):
+        """``(q, qd, annealed)`` for this control period; raises if the QP has no solution."""
+        refs = {"world": np.eye(4), **refs}
+        qdot, nll, _ = self.ctl.tick(self.q, goal, obj, refs)
+        if qdot is None:
+            raise RuntimeError("the QP has no solution (limits cannot all be met)")
+        lo, hi = self.ctl.lo, self.ctl.hi
+        target = np.clip(self.q + qdot * self.ctl.cfg.dt * self.lookahead, np.where(np.isfinite(lo), lo, -np.inf),
+                         np.where(np.isfinite(hi), hi, np.inf))
+        q, qd, _ = self.tracker.update(target)
+        self.q = q
+        self.history.append(nll)
+        w = self.ctl.cfg.anneal_window
+        annealed = (len(self.history) > w and self.history[-w - 1] - self.history[-1] < self.ctl.cfg.anneal_tol
+                    and float(np.max(np.abs(qd))) < 1e-2)     # a steady lag behind a moving target is not the end
+        return q, qd, annealed
