@@ -8,20 +8,20 @@ objects:
   - name: toast
     class: toast
     shape: box
-    size: [0.10, 0.03, 0.11]
-    mass: 0.05
+    size: [0.10, 0.03, 0.14]
+    mass: 0.06
     colour: [0.86, 0.64, 0.36]
     pose: {xyz: [0.6, -0.36, table]}
     random: {x: 0.02, y: 0.03}
   - name: toaster
     class: toaster
-    shape: compound          # a body with a slot of 0.12 x 0.045 x 0.10 m
+    shape: compound          # a body with a slot of 0.14 x 0.06 x 0.10 m
     parts:
       - {shape: box, size: [0.20, 0.13, 0.06], offset: [0, 0, 0.03]}
-      - {shape: box, size: [0.20, 0.0425, 0.10], offset: [0, -0.04375, 0.11]}
-      - {shape: box, size: [0.20, 0.0425, 0.10], offset: [0, 0.04375, 0.11]}
-      - {shape: box, size: [0.04, 0.045, 0.10], offset: [-0.08, 0, 0.11]}
-      - {shape: box, size: [0.04, 0.045, 0.10], offset: [0.08, 0, 0.11]}
+      - {shape: box, size: [0.20, 0.035, 0.10], offset: [0, -0.0475, 0.11]}
+      - {shape: box, size: [0.20, 0.035, 0.10], offset: [0, 0.0475, 0.11]}
+      - {shape: box, size: [0.03, 0.06, 0.10], offset: [-0.085, 0, 0.11]}
+      - {shape: box, size: [0.03, 0.06, 0.10], offset: [0.085, 0, 0.11]}
     mass: 2.0
     colour: [0.75, 0.1, 0.1]
     pose: {xyz: [0.8, -0.2, table]}
@@ -34,6 +34,7 @@ objects:
     colour: [0.95, 0.95, 0.95]
     pose: {xyz: [0.6, -0.02, table]}
     random: {x: 0.02, y: 0.02}
+    grasp: {offset: [-0.085, 0.0, 0.008]}     # by the rim nearest the robot
   - name: tray
     class: tray
     shape: compound          # a tray with a rim

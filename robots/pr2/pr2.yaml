@@ -44,4 +44,10 @@ home:
 # (rad or m) are kept inside the hard limits of joints that have none.
 soft_limit_margin: 0.02
 # In simulation the torso may move faster than the real PR2's 0.013 m/s (see docs/robot.md).
-sim_velocity_scale: {torso_lift_joint: 1.0}
+sim_velocity_scale: {torso_lift_joint: 4.0}
+# How demonstrations map onto the robot: which arm stands in for which demonstrated hand, and
+# where the demonstrated hand frame sits on the tool frame (the demonstrator's hand frame has
+# its z axis along the approach; the tool frame's approach is +x; the hand is 4.5 cm behind
+# the fingertips' centre).
+demo_hands: {right_hand: right, left_hand: left}
+demo_hand_in_tool: {xyz: [-0.045, 0.0, 0.0], rpy: [0.0, 1.5707963267948966, 0.0]}

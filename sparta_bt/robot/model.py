@@ -121,6 +121,16 @@ class RobotModel:
                 raise RobotConfigError(f"{config_path}: home: unknown joint {n!r}")
             self.home[n] = float(v)
         self.sim_velocity_scale = {k: float(v) for k, v in (config.get("sim_velocity_scale") or {}).items()}
+        self.demo_hands = dict(config.get("demo_hands") or {})
+        for hand, arm in self.demo_hands.items():
+            if arm not in self.arms:
+                raise RobotConfigError(f"{config_path}: demo_hands.{hand}: unknown arm {arm!r}")
+        h = config.get("demo_hand_in_tool") or {}
+        from scipy.spatial.transform import Rotation
+
+        self.demo_hand_in_tool = np.eye(4)
+        self.demo_hand_in_tool[:3, :3] = Rotation.from_euler("xyz", h.get("rpy", [0, 0, 0])).as_matrix()
+        self.demo_hand_in_tool[:3, 3] = h.get("xyz", [0, 0, 0])
 
     @property
     def movable_joints(self) -> list[str]:

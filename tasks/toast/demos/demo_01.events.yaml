@@ -3,7 +3,7 @@ events:
   - {"type": "add", "objects": ["clutter_1"], "to": "world", "t": 11.8}
   - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 17.85}
   - {"type": "add", "objects": ["toast"], "to": "world", "t": 22.65}
-  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 25.7}
-  - {"type": "add", "objects": ["toast"], "to": "world", "t": 30.3}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 33.1}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 37.8}
+  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 25.75}
+  - {"type": "add", "objects": ["toast"], "to": "world", "t": 30.35}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 33.3}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 37.95}

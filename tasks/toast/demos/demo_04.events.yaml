@@ -1,7 +1,7 @@
 events:
-  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 3.7}
-  - {"type": "add", "objects": ["toast"], "to": "world", "t": 8.85}
-  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 11.55}
-  - {"type": "add", "objects": ["toast"], "to": "world", "t": 16.4}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 19.4}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 23.6}
+  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 3.6}
+  - {"type": "add", "objects": ["toast"], "to": "world", "t": 8.75}
+  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 11.45}
+  - {"type": "add", "objects": ["toast"], "to": "world", "t": 16.35}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 19.55}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 23.75}

@@ -1,0 +1,126 @@
+"""The executive: learn (or load) a skeleton, compile (or load) a tree, tick it, report.
+
+``run_task`` writes ``runs/NAME/{skeleton.yaml, tree.xml, trace.jsonl, report.json}``:
+the skeleton it executed, the tree (edit it and run it again with ``--tree``), a JSON line
+per node status change, and the report (``docs/formats.md``). The tree is ticked once per
+control period against the backend, which then advances one period; the run ends when the
+root finishes or the task's time limit (simulated seconds) passes.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from . import learners, predicates
+from .robot import load_robot
+from .skeleton import TaskSkeleton
+from .tree import xml as tree_xml
+from .tree.compile import compile_skeleton
+from .tree.nodes import Context
+
+
+def learn(task, progress=None) -> TaskSkeleton:
+    learner = learners.create(task.learner, **task.learner_params)
+    return learner.fit(task.load_demos(), progress=progress)
+
+
+def _short(name: str) -> str:
+    return name.rsplit(".", 1)[-1]
+
+
+def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
+             gui: bool = False, record_dir=None, on_tick=None) -> dict:
+    from .sim.backend import SimBackend
+    from .sim.demonstrator import sample_layout
+    from .sim.world import World
+
+    wall0 = time.perf_counter()
+    out = Path(out_dir or Path("runs") / task.name)
+    out.mkdir(parents=True, exist_ok=True)
+    robot = load_robot(task.path.parent / task.robot["config"])
+    if skeleton is None:
+        skeleton = learn(task)
+    skeleton.save(out / "skeleton.yaml")
+    objects = {o.name for o in task.objects}
+    if tree_file is None:
+        text = compile_skeleton(skeleton, robot, task.name)
+        tree_xml.save(text, out / "tree.xml")
+        tree_file = out / "tree.xml"
+    elif Path(tree_file).resolve() != (out / "tree.xml").resolve():
+        tree_xml.save(Path(tree_file).read_text(), out / "tree.xml")
+    root = tree_xml.load(tree_file, objects)
+    poses = sample_layout(task, np.random.default_rng(seed))
+    world = World(task, gui=gui, robot=robot, initial_poses=poses)
+    try:
+        world.settle(0.3)
+        backend = SimBackend(world)
+        ctx = Context(backend, robot, objects, robot.demo_hand_in_tool,
+                      config=_controller_config(robot, backend.control_dt),
+                      heights={o.name: o.height for o in task.objects})
+        tree = py_trees.trees.BehaviourTree(root)
+        tree.setup(timeout=5.0, context=ctx)
+        last: dict[str, str] = {}
+        starts: dict[str, float] = {}
+        steps, trace_lines = [], []
+        frames = 0
+        while True:
+            tree.tick()
+            t = backend.time()
+            for node in root.iterate():
+                st = node.status.name
+                if last.get(node.name) != st:
+                    last[node.name] = st
+                    trace_lines.append(json.dumps({"t": round(t, 3), "node": _short(node.name), "type": type(node).__name__,
+                                                   "status": st, "message": node.feedback_message}))
+                    if node.parent is root:
+                        if st == "RUNNING":
+                            starts[node.name] = t
+                        elif st in ("SUCCESS", "FAILURE") and node.name in starts:
+                            steps.append({"name": _short(node.name), "status": st.lower(),
+                                          "duration_s": round(t - starts.pop(node.name), 3),
+                                          "reason": _failure_reason(node) if st == "FAILURE" else ""})
+            if on_tick:
+                on_tick(t, tree.tip())
+            if record_dir is not None and int(t * 10) > frames:   # 10 frames per simulated second
+                frames += 1
+                world.save_image(Path(record_dir) / f"frame_{frames:05d}.png", width=320, height=240, shadow=False)
+            if root.status != Status.RUNNING or t > task.time_limit:
+                break
+            backend.step()
+        final = backend.object_poses()
+        preds = predicates.evaluate(task, final)
+        if root.status == Status.RUNNING:
+            reason = f"time limit of {task.time_limit:.0f} s reached"
+        elif root.status == Status.FAILURE:
+            reason = _failure_reason(root)
+        else:
+            reason = ""
+        report = {"task": task.name, "seed": seed, "success": bool(root.status == Status.SUCCESS and all(preds.values())),
+                  "tree_status": root.status.name.lower(), "reason": reason, "predicates": preds, "steps": steps,
+                  "sim_time_s": round(backend.time(), 3), "wall_time_s": round(time.perf_counter() - wall0, 3)}
+        (out / "trace.jsonl").write_text("\n".join(trace_lines) + "\n")
+        (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+        return report
+    finally:
+        world.close()
+
+
+def _failure_reason(node) -> str:
+    """The deepest failure message under ``node``."""
+    best = node.feedback_message or ""
+    for n in node.iterate():
+        if n.status == Status.FAILURE and n.feedback_message and ":" in n.feedback_message:
+            best = n.feedback_message
+    return best
+
+
+def _controller_config(robot, dt):
+    from .control.qp import ControllerConfig
+
+    return ControllerConfig(dt=dt, velocity_scale=dict(robot.sim_velocity_scale), anneal_window=30,
+                            tool_linear_speed=0.3, tool_angular_speed=1.2)

@@ -1,0 +1,96 @@
+"""From a task skeleton to a behaviour tree (as BehaviorTree.CPP v4 XML).
+
+A memory Sequence over the task's steps. A step that adds objects to a demonstrated hand
+becomes a ``Grasp`` with the arm that stands in for that hand (``demo_hands`` of the robot
+YAML); the next step that returns those objects to the world becomes a ``Place`` under a
+``Hold``. Each grasp-and-place pair sits in a ``Retry`` (a drop or a failed grasp starts
+the pair again, ``retries`` times) and its nodes carry simulated-time limits. When several
+objects join a hand together (a plate with a toast on it), the robot grasps the one
+furthest along the hand's approach axis (the support) and the others ride on it.
+
+Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
+relative to the hand; Place those of ``reference_T_object`` for the step's most certain
+reference object (lowest entropy). Spreads are the square roots of the covariance's
+diagonal.
+"""
+from __future__ import annotations
+
+import numpy as np
+from xml.sax.saxutils import quoteattr
+
+from .nodes import Grasp, Hold, Place, format_vector
+from .xml import _model
+
+
+class CompileError(ValueError):
+    pass
+
+
+def _attrs(cls, values: dict) -> str:
+    order = list(cls.INPUT_PORTS)
+    out = []
+    for k in order:
+        if k in values:
+            out.append(f"{k}={quoteattr(str(values[k]))}")
+        elif cls.INPUT_PORTS[k].has_default:
+            out.append(f"{k}={quoteattr(str(cls.INPUT_PORTS[k].default_value))}")
+    return " ".join(out)
+
+
+def _sd(cov) -> str:
+    return format_vector(np.sqrt(np.clip(np.diag(np.asarray(cov)), 1e-10, None)))
+
+
+def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0) -> str:
+    """The XML text of the tree that executes ``skeleton`` with ``robot``."""
+    roles = {o.name: o.role for o in skeleton.objects}
+    held: dict[str, tuple[str, str, int]] = {}        # object -> (arm, primary object, step index)
+    blocks: list[list[str]] = []
+    pending: dict[str, str] = {}                      # arm -> Grasp XML
+    for i, step in enumerate(skeleton.steps, 1):
+        if step.to != "world":
+            arm = robot.demo_hands.get(step.to)
+            if arm is None:
+                raise CompileError(f"step {i}: no robot arm stands in for {step.to!r} (demo_hands in the robot YAML)")
+            goals = [g for g in step.goals if g.reference == step.to and g.object in step.objects]
+            if not goals:
+                raise CompileError(f"step {i}: no goal of {', '.join(step.objects)} relative to {step.to}")
+            g = max(goals, key=lambda g: g.mean[2])      # furthest along the hand's approach: the support
+            obj = g.object
+            attrs = _attrs(Grasp, {"object": obj, "arm": arm, "mean": format_vector(g.inv_mean), "sd": _sd(g.inv_cov),
+                                   "step": str(i), "timeout": f"{timeout:g}"})
+            pending[arm] = f'<Grasp name={quoteattr(f"Grasp {obj} with {arm} arm")} {attrs}/>'
+            for o in step.objects:
+                held[o] = (arm, obj, i)
+            continue
+        carried = [held[o] for o in step.objects if o in held]
+        if not carried:
+            continue                                   # a release without a grasp of ours: nothing to do
+        arm, obj, gi = carried[0]
+        goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
+        if not goals:
+            raise CompileError(f"step {i}: no goal of {obj} relative to a world object")
+        g = min(goals, key=lambda g: g.entropy)
+        attrs = _attrs(Place, {"object": obj, "arm": arm, "mean": format_vector(g.mean), "sd": _sd(g.cov),
+                               "step": str(i), "timeout": f"{timeout:g}", "reference": g.reference})
+        hold = _attrs(Hold, {"object": obj, "arm": arm})
+        blocks.append([
+            f'<Retry name={quoteattr(f"Steps {gi}-{i}: {obj}")} num_failures="{retries + 1}">',
+            f'  <Sequence name={quoteattr(f"Move {obj} (steps {gi}-{i})")} memory="true">',
+            f"    {pending.pop(arm)}",
+            f'    <Hold name={quoteattr(f"Hold {obj} in {arm} arm")} {hold}>',
+            f'      <Place name={quoteattr(f"Place {obj} with {arm} arm")} {attrs}/>',
+            "    </Hold>",
+            "  </Sequence>",
+            "</Retry>",
+        ])
+        for o in step.objects:
+            held.pop(o, None)
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<root BTCPP_format="4" main_tree_to_execute={quoteattr(name)}>',
+             f"  <BehaviorTree ID={quoteattr(name)}>",
+             f'    <Sequence name={quoteattr(name)} memory="true">']
+    for b in blocks:
+        lines += ["      " + line for line in b]
+    lines += ["    </Sequence>", "  </BehaviorTree>"] + _model() + ["</root>", ""]
+    return "\n".join(lines)

@@ -1,0 +1,367 @@
+"""Behaviour-tree nodes: Grasp, Place, Hold, and the conditions IsHolding and AtGoal.
+
+Nodes are py_trees behaviours with typed ports (``py_trees.ports.BehaviourWithPorts``), so
+that py_trees' own BehaviorTree.CPP XML parser builds them from a file. Each ``update()``
+does one control tick: it reads the robot state and object poses from the
+:class:`~sparta_bt.backend.Backend`, solves the likelihood QP for the current phase and
+commands the arm's joints. A phase ends when its likelihood anneals; a node returns
+SUCCESS when its post-condition holds and FAILURE, with the reason in ``feedback_message``,
+on a timeout (simulated seconds), an unsolvable QP or a dropped object. Nodes know nothing
+of PyBullet.
+
+Goals are ports: ``mean`` (x y z rx ry rz) and ``sd`` (six standard deviations) of
+``reference_T_object`` for Place, of ``object_T_hand`` for Grasp (the demonstrated hand
+frame relative to the object), so that editing the XML changes what the robot does.
+The shared :class:`Context` reaches every node through ``tree.setup(context=...)``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import py_trees
+from py_trees.common import Status
+from py_trees.ports import BehaviourWithPorts, PortInformation
+
+from .. import geometry
+from ..control.likelihood import AttachedObject, Goal, Term
+from ..control.qp import ControllerConfig, LikelihoodQP, goal_errors
+from ..control.skills import VIA_COV, world_goal
+
+ARMS = ("right", "left")
+PLAUSIBLE = 22.46   # chi-square(6) at 0.999: a pose this close to the mean is one the goal admits
+
+
+def parse_vector(text: str, n: int, what: str) -> np.ndarray:
+    try:
+        v = np.array([float(x) for x in str(text).replace(",", " ").split()])
+    except ValueError:
+        raise ValueError(f"{what}: expected {n} numbers, got {text!r}") from None
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"{what}: expected {n} finite numbers, got {text!r}")
+    return v
+
+
+def format_vector(v) -> str:
+    return " ".join(f"{float(x):.6g}" for x in v)
+
+
+@dataclass
+class Context:
+    """What every node shares: the backend, the robot, its arms' chains and controllers."""
+
+    backend: object
+    robot: object
+    objects: set
+    hand_in_tool: np.ndarray
+    config: ControllerConfig = field(default_factory=ControllerConfig)
+    heights: dict = field(default_factory=dict)       # object name -> height of its top above its origin
+    releasing: dict = field(default_factory=dict)
+    _chains: dict = field(default_factory=dict)
+    _controllers: dict = field(default_factory=dict)
+
+    def chain(self, arm: str):
+        if arm not in self._chains:
+            a = self.robot.arms[arm]
+            self._chains[arm] = self.robot.chain(["torso_lift_joint", *self.robot.groups[a.group]], a.tool_frame)
+        return self._chains[arm]
+
+    def controller(self, arm: str) -> LikelihoodQP:
+        if arm not in self._controllers:
+            self._controllers[arm] = LikelihoodQP(self.chain(arm), self.config, base=self.backend.base_pose())
+        return self._controllers[arm]
+
+    def q(self, arm: str) -> np.ndarray:
+        js = self.backend.joint_state()
+        return np.array([js[n] for n in self.chain(arm).joints])
+
+    def refs(self) -> dict:
+        return {"world": np.eye(4), **self.backend.object_poses()}
+
+    def tool_pose(self, arm: str) -> np.ndarray:
+        return self.backend.base_pose() @ self.chain(arm).fk(self.q(arm))
+
+
+@dataclass
+class Phase:
+    name: str
+    goal: object = None            # callable () -> Goal, for a motion
+    obj: object = None             # callable () -> AttachedObject
+    action: object = None          # callable () -> None (gripper), or a check () -> (done, failure reason)
+    wait: float = 0.0              # seconds to wait after the action
+    tol: tuple = (0.02, np.radians(10.0))
+    via: bool = True               # via-points end when within tolerance, not only on annealing
+    freeze: bool = False           # hold the reference poses of the phase's start (do not chase a bumped object)
+
+
+class _Skill(BehaviourWithPorts):
+    """A node that runs a list of phases, one control tick per update."""
+
+    INPUT_PORTS: dict = {}
+    OUTPUT_PORTS: dict = {}
+
+    def __init__(self, name: str, **kwargs):
+        super().__init__(name=name, **kwargs)
+        self.context: Context | None = None
+
+    def setup(self, **kwargs):
+        self.context = kwargs.get("context", self.context)
+
+    def port(self, name):
+        return self.get_input(name)
+
+    def phases(self) -> list[Phase]:
+        raise NotImplementedError
+
+    def initialise(self):
+        if self.context is None:
+            raise RuntimeError(f"{self.name}: no context; call tree.setup(context=...)")
+        self.arm = self.port("arm")
+        self.plan = self.phases()
+        self.k = 0
+        self.ticks = 0
+        self.history: list[float] = []
+        self.started = self.context.backend.time()
+        self.wait_until = None
+        self.frozen = None
+        self.feedback_message = self.plan[0].name if self.plan else ""
+
+    def fail(self, reason: str) -> Status:
+        self.feedback_message = f"{self.name}: {reason}"
+        return Status.FAILURE
+
+    def update(self) -> Status:
+        ctx = self.context
+        if ctx.backend.time() - self.started > float(self.port("timeout")):
+            return self.fail(f"timed out after {float(self.port('timeout')):.0f} s in phase '{self.plan[self.k].name}'")
+        while self.k < len(self.plan):
+            ph = self.plan[self.k]
+            self.feedback_message = ph.name
+            if ph.action is not None:
+                if self.wait_until is None:
+                    res = ph.action()
+                    if isinstance(res, str):
+                        return self.fail(res)
+                    self.wait_until = ctx.backend.time() + ph.wait
+                if ctx.backend.time() < self.wait_until:
+                    return Status.RUNNING
+                self.wait_until = None
+                self.k += 1
+                continue
+            return self._move(ph)
+        return Status.SUCCESS
+
+    def _move(self, ph: Phase) -> Status:
+        ctx = self.context
+        ctl = ctx.controller(self.arm)
+        chain = ctl.chain
+        q = ctx.q(self.arm)
+        if ph.freeze:
+            if self.frozen is None:
+                self.frozen = ctx.refs()
+            refs = {**ctx.refs(), **{k: v for k, v in self.frozen.items() if k != self.port("object")}}
+        else:
+            refs = ctx.refs()
+        goal, obj = ph.goal(), ph.obj()
+        qdot, nll, To = ctl.tick(q, goal, obj, refs)
+        if qdot is None:
+            return self.fail(f"phase '{ph.name}': the QP has no solution")
+        ctx.backend.command(chain.joints, positions=q + qdot * ctl.cfg.dt)
+        self.history.append(nll)
+        self.ticks += 1
+        pe, re = goal_errors(goal, To, refs)
+        w = ctl.cfg.anneal_window
+        annealed = len(self.history) > w and self.history[-w - 1] - self.history[-1] < ctl.cfg.anneal_tol
+        if (ph.via and pe <= ph.tol[0] and re <= ph.tol[1]) or annealed:
+            r = goal.residuals(To, refs)
+            plausible = float(r @ r) <= PLAUSIBLE or (pe <= 0.03 and re <= np.radians(15))
+            if not ph.via and not plausible:
+                return self.fail(f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
+                                 f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
+                                 "(out of reach or blocked?)")
+            self.k += 1
+            self.history = []
+            self.frozen = None
+        return Status.RUNNING
+
+
+_COMMON = {
+    "object": PortInformation(data_type=str, required=True, description="the object to move"),
+    "arm": PortInformation(data_type=str, required=True, description="right or left"),
+    "mean": PortInformation(data_type=str, required=True, description="goal mean: x y z rx ry rz"),
+    "sd": PortInformation(data_type=str, required=True, description="goal standard deviations (6)"),
+    "step": PortInformation(data_type=str, required=False, default_value="-", description="skeleton step"),
+    "timeout": PortInformation(data_type=str, required=False, default_value="40", description="seconds"),
+}
+
+
+def _goal(reference: str, mean: str, sd: str, name: str) -> Goal:
+    m = parse_vector(mean, 6, f"{name}: mean")
+    s = parse_vector(sd, 6, f"{name}: sd")
+    if np.any(s <= 0):
+        raise ValueError(f"{name}: sd must be positive, got {sd!r}")
+    return Goal([Term(reference, m, np.diag(s**2))])
+
+
+class Grasp(_Skill):
+    """Grasp ``object`` with ``arm``: pre-grasp, in along the approach axis, close the gripper."""
+
+    INPUT_PORTS = dict(_COMMON)
+    OUTPUT_PORTS: dict = {}
+
+    def phases(self):
+        ctx = self.context
+        obj_name = self.port("object")
+        goal = _goal(obj_name, self.port("mean"), self.port("sd"), self.name)
+        chain = ctx.chain(self.arm)
+        hand = AttachedObject(chain, ctx.backend.base_pose(), ctx.hand_in_tool)
+        tool = AttachedObject(chain, ctx.backend.base_pose())
+
+        def pregrasp():
+            T = ctx.refs()[obj_name] @ goal.terms[0].M @ geometry.inverse(ctx.hand_in_tool)   # the tool at the grasp
+            T[:3, 3] -= 0.10 * T[:3, 0]
+            return world_goal(T, VIA_COV)
+
+        def open_():
+            ctx.backend.gripper(self.arm, "open")
+
+        def close():
+            ctx.backend.gripper(self.arm, "close")
+
+        def check():
+            held = ctx.backend.holding(self.arm)
+            if held != obj_name:
+                return f"nothing between the fingers after closing ({obj_name} not grasped)"
+
+        return [Phase("open the gripper", action=open_, wait=0.3),
+                Phase("pre-grasp", goal=pregrasp, obj=lambda: tool),
+                Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False),
+                Phase("close the gripper", action=close, wait=0.6),
+                Phase("check the grasp", action=check)]
+
+
+class Place(_Skill):
+    """Place the held ``object`` relative to ``reference``: lift, carry, lower, release, retreat."""
+
+    INPUT_PORTS = {**_COMMON, "reference": PortInformation(data_type=str, required=True,
+                                                            description="the object the goal is relative to")}
+    OUTPUT_PORTS: dict = {}
+
+    def phases(self):
+        ctx = self.context
+        obj_name, ref = self.port("object"), self.port("reference")
+        goal = _goal(ref, self.port("mean"), self.port("sd"), self.name)
+        chain = ctx.chain(self.arm)
+        base = ctx.backend.base_pose()
+        tool = AttachedObject(chain, base)
+        T_tool = ctx.tool_pose(self.arm)
+        held = AttachedObject(chain, base, geometry.relative(T_tool, ctx.refs()[obj_name]))
+        start = held.pose(ctx.q(self.arm))
+
+        def above_pose():
+            """10 cm above the placement, and at least 4 cm above the reference's top."""
+            refs = ctx.refs()
+            T = refs[ref] @ goal.terms[0].M
+            top = refs[ref][2, 3] + ctx.heights.get(ref, 0.0) if ref in refs else T[2, 3]
+            T[2, 3] += max(0.10, top + 0.04 - T[2, 3])
+            return T
+
+        clearance = above_pose()[2, 3]
+
+        def lifted():
+            T = start.copy()
+            T[2, 3] = max(T[2, 3] + 0.10, clearance)
+            return world_goal(T, VIA_COV)
+
+        def above():
+            return world_goal(above_pose(), VIA_COV)
+
+        def release():
+            ctx.releasing[self.arm] = True
+            ctx.backend.gripper(self.arm, "open")
+
+        def retreat():
+            T = ctx.tool_pose(self.arm)
+            T[:3, 3] -= 0.08 * T[:3, 0]
+            return world_goal(T, VIA_COV)
+
+        retreat_goal = {}
+
+        def retreat_once():
+            if "g" not in retreat_goal:
+                retreat_goal["g"] = retreat()
+            return retreat_goal["g"]
+
+        return [Phase("lift", goal=lifted, obj=lambda: held),
+                Phase("carry", goal=above, obj=lambda: held, tol=(0.004, np.radians(4.0))),
+                Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True),
+                Phase("release", action=release, wait=0.4),
+                Phase("retreat", goal=retreat_once, obj=lambda: tool)]
+
+    def terminate(self, new_status):
+        if self.context is not None and getattr(self, "arm", None):
+            self.context.releasing.pop(self.arm, None)
+
+
+class Hold(py_trees.ports.PortsMixin, py_trees.decorators.Decorator):
+    """Keep ``object`` in ``arm``'s hand while the child runs: FAILURE if it drops (before the child releases it)."""
+
+    INPUT_PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
+    OUTPUT_PORTS: dict = {}
+
+    def __init__(self, name: str, child, **kwargs):
+        super().__init__(name=name, child=child, **kwargs)
+        self.context = None
+
+    def setup(self, **kwargs):
+        self.context = kwargs.get("context", self.context)
+
+    def update(self):
+        ctx = self.context
+        arm, obj = self.get_input("arm"), self.get_input("object")
+        if self.decorated.status != Status.RUNNING:      # the child finished (and may have let go on purpose)
+            self.feedback_message = self.decorated.feedback_message
+            return self.decorated.status
+        if ctx.backend.holding(arm) != obj and not ctx.releasing.get(arm):
+            self.feedback_message = f"{self.name}: {obj} dropped"
+            return Status.FAILURE
+        self.feedback_message = self.decorated.feedback_message
+        return self.decorated.status
+
+
+class IsHolding(BehaviourWithPorts):
+    """SUCCESS while ``arm`` holds ``object``."""
+
+    INPUT_PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
+    OUTPUT_PORTS: dict = {}
+
+    def setup(self, **kwargs):
+        self.context = kwargs.get("context")
+
+    def update(self):
+        held = self.context.backend.holding(self.get_input("arm"))
+        return Status.SUCCESS if held == self.get_input("object") else Status.FAILURE
+
+
+class AtGoal(BehaviourWithPorts):
+    """SUCCESS when ``object`` is within ``tolerance`` (m) of the goal mean relative to ``reference``."""
+
+    INPUT_PORTS = {"object": _COMMON["object"], "reference": Place.INPUT_PORTS["reference"],
+                   "mean": _COMMON["mean"],
+                   "tolerance": PortInformation(data_type=str, required=False, default_value="0.02",
+                                                description="metres")}
+    OUTPUT_PORTS: dict = {}
+
+    def setup(self, **kwargs):
+        self.context = kwargs.get("context")
+
+    def update(self):
+        refs = self.context.refs()
+        obj, ref = self.get_input("object"), self.get_input("reference")
+        M = geometry.from_6d(parse_vector(self.get_input("mean"), 6, f"{self.name}: mean"))
+        X = geometry.relative(refs[ref], refs[obj])
+        ok = np.linalg.norm(X[:3, 3] - M[:3, 3]) <= float(self.get_input("tolerance"))
+        return Status.SUCCESS if ok else Status.FAILURE
+
+
+NODE_TYPES = {"Grasp": Grasp, "Place": Place, "Hold": Hold, "IsHolding": IsHolding, "AtGoal": AtGoal}

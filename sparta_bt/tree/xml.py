@@ -1,0 +1,217 @@
+"""Trees on disk: BehaviorTree.CPP v4 XML, written here and read with py_trees' own parser.
+
+:func:`to_xml` writes a py_trees tree of sparta-bt nodes (and py_trees' Sequence, Selector
+and Retry) as ``<root BTCPP_format="4">`` with one ``<BehaviorTree>`` and a
+``<TreeNodesModel>`` that declares every custom node and its ports, so that Groot2 opens
+it. :func:`load` validates a (possibly edited) file first, so that a mistake comes back as
+one :class:`TreeFileError` with its line number (malformed XML, an unknown node type, a
+missing or mistyped port, an unknown object), and then builds the tree with
+``py_trees.parsers.behaviour_tree_xml``. Writing what was read gives the same text.
+"""
+from __future__ import annotations
+
+import xml.parsers.expat
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+import py_trees
+
+from .nodes import NODE_TYPES, Hold, parse_vector
+
+BUILTIN = {"Sequence": {"memory"}, "Selector": {"memory"}, "Fallback": {"memory"}, "Retry": {"num_failures"}}
+MODEL_KIND = {"Grasp": "Action", "Place": "Action", "Hold": "Decorator", "IsHolding": "Condition", "AtGoal": "Condition"}
+
+
+class TreeFileError(ValueError):
+    def __init__(self, path, line: int | None, reason: str):
+        self.path, self.line, self.reason = str(path), line, reason
+        super().__init__(f"{path}:{line}: {reason}" if line else f"{path}: {reason}")
+
+
+@dataclass
+class _El:
+    tag: str
+    attrs: dict
+    line: int
+    children: list = field(default_factory=list)
+
+
+def _parse(text: str, path) -> _El:
+    root: list[_El] = []
+    stack: list[_El] = []
+    p = xml.parsers.expat.ParserCreate()
+
+    def start(tag, attrs):
+        el = _El(tag, dict(attrs), p.CurrentLineNumber)
+        (stack[-1].children if stack else root).append(el)
+        stack.append(el)
+
+    p.StartElementHandler = start
+    p.EndElementHandler = lambda tag: stack.pop()
+    try:
+        p.Parse(text, True)
+    except xml.parsers.expat.ExpatError as exc:
+        raise TreeFileError(path, exc.lineno, f"malformed XML: {xml.parsers.expat.ErrorString(exc.code)}") from None
+    if not root:
+        raise TreeFileError(path, 1, "empty file: expected <root BTCPP_format=\"4\">")
+    return root[0]
+
+
+def _check_node(el: _El, path, objects: set | None):
+    if el.tag in BUILTIN:
+        unknown = set(el.attrs) - BUILTIN[el.tag] - {"name"}
+        if unknown:
+            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown attribute {sorted(unknown)[0]!r}")
+        if el.tag == "Retry":
+            if len(el.children) != 1:
+                raise TreeFileError(path, el.line, "<Retry> must have exactly one child")
+            if not el.attrs.get("num_failures", "").isdigit():
+                raise TreeFileError(path, el.line, "<Retry>: num_failures must be a whole number")
+        for c in el.children:
+            _check_node(c, path, objects)
+        return
+    cls = NODE_TYPES.get(el.tag)
+    if cls is None:
+        known = ", ".join(sorted(NODE_TYPES) + sorted(BUILTIN))
+        raise TreeFileError(path, el.line, f"unknown node type <{el.tag}>; known: {known}")
+    ports = cls.INPUT_PORTS
+    for k in el.attrs:
+        if k != "name" and k not in ports:
+            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown port {k!r} (ports: {', '.join(ports)})")
+    for k, info in ports.items():
+        if info.required and k not in el.attrs:
+            raise TreeFileError(path, el.line, f"<{el.tag}>: missing port {k!r}")
+    a = el.attrs
+    try:
+        if "mean" in a:
+            parse_vector(a["mean"], 6, "port 'mean'")
+        if "sd" in a:
+            sd = parse_vector(a["sd"], 6, "port 'sd'")
+            if np.any(sd <= 0):
+                raise ValueError("port 'sd': standard deviations must be positive")
+        for k in ("timeout", "tolerance"):
+            if k in a:
+                float(a[k])
+    except ValueError as exc:
+        raise TreeFileError(path, el.line, f"<{el.tag}>: {exc}") from None
+    if "arm" in a and a["arm"] not in ("right", "left"):
+        raise TreeFileError(path, el.line, f"<{el.tag}>: port 'arm': expected right or left, got {a['arm']!r}")
+    if objects is not None:
+        for k in ("object", "reference"):
+            if k in a and a[k] not in objects and a[k] != "world":
+                raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {a[k]!r}")
+    if cls is Hold and len(el.children) != 1:
+        raise TreeFileError(path, el.line, "<Hold> must have exactly one child")
+    if cls is not Hold and el.children:
+        raise TreeFileError(path, el.line, f"<{el.tag}> takes no children")
+    for c in el.children:
+        _check_node(c, path, objects)
+
+
+def validate(text: str, path="<tree>", objects: set | None = None) -> str:
+    """Check a tree file; returns the main tree's ID or raises :class:`TreeFileError`."""
+    root = _parse(text, path)
+    if root.tag != "root" or root.attrs.get("BTCPP_format") != "4":
+        raise TreeFileError(path, root.line, 'expected <root BTCPP_format="4">')
+    trees = [c for c in root.children if c.tag == "BehaviorTree"]
+    if not trees:
+        raise TreeFileError(path, root.line, "no <BehaviorTree> in the file")
+    main = root.attrs.get("main_tree_to_execute", trees[0].attrs.get("ID"))
+    tree = next((t for t in trees if t.attrs.get("ID") == main), None)
+    if tree is None:
+        raise TreeFileError(path, root.line, f"main_tree_to_execute names no <BehaviorTree ID={main!r}>")
+    if len(tree.children) != 1:
+        raise TreeFileError(path, tree.line, "a <BehaviorTree> holds exactly one root node")
+    _check_node(tree.children[0], path, objects)
+    return main
+
+
+def load(path, objects: set | None = None) -> py_trees.behaviour.Behaviour:
+    """Validate and build the tree of a BT.CPP v4 file (with py_trees' XML parser)."""
+    from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
+
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise TreeFileError(path, None, "no such tree file") from None
+    main = validate(text, path, objects)
+    registry = {**py_trees.ports.get_ports_registry(), **NODE_TYPES}
+    try:
+        return parse_behaviour_tree_xml(str(path), main_tree_id=main, node_registry=registry)
+    except Exception as exc:  # the parser's own errors, located as well as it can
+        raise TreeFileError(path, None, f"py_trees could not build the tree: {exc}") from None
+
+
+# ---- writing ------------------------------------------------------------------------------
+
+def _short(name: str) -> str:
+    return name.rsplit(".", 1)[-1]
+
+
+def _port_values(node) -> dict:
+    out = {}
+    for k, info in type(node).INPUT_PORTS.items():
+        try:
+            out[k] = str(node.get_input(k))
+        except Exception:
+            if info.required:
+                raise
+    return out
+
+
+def _node_xml(node, depth: int) -> list[str]:
+    pad = "  " * depth
+    name = _short(node.name)
+    kind = type(node).__name__
+    if isinstance(node, (py_trees.composites.Sequence, py_trees.composites.Selector)):
+        tag = "Sequence" if isinstance(node, py_trees.composites.Sequence) else "Selector"
+        head = f"{pad}<{tag} name={quoteattr(name)} memory={quoteattr(str(node.memory).lower())}>"
+        return [head] + [line for c in node.children for line in _node_xml(c, depth + 1)] + [f"{pad}</{tag}>"]
+    if isinstance(node, py_trees.decorators.Retry):
+        head = f"{pad}<Retry name={quoteattr(name)} num_failures=\"{node.num_failures}\">"
+        return [head] + _node_xml(node.decorated, depth + 1) + [f"{pad}</Retry>"]
+    if kind not in NODE_TYPES:
+        raise ValueError(f"cannot write node {node.name!r} of type {kind} as BT.CPP XML")
+    attrs = " ".join(f"{k}={quoteattr(v)}" for k, v in _port_values(node).items())
+    if isinstance(node, Hold):
+        return [f"{pad}<Hold name={quoteattr(name)} {attrs}>"] + _node_xml(node.decorated, depth + 1) + [f"{pad}</Hold>"]
+    return [f"{pad}<{kind} name={quoteattr(name)} {attrs}/>"]
+
+
+def _model() -> list[str]:
+    lines = ["  <TreeNodesModel>"]
+    for name, cls in NODE_TYPES.items():
+        lines.append(f"    <{MODEL_KIND[name]} ID=\"{name}\">")
+        for port, info in cls.INPUT_PORTS.items():
+            default = f" default={quoteattr(str(info.default_value))}" if info.has_default else ""
+            lines.append(f"      <input_port name=\"{port}\" type=\"std::string\"{default}>"
+                         f"{info.description}</input_port>")
+        lines.append(f"    </{MODEL_KIND[name]}>")
+    lines.append("  </TreeNodesModel>")
+    return lines
+
+
+def to_xml(root, tree_id: str) -> str:
+    """BehaviorTree.CPP v4 XML of a tree (with a TreeNodesModel)."""
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<root BTCPP_format="4" main_tree_to_execute={quoteattr(tree_id)}>',
+             f"  <BehaviorTree ID={quoteattr(tree_id)}>"]
+    lines += _node_xml(root, 2)
+    lines += ["  </BehaviorTree>"] + _model() + ["</root>", ""]
+    return "\n".join(lines)
+
+
+def save(text: str, path) -> Path:
+    import os
+    import tempfile
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+    return path
