@@ -15,9 +15,11 @@ from .registry import PluginError
 from .robot.model import RobotConfigError
 from .skeleton import SkeletonFormatError
 from .task import TaskError
+from .tree.compile import CompileError
+from .tree.xml import TreeFileError
 
 USER_ERRORS: tuple[type[Exception], ...] = (DemoFormatError, PluginError, SkeletonFormatError, TaskError,
-                                            RobotConfigError, FileNotFoundError)
+                                            RobotConfigError, TreeFileError, CompileError, FileNotFoundError)
 
 
 def _progress():
@@ -273,9 +275,120 @@ def cmd_eval(args) -> int:
 # ---- run ---------------------------------------------------------------------------------
 
 def cmd_run(args) -> int:
-    print("sparta-bt run is not available yet: the behaviour-tree executive and the PR2 "
-          "simulation are not implemented in this version. Nothing was run.", file=sys.stderr)
-    return 3
+    from .executive import run_task
+    from .skeleton import TaskSkeleton
+    from .task import load_task
+
+    if not args.sim:
+        print("error: only --sim is available: the hardware bridge is not built yet", file=sys.stderr)
+        return 2
+    task = load_task(args.task)
+    skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
+    out = Path(args.output) if args.output else Path("runs") / task.name
+    con = _console()
+    state = {"last": -1.0}
+
+    def show(t, tip):
+        if t - state["last"] >= 1.0:
+            state["last"] = t
+            node = tip.name.rsplit(".", 1)[-1] if tip is not None else "-"
+            msg = tip.feedback_message if tip is not None and tip.feedback_message else ""
+            con.print(f"[dim]t={t:6.1f} s[/dim]  {node}  [dim]{msg.rsplit(': ', 1)[-1][:60]}[/dim]")
+
+    if skeleton is None and args.tree is None:
+        con.print(f"learning {task.name} from {task.demo_dir} ...")
+    report = run_task(task, seed=args.seed, skeleton=skeleton, tree_file=args.tree, out_dir=out, gui=args.gui,
+                      record_dir=args.record, on_tick=show)
+    for pred, ok in report["predicates"].items():
+        con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
+    for st in report["steps"]:
+        con.print(f"  {st['name']}: {st['status']} in {st['duration_s']:.1f} s {st['reason']}")
+    verdict = "[green]task achieved[/green]" if report["success"] else f"[red]task not achieved[/red] {report['reason']}"
+    con.print(f"{verdict}  (sim {report['sim_time_s']:.1f} s, wall {report['wall_time_s']:.1f} s); wrote {out}/")
+    return 0 if report["success"] else 1
+
+
+def cmd_eval_run(args) -> int:
+    import json
+
+    from .executive import learn, run_task
+    from .task import load_task
+
+    task = load_task(args.task)
+    skeleton = learn(task)
+    seeds = [args.first_seed + k for k in range(args.episodes)]
+    results = []
+    with _progress() as bar:
+        job = bar.add_task(f"{task.name}: episodes", total=len(seeds))
+        for s in seeds:
+            r = run_task(task, seed=s, skeleton=skeleton, out_dir=Path(args.runs) / f"{task.name}_{s}")
+            results.append(r)
+            bar.advance(job, 1)
+    rate = sum(r["success"] for r in results) / len(results)
+    print(f"{task.name}: {sum(r['success'] for r in results)}/{len(results)} episodes achieved ({rate:.0%}); "
+          f"seeds {seeds[0]}..{seeds[-1]}")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"task": task.name, "success_rate": rate, "episodes": results}, indent=2))
+        print(f"wrote {args.json}")
+    return 0
+
+
+def cmd_tree_show(args) -> int:
+    import py_trees
+
+    from .tree import xml as tree_xml
+
+    root = tree_xml.load(args.file)
+    print(py_trees.display.unicode_tree(root))
+    return 0
+
+
+def cmd_tree_render(args) -> int:
+    import shutil
+
+    import py_trees
+
+    from .tree import xml as tree_xml
+
+    root = tree_xml.load(args.file)
+    dot = py_trees.display.dot_tree(root)
+    out = Path(args.output)
+    dot_path = out.with_suffix(".dot")
+    dot_path.write_text(dot.to_string())
+    if shutil.which("dot") is None:
+        print(f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
+              f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})")
+        return 0
+    fmt = out.suffix[1:] or "svg"
+    out.write_bytes(dot.create(format=fmt))
+    print(f"wrote {out} and {dot_path}")
+    return 0
+
+
+def cmd_trace_show(args) -> int:
+    import json
+
+    from rich.table import Table
+
+    table = Table(title=str(args.file))
+    for col in ("t [s]", "node", "status", "message"):
+        table.add_column(col)
+    colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
+    path = Path(args.file)
+    for k, line in enumerate(path.read_text().splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            r = json.loads(line)
+            t, node, status = r["t"], r["node"], r["status"]
+        except (json.JSONDecodeError, KeyError, TypeError):
+            raise DemoFormatError(path, k, None, "expected a JSON object with t, node, status") from None
+        if status == "INVALID" and not args.all:
+            continue
+        msg = (r.get("message") or "").rsplit(": ", 1)[-1]
+        table.add_row(f"{t:.2f}", node, f"[{colours.get(status, '')}]{status}[/]", msg[:70])
+    _console().print(table)
+    return 0
 
 
 # ---- bench -------------------------------------------------------------------------------
@@ -364,10 +477,43 @@ def build_parser() -> argparse.ArgumentParser:
     sshow.add_argument("--height", type=int, default=600)
     sshow.set_defaults(func=cmd_sim_show)
 
-    run = sub.add_parser("run", help="learn a task and execute it on the PR2 (not available yet)")
+    run = sub.add_parser("run", help="learn a task, compile its tree and execute it on the PR2")
     run.add_argument("task", metavar="TASK.yaml")
     run.add_argument("--sim", action="store_true", help="run in the PyBullet simulation")
+    run.add_argument("--gui", action="store_true", help="show the PyBullet window")
+    run.add_argument("--seed", type=int, default=0, help="randomises the initial scene (default 0)")
+    run.add_argument("--tree", metavar="FILE", help="run this (edited) tree instead of compiling one")
+    run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
+    run.add_argument("--record", metavar="DIR", help="save 10 frames per simulated second here")
+    run.add_argument("-o", "--output", metavar="DIR", help="default: runs/TASK")
     run.set_defaults(func=cmd_run)
+
+    er = sub.add_parser("eval-run", help="run a task on randomised scenes and report the success rate")
+    er.add_argument("task", metavar="TASK.yaml")
+    er.add_argument("--episodes", type=int, default=20)
+    er.add_argument("--first-seed", type=int, default=100, help="seeds other than the demonstrations' (default 100..)")
+    er.add_argument("--runs", default="runs", help="where each episode's run folder goes")
+    er.add_argument("--json", metavar="FILE")
+    er.set_defaults(func=cmd_eval_run)
+
+    tree = sub.add_parser("tree", help="inspect behaviour-tree files")
+    tsub = tree.add_subparsers(dest="tree_command", metavar="SUBCOMMAND")
+    tsub.required = True
+    tshow = tsub.add_parser("show", help="the tree as unicode")
+    tshow.add_argument("file", metavar="tree.xml")
+    tshow.set_defaults(func=cmd_tree_show)
+    trender = tsub.add_parser("render", help="draw the tree (Graphviz if installed, else the .dot file)")
+    trender.add_argument("file", metavar="tree.xml")
+    trender.add_argument("-o", "--output", required=True, metavar="tree.svg")
+    trender.set_defaults(func=cmd_tree_render)
+
+    trace = sub.add_parser("trace", help="inspect run traces")
+    trsub = trace.add_subparsers(dest="trace_command", metavar="SUBCOMMAND")
+    trsub.required = True
+    trshow = trsub.add_parser("show", help="a timeline of node statuses")
+    trshow.add_argument("file", metavar="trace.jsonl")
+    trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
+    trshow.set_defaults(func=cmd_trace_show)
 
     bench = sub.add_parser("bench", help="benchmarks that print their figures")
     bench.add_argument("name", choices=["demo-io", "learn", "robot", "control"], help="what to measure")

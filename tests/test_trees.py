@@ -1,0 +1,139 @@
+"""Behaviour trees: compilation, BT.CPP v4 XML round trips, located errors, edits that change a run."""
+import json
+import re
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from conftest import ROOT
+from sparta_bt import learners
+from sparta_bt.executive import run_task
+from sparta_bt.robot import load_robot
+from sparta_bt.task import load_task
+from sparta_bt.tree import xml as tx
+from sparta_bt.tree.compile import compile_skeleton
+from sparta_bt.tree.nodes import NODE_TYPES
+
+TASK = load_task(ROOT / "tasks" / "stack.yaml")
+ROBOT = load_robot(TASK.path.parent / TASK.robot["config"])
+OBJECTS = {o.name for o in TASK.objects}
+
+
+@pytest.fixture(scope="module")
+def skeleton():
+    return learners.create("sparta").fit(TASK.load_demos())
+
+
+@pytest.fixture(scope="module")
+def tree_text(skeleton):
+    return compile_skeleton(skeleton, ROBOT, TASK.name)
+
+
+def test_btcpp_v4_structure(tree_text):
+    root = ET.fromstring(tree_text)
+    assert root.tag == "root" and root.get("BTCPP_format") == "4" and root.get("main_tree_to_execute") == "stack"
+    (bt,) = root.findall("BehaviorTree")
+    assert bt.get("ID") == "stack"
+    model = root.find("TreeNodesModel")
+    declared = {el.get("ID"): {p.get("name") for p in el} for el in model}
+    used = {el.tag for el in bt.iter()} - {"BehaviorTree", "Sequence", "Retry"}
+    assert used <= set(declared) and set(declared) == set(NODE_TYPES)
+    for name, cls in NODE_TYPES.items():
+        assert declared[name] == set(cls.INPUT_PORTS)
+    assert [el.get("name") for el in bt.iter("Grasp")] == ["Grasp green_block with right arm", "Grasp blue_block with right arm"]
+
+
+def test_round_trip_through_py_trees_is_exact(tmp_path, tree_text):
+    p = tx.save(tree_text, tmp_path / "tree.xml")
+    root = tx.load(p, OBJECTS)
+    assert tx.to_xml(root, "stack") == tree_text
+
+
+def edit(text, old, new, count=1):
+    assert old in text, old
+    return text.replace(old, new, count)
+
+
+@pytest.mark.parametrize("change,message", [
+    (lambda t: edit(t, "<Grasp ", "<Grab "), "unknown node type <Grab>"),
+    (lambda t: re.sub(r' arm="right"', "", t, count=1), "missing port 'arm'"),
+    (lambda t: re.sub(r'mean="[^"]*"', 'mean="0 0 0.1"', t, count=1), "port 'mean': expected 6 finite numbers"),
+    (lambda t: re.sub(r'sd="[^"]*"', 'sd="0.01 0.01 0.01 0.1 0.1 -0.1"', t, count=1), "must be positive"),
+    (lambda t: edit(t, 'arm="right"', 'arm="middle"'), "expected right or left"),
+    (lambda t: edit(t, 'reference="red_block"', 'reference="purple_block"'), "unknown object 'purple_block'"),
+    (lambda t: edit(t, 'object="blue_block"', 'object="bleu_block"'), "unknown object 'bleu_block'"),
+    (lambda t: edit(t, 'timeout="40"', 'colour="40"'), "unknown port 'colour'"),
+    (lambda t: edit(t, "</Hold>", "</Hld>"), "malformed XML"),
+])
+def test_a_broken_edit_is_located(tmp_path, tree_text, change, message):
+    broken = change(tree_text)
+    # the line the error must name: the first line where the files differ
+    line = next(k for k, (a, b) in enumerate(zip(tree_text.splitlines(), broken.splitlines()), 1) if a != b)
+    p = tmp_path / "tree.xml"
+    p.write_text(broken)
+    with pytest.raises(tx.TreeFileError) as err:
+        tx.load(p, OBJECTS)
+    assert message in str(err.value)
+    assert err.value.line in (line, line + 1), (err.value, line)   # expat reports a bad end tag where it ends
+    assert str(err.value).startswith(f"{p}:")
+
+
+def run(tmp_path, name, text, skeleton, seed=3):
+    p = tx.save(text, tmp_path / f"{name}.xml")
+    report = run_task(TASK, seed=seed, skeleton=skeleton, tree_file=p, out_dir=tmp_path / name)
+    trace = [json.loads(x) for x in (tmp_path / name / "trace.jsonl").read_text().splitlines() if x]
+    return report, trace
+
+
+def grasp_order(trace):
+    return [r["node"] for r in trace if r["type"] == "Grasp" and r["status"] == "RUNNING"]
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory, tree_text, skeleton):
+    d = tmp_path_factory.mktemp("runs")
+    return d, run(d, "as_compiled", tree_text, skeleton)
+
+
+def test_the_compiled_tree_stacks_the_blocks(baseline):
+    _, (report, trace) = baseline
+    assert report["success"], report
+    assert all(report["predicates"].values())
+    assert grasp_order(trace) == ["Grasp green_block with right arm", "Grasp blue_block with right arm"]
+    assert [s["status"] for s in report["steps"]] == ["success", "success"]
+    assert set(report) >= {"task", "seed", "success", "predicates", "steps", "sim_time_s", "wall_time_s"}
+
+
+def _blocks(text):
+    start = text.index("      <Retry")
+    end = text.index("    </Sequence>\n  </BehaviorTree>")
+    body = text[start:end]
+    parts = body.split("      <Retry")[1:]
+    return text[:start], ["      <Retry" + p for p in parts], text[end:]
+
+
+def test_swapping_two_steps_swaps_what_the_robot_does(baseline, tree_text, skeleton):
+    d, _ = baseline
+    head, (a, b), tail = _blocks(tree_text)
+    report, trace = run(d, "swapped", head + b + a + tail, skeleton)
+    assert grasp_order(trace)[0] == "Grasp blue_block with right arm"
+
+
+def test_changing_a_goal_mean_moves_the_placement(baseline, tree_text, skeleton):
+    d, (base_report, _) = baseline
+    m = re.search(r'(<Place name="Place green_block[^>]*mean=")([^"]*)"', tree_text)
+    mean = [float(v) for v in m.group(2).split()]
+    mean[1] += 0.15                                  # 15 cm to the side of the red block
+    edited = tree_text.replace(m.group(0), m.group(1) + " ".join(f"{v:.6g}" for v in mean) + '"')
+    report, _ = run(d, "moved", edited, skeleton)
+    assert base_report["predicates"]["on(green_block, red_block)"]
+    assert not report["predicates"]["on(green_block, red_block)"]
+
+
+def test_deleting_a_node_removes_its_step(baseline, tree_text, skeleton):
+    d, _ = baseline
+    head, (a, b), tail = _blocks(tree_text)
+    report, trace = run(d, "deleted", head + a + tail, skeleton)
+    assert grasp_order(trace) == ["Grasp green_block with right arm"]
+    assert not report["predicates"]["on(blue_block, green_block)"]
+    assert len(report["steps"]) == 1
