@@ -1,7 +1,8 @@
 """Success predicates on the final scene: on(a, b), inside(a, b), near(a, b, d), upright(a).
 
-- ``on(a, b)``: a's bottom within 3 cm above b's top, and a's centre over b (within b's
-  footprint radius in the horizontal plane).
+- ``on(a, b)``: a's centre over b (within b's footprint radius in the horizontal plane) and
+  a's bottom above b's base and at most 3 cm above b's top (so a cup standing inside a tray's
+  rim is on the tray).
 - ``inside(a, b)``: a's centre within b's footprint and a's bottom below b's top.
 - ``near(a, b, d)``: the horizontal distance of their origins is at most d.
 - ``upright(a)``: a's z axis within 15 degrees of vertical.
@@ -30,8 +31,8 @@ def holds(pred, task, poses: dict) -> bool:
     if pred.name == "near":
         return horiz <= float(pred.args[2])
     top_b = Tb[2, 3] + objs[b].height
-    if pred.name == "on":
-        return bool(horiz <= _footprint(objs[b]) and -0.01 <= Ta[2, 3] - top_b <= 0.03)
+    if pred.name == "on":   # resting on b: over it, bottom between b's base (a tray's floor) and 3 cm above its top
+        return bool(horiz <= _footprint(objs[b]) and Tb[2, 3] + 0.002 <= Ta[2, 3] <= top_b + 0.03)
     if pred.name == "inside":
         return bool(horiz <= _footprint(objs[b]) and Ta[2, 3] < top_b)
     raise ValueError(f"unknown predicate {pred.name!r}")

@@ -24,7 +24,7 @@ objects:
       - {shape: box, size: [0.03, 0.06, 0.10], offset: [0.085, 0, 0.11]}
     mass: 2.0
     colour: [0.75, 0.1, 0.1]
-    pose: {xyz: [0.8, -0.2, table]}
+    pose: {xyz: [0.82, -0.24, table]}
     random: {x: 0.02, y: 0.02}
   - name: plate
     class: plate
@@ -32,7 +32,7 @@ objects:
     size: [0.09, 0.015]
     mass: 0.3
     colour: [0.95, 0.95, 0.95]
-    pose: {xyz: [0.6, -0.02, table]}
+    pose: {xyz: [0.66, -0.02, table]}
     random: {x: 0.02, y: 0.02}
     grasp: {offset: [-0.085, 0.0, 0.008]}     # by the rim nearest the robot
   - name: tray
@@ -46,7 +46,7 @@ objects:
       - {shape: box, size: [0.01, 0.24, 0.03], offset: [-0.155, 0, 0.015]}
     mass: 0.6
     colour: [0.35, 0.25, 0.15]
-    pose: {xyz: [0.86, 0.17, table]}
+    pose: {xyz: [0.88, 0.2, table]}
     random: {x: 0.015, y: 0.015}
   - name: cup
     class: coffee cup
@@ -54,7 +54,7 @@ objects:
     size: [0.04, 0.09]
     mass: 0.2
     colour: [0.2, 0.35, 0.8]
-    pose: {xyz: [0.93, 0.22, 0.73]}
+    pose: {xyz: [0.95, 0.25, 0.73]}
     random: {x: 0.01, y: 0.01}
 demos: {dir: toast/demos, count: 8, seed: 1000, rate: 20, noise_pos: 0.002, noise_rot_deg: 1.0}
 script:

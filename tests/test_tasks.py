@@ -35,7 +35,8 @@ def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
                 dist = np.linalg.norm(d.poses[ok, h, :3, 3] - d.poses[ok, o, :3, 3], axis=1)
                 moved = np.linalg.norm(d.poses[ok, o, :3, 3] - d.poses[ok, o, :3, 3][0], axis=1).max()
                 assert moved > 0.05, (d.source, str(ev))              # it really moved
-                assert np.ptp(dist) < 0.03, (d.source, str(ev))       # ... with the hand (noise ~2 mm)
+                # ... with the hand (noise ~2 mm); an object riding on the grasped one may slide a little
+                assert np.ptp(dist) < 0.05, (d.source, str(ev))
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -94,7 +95,7 @@ def _flat(script):
 
 @pytest.mark.parametrize("edit,line,message", [
     ("  - on(toast, plat)", None, "unknown object 'plat'"),
-    ("    size: [0.10, -0.03, 0.11]", None, "sizes must be positive"),
+    ("    size: [0.10, -0.03, 0.14]", None, "sizes must be positive"),
     ("    shape: blob", None, "unknown shape 'blob'"),
     ("  - below(toast, plate)", None, "unknown predicate 'below'"),
 ])
@@ -102,7 +103,7 @@ def test_task_errors_are_located(tmp_path, edit, line, message):
     robot_cfg = str(ROOT / "robots" / "pr2" / "pr2.yaml")
     src = (ROOT / "tasks" / "toast.yaml").read_text().replace("../robots/pr2/pr2.yaml", robot_cfg).splitlines()
     key = edit.strip().split(":")[0].split("(")[0]
-    targets = {"- on": "  - on(toast, plate)", "size": "    size: [0.10, 0.03, 0.11]", "shape": "    shape: box",
+    targets = {"- on": "  - on(toast, plate)", "size": "    size: [0.10, 0.03, 0.14]", "shape": "    shape: box",
                "- below": "  - on(toast, plate)"}
     old = targets[key]
     k = src.index(old)

@@ -241,7 +241,13 @@ class Grasp(_Skill):
 
 
 class Place(_Skill):
-    """Place the held ``object`` relative to ``reference``: lift, carry, lower, release, retreat."""
+    """Place the held ``object`` relative to ``reference``: lift, carry, lower, release, retreat.
+
+    The lift clears by 4 cm the tops of objects standing within 15 cm of the object (so a
+    toast comes out of a toaster's slot before it moves sideways) and the point above the
+    placement; the carry ends 10 cm above the placement (or 4 cm above the reference's top)
+    and the lowering holds the reference poses of its start.
+    """
 
     INPUT_PORTS = {**_COMMON, "reference": PortInformation(data_type=str, required=True,
                                                             description="the object the goal is relative to")}
@@ -267,10 +273,14 @@ class Place(_Skill):
             return T
 
         clearance = above_pose()[2, 3]
+        refs0 = ctx.refs()
+        around = [refs0[n][2, 3] + h for n, h in ctx.heights.items()   # tops of what stands around it (a toaster's slot)
+                  if n != obj_name and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15]
+        lift_z = max([start[2, 3] + 0.10, clearance] + [top + 0.04 for top in around])
 
         def lifted():
             T = start.copy()
-            T[2, 3] = max(T[2, 3] + 0.10, clearance)
+            T[2, 3] = lift_z
             return world_goal(T, VIA_COV)
 
         def above():

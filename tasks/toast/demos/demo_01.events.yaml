@@ -1,9 +1,7 @@
 events:
-  - {"type": "add", "objects": ["clutter_1"], "to": "right_hand", "t": 8.2}
-  - {"type": "add", "objects": ["clutter_1"], "to": "world", "t": 11.8}
-  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 17.85}
-  - {"type": "add", "objects": ["toast"], "to": "world", "t": 22.65}
-  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 25.75}
-  - {"type": "add", "objects": ["toast"], "to": "world", "t": 30.35}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 33.3}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 37.95}
+  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 3.65}
+  - {"type": "add", "objects": ["toast"], "to": "world", "t": 8.5}
+  - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 11.45}
+  - {"type": "add", "objects": ["toast"], "to": "world", "t": 17.4}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 20.3}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 25.1}

@@ -4,4 +4,4 @@ events:
   - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 11.45}
   - {"type": "add", "objects": ["toast"], "to": "world", "t": 16.35}
   - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 19.55}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 23.75}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 23.7}
