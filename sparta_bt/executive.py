@@ -111,11 +111,13 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
 
 
 def _failure_reason(node) -> str:
-    """The deepest failure message under ``node``."""
+    """The last failure a sparta-bt node reported under ``node`` (composites' messages say less)."""
+    from .tree.nodes import NODE_TYPES
+
     best = node.feedback_message or ""
     for n in node.iterate():
-        if n.status == Status.FAILURE and n.feedback_message and ":" in n.feedback_message:
-            best = n.feedback_message
+        if type(n).__name__ in NODE_TYPES and n.status == Status.FAILURE and n.feedback_message:
+            best = n.feedback_message.rsplit(".", 1)[-1] if "." in n.feedback_message.split(":")[0] else n.feedback_message
     return best
 
 

@@ -13,15 +13,16 @@ objects:
     colour: [0.86, 0.64, 0.36]
     pose: {xyz: [0.6, -0.36, table]}
     random: {x: 0.02, y: 0.03}
+    grasp: {offset: [0.0, 0.0, -0.008]}     # a little lower than the top: a firmer hold
   - name: toaster
     class: toaster
-    shape: compound          # a body with a slot of 0.14 x 0.06 x 0.10 m
+    shape: compound          # a body with a slot of 0.14 x 0.06 x 0.08 m
     parts:
       - {shape: box, size: [0.20, 0.13, 0.06], offset: [0, 0, 0.03]}
-      - {shape: box, size: [0.20, 0.035, 0.10], offset: [0, -0.0475, 0.11]}
-      - {shape: box, size: [0.20, 0.035, 0.10], offset: [0, 0.0475, 0.11]}
-      - {shape: box, size: [0.03, 0.06, 0.10], offset: [-0.085, 0, 0.11]}
-      - {shape: box, size: [0.03, 0.06, 0.10], offset: [0.085, 0, 0.11]}
+      - {shape: box, size: [0.20, 0.035, 0.08], offset: [0, -0.0475, 0.10]}
+      - {shape: box, size: [0.20, 0.035, 0.08], offset: [0, 0.0475, 0.10]}
+      - {shape: box, size: [0.03, 0.06, 0.08], offset: [-0.085, 0, 0.10]}
+      - {shape: box, size: [0.03, 0.06, 0.08], offset: [0.085, 0, 0.10]}
     mass: 2.0
     colour: [0.75, 0.1, 0.1]
     pose: {xyz: [0.82, -0.24, table]}

@@ -37,10 +37,23 @@ def test_version():
     assert r.returncode == 0 and re.match(r"sparta-bt \d+\.\d+", r.stdout)
 
 
-def test_run_says_it_is_not_available(tmp_path):
-    r = run("run", "tasks/toast.yaml", "--sim")
-    assert r.returncode != 0
-    assert "not available yet" in r.stderr and r.stdout == ""
+def test_run_in_the_simulation(tmp_path):
+    out = tmp_path / "stack"
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    assert "task achieved" in r.stdout, r.stdout + r.stderr
+    assert r.returncode == 0
+    assert {p.name for p in out.iterdir()} >= {"skeleton.yaml", "tree.xml", "trace.jsonl", "report.json"}
+    r = run("trace", "show", str(out / "trace.jsonl"))
+    assert r.returncode == 0 and "Grasp green_block" in r.stdout
+    r = run("tree", "show", str(out / "tree.xml"))
+    assert r.returncode == 0 and "Place blue_block with right arm" in r.stdout
+    r = run("tree", "render", str(out / "tree.xml"), "-o", str(tmp_path / "tree.svg"))
+    assert r.returncode == 0 and (tmp_path / "tree.dot").exists()
+
+
+def test_run_without_sim_says_what_is_missing():
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"))
+    assert r.returncode == 2 and "only --sim" in r.stderr
 
 
 def test_bad_file_is_one_located_error_line(tmp_path):

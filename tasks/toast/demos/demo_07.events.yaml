@@ -6,4 +6,4 @@ events:
   - {"type": "add", "objects": ["toast"], "to": "right_hand", "t": 22.95}
   - {"type": "add", "objects": ["toast"], "to": "world", "t": 29.1}
   - {"type": "add", "objects": ["plate", "toast"], "to": "right_hand", "t": 31.8}
-  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 36.65}
+  - {"type": "add", "objects": ["plate", "toast"], "to": "world", "t": 36.6}
