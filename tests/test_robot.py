@@ -34,19 +34,24 @@ def ours(q, link):
     return c.fk(np.array([q[JOINTS.index(j)] for j in c.joints]))
 
 
+def poses_from_reference(Q) -> np.ndarray:
+    """Poses ``(len(Q), len(ARM_LINKS), 4, 4)`` from the official URDF, through yourdfpy."""
+    import yourdfpy
+
+    ref = yourdfpy.URDF.load(str(REFERENCE), load_meshes=False, build_collision_scene_graph=False,
+                             load_collision_meshes=False)
+    poses = np.zeros((len(Q), len(ARM_LINKS), 4, 4))
+    for n, q in enumerate(Q):
+        ref.update_cfg(dict(zip(JOINTS, q)))
+        for k, link in enumerate(ARM_LINKS):
+            poses[n, k] = ref.get_transform(link, "base_footprint")
+    return poses
+
+
 def reference_poses():
     if REFERENCE.exists():
-        import yourdfpy
-
-        ref = yourdfpy.URDF.load(str(REFERENCE), load_meshes=False, build_collision_scene_graph=False,
-                                 load_collision_meshes=False)
         Q = random_configs(100)
-        poses = np.zeros((len(Q), len(ARM_LINKS), 4, 4))
-        for n, q in enumerate(Q):
-            ref.update_cfg(dict(zip(JOINTS, q)))
-            for k, link in enumerate(ARM_LINKS):
-                poses[n, k] = ref.get_transform(link, "base_footprint")
-        return Q, poses, "reference URDF"
+        return Q, poses_from_reference(Q), "reference URDF"
     z = np.load(FIXTURE)
     assert list(z["joints"]) == JOINTS and list(z["links"]) == ARM_LINKS
     return z["q"], z["poses"], "stored fixture"
