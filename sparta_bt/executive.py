@@ -69,6 +69,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
         steps, trace_lines = [], []
         frames = 0
         while True:
+            ctx.publish_poses()
             tree.tick()
             t = backend.time()
             for node in root.iterate():
@@ -100,8 +101,10 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
             reason = _failure_reason(root)
         else:
             reason = ""
+        results = dict(ctx.blackboard.results)
         report = {"task": task.name, "seed": seed, "success": bool(root.status == Status.SUCCESS and all(preds.values())),
                   "tree_status": root.status.name.lower(), "reason": reason, "predicates": preds, "steps": steps,
+                  "nodes": results,
                   "sim_time_s": round(backend.time(), 3), "wall_time_s": round(time.perf_counter() - wall0, 3)}
         (out / "trace.jsonl").write_text("\n".join(trace_lines) + "\n")
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")

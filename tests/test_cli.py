@@ -39,10 +39,17 @@ def test_version():
 
 def test_run_in_the_simulation(tmp_path):
     out = tmp_path / "stack"
-    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out),
+            "--record", str(tmp_path / "frames"))
     assert "task achieved" in r.stdout, r.stdout + r.stderr
     assert r.returncode == 0
     assert {p.name for p in out.iterdir()} >= {"skeleton.yaml", "tree.xml", "trace.jsonl", "report.json"}
+    import json
+
+    report = json.loads((out / "report.json").read_text())
+    frames = sorted((tmp_path / "frames").glob("frame_*.png"))
+    assert abs(len(frames) - 10 * report["sim_time_s"]) <= 2          # 10 frames per simulated second
+    assert report["nodes"]["Place blue_block with right arm"]["status"] == "success"
     r = run("trace", "show", str(out / "trace.jsonl"))
     assert r.returncode == 0 and "Grasp green_block" in r.stdout
     r = run("tree", "show", str(out / "tree.xml"))

@@ -12,7 +12,9 @@ of PyBullet.
 Goals are ports: ``mean`` (x y z rx ry rz) and ``sd`` (six standard deviations) of
 ``reference_T_object`` for Place, of ``object_T_hand`` for Grasp (the demonstrated hand
 frame relative to the object), so that editing the XML changes what the robot does.
-The shared :class:`Context` reaches every node through ``tree.setup(context=...)``.
+The shared :class:`Context` reaches every node through ``tree.setup(context=...)``; the
+blackboard carries the object poses (``/objects``, refreshed every tick by the executive),
+the active step (``/active_step``) and each node's outcome (``/results``).
 """
 from __future__ import annotations
 
@@ -59,6 +61,21 @@ class Context:
     releasing: dict = field(default_factory=dict)
     _chains: dict = field(default_factory=dict)
     _controllers: dict = field(default_factory=dict)
+    _bb: object = None
+
+    @property
+    def blackboard(self):
+        """``/objects`` (world poses, refreshed every tick), ``/active_step`` and ``/results`` (node -> outcome)."""
+        if self._bb is None:
+            bb = py_trees.blackboard.Client(name="sparta-bt")
+            for key in ("objects", "active_step", "results"):
+                bb.register_key(key=key, access=py_trees.common.Access.WRITE)
+            bb.objects, bb.active_step, bb.results = {}, "", {}
+            self._bb = bb
+        return self._bb
+
+    def publish_poses(self):
+        self.blackboard.objects = self.backend.object_poses()
 
     def chain(self, arm: str):
         if arm not in self._chains:
@@ -125,10 +142,18 @@ class _Skill(BehaviourWithPorts):
         self.wait_until = None
         self.frozen = None
         self.feedback_message = self.plan[0].name if self.plan else ""
+        self.context.blackboard.active_step = f"{self.port('step')}: {self.name.rsplit('.', 1)[-1]}"
 
     def fail(self, reason: str) -> Status:
         self.feedback_message = f"{self.name}: {reason}"
         return Status.FAILURE
+
+    def terminate(self, new_status):
+        if self.context is not None and new_status in (Status.SUCCESS, Status.FAILURE):
+            results = dict(self.context.blackboard.results)
+            results[self.name.rsplit(".", 1)[-1]] = {"status": new_status.name.lower(), "t": self.context.backend.time(),
+                                                     "reason": self.feedback_message if new_status == Status.FAILURE else ""}
+            self.context.blackboard.results = results
 
     def update(self) -> Status:
         ctx = self.context
@@ -309,6 +334,7 @@ class Place(_Skill):
                 Phase("retreat", goal=retreat_once, obj=lambda: tool)]
 
     def terminate(self, new_status):
+        super().terminate(new_status)
         if self.context is not None and getattr(self, "arm", None):
             self.context.releasing.pop(self.arm, None)
 
