@@ -43,7 +43,7 @@ def _settings(pairs) -> dict:
 
 
 def _demo_sets(paths):
-    """DemoSets from demonstration folders or files (task files join them once tasks exist)."""
+    """DemoSets from task files (with their reference skeletons), demonstration folders or files."""
     from .demo import load_any
     from .evaluate import DemoSet
 

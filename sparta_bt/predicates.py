@@ -13,12 +13,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def _footprint(o) -> float:
-    from .sim.demonstrator import _footprint as fp
-
-    return fp(o)
-
-
 def holds(pred, task, poses: dict) -> bool:
     objs = {o.name: o for o in task.objects}
     a = pred.args[0]
@@ -32,9 +26,9 @@ def holds(pred, task, poses: dict) -> bool:
         return horiz <= float(pred.args[2])
     top_b = Tb[2, 3] + objs[b].height
     if pred.name == "on":   # resting on b: over it, bottom between b's base (a tray's floor) and 3 cm above its top
-        return bool(horiz <= _footprint(objs[b]) and Tb[2, 3] + 0.002 <= Ta[2, 3] <= top_b + 0.03)
+        return bool(horiz <= objs[b].footprint and Tb[2, 3] + 0.002 <= Ta[2, 3] <= top_b + 0.03)
     if pred.name == "inside":
-        return bool(horiz <= _footprint(objs[b]) and Ta[2, 3] < top_b)
+        return bool(horiz <= objs[b].footprint and Ta[2, 3] < top_b)
     raise ValueError(f"unknown predicate {pred.name!r}")
 
 

@@ -88,6 +88,19 @@ class SceneObject:
     distractor: bool = False
 
     @property
+    def footprint(self) -> float:
+        """Radius of the circle about the origin that covers the parts (from their corners)."""
+        r = 0.0
+        for p in self.parts:
+            if p.shape == "box":
+                hx, hy = p.size[0] / 2, p.size[1] / 2
+                corners = np.array([[sx * hx, sy * hy, 0, 1] for sx in (-1, 1) for sy in (-1, 1)])
+                r = max(r, float(np.linalg.norm((p.offset @ corners.T).T[:, :2], axis=1).max()))
+            else:
+                r = max(r, float(np.linalg.norm(p.offset[:2, 3])) + p.size[0])
+        return r
+
+    @property
     def height(self) -> float:
         """Top of the object above its origin (origin at the bottom centre)."""
         top = 0.0

@@ -41,7 +41,7 @@ class SimBackend:
             return self.world.open_gripper(side)
         if action != "close":
             raise ValueError(f"gripper action {action!r}: expected 'open' or 'close'")
-        _, g = self.world._gripper(side)
+        _, g = self.world.gripper_of(side)
         self.world.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         self.closing.add(side)
         return None
@@ -60,5 +60,5 @@ class SimBackend:
             if side not in self.world.attached:
                 obj = self.world.between_fingers(side)
                 if obj is not None:
-                    arm, _ = self.world._gripper(side)
-                    self.world._attach(side, arm.tool_frame, obj)
+                    arm, _ = self.world.gripper_of(side)
+                    self.world.attach(side, arm.tool_frame, obj)

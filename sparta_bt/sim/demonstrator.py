@@ -51,20 +51,6 @@ def _pose(xyz, yaw=0.0, rpy=None) -> np.ndarray:
     return T
 
 
-def _footprint(o: SceneObject) -> float:
-    """Radius of the circle about the object's origin that covers its parts (from their corners)."""
-    r = 0.0
-    for p in o.parts:
-        if p.shape == "box":
-            hx, hy = p.size[0] / 2, p.size[1] / 2
-            corners = np.array([[sx * hx, sy * hy, 0, 1] for sx in (-1, 1) for sy in (-1, 1)])
-            pts = (p.offset @ corners.T).T[:, :2]
-            r = max(r, float(np.linalg.norm(pts, axis=1).max()))
-        else:
-            r = max(r, float(np.linalg.norm(p.offset[:2, 3])) + p.size[0])
-    return r
-
-
 def sample_layout(task: Task, rng) -> dict[str, np.ndarray]:
     """Initial poses within the task's ranges, with no two footprints overlapping."""
     for _ in range(500):
@@ -82,7 +68,7 @@ def sample_layout(task: Task, rng) -> dict[str, np.ndarray]:
                 oa, Ta = placed[a]
                 ob, Tb = placed[b]
                 stacked = abs(Ta[2, 3] - Tb[2, 3]) > 0.005   # one starts on the other (a cup on a tray)
-                if not stacked and np.linalg.norm(Ta[:2, 3] - Tb[:2, 3]) < _footprint(oa) + _footprint(ob) + 0.01:
+                if not stacked and np.linalg.norm(Ta[:2, 3] - Tb[:2, 3]) < oa.footprint + ob.footprint + 0.01:
                     ok = False
         if ok:
             return poses
@@ -97,7 +83,7 @@ def add_clutter(task: Task, poses: dict, rng, count: int) -> list[SceneObject]:
     for k in range(count):
         for _ in range(200):
             xy = np.array([cx + rng.uniform(-0.4, 0.4) * sx, cy + rng.uniform(-0.4, 0.4) * sy])
-            if all(np.linalg.norm(xy - T[:2, 3]) > _footprint(o) + 0.06
+            if all(np.linalg.norm(xy - T[:2, 3]) > o.footprint + 0.06
                    for o, T in [(o, poses[o.name]) for o in task.objects + out]):
                 size = tuple(rng.uniform(0.04, 0.06, 3))
                 o = SceneObject(f"clutter_{k + 1}", "clutter", [Part("box", size, _pose([0, 0, size[2] / 2]))], 0.1,

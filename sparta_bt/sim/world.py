@@ -202,7 +202,7 @@ class World:
         v = {n: s[1] for n, s in zip(self.movable_names, states)}
         return q, v
 
-    def _robot_torques(self):
+    def _drive_joints(self):
         p = self.p
         states = p.getJointStates(self.robot, self.movable, **self.kw)
         q = [s[0] for s in states]
@@ -216,14 +216,14 @@ class World:
         return geometry.from_xyz_quat(s[4], s[5])
 
     # ---- grippers ----------------------------------------------------------------------------
-    def _gripper(self, side):
+    def gripper_of(self, side):
         arm = self.model.arms[side]
         return arm, self.model.grippers[arm.gripper]
 
     def between_fingers(self, side: str, margin: float = 0.005) -> str | None:
         """The object between the fingers of ``side``'s gripper (within ``margin`` of both tips)."""
         p = self.p
-        _, g = self._gripper(side)
+        _, g = self.gripper_of(side)
         tips = [self.link_index[f] for f in g.fingers]
         for name, body in self.bodies.items():
             if all(p.getClosestPoints(self.robot, body, margin, linkIndexA=t, **self.kw) for t in tips):
@@ -232,14 +232,15 @@ class World:
 
     def close_gripper(self, side: str, margin: float = 0.005) -> str | None:
         """Close the fingers; attach and return the object between them, if there is one."""
-        arm, g = self._gripper(side)
+        arm, g = self.gripper_of(side)
         obj = self.between_fingers(side, margin)
         self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         if obj is not None and side not in self.attached:
-            self._attach(side, arm.tool_frame, obj)
+            self.attach(side, arm.tool_frame, obj)
         return obj
 
-    def _attach(self, side, frame, obj):
+    def attach(self, side, frame, obj):
+        """Weld ``obj`` to ``side``'s tool frame where it is now (callers check it is between the fingers)."""
         p = self.p
         T_tool = self.link_pose(frame)
         T_obj = self.object_pose(obj)
@@ -252,7 +253,7 @@ class World:
 
     def open_gripper(self, side: str) -> str | None:
         """Open the fingers and release what they held (its name, or None)."""
-        _, g = self._gripper(side)
+        _, g = self.gripper_of(side)
         self.set_joint_targets({j: g.open for j in [g.joint, *g.mimics]})
         held = self.attached.pop(side, None)
         if held is not None:
@@ -295,7 +296,7 @@ class World:
     def step(self, n: int = 1):
         for _ in range(n):
             if self.robot is not None:
-                self._robot_torques()
+                self._drive_joints()
             self.p.stepSimulation(**self.kw)
             self.t += self.dt
 
