@@ -6,6 +6,7 @@ the full size that the figures in ``docs/performance.md`` come from.
 from __future__ import annotations
 
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -215,7 +216,88 @@ def bench_control(small: bool) -> dict:
     return out
 
 
-BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn, "robot": bench_robot, "control": bench_control}
+def free_port(n: int = 3) -> int:
+    """A base port with ``n`` consecutive free ports on 127.0.0.1."""
+    import socket
+
+    for base in range(20000 + (os.getpid() * 7) % 20000, 60000, 3):
+        try:
+            socks = []
+            for k in range(n):
+                s = socket.socket()
+                s.bind(("127.0.0.1", base + k))
+                socks.append(s)
+            for s in socks:
+                s.close()
+            return base
+        except OSError:
+            for s in socks:
+                s.close()
+    raise RuntimeError("no free ports")
+
+
+def null_server(port: int, rate: float, duration: float):
+    """A bridge server with a NullAdapter in a subprocess."""
+    import subprocess
+    import sys
+
+    code = ("from sparta_bt.bridge.server import RobotServer, NullAdapter; "
+            f"RobotServer(NullAdapter(dt={1.0 / rate}), port={port}, rate={rate}, watchdog=1.0).serve(duration={duration})")
+    return subprocess.Popen([sys.executable, "-c", code])
+
+
+def bench_bridge(small: bool) -> dict:
+    import zmq
+
+    from .bridge import protocol as P
+
+    seconds = 1.0 if small else 10.0
+    out = {}
+    print(f"bridge: command -> state round trip on loopback, {seconds:.0f} s per rate (server in a subprocess)")
+    for rate in (500.0, 1000.0):
+        port = free_port()
+        proc = null_server(port, rate, seconds + 3.0)
+        ctx = zmq.Context()
+        push, sub = ctx.socket(zmq.PUSH), ctx.socket(zmq.SUB)
+        sub.setsockopt(zmq.SUBSCRIBE, b"")
+        sub.setsockopt(zmq.RCVHWM, 100000)
+        push.connect(f"tcp://127.0.0.1:{port + 1}")
+        sub.connect(f"tcp://127.0.0.1:{port}")
+        try:
+            sub.poll(5000)
+            sent, rtt, seqs = {}, [], []
+            k, period = 0, 1.0 / rate
+            t_end = time.perf_counter() + seconds
+            nxt = time.perf_counter()
+            while time.perf_counter() < t_end:
+                now = time.perf_counter()
+                if now >= nxt:
+                    k += 1
+                    sent[k] = now
+                    push.send(P.encode("command", k, mode="position", names=["j0"], values=[0.001 * (k % 100)]))
+                    nxt += period
+                while sub.poll(0):
+                    m = P.decode(sub.recv(), expect={"state"})
+                    seqs.append(m["seq"])
+                    c = m["last_cmd"]
+                    if c in sent:
+                        rtt.append(time.perf_counter() - sent.pop(c))
+            seqs = np.array(seqs)
+            lost = int(np.sum(np.diff(seqs) - 1)) if len(seqs) > 1 else 0
+            r = {**_stats(rtt), "commands": k, "states": int(len(seqs)), "states_lost": lost}
+            out[f"{rate:.0f}Hz"] = r
+            print(f"  {rate:5.0f} Hz: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
+                  f"{r['states']} states received, {lost} lost")
+        finally:
+            push.close(0)
+            sub.close(0)
+            ctx.term()
+            proc.wait(timeout=seconds + 10)
+    return out
+
+
+BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn, "robot": bench_robot, "control": bench_control,
+           "bridge": bench_bridge}
 
 
 def main(args) -> int:

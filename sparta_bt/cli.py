@@ -17,9 +17,10 @@ from .skeleton import SkeletonFormatError
 from .task import TaskError
 from .tree.compile import CompileError
 from .tree.xml import TreeFileError
+from .bridge.client import BridgeError
 
 USER_ERRORS: tuple[type[Exception], ...] = (DemoFormatError, PluginError, SkeletonFormatError, TaskError,
-                                            RobotConfigError, TreeFileError, CompileError, FileNotFoundError)
+                                            RobotConfigError, TreeFileError, CompileError, BridgeError, FileNotFoundError)
 
 
 def _progress():
@@ -279,10 +280,16 @@ def cmd_run(args) -> int:
     from .skeleton import TaskSkeleton
     from .task import load_task
 
-    if not args.sim:
-        print("error: only --sim is available: the hardware bridge is not built yet", file=sys.stderr)
+    if not args.sim and not args.bridge:
+        print("error: say where to run: --sim (PyBullet) or --bridge tcp://HOST:PORT (a robot-side server)",
+              file=sys.stderr)
         return 2
     task = load_task(args.task)
+    backend = None
+    if args.bridge:
+        from .bridge.client import BridgeBackend
+
+        backend = BridgeBackend(args.bridge, keys=args.keys)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     out = Path(args.output) if args.output else Path("runs") / task.name
     con = _console()
@@ -298,7 +305,7 @@ def cmd_run(args) -> int:
     if skeleton is None and args.tree is None:
         con.print(f"learning {task.name} from {task.demo_dir} ...")
     report = run_task(task, seed=args.seed, skeleton=skeleton, tree_file=args.tree, out_dir=out, gui=args.gui,
-                      record_dir=args.record, on_tick=show)
+                      record_dir=args.record, on_tick=show, backend=backend, resume_wait=args.resume_wait)
     for pred, ok in report["predicates"].items():
         con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
     for st in report["steps"]:
@@ -306,6 +313,45 @@ def cmd_run(args) -> int:
     verdict = "[green]task achieved[/green]" if report["success"] else f"[red]task not achieved[/red] {report['reason']}"
     con.print(f"{verdict}  (sim {report['sim_time_s']:.1f} s, wall {report['wall_time_s']:.1f} s); wrote {out}/")
     return 0 if report["success"] else 1
+
+
+def cmd_bridge_serve(args) -> int:
+    import numpy as np
+
+    from .bridge.server import RobotServer, SimAdapter
+
+    if args.sim:
+        from .robot import load_robot
+        from .sim.backend import SimBackend
+        from .sim.demonstrator import sample_layout
+        from .sim.world import World
+        from .task import load_task
+
+        task = load_task(args.sim)
+        robot = load_robot(task.path.parent / task.robot["config"])
+        world = World(task, robot=robot, initial_poses=sample_layout(task, np.random.default_rng(args.seed)))
+        world.settle(0.3)
+        adapter = SimAdapter(SimBackend(world), robot)
+    elif args.ros:
+        from .bridge.ros import RosAdapter
+        from .robot import load_robot
+
+        adapter = RosAdapter(load_robot("pr2"))
+    else:
+        print("error: serve what? --sim TASK.yaml or --ros", file=sys.stderr)
+        return 2
+    server = RobotServer(adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog)
+    print(f"serving on tcp://{args.host}:{args.port} (commands {args.port + 1}, requests {args.port + 2})", flush=True)
+    server.serve()
+    return 0
+
+
+def cmd_bridge_keygen(args) -> int:
+    from .bridge.keys import keygen
+
+    out = keygen(args.folder)
+    print(f"wrote {out['server']} (robot side), {out['client']} (executive) and {args.folder}/clients/client.key")
+    return 0
 
 
 def cmd_eval_run(args) -> int:
@@ -486,7 +532,27 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
     run.add_argument("--record", metavar="DIR", help="save 10 frames per simulated second here")
     run.add_argument("-o", "--output", metavar="DIR", help="default: runs/TASK")
+    run.add_argument("--bridge", metavar="tcp://HOST:PORT", help="run through a robot-side bridge server")
+    run.add_argument("--keys", metavar="DIR", help="CURVE keys (sparta-bt bridge keygen) for the bridge")
+    run.add_argument("--resume-wait", type=float, default=0.0, metavar="S",
+                     help="when the bridge is lost, wait this long for it to come back (default: halt)")
     run.set_defaults(func=cmd_run)
+
+    br = sub.add_parser("bridge", help="the ZeroMQ bridge to a robot")
+    bsub = br.add_subparsers(dest="bridge_command", metavar="SUBCOMMAND")
+    bsub.required = True
+    serve = bsub.add_parser("serve", help="the robot side: serve a simulated PR2 (--sim TASK.yaml) or the real one (--ros)")
+    serve.add_argument("--sim", metavar="TASK.yaml", help="a PyBullet world of this task")
+    serve.add_argument("--ros", action="store_true", help="the PR2 through ROS (rospy)")
+    serve.add_argument("--seed", type=int, default=0)
+    serve.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
+    serve.add_argument("--port", type=int, default=5555, help="state port; commands +1, requests +2")
+    serve.add_argument("--keys", metavar="DIR", help="serve with CURVE; accept the public keys in DIR/clients")
+    serve.add_argument("--watchdog", type=float, default=0.1, help="seconds without a command before the arms stop")
+    serve.set_defaults(func=cmd_bridge_serve)
+    kg = bsub.add_parser("keygen", help="make CURVE keys for a server and a client")
+    kg.add_argument("folder", metavar="DIR")
+    kg.set_defaults(func=cmd_bridge_keygen)
 
     er = sub.add_parser("eval-run", help="run a task on randomised scenes and report the success rate")
     er.add_argument("task", metavar="TASK.yaml")
@@ -516,7 +582,7 @@ def build_parser() -> argparse.ArgumentParser:
     trshow.set_defaults(func=cmd_trace_show)
 
     bench = sub.add_parser("bench", help="benchmarks that print their figures")
-    bench.add_argument("name", choices=["demo-io", "learn", "robot", "control"], help="what to measure")
+    bench.add_argument("name", choices=["demo-io", "learn", "robot", "control", "bridge"], help="what to measure")
     bench.add_argument("--small", action="store_true", help="a small size (as CI runs it)")
     bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     bench.set_defaults(func=cmd_bench)

@@ -17,6 +17,7 @@ import py_trees
 from py_trees.common import Status
 
 from . import learners, predicates
+from .bridge.client import BridgeError
 from .robot import load_robot
 from .skeleton import TaskSkeleton
 from .tree import xml as tree_xml
@@ -34,7 +35,13 @@ def _short(name: str) -> str:
 
 
 def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
-             gui: bool = False, record_dir=None, on_tick=None) -> dict:
+             gui: bool = False, record_dir=None, on_tick=None, backend=None, resume_wait: float = 0.0) -> dict:
+    """Run ``task``; in simulation unless a ``backend`` (a BridgeBackend) is given.
+
+    Through a bridge, a lost robot side halts the tree at once (no more ticks, so the robot
+    side's watchdog stops the arms); with ``resume_wait`` the executive waits that long for it
+    to come back and then goes on ticking where it stopped.
+    """
     from .sim.backend import SimBackend
     from .sim.demonstrator import sample_layout
     from .sim.world import World
@@ -54,11 +61,14 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
     elif Path(tree_file).resolve() != (out / "tree.xml").resolve():
         tree_xml.save(Path(tree_file).read_text(), out / "tree.xml")
     root = tree_xml.load(tree_file, objects)
-    poses = sample_layout(task, np.random.default_rng(seed))
-    world = World(task, gui=gui, robot=robot, initial_poses=poses)
+    world = None
+    if backend is None:
+        poses = sample_layout(task, np.random.default_rng(seed))
+        world = World(task, gui=gui, robot=robot, initial_poses=poses)
     try:
-        world.settle(0.3)
-        backend = SimBackend(world)
+        if world is not None:
+            world.settle(0.3)
+            backend = SimBackend(world)
         ctx = Context(backend, robot, objects, robot.demo_hand_in_tool,
                       config=_controller_config(robot, backend.control_dt),
                       heights={o.name: o.height for o in task.objects})
@@ -68,6 +78,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
         starts: dict[str, float] = {}
         steps, trace_lines = [], []
         frames = 0
+        lost = ""
         while True:
             ctx.publish_poses()
             tree.tick()
@@ -87,15 +98,27 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
                                           "reason": _failure_reason(node) if st == "FAILURE" else ""})
             if on_tick:
                 on_tick(t, tree.tip())
-            if record_dir is not None and int(t * 10) > frames:   # 10 frames per simulated second
+            if world is not None and record_dir is not None and int(t * 10) > frames:   # 10 frames per second
                 frames += 1
                 world.save_image(Path(record_dir) / f"frame_{frames:05d}.png", width=320, height=240, shadow=False)
             if root.status != Status.RUNNING or t > task.time_limit:
                 break
-            backend.step()
+            try:
+                backend.step()
+            except BridgeError as exc:
+                trace_lines.append(json.dumps({"t": round(t, 3), "event": "halted", "message": str(exc),
+                                               "wall": round(time.perf_counter() - wall0, 3)}))
+                if resume_wait > 0 and backend.reconnect(resume_wait):
+                    trace_lines.append(json.dumps({"t": round(backend.time(), 3), "event": "resumed",
+                                                   "wall": round(time.perf_counter() - wall0, 3)}))
+                    continue
+                lost = str(exc)
+                break
         final = backend.object_poses()
         preds = predicates.evaluate(task, final)
-        if root.status == Status.RUNNING:
+        if lost:
+            reason = f"halted: {lost}"
+        elif root.status == Status.RUNNING:
             reason = f"time limit of {task.time_limit:.0f} s reached"
         elif root.status == Status.FAILURE:
             reason = _failure_reason(root)
@@ -110,7 +133,8 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
         (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
         return report
     finally:
-        world.close()
+        if world is not None:
+            world.close()
 
 
 def _failure_reason(node) -> str:

@@ -58,9 +58,11 @@ def test_run_in_the_simulation(tmp_path):
     assert r.returncode == 0 and (tmp_path / "tree.dot").exists()
 
 
-def test_run_without_sim_says_what_is_missing():
+def test_run_without_sim_or_bridge_says_what_is_missing():
     r = run("run", str(ROOT / "tasks" / "stack.yaml"))
-    assert r.returncode == 2 and "only --sim" in r.stderr
+    assert r.returncode == 2 and "--sim" in r.stderr and "--bridge" in r.stderr
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--bridge", "tcp://127.0.0.1:1")
+    assert r.returncode == 2 and "no reply from tcp://127.0.0.1:1" in r.stderr
 
 
 def test_bad_file_is_one_located_error_line(tmp_path):
@@ -73,7 +75,8 @@ def test_bad_file_is_one_located_error_line(tmp_path):
 
 
 @pytest.mark.parametrize("name,expect", [("demo-io", "CSV/NPZ read ratio"), ("learn", "x faster"),
-                                         ("robot", "Jacobian"), ("control", "ruckig update")])
+                                         ("robot", "Jacobian"), ("control", "ruckig update"),
+                                         ("bridge", "0 lost")])
 def test_benchmarks_run_small(tmp_path, name, expect):
     import json
 

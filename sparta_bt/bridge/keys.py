@@ -1,0 +1,42 @@
+"""ZeroMQ CURVE keys for the bridge: ``sparta-bt bridge keygen DIR``.
+
+``DIR/server.key_secret`` (+ ``.key``) for the robot side, ``DIR/client.key_secret`` for
+the executive; the server accepts exactly the public keys in ``DIR/clients/``.
+"""
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import zmq
+import zmq.auth
+from zmq.auth.thread import ThreadAuthenticator
+
+
+def keygen(folder) -> dict:
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "clients").mkdir(exist_ok=True)
+    out = {}
+    for name in ("server", "client"):
+        pub, sec = zmq.auth.create_certificates(str(folder), name)
+        out[name] = Path(sec)
+    shutil.copy(folder / "client.key", folder / "clients" / "client.key")
+    return out
+
+
+def server_options(ctx, folder):
+    folder = Path(folder)
+    auth = ThreadAuthenticator(ctx)
+    auth.start()
+    auth.allow("127.0.0.1")
+    auth.configure_curve(domain="*", location=str(folder / "clients"))
+    pub, sec = zmq.auth.load_certificate(str(folder / "server.key_secret"))
+    return auth, {zmq.CURVE_SERVER: 1, zmq.CURVE_PUBLICKEY: pub, zmq.CURVE_SECRETKEY: sec}
+
+
+def client_options(folder, secret: str = "client.key_secret"):
+    folder = Path(folder)
+    pub, sec = zmq.auth.load_certificate(str(folder / secret))
+    server_pub, _ = zmq.auth.load_certificate(str(folder / "server.key"))
+    return {zmq.CURVE_PUBLICKEY: pub, zmq.CURVE_SECRETKEY: sec, zmq.CURVE_SERVERKEY: server_pub}

@@ -1,0 +1,106 @@
+"""The robot-side adapter for a physical PR2 through ROS 1 (rospy is imported only here).
+
+Joint states come in on ``joint_states``; arm commands go out as one-point
+``trajectory_msgs/JointTrajectory`` messages to the PR2's arm controllers; gripper commands
+as ``pr2_controllers_msgs/Pr2GripperCommand``; object poses come from a marker tracker as
+``geometry_msgs/PoseStamped`` whose ``header.frame_id`` names the object (a pose older than
+``stale_s`` is reported as not valid). Topic names are configurable. Tested against a fake
+rospy (``tests/test_bridge.py``); see docs/bridge.md for what has and has not been tried on
+hardware.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+TOPICS = {
+    "joint_states": "/joint_states",
+    "objects": "/sparta_bt/object_poses",
+    "arms": {"right": "/r_arm_controller/command", "left": "/l_arm_controller/command"},
+    "grippers": {"right": "/r_gripper_controller/command", "left": "/l_gripper_controller/command"},
+}
+
+
+class RosAdapter:
+    def __init__(self, robot, topics: dict | None = None, rate: float = 50.0, stale_s: float = 0.5, node: str = "sparta_bt_bridge"):
+        import rospy
+        from geometry_msgs.msg import PoseStamped
+        from pr2_controllers_msgs.msg import Pr2GripperCommand
+        from sensor_msgs.msg import JointState
+        from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+        self.rospy, self.JointTrajectory, self.Point, self.Gripper = rospy, JointTrajectory, JointTrajectoryPoint, Pr2GripperCommand
+        self.robot = robot
+        self.topics = {**TOPICS, **(topics or {})}
+        self.dt = 1.0 / rate
+        self.stale_s = stale_s
+        self.arm_joints = {side: list(robot.groups[arm.group]) for side, arm in robot.arms.items()}
+        self.names = ["torso_lift_joint"] + [n for side in self.arm_joints for n in self.arm_joints[side]]
+        self.lower, self.upper = robot.limits(self.names, soft=True)
+        self.velocity = robot.velocity_limits(self.names)
+        self.q = {n: 0.0 for n in self.names}
+        self.qd = {n: 0.0 for n in self.names}
+        self.poses: dict[str, tuple[np.ndarray, float]] = {}
+        self.held: dict[str, str | None] = {side: None for side in robot.arms}
+        self.stopped = False
+        rospy.init_node(node, anonymous=True, disable_signals=True)
+        rospy.Subscriber(self.topics["joint_states"], JointState, self._joints)
+        rospy.Subscriber(self.topics["objects"], PoseStamped, self._object)
+        self.arm_pub = {s: rospy.Publisher(t, JointTrajectory, queue_size=1) for s, t in self.topics["arms"].items()}
+        self.grip_pub = {s: rospy.Publisher(t, Pr2GripperCommand, queue_size=1) for s, t in self.topics["grippers"].items()}
+        self.rate = rospy.Rate(rate)
+
+    def _joints(self, msg):
+        for n, p, v in zip(msg.name, msg.position, msg.velocity or [0.0] * len(msg.name)):
+            if n in self.q:
+                self.q[n], self.qd[n] = float(p), float(v)
+
+    def _object(self, msg):
+        from scipy.spatial.transform import Rotation
+
+        p, o = msg.pose.position, msg.pose.orientation
+        T = np.eye(4)
+        T[:3, :3] = Rotation.from_quat([o.x, o.y, o.z, o.w]).as_matrix()
+        T[:3, 3] = [p.x, p.y, p.z]
+        self.poses[msg.header.frame_id] = (T, time.time())
+
+    def describe(self) -> dict:
+        f = lambda a: [float(x) if np.isfinite(x) else None for x in a]  # noqa: E731
+        return {"names": self.names, "lower": f(self.lower), "upper": f(self.upper), "velocity": f(self.velocity)}
+
+    def base(self) -> list:
+        return [float(x) for x in np.eye(4).reshape(-1)]
+
+    def state(self) -> dict:
+        now = time.time()
+        objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": stamp, "valid": now - stamp < self.stale_s}
+                   for n, (T, stamp) in self.poses.items()}
+        return {"q": dict(self.q), "qd": dict(self.qd), "held": dict(self.held), "objects": objects, "sim_time": now}
+
+    def apply(self, names, positions):
+        self.stopped = False
+        target = dict(zip(names, positions))
+        for side, joints in self.arm_joints.items():
+            if not any(j in target for j in joints):
+                continue
+            msg = self.JointTrajectory()
+            msg.joint_names = joints
+            pt = self.Point()
+            pt.positions = [float(target.get(j, self.q[j])) for j in joints]
+            pt.time_from_start = self.rospy.Duration(2 * self.dt)
+            msg.points = [pt]
+            self.arm_pub[side].publish(msg)
+
+    def gripper(self, side, action):
+        msg = self.Gripper()
+        msg.position = 0.08 if action == "open" else 0.0
+        msg.max_effort = 50.0
+        self.grip_pub[side].publish(msg)
+
+    def stop(self):
+        self.apply(self.names, [self.q[n] for n in self.names])
+        self.stopped = True
+
+    def step(self):
+        self.rate.sleep()
