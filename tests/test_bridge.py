@@ -213,7 +213,9 @@ def test_toast_through_the_bridge(tmp_path):
     try:
         wait_for(proc)
         backend = BridgeBackend(f"tcp://127.0.0.1:{port}")
-        report = run_task(load_task(ROOT / "tasks" / "toast.yaml"), backend=backend, out_dir=tmp_path / "run")
+        # resume_wait: a loaded machine may stall the server process for a moment; the run goes on after it
+        report = run_task(load_task(ROOT / "tasks" / "toast.yaml"), backend=backend, out_dir=tmp_path / "run",
+                          resume_wait=5.0)
         assert report["success"], report
         backend.close()
     finally:

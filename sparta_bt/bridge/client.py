@@ -1,7 +1,8 @@
 """BridgeBackend: the Backend protocol over the bridge, for the executive's side.
 
 The latest state wins (a conflating subscription); commands carry increasing sequence
-numbers. ``step()`` waits for the next state; when none comes for ``timeout`` seconds
+numbers, and a period without a command sends a heartbeat instead (the state stream is the
+other direction's heartbeat). ``step()`` waits for the next state; when none comes for ``timeout`` seconds
 (default 0.3) it raises :class:`BridgeError`, so a tree never drives a robot it cannot see.
 """
 from __future__ import annotations
@@ -100,6 +101,7 @@ class BridgeBackend:
 
     def _send(self, kind, **fields):
         self.seq += 1
+        self.sent = True
         self.push.send(P.encode(kind, self.seq, **fields), zmq.NOBLOCK)
 
     def command(self, joint_names, positions=None, velocities=None):
@@ -118,6 +120,9 @@ class BridgeBackend:
         return float(self.state.get("sim_time", self.state["t"]))
 
     def step(self):
+        if not getattr(self, "sent", False):
+            self._send("heartbeat")          # a waiting tree is still here: keep the watchdog fed
+        self.sent = False
         last = self.state["seq"]
         end = time.monotonic() + self.timeout
         while True:
