@@ -336,11 +336,21 @@ def cmd_bridge_serve(args) -> int:
         from .bridge.ros import RosAdapter
         from .robot import load_robot
 
-        adapter = RosAdapter(load_robot("pr2"))
+        try:
+            adapter = RosAdapter(load_robot("pr2"))
+        except ImportError as exc:
+            print(f"error: --ros needs ROS 1 with rospy and the PR2 messages on this machine ({exc})", file=sys.stderr)
+            return 2
     else:
         print("error: serve what? --sim TASK.yaml or --ros", file=sys.stderr)
         return 2
-    server = RobotServer(adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog)
+    import zmq
+
+    try:
+        server = RobotServer(adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog)
+    except (zmq.ZMQError, OSError) as exc:
+        print(f"error: cannot serve on {args.host}:{args.port}..{args.port + 2}: {exc}", file=sys.stderr)
+        return 2
     print(f"serving on tcp://{args.host}:{args.port} (commands {args.port + 1}, requests {args.port + 2})", flush=True)
     server.serve()
     return 0

@@ -58,6 +58,13 @@ def test_run_in_the_simulation(tmp_path):
     assert r.returncode == 0 and (tmp_path / "tree.dot").exists()
 
 
+def test_bridge_serve_errors_are_one_line():
+    r = run("bridge", "serve", "--ros")
+    assert r.returncode == 2 and "needs ROS 1 with rospy" in r.stderr and "Traceback" not in r.stderr
+    r = run("bridge", "serve")
+    assert r.returncode == 2 and "serve what?" in r.stderr
+
+
 def test_run_without_sim_or_bridge_says_what_is_missing():
     r = run("run", str(ROOT / "tasks" / "stack.yaml"))
     assert r.returncode == 2 and "--sim" in r.stderr and "--bridge" in r.stderr
