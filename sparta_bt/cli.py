@@ -457,6 +457,13 @@ def cmd_bench(args) -> int:
 
 # ---- parser ------------------------------------------------------------------------------
 
+def _group(sub, name: str, help: str):
+    """A command whose subcommands are required (``sparta-bt demos info``, ``sparta-bt tree show``...)."""
+    group = sub.add_parser(name, help=help).add_subparsers(dest=f"{name}_command", metavar="SUBCOMMAND")
+    group.required = True
+    return group
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="sparta-bt", description=(
         "Learn what a demonstrated manipulation task achieves and run it as a behaviour tree."))
@@ -464,9 +471,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
-    demos = sub.add_parser("demos", help="inspect, plot and import demonstrations")
-    dsub = demos.add_subparsers(dest="demos_command", metavar="SUBCOMMAND")
-    dsub.required = True
+    dsub = _group(sub, "demos", "inspect, plot and import demonstrations")
     info = dsub.add_parser("info", help="a table of demonstrations: objects, frames, rate, visibility")
     info.add_argument("paths", nargs="+", metavar="FILE|DIR")
     info.set_defaults(func=cmd_demos_info)
@@ -498,9 +503,7 @@ def build_parser() -> argparse.ArgumentParser:
     seg.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
     seg.set_defaults(func=cmd_segment)
 
-    skel = sub.add_parser("skeleton", help="inspect task skeletons")
-    ssub = skel.add_subparsers(dest="skeleton_command", metavar="SUBCOMMAND")
-    ssub.required = True
+    ssub = _group(sub, "skeleton", "inspect task skeletons")
     show = ssub.add_parser("show", help="steps, reference objects, goal means and spreads")
     show.add_argument("file", metavar="skeleton.yaml")
     show.set_defaults(func=cmd_skeleton_show)
@@ -523,9 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
     gen.add_argument("-o", "--output", default=None, metavar="DIR", help="default: the task's demos.dir")
     gen.set_defaults(func=cmd_demos_generate)
 
-    sim = sub.add_parser("sim", help="the PyBullet world of a task")
-    simsub = sim.add_subparsers(dest="sim_command", metavar="SUBCOMMAND")
-    simsub.required = True
+    simsub = _group(sub, "sim", "the PyBullet world of a task")
     sshow = simsub.add_parser("show", help="render the initial scene with the robot (TinyRenderer)")
     sshow.add_argument("task", metavar="TASK.yaml")
     sshow.add_argument("-o", "--output", required=True, metavar="scene.png")
@@ -548,9 +549,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="when the bridge is lost, wait this long for it to come back (default: halt)")
     run.set_defaults(func=cmd_run)
 
-    br = sub.add_parser("bridge", help="the ZeroMQ bridge to a robot")
-    bsub = br.add_subparsers(dest="bridge_command", metavar="SUBCOMMAND")
-    bsub.required = True
+    bsub = _group(sub, "bridge", "the ZeroMQ bridge to a robot")
     serve = bsub.add_parser("serve", help="the robot side: serve a simulated PR2 (--sim TASK.yaml) or the real one (--ros)")
     serve.add_argument("--sim", metavar="TASK.yaml", help="a PyBullet world of this task")
     serve.add_argument("--ros", action="store_true", help="the PR2 through ROS (rospy)")
@@ -572,9 +571,7 @@ def build_parser() -> argparse.ArgumentParser:
     er.add_argument("--json", metavar="FILE")
     er.set_defaults(func=cmd_eval_run)
 
-    tree = sub.add_parser("tree", help="inspect behaviour-tree files")
-    tsub = tree.add_subparsers(dest="tree_command", metavar="SUBCOMMAND")
-    tsub.required = True
+    tsub = _group(sub, "tree", "inspect behaviour-tree files")
     tshow = tsub.add_parser("show", help="the tree as unicode")
     tshow.add_argument("file", metavar="tree.xml")
     tshow.set_defaults(func=cmd_tree_show)
@@ -583,9 +580,7 @@ def build_parser() -> argparse.ArgumentParser:
     trender.add_argument("-o", "--output", required=True, metavar="tree.svg")
     trender.set_defaults(func=cmd_tree_render)
 
-    trace = sub.add_parser("trace", help="inspect run traces")
-    trsub = trace.add_subparsers(dest="trace_command", metavar="SUBCOMMAND")
-    trsub.required = True
+    trsub = _group(sub, "trace", "inspect run traces")
     trshow = trsub.add_parser("show", help="a timeline of node statuses")
     trshow.add_argument("file", metavar="trace.jsonl")
     trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")

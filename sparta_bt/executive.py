@@ -22,16 +22,13 @@ from .robot import load_robot
 from .skeleton import TaskSkeleton
 from .tree import xml as tree_xml
 from .tree.compile import compile_skeleton
+from .tree.xml import _short
 from .tree.nodes import Context
 
 
 def learn(task, progress=None) -> TaskSkeleton:
     learner = learners.create(task.learner, **task.learner_params)
     return learner.fit(task.load_demos(), progress=progress)
-
-
-def _short(name: str) -> str:
-    return name.rsplit(".", 1)[-1]
 
 
 def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
