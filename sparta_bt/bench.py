@@ -101,15 +101,15 @@ def pick_place_demo(n_objects: int, n_frames: int, seed: int = 0, rate: float = 
 
 
 def bench_learn(small: bool) -> dict:
-    from . import learners
+    from . import learn
     from .metrics import eds
 
     n_demos, n_objects, n_frames = (3, 8, 600) if small else (8, 20, 3000)
     demos = [pick_place_demo(n_objects, n_frames, seed=s) for s in range(n_demos)]
-    learner = learners.create("sparta")
+    learner = learn.create("sparta")
     reps = 1 if small else 3
     fit_s = _median_time(lambda: learner.fit(demos), reps)
-    serial_s = _median_time(lambda: learners.create("sparta", n_jobs=1).fit(demos), reps)
+    serial_s = _median_time(lambda: learn.create("sparta", n_jobs=1).fit(demos), reps)
     found = np.mean([eds(d.events, learner.segment(d)) for d in demos])
 
     from sparta_learner import mi

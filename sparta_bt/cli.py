@@ -146,24 +146,24 @@ def cmd_sim_show(args) -> int:
 def cmd_learners(args) -> int:
     from rich.table import Table
 
-    from . import learners
+    from . import learn
 
     table = Table(title="installed learners")
     for col in ("learner", "hyperparameter", "default"):
         table.add_column(col)
-    for name in learners.available():
-        for k, (hp, default) in enumerate(learners.hyperparameters(name).items()):
+    for name in learn.available():
+        for k, (hp, default) in enumerate(learn.hyperparameters(name).items()):
             table.add_row(name if k == 0 else "", hp, repr(default))
     _console().print(table)
     return 0
 
 
 def cmd_learn(args) -> int:
-    from . import learners
+    from . import learn
 
     (dset,) = _demo_sets([args.source])
     params = {**dset.learner_params, **_settings(args.set)}
-    learner = learners.create(args.learner or "sparta", **params)
+    learner = learn.create(args.learner or "sparta", **params)
     with _progress() as bar:
         task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
         skeleton = learner.fit(dset.demos, progress=lambda k: bar.advance(task, k))
@@ -175,11 +175,11 @@ def cmd_learn(args) -> int:
 
 
 def cmd_segment(args) -> int:
-    from . import learners
+    from . import learn
     from .demo import load
     from .plots import plot_segmentation
 
-    learner = learners.create(args.learner, **_settings(args.set))
+    learner = learn.create(args.learner, **_settings(args.set))
     if not hasattr(learner, "segmentation"):
         raise PluginError(f"learner {args.learner!r} does not expose its segmentation for plotting")
     demo = load(args.file)
@@ -229,7 +229,7 @@ def cmd_eval(args) -> int:
 
     from rich.table import Table
 
-    from . import learners
+    from . import learn
     from .evaluate import model_rows, plot, segmentation_rows, summary
 
     sets = _demo_sets(args.sources)
@@ -238,7 +238,7 @@ def cmd_eval(args) -> int:
     for dset in sets:
         for name in names:
             params = {**dset.learner_params, **_settings(args.set)} if name == "sparta" else _settings(args.set)
-            rows += segmentation_rows(dset, name, learners.create(name, **params))
+            rows += segmentation_rows(dset, name, learn.create(name, **params))
             if dset.reference is not None or args.models:
                 with _progress() as bar:
                     sizes = [n for n in range(2, 9) if n <= len(dset.demos)]

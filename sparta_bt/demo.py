@@ -155,8 +155,23 @@ class Demonstration:
             raise KeyError(f"no object {name!r} in this demonstration") from None
 
     def with_events(self, events) -> "Demonstration":
+        """The same recording with other labels."""
         return Demonstration(self.names, self.manipulator, self.t, self.poses, self.visible,
                              self.features, tuple(events), self.source)
+
+    def with_visible(self, visible) -> "Demonstration":
+        """The same recording with another visibility mask ``(T, O)``."""
+        return Demonstration(self.names, self.manipulator, self.t, self.poses, np.asarray(visible, bool),
+                             self.features, self.events, self.source)
+
+    def renamed(self, names) -> "Demonstration":
+        """The same recording with other object names (labels follow), features kept."""
+        names = tuple(str(n) for n in names)
+        m = dict(zip(self.names, names))
+        events = tuple(Event(e.type, frozenset(m[o] for o in e.objects), m.get(e.to, e.to) if e.to else e.to,
+                             frozenset(m[o] for o in e.manipulators), e.t, e.frame) for e in self.events)
+        return Demonstration(names, self.manipulator, self.t, self.poses, self.visible, self.features, events,
+                             self.source)
 
     def equals(self, other: "Demonstration", atol: float = 1e-9) -> bool:
         """Same objects, flags, times, visibility, labels, and poses and features to ``atol``."""

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from . import geometry, learners, metrics
+from . import geometry, learn, metrics
 from .events import WORLD
 from .features import similarity
 
@@ -99,7 +99,7 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
         accs, lls = [], []
         for _ in range(repeats):
             idx = rng.choice(N, size=n, replace=False)
-            learner = learners.create(learner_name, **params)
+            learner = learn.create(learner_name, **params)
             sk = learner.fit([demo_set.demos[i] for i in idx])
             if demo_set.reference is not None:
                 accs.append(metrics.structural_accuracy(sk, demo_set.reference))

@@ -16,7 +16,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from . import learners, predicates
+from . import learn, predicates
 from .bridge.client import BridgeError
 from .robot import load_robot
 from .skeleton import TaskSkeleton
@@ -27,7 +27,7 @@ from .tree.nodes import Context
 
 
 def learn(task, progress=None) -> TaskSkeleton:
-    learner = learners.create(task.learner, **task.learner_params)
+    learner = learn.create(task.learner, **task.learner_params)
     return learner.fit(task.load_demos(), progress=progress)
 
 

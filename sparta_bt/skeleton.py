@@ -1,7 +1,9 @@
 """The task skeleton: what a learner learned, as steps with Gaussian relative-pose goals.
 
-A :class:`TaskSkeleton` lists the task's objects (name, role, features) and its ordered
-steps. A :class:`Step` says which objects change membership (``objects``), into which graph
+A :class:`TaskSkeleton` lists the task's objects (name, role, features) and its steps, in
+one order the demonstrations showed; ``unordered`` groups say which runs of steps may
+come in another order: each group is a tuple of *chains* (step indices, each chain in
+order) that may run in any order relative to each other, or at the same time. A :class:`Step` says which objects change membership (``objects``), into which graph
 (``to``: a manipulator, or ``"world"``), and, per moved object and reference object, a
 :class:`RelativePoseGoal`: a normal distribution over the relative pose ``l_T_o`` of the
 moved object o in the frame of the reference l, and one over its inverse ``o_T_l``.
@@ -148,6 +150,8 @@ class TaskSkeleton:
     learner: str = ""
     hyperparameters: dict = field(default_factory=dict)
     n_demos: int = 0
+    unordered: tuple = ()          # ((chain, chain, ...), ...) of 0-based step indices
+    report: dict = field(default_factory=dict, compare=False)   # demonstrations used / set aside
 
     def object(self, name: str) -> SkeletonObject:
         for o in self.objects:
@@ -161,7 +165,34 @@ class TaskSkeleton:
             "hyperparameters": dict(self.hyperparameters), "n_demos": self.n_demos,
             "objects": [{"name": o.name, "role": o.role, "features": [float(v) for v in o.features]} for o in self.objects],
             "steps": [s.to_dict() for s in self.steps],
+            **({"unordered": [[[i + 1 for i in c] for c in g] for g in self.unordered]} if self.unordered else {}),
+            **({"report": self.report} if self.report else {}),
         }
+
+    def renamed(self, mapping: dict) -> "TaskSkeleton":
+        """The same skeleton with objects renamed by ``mapping`` (names it lacks are kept)."""
+        m = lambda n: mapping.get(n, n)  # noqa: E731
+        objects = tuple(SkeletonObject(m(o.name), o.role, o.features) for o in self.objects)
+        steps = tuple(Step(tuple(m(o) for o in s.objects), s.to if s.to == "world" else m(s.to),
+                           tuple(RelativePoseGoal(m(g.object), m(g.reference), g.mean, g.cov, g.inv_mean, g.inv_cov,
+                                                  g.entropy) for g in s.goals), s.support, s.type)
+                      for s in self.steps)
+        return TaskSkeleton(objects, steps, self.learner, dict(self.hyperparameters), self.n_demos, self.unordered,
+                            dict(self.report))
+
+    def structure(self) -> list:
+        """Steps and unordered groups in order: a step, or ``{"unordered": [[step, ...], ...]}``."""
+        starts = {min(i for c in g for i in c): g for g in self.unordered}
+        out, i = [], 0
+        while i < len(self.steps):
+            if i in starts:
+                g = starts[i]
+                out.append({"unordered": [[self.steps[k] for k in c] for c in g]})
+                i = max(k for c in g for k in c) + 1
+            else:
+                out.append(self.steps[i])
+                i += 1
+        return out
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None, width=120)
@@ -220,8 +251,25 @@ class TaskSkeleton:
                 raise
             except (KeyError, TypeError, ValueError, AttributeError) as exc:
                 raise SkeletonFormatError(path, where, f"malformed step ({exc!r})") from None
+        groups = []
+        for gi, g in enumerate(d.get("unordered", []) or []):
+            where = f"unordered[{gi}]"
+            if not isinstance(g, list) or len(g) < 2 or not all(isinstance(c, list) and c for c in g):
+                raise SkeletonFormatError(path, where, "expected a list of two or more chains, each a list of step numbers")
+            flat = [k for c in g for k in c]
+            if not all(isinstance(k, int) and not isinstance(k, bool) and 1 <= k <= len(steps) for k in flat):
+                raise SkeletonFormatError(path, where, f"expected step numbers 1..{len(steps)}, got {flat}")
+            if sorted(flat) != list(range(min(flat), max(flat) + 1)):
+                raise SkeletonFormatError(path, where, "the chains must cover a run of consecutive steps, each once")
+            groups.append(tuple(tuple(k - 1 for k in c) for c in g))
+        spans = sorted((min(k for c in g for k in c), max(k for c in g for k in c)) for g in groups)
+        if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
+            raise SkeletonFormatError(path, "unordered", "groups must not overlap")
+        report = d.get("report") or {}
+        if not isinstance(report, dict):
+            raise SkeletonFormatError(path, "report", "expected a mapping")
         return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
-                   int(d.get("n_demos", 0)))
+                   int(d.get("n_demos", 0)), tuple(groups), report)
 
     @classmethod
     def load(cls, path) -> "TaskSkeleton":

@@ -1,13 +1,13 @@
 import numpy as np
 
 from scenes import toast, two_hand_carry
-from sparta_bt import learners
+from sparta_bt import learn
 from sparta_bt.metrics import eds
 
 
 def test_registered_with_its_hyperparameters():
-    assert "merlo" in learners.available()
-    h = learners.hyperparameters("merlo")
+    assert "merlo" in learn.available()
+    h = learn.hyperparameters("merlo")
     assert h["window"] == 40 and h["mi_threshold"] > 0
 
 
@@ -31,7 +31,7 @@ def test_histogram_mi_equals_the_definition():
 
 
 def test_segments_clean_pick_and_place_and_a_two_hand_carry():
-    learner = learners.create("merlo")
+    learner = learn.create("merlo")
     d = toast(0, noise=0.0)
     assert eds(d.events, learner.segment(d)) == 1
     d2 = two_hand_carry(noise=0.0)
@@ -40,5 +40,5 @@ def test_segments_clean_pick_and_place_and_a_two_hand_carry():
 
 
 def test_fit_returns_a_skeleton():
-    sk = learners.create("merlo").fit([toast(s, noise=0.0) for s in range(3)])
+    sk = learn.create("merlo").fit([toast(s, noise=0.0) for s in range(3)])
     assert [s.to for s in sk.steps][:2] == ["right_hand", "world"]

@@ -2,14 +2,14 @@ import numpy as np
 import pytest
 
 from scenes import TOAST_REFERENCE, toast, two_hand_carry
-from sparta_bt import learners
+from sparta_bt import learn
 from sparta_bt.demo import Demonstration
 from sparta_bt.features import NameFeatures, class_name, similarity
 from sparta_bt.metrics import eds, sd, structural_accuracy
 from sparta_bt.skeleton import TaskSkeleton
 from sparta_bt.synthetic import Script
 from sparta_learner import SegmentParams, SpartaLearner, mi, segment
-from sparta_learner.matching import k_assignment, match_objects, total_cost
+from sparta_bt.learn.matching import k_assignment, match_objects, total_cost
 
 
 def noisy_carry(seed=0):
@@ -158,11 +158,11 @@ def test_skeleton_yaml_round_trip(tmp_path):
 
 
 def test_registry_lists_the_learner_with_its_defaults():
-    assert "sparta" in learners.available()
-    h = learners.hyperparameters("sparta")
+    assert "sparta" in learn.available()
+    h = learn.hyperparameters("sparta")
     assert (h["alpha_w"], h["alpha_Z"], h["alpha_MI"], h["alpha_e"], h["alpha_A"]) == (8, 3, 0.18, 0.1, 0.5)
-    with pytest.raises(learners.registry.PluginError, match="alpha_q"):
-        learners.create("sparta", alpha_q=1)
+    with pytest.raises(learn.registry.PluginError, match="alpha_q"):
+        learn.create("sparta", alpha_q=1)
 
 
 # ---- bad input: a valid (possibly empty) skeleton or a clear error, never a crash -------------

@@ -151,11 +151,11 @@ def test_render_image():
 
 @pytest.mark.parametrize("name", ["toast", "stack", "set_table"])
 def test_structural_accuracy_from_five_shipped_demonstrations(name):
-    from sparta_bt import learners
+    from sparta_bt import learn
     from sparta_bt.metrics import structural_accuracy
 
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
     demos = task.load_demos()
     for start in (0, 3):
-        sk = learners.create("sparta").fit(demos[start:start + 5])
+        sk = learn.create("sparta").fit(demos[start:start + 5])
         assert structural_accuracy(sk, task.reference) == 1, [s.describe() for s in sk.steps]

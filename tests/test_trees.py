@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from conftest import ROOT
-from sparta_bt import learners
+from sparta_bt import learn
 from sparta_bt.executive import run_task
 from sparta_bt.robot import load_robot
 from sparta_bt.task import load_task
@@ -21,7 +21,7 @@ OBJECTS = {o.name for o in TASK.objects}
 
 @pytest.fixture(scope="module")
 def skeleton():
-    return learners.create("sparta").fit(TASK.load_demos())
+    return learn.create("sparta").fit(TASK.load_demos())
 
 
 @pytest.fixture(scope="module")

@@ -21,9 +21,9 @@ Segmentation by histogram mutual information of *motion* and distance thresholds
 - Interactions shorter than ``min_frames`` are dropped (*choice*: 3 frames, against
   single-frame flicker). The window's MI is assigned to its centre frame.
 
-From the interaction edges, G_t, G_s and Add / Merge / Split events come from the same code
-as the SparTa learner (:mod:`sparta_bt.graphs`), and ``fit`` uses SparTa's object matching
-and skeleton extraction, so that only the segmentation differs between the two learners.
+From the interaction edges, G_t, G_s and Add / Merge / Split events, object matching and
+skeleton extraction are the shared :class:`sparta_bt.learn.EventLearner` pipeline, the same
+as the SparTa learner's, so that only the segmentation differs between the two learners.
 """
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
-from sparta_bt.graphs import graph_events
+from sparta_bt.learn import EventLearner
 
 __all__ = ["MerloLearner", "histogram_mi"]
 
@@ -80,7 +80,7 @@ def histogram_mi(a: np.ndarray, b: np.ndarray, ok: np.ndarray, n_bins: int, wind
     return out
 
 
-class MerloLearner:
+class MerloLearner(EventLearner):
     """Estimator: hyperparameters in the constructor, ``fit(demos)`` returns a TaskSkeleton."""
 
     name = "merlo"
@@ -88,19 +88,13 @@ class MerloLearner:
     def __init__(self, window: int = 40, mi_threshold: float = 0.25, manipulator_distance: float = 0.20,
                  object_distance: float = 0.12, speed_bins: tuple = (0.01, 0.05, 0.15, 0.4), min_frames: int = 3,
                  alpha_A: float = 0.5, matching: str = "A", minimize: bool = False):
+        super().__init__(alpha_A=alpha_A, matching=matching, minimize=minimize)
         self.window = window
         self.mi_threshold = mi_threshold
         self.manipulator_distance = manipulator_distance
         self.object_distance = object_distance
         self.speed_bins = tuple(speed_bins)
         self.min_frames = min_frames
-        self.alpha_A = alpha_A
-        self.matching = matching
-        self.minimize = minimize
-
-    def get_params(self) -> dict:
-        return {k: getattr(self, k) for k in ("window", "mi_threshold", "manipulator_distance", "object_distance",
-                                              "speed_bins", "min_frames", "alpha_A", "matching", "minimize")}
 
     def interactions(self, demo) -> list[Interaction]:
         if int(self.window) < 2:
@@ -126,20 +120,5 @@ class MerloLearner:
                         out.append(Interaction(i, j, int(a), int(b - 1)))
         return out
 
-    def segment(self, demo):
-        return graph_events(demo, self.interactions(demo))[1]
-
-    def fit(self, demos, progress=None):
-        from sparta_learner.extraction import Extractor
-        from sparta_learner.matching import match_objects
-
-        demos = list(demos)
-        if not demos:
-            raise ValueError("fit needs at least one demonstration")
-        events = []
-        for d in demos:
-            events.append(self.segment(d))
-            if progress:
-                progress(1)
-        phi = match_objects(demos, method=self.matching)
-        return Extractor(demos, events, phi, alpha_A=self.alpha_A, minimize=self.minimize).run(self.name, self.get_params())
+    def edges(self, demo) -> list[Interaction]:
+        return self.interactions(demo)

@@ -29,9 +29,17 @@ The pipeline, per demonstration:
    An object-object edge starts no earlier than a hand's release of either object when
    its MI onset comes after that release (an object set down on another joins it when the
    hand lets go, not in the last frames of the placement).
-6. G_t for every frame from the active edges, sparsified into G_s: the frames where some
-   manipulator's subgraph H_m changes.
-7. Events between consecutive G_s (:mod:`sparta_bt.graphs`).
+6. Two hands join only through what they hold (:func:`_resolve_hands`): a hand's edge to
+   an object that another hand holds counts only when the hand is as near the object as
+   this recording's hands are to what they hold alone (at most twice the largest such
+   distance model mean), and an object-object edge does not join two objects held by two
+   different hands. Hands that merely move alike (both carrying something, an idle hand
+   drifting) would otherwise make Merge / Split pairs.
+7. G_t for every frame from the active edges, sparsified into G_s: the frames where some
+   manipulator's subgraph H_m changes; a membership change undone within alpha_w frames
+   (one MI window, the shortest span the MI can resolve) is no change (debounced per node,
+   :func:`sparta_bt.learn.graphs.graph_events`).
+8. Events between consecutive G_s (:mod:`sparta_bt.learn.graphs`).
 """
 from __future__ import annotations
 
@@ -41,7 +49,7 @@ import numpy as np
 from scipy.stats import chi2
 
 from sparta_bt.events import Event
-from sparta_bt.graphs import graph_events, manipulated
+from sparta_bt.learn.graphs import graph_events, manipulated
 
 from . import mi as mi_mod
 
@@ -187,6 +195,71 @@ def _after_releases(edges: list[Edge], manip: np.ndarray) -> None:
                 e.start = m.end + 1
 
 
+def _split_edge(e: Edge, drop: np.ndarray, min_frames: int) -> list[Edge]:
+    """The parts of edge ``e`` outside the frames ``drop`` (bool over the whole demo), each >= min_frames long."""
+    keep = np.zeros(len(drop), bool)
+    keep[e.start : e.end + 1] = True
+    keep &= ~drop
+    out = []
+    for a, b in _runs(keep):
+        if b - a >= min_frames:
+            out.append(Edge(e.i, e.j, a, max(a, e.onset), b - 1, b - 1, e.mu, e.sigma))
+    return out
+
+
+def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, min_frames: int) -> list[Edge]:
+    """Join two hands' graphs only through what they hold (see the module docstring, step 6).
+
+    - A manipulator-object edge while another manipulator also holds the object (a
+      would-be Merge) is kept only if the hand is near the object the way this
+      recording's hands are near what they hold: its distance model's mean is at most
+      twice the largest mean of the manipulator-object edges that hold an object alone for
+      at least ``min_frames`` frames. A hand that merely moves like an object carried by the
+      other hand, from afar, does not hold it.
+    - An object-object edge does not join two objects while each is held by a different
+      manipulator and neither by both: moving alike in two hands is not being joined.
+    """
+    O = len(manip)
+    hm = [e for e in edges if manip[e.i] != manip[e.j]]
+    holders = np.zeros((T, O), np.int64)
+    bit = {m: np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
+    for e in hm:
+        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
+        holders[e.start : e.end + 1, o] |= bit[m]
+
+    def alone(e):
+        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
+        span = holders[e.start : e.end + 1, o]
+        return int(np.sum(span == bit[m]))
+
+    solo = [e.mu for e in hm if alone(e) >= min_frames]
+    reach = 2.0 * max(solo) if solo else np.inf
+    out: list[Edge] = []
+    for e in edges:
+        if manip[e.i] == manip[e.j]:
+            continue
+        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
+        shared = (holders[:, o] & ~bit[m]) != 0
+        if e.mu > reach and shared[e.start : e.end + 1].any():
+            out += _split_edge(e, shared, min_frames)
+        else:
+            out.append(e)
+    holders[:] = 0
+    for e in out:
+        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
+        holders[e.start : e.end + 1, o] |= bit[m]
+    for e in edges:
+        if manip[e.i] or manip[e.j]:
+            continue
+        hi, hj = holders[:, e.i], holders[:, e.j]
+        apart = (hi != 0) & (hj != 0) & ((hi & hj) == 0)
+        if apart[e.start : e.end + 1].any():
+            out += _split_edge(e, apart, min_frames)
+        else:
+            out.append(e)
+    return out
+
+
 def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     """Segment ``demo`` into edges, G_s and events (see the module docstring)."""
     T, O = demo.visible.shape
@@ -226,6 +299,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         e.end = e.start + runs[-1][1] - 1 if runs else e.start
 
     _after_releases(edges, manip)
+    edges = _resolve_hands(edges, manip, T, prm.alpha_w)
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
-    seg_.steps, seg_.events = graph_events(demo, edges)
+    seg_.steps, seg_.events = graph_events(demo, edges, min_frames=prm.alpha_w)
     return seg_

@@ -5,7 +5,14 @@
 2. The activated set A_T: objects added to a manipulator graph in more than alpha_A of the
    demonstrations. Other objects are removed from every Add's G' and from manipulator
    graphs (Adds left empty disappear).
-3. E^-: the demonstration with the fewest events, taken as the task's sequence.
+3. The template (the paper's E^-) by consensus: every demonstration's Add events are
+   compared with every other's (as multisets of (objects, receiving graph): order is
+   left to step 7); the demonstration that agrees most with the others
+   (sum of |shared| / max(|mine|, |theirs|)) is the template, ties going to the one with
+   the fewest events (the paper's rule). With three or more demonstrations, one whose Adds
+   cover no more than alpha_A of the template's is set aside: it disagrees with the rest
+   (a failed recording or segmentation), and the skeleton is fitted without it
+   (:func:`fit_skeleton` matches objects again without it and reports it).
 4. For every Add in E^-, in order, the candidate events of every other demonstration:
    same G' and same receiving graph H_m for a manipulator Add; same G' and an overlapping
    world graph for an Add to the world (``H_W,i ∩ H_W,j ≠ ∅``). A record of the objects
@@ -23,9 +30,15 @@
    its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
    A step seen in no more than alpha_A of the demonstrations is dropped (when there are
    several demonstrations).
+7. Partial order: two steps are unordered when some demonstration shows them in the other
+   order than another does (by the frames of the events chosen for them). Template ranges
+   spanned by such pairs form blocks; a block's steps fall into chains (steps linked by a
+   shared moved object, in template order), and a block of two or more chains becomes an
+   ``unordered`` group of the skeleton: its chains may run in any order, or at once.
 """
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections import Counter
 from dataclasses import dataclass
@@ -33,9 +46,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import norm
 
-from sparta_bt import geometry
-from sparta_bt.events import WORLD
-from sparta_bt.skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton
+from .. import geometry
+from ..events import WORLD
+from ..skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton
+from .matching import match_objects
 
 
 @dataclass(frozen=True)
@@ -227,15 +241,35 @@ class Extractor:
         combo = [e, *choice]
         return combo, self._entropies(combo, objs)
 
-    # -- 3-6 -------------------------------------------------------------------------------------
-    def run(self, learner_name="", hyper=None) -> TaskSkeleton:
-        nminus = int(np.argmin([len(ev) for ev in self.gevents])) if self.N else 0
+    # -- 3. the template by consensus -------------------------------------------------------------
+    def _adds(self, n: int) -> Counter:
+        return Counter((e.objects, e.to) for e in self.gevents[n] if e.type == "add")
+
+    def consensus(self) -> tuple[int, list[float]]:
+        """The template demonstration and, per demonstration, the fraction of its Adds it covers."""
+        adds = [self._adds(n) for n in range(self.N)]
+        sizes = [sum(a.values()) for a in adds]
+
+        def agree(a, b):
+            top = max(sizes[a], sizes[b])
+            return 1.0 if top == 0 else sum((adds[a] & adds[b]).values()) / top
+
+        score = [sum(agree(n, m) for m in range(self.N) if m != n) for n in range(self.N)]
+        order = sorted(range(self.N), key=lambda n: (-round(score[n], 9), len(self.gevents[n]), n))
+        tpl = order[0] if order else 0
+        K = sizes[tpl] if self.N else 0
+        cover = [1.0 if K == 0 else sum((adds[n] & adds[tpl]).values()) / K for n in range(self.N)]
+        return tpl, cover
+
+    # -- 3-7 -------------------------------------------------------------------------------------
+    def run(self, learner_name="", hyper=None, template: int | None = None) -> TaskSkeleton:
+        nminus = (self.consensus()[0] if template is None else template) if self.N else 0
         self.nminus = nminus
         names = self.demos[nminus].names if self.N else ()
         gname = {g: names[int(self.phi[g, nminus])] for g in range(len(self.phi))}
         used = [set() for _ in range(self.N)]
         held: set = set()
-        steps = []
+        steps, frames = [], []
         for e in (self.gevents[nminus] if self.N else []):
             if e.type != "add":
                 continue
@@ -269,6 +303,7 @@ class Extractor:
                 goals += [RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor) for _, l, rel in cands]
             to = WORLD if e.to == WORLD else gname[e.to]
             steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, tuple(goals), support))
+            frames.append({f.demo: f.frame for f in combo})
             if e.to == WORLD:
                 held -= objs
             else:
@@ -282,4 +317,71 @@ class Extractor:
             feats = np.mean([self.demos[n].features[self.phi[g, n]] for n in range(self.N)], axis=0)
             objects.append(SkeletonObject(gname[g], "manipulator" if g in self.gmanip else "object",
                                           tuple(float(v) for v in feats)))
-        return TaskSkeleton(tuple(objects), tuple(steps), learner_name, dict(hyper or {}), self.N)
+        return TaskSkeleton(tuple(objects), tuple(steps), learner_name, dict(hyper or {}), self.N,
+                            unordered=partial_order(steps, frames))
+
+
+def partial_order(steps, frames) -> tuple:
+    """Unordered groups ``((chain, chain, ...), ...)`` of step indices (see the module docstring, 7)."""
+    K = len(steps)
+    spans = []
+    for i in range(K):
+        for j in range(i + 1, K):
+            common = set(frames[i]) & set(frames[j])
+            if any(frames[j][n] < frames[i][n] for n in common):
+                spans.append([i, j])
+    spans.sort()
+    blocks: list[list[int]] = []
+    for a, b in spans:
+        if blocks and a <= blocks[-1][1]:
+            blocks[-1][1] = max(blocks[-1][1], b)
+        else:
+            blocks.append([a, b])
+    groups = []
+    for a, b in blocks:
+        idx = list(range(a, b + 1))
+        chains: list[list[int]] = []
+        for i in idx:
+            linked = [c for c in chains if any(set(steps[i].objects) & set(steps[k].objects) for k in c)]
+            merged = sorted({k for c in linked for k in c} | {i})
+            chains = [c for c in chains if c not in linked] + [merged]
+        if len(chains) > 1:
+            groups.append(tuple(tuple(c) for c in sorted(chains)))
+    return tuple(groups)
+
+
+def _label(demo, n: int) -> str:
+    from pathlib import Path
+
+    return Path(demo.source).name if getattr(demo, "source", None) else f"demonstration {n}"
+
+
+def fit_skeleton(demos, events, alpha_A: float = 0.5, matching: str = "A", minimize: bool = False,
+                 goal_floor=(1e-5, 1e-4), learner: str = "", hyperparameters=None) -> TaskSkeleton:
+    """Match objects, pick the template by consensus, set aside what disagrees, extract.
+
+    The skeleton's ``report`` lists the demonstrations used, the template, and each one set
+    aside with the reason.
+    """
+    N = len(demos)
+    phi = match_objects(demos, events, method=matching)
+    ex = Extractor(demos, events, phi, alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor)
+    tpl, cover = ex.consensus()
+    K = sum(ex._adds(tpl).values()) if N else 0
+    aside = [n for n in range(N) if N >= 3 and cover[n] <= alpha_A and n != tpl]
+    keep = [n for n in range(N) if n not in aside]
+    if aside:
+        kd, ke = [demos[n] for n in keep], [events[n] for n in keep]
+        ex = Extractor(kd, ke, match_objects(kd, ke, method=matching), alpha_A=alpha_A, minimize=minimize,
+                       goal_floor=goal_floor)
+        tpl = keep.index(tpl)
+    sk = ex.run(learner, hyperparameters, template=tpl)
+    report = {
+        "used": [_label(demos[n], n) for n in keep],
+        "template": _label(demos[keep[tpl]], keep[tpl]) if N else None,
+        "set_aside": [{"demo": _label(demos[n], n),
+                       "reason": f"its grasps and releases cover {cover[n]:.0%} of the consensus template's "
+                                 f"{K} (at most alpha_A = {alpha_A:g}): it disagrees with the other demonstrations"}
+                      for n in aside],
+    }
+    return dataclasses.replace(sk, report=report)

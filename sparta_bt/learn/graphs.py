@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .events import WORLD, Event
+from ..events import WORLD, Event
 
 
 def _components(n: int, links: list[tuple[int, int]]) -> np.ndarray:
@@ -65,15 +65,59 @@ def manipulated(edges, manip: np.ndarray, T: int) -> np.ndarray:
     return out
 
 
-def graph_events(demo, edges):
-    """G_s (frames where some manipulator's subgraph changes) and the events between them."""
+def _owners(edges, T: int, O: int, manip: np.ndarray) -> np.ndarray:
+    """(T, O) int: per frame, a bit mask of the manipulators whose graph holds each node.
+
+    A manipulator's own entry holds the manipulators joined with it (itself included).
+    """
+    midx = np.flatnonzero(manip)
+    out = np.zeros((T, O), np.int64)
+    states = _states(edges, T, O)
+    for (f, comp), nxt in zip(states, states[1:] + [(T, None)]):
+        row = np.zeros(O, np.int64)
+        for b, m in enumerate(midx):
+            row |= np.where(comp == comp[m], np.int64(1) << b, 0)
+        out[f : nxt[0]] = row
+    return out
+
+
+def _debounce(col: np.ndarray, min_frames: int) -> np.ndarray:
+    """Remove interior runs shorter than ``min_frames`` whose neighbours on both sides agree."""
+    col = col.copy()
+    while True:
+        change = np.flatnonzero(np.diff(col)) + 1
+        starts = np.concatenate([[0], change])
+        ends = np.concatenate([change, [len(col)]])
+        done = True
+        for k in range(1, len(starts) - 1):
+            if ends[k] - starts[k] < min_frames and col[starts[k] - 1] == col[ends[k]]:
+                col[starts[k]:ends[k]] = col[starts[k] - 1]
+                done = False
+                break
+        if done:
+            return col
+
+
+def graph_events(demo, edges, min_frames: int = 1):
+    """G_s (frames where some manipulator's subgraph changes) and the events between them.
+
+    With ``min_frames > 1``, a change of any node's membership that is undone within fewer
+    than ``min_frames`` frames (a release and regrasp, a split and merge, a grasp that
+    lets go at once) is not a change: each node's membership is debounced on its own, so
+    two real changes of different nodes close together in time both stay.
+    """
     T, O = demo.visible.shape
     names = demo.names
     manip = np.asarray(demo.manipulator)
     midx = np.flatnonzero(manip)
+    owners = _owners(edges, T, O, manip)
+    if min_frames > 1:
+        owners = np.stack([_debounce(owners[:, k], min_frames) for k in range(O)], axis=1) if O else owners
+    frames = [0] + (np.flatnonzero(np.any(owners[1:] != owners[:-1], axis=1)) + 1).tolist()
     steps: list[tuple[int, dict]] = []
-    for f, comp in _states(edges, T, O):
-        state = {names[m]: frozenset(names[k] for k in np.flatnonzero(comp == comp[m])) for m in midx}
+    for f in frames:
+        row = owners[f]
+        state = {names[m]: frozenset(names[k] for k in range(O) if (row[k] >> b) & 1) for b, m in enumerate(midx)}
         if not steps or steps[-1][1] != state:
             steps.append((f, state))
     events: list[Event] = []

@@ -121,12 +121,38 @@ def k_assignment(costs: dict, sizes, method: str = "A", n_orders: int = 24, seed
 
 
 MISMATCH_COST = 1e6  # a manipulator is never matched to an object that is not one
+ROLE_COST = 1e-3     # weight of the role term: breaks ties between objects of equal features only
 
 
-def object_costs(demos) -> dict:
-    """Pairwise costs -log(similarity) between the objects of every two demonstrations."""
-    from sparta_bt.features import similarity
+def roles(demo, events) -> np.ndarray:
+    """Per object, where in the demonstration it is first grasped: k / K for the k-th of K
+    grasped objects (0 first), 2 for objects never grasped; manipulators 0."""
+    out = np.full(demo.n_objects, 2.0)
+    out[np.asarray(demo.manipulator)] = 0.0
+    order: list[int] = []
+    for e in events or ():
+        if e.type == "add" and e.to != "world":
+            for o in sorted(e.objects):
+                k = demo.index(o)
+                if k not in order:
+                    order.append(k)
+    for r, k in enumerate(order):
+        out[k] = r / max(len(order), 1)
+    return out
 
+
+def object_costs(demos, events=None) -> dict:
+    """Pairwise costs between the objects of every two demonstrations.
+
+    The cost is -log(similarity) of the objects' features (SparTa IV-C). When ``events``
+    (one list per demonstration) are given, a small role term ``ROLE_COST * |r_a - r_b|``
+    (:func:`roles`: when the object is first grasped) is added: it is far below any
+    feature difference that matters and only decides between objects whose features are
+    equal, such as two cups whose names differ only by an arbitrary instance suffix.
+    """
+    from ..features import similarity
+
+    rl = [roles(d, ev) for d, ev in zip(demos, events)] if events is not None else None
     costs = {}
     for a, b in itertools.combinations(range(len(demos)), 2):
         da, db = demos[a], demos[b]
@@ -136,10 +162,12 @@ def object_costs(demos) -> dict:
                 f"differ in length ({da.features.shape[1]} vs {db.features.shape[1]})")
         c = -np.log(similarity(da.features, db.features))
         c = c + MISMATCH_COST * (np.asarray(da.manipulator)[:, None] != np.asarray(db.manipulator)[None, :])
+        if rl is not None:
+            c = c + ROLE_COST * np.abs(rl[a][:, None] - rl[b][None, :])
         costs[(a, b)] = c
     return costs
 
 
-def match_objects(demos, method: str = "A") -> np.ndarray:
+def match_objects(demos, events=None, method: str = "A") -> np.ndarray:
     """Phi: ``(|O^-|, N)`` object indices, one row per object matched across all demonstrations."""
-    return k_assignment(object_costs(demos), [d.n_objects for d in demos], method=method)
+    return k_assignment(object_costs(demos, events), [d.n_objects for d in demos], method=method)

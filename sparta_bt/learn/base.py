@@ -1,0 +1,113 @@
+"""EventLearner: the pipeline every event-based learner shares (SparTa IV-B to IV-D).
+
+``fit(demos)`` = prepare each demonstration (optional resampling, the plugin's own
+cleaning) -> segment it into events (the plugin's part) -> match objects across the
+demonstrations (k-assignment on features, :mod:`.matching`) -> extract the skeleton
+(consensus template, activated objects, candidate scoring, goals, partial order,
+:mod:`.extraction`). A plugin subclasses :class:`EventLearner`, declares its own
+hyperparameters in its constructor (with the shared ones below) and implements
+``edges(demo)`` (or ``events(demo)``):
+
+    class MyLearner(EventLearner):
+        name = "mine"
+        def __init__(self, threshold: float = 0.3, alpha_A: float = 0.5, matching: str = "A"):
+            super().__init__(alpha_A=alpha_A, matching=matching)
+            self.threshold = threshold
+        def edges(self, demo):
+            return [...]            # objects with i, j, start, end
+
+Shared hyperparameters: ``alpha_A`` (fraction of demonstrations that must show a step),
+``matching`` (k-assignment solver), ``minimize`` (keep only the lowest-entropy world
+reference), ``goal_floor_pos`` / ``goal_floor_rot`` (variance floors of the goals),
+``rate`` (resample to this rate first), ``n_jobs`` (demonstrations segmented in parallel
+threads; None uses every core; results do not depend on it).
+"""
+from __future__ import annotations
+
+import inspect
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+from .extraction import fit_skeleton
+from .graphs import graph_events
+
+
+class EventLearner:
+    """Base class of learners whose segmentation yields Add / Merge / Split events."""
+
+    name = "event-learner"
+
+    def __init__(self, alpha_A: float = 0.5, matching: str = "A", minimize: bool = False,
+                 goal_floor_pos: float = 1e-5, goal_floor_rot: float = 1e-4, rate: float | None = None,
+                 n_jobs: int | None = None):
+        self.alpha_A = alpha_A
+        self.matching = matching
+        self.minimize = minimize
+        self.goal_floor_pos = goal_floor_pos
+        self.goal_floor_rot = goal_floor_rot
+        self.rate = rate
+        self.n_jobs = n_jobs
+
+    # -- hyperparameters ------------------------------------------------------------------------
+    @classmethod
+    def _param_names(cls) -> list[str]:
+        sig = inspect.signature(cls.__init__)
+        return [k for k, p in sig.parameters.items()
+                if k != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+
+    def get_params(self) -> dict:
+        """The constructor's arguments and their current values (scikit-learn style)."""
+        return {k: getattr(self, k) for k in self._param_names()}
+
+    def set_params(self, **params) -> "EventLearner":
+        """Change hyperparameters by name; unknown names are refused."""
+        known = set(self._param_names())
+        for k, v in params.items():
+            if k not in known:
+                raise ValueError(f"{self.name}: no hyperparameter {k!r} (it has: {', '.join(sorted(known))})")
+            setattr(self, k, v)
+        return self
+
+    # -- the plugin's part ------------------------------------------------------------------------
+    def prepare(self, demo):
+        """The demonstration as segmentation sees it: resampled to ``rate`` when one is set."""
+        return demo.resample(self.rate) if self.rate else demo
+
+    def edges(self, demo) -> list:
+        """Object pairs connected over frame spans (objects with ``i, j, start, end``)."""
+        raise NotImplementedError(f"{type(self).__name__} must implement edges(demo) or events(demo)")
+
+    def events(self, demo) -> list:
+        """The events of an already prepared demonstration."""
+        return graph_events(demo, self.edges(demo))[1]
+
+    def segment(self, demo) -> list:
+        """The events this learner finds in one demonstration."""
+        return self.events(self.prepare(demo))
+
+    # -- the shared pipeline ------------------------------------------------------------------------
+    def fit(self, demos, progress=None):
+        """Learn a :class:`~sparta_bt.skeleton.TaskSkeleton` from demonstrations.
+
+        The skeleton's ``report`` says which demonstrations were used and which were set
+        aside (their events disagree with the consensus of the others), and why.
+        """
+        demos = [self.prepare(d) for d in demos]
+        if not demos:
+            raise ValueError("fit needs at least one demonstration")
+
+        def one(d):
+            ev = self.events(d)
+            if progress:
+                progress(1)
+            return ev
+
+        workers = self.n_jobs if self.n_jobs else (os.cpu_count() or 1)
+        if workers > 1 and len(demos) > 1:
+            with ThreadPoolExecutor(max_workers=min(workers, len(demos))) as pool:
+                events = list(pool.map(one, demos))
+        else:
+            events = [one(d) for d in demos]
+        return fit_skeleton(demos, events, alpha_A=self.alpha_A, matching=self.matching, minimize=self.minimize,
+                            goal_floor=(self.goal_floor_pos, self.goal_floor_rot),
+                            learner=self.name, hyperparameters=self.get_params())
