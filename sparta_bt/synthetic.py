@@ -36,6 +36,16 @@ def pose(xyz, rotvec=(0.0, 0.0, 0.0)) -> np.ndarray:
     return T
 
 
+def _rotvec_matrix(w) -> np.ndarray:
+    """Rodrigues' formula (small, frequent rotations: faster than a scipy Rotation)."""
+    a = float(np.sqrt(w @ w))
+    if a < 1e-15:
+        return np.eye(3)
+    k = w / a
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
+
+
 class Script:
     def __init__(self, rate: float = 30.0, noise_pos: float = 0.0, noise_rot: float = 0.0, seed: int = 0,
                  drift: float = 0.0, glitches: float = 0.0, dropouts: float = 0.0):
@@ -149,17 +159,19 @@ class Script:
         return np.asarray(target, float), None
 
     def _plan(self, hand, xyz, rotvec, n: int):
-        """The pose of ``hand`` at step k = 1..n of a minimum-jerk move (the arithmetic of :meth:`move`)."""
+        """The pose of ``hand`` at step k = 1..n of a minimum-jerk move (the arithmetic of :meth:`move`,
+        evaluated for all steps at once)."""
         start = self.current[hand].copy()
         goal = pose(xyz, Rotation.from_matrix(start[:3, :3]).as_rotvec() if rotvec is None else rotvec)
         slerp = Slerp([0, 1], Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]])))
+        s = np.array([10 * (k / n)**3 - 15 * (k / n)**4 + 6 * (k / n)**5 for k in range(1, n + 1)])
+        R = slerp(s).as_matrix()
+        P = start[:3, 3] + s[:, None] * (goal[:3, 3] - start[:3, 3])
 
         def at(k):
-            s = k / n
-            s = 10 * s**3 - 15 * s**4 + 6 * s**5
             T = np.eye(4)
-            T[:3, :3] = slerp(s).as_matrix()
-            T[:3, 3] = start[:3, 3] + s * (goal[:3, 3] - start[:3, 3])
+            T[:3, :3] = R[k - 1]
+            T[:3, 3] = P[k - 1]
             return T
 
         return at
@@ -311,7 +323,7 @@ class Script:
             T = self.current[h].copy()
             T[:3, 3] += e * dt * self.drift * self.DRIFT_AXES * v[0]
             turn = e * dt * self.drift * self.DRIFT_TURN / np.sqrt(3) * v[1]
-            T[:3, :3] = Rotation.from_rotvec(turn).as_matrix() @ T[:3, :3]
+            T[:3, :3] = _rotvec_matrix(turn) @ T[:3, :3]
             self.current[h] = T
 
     def hide(self, name, t0: float, t1: float):
