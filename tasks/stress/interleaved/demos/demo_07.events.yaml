@@ -1,0 +1,5 @@
+events:
+  - {"type": "add", "objects": ["knife"], "to": "right_hand", "t": 1.966667}
+  - {"type": "add", "objects": ["fork"], "to": "left_hand", "t": 2.766667}
+  - {"type": "add", "objects": ["fork"], "to": "world", "t": 5.933333}
+  - {"type": "add", "objects": ["knife"], "to": "world", "t": 6.833333}
