@@ -51,10 +51,11 @@ def _demo_sets(paths):
     sets = []
     for p in map(Path, paths):
         if p.suffix in (".yaml", ".yml"):
-            from .task import load_task
+            from .task import load_any_task
 
-            task = load_task(p)
-            sets.append(DemoSet(task.name, task.load_demos(), task.reference, dict(task.learner_params)))
+            task = load_any_task(p)
+            sets.append(DemoSet(task.name, task.load_demos(), task.reference, dict(task.learner_params),
+                                dict(getattr(task, "features", {}) or {}), task.learner))
         else:
             sets.append(DemoSet(p.stem if p.is_file() else p.name, load_any(p)))
     return sets
@@ -162,15 +163,20 @@ def cmd_learn(args) -> int:
     from . import learn
 
     (dset,) = _demo_sets([args.source])
-    params = {**dset.learner_params, **_settings(args.set)}
-    learner = learn.create(args.learner or "sparta", **params)
+    name = args.learner or dset.learner
+    params = {**(dset.learner_params if name == dset.learner else {}), **_settings(args.set)}
+    learner = learn.create(name, **params)
     with _progress() as bar:
         task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
         skeleton = learner.fit(dset.demos, progress=lambda k: bar.advance(task, k))
     skeleton.save(args.output)
+    grouped = {k: gi for gi, g in enumerate(skeleton.unordered) for c in g for k in c}
     for i, step in enumerate(skeleton.steps, 1):
-        print(f"  {i}. {step.describe()}  (seen in {step.support}/{skeleton.n_demos})")
-    print(f"wrote {args.output}: {len(skeleton.steps)} steps")
+        mark = f"  [any order, group {grouped[i - 1] + 1}]" if i - 1 in grouped else ""
+        print(f"  {i}. {step.describe()}  (seen in {step.support}/{skeleton.n_demos}){mark}")
+    for a in skeleton.report.get("set_aside", ()):
+        print(f"  set aside {a['demo']}: {a['reason']}")
+    print(f"wrote {args.output}: {len(skeleton.steps)} steps from {skeleton.n_demos} demonstrations")
     return 0
 
 
@@ -237,7 +243,7 @@ def cmd_eval(args) -> int:
     rows, models = [], []
     for dset in sets:
         for name in names:
-            params = {**dset.learner_params, **_settings(args.set)} if name == "sparta" else _settings(args.set)
+            params = {**dset.learner_params, **_settings(args.set)} if name == dset.learner else _settings(args.set)
             rows += segmentation_rows(dset, name, learn.create(name, **params))
             if dset.reference is not None or args.models:
                 with _progress() as bar:

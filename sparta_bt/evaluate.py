@@ -28,6 +28,22 @@ class DemoSet:
     demos: list
     reference: list | None = None
     learner_params: dict = field(default_factory=dict)
+    features: dict = field(default_factory=dict)     # reference name -> feature vector (names by features)
+    learner: str = "sparta"
+
+
+def reference_names(skeleton, features: dict) -> dict:
+    """Skeleton object name -> reference name, by feature similarity (manipulators keep theirs)."""
+    if not features:
+        return {}
+    names = list(features)
+    objs = [o for o in skeleton.objects if o.role != "manipulator"]
+    F = np.array([features[n] for n in names])
+    if not objs or any(len(o.features) != F.shape[1] for o in objs):
+        return {}
+    cost = -np.log(similarity(np.array([o.features for o in objs]), F))
+    rows, cols = linear_sum_assignment(cost)
+    return {objs[r].name: names[c] for r, c in zip(rows, cols)}
 
 
 def segmentation_rows(demo_set: DemoSet, learner_name: str, learner) -> list[dict]:
@@ -64,6 +80,8 @@ def heldout_loglik(skeleton, demo, learner) -> float | None:
     at that event's frame. None when no step can be matched.
     """
     omap = _object_map(skeleton, demo)
+    if not omap:
+        return None
     inv = {v: k for k, v in omap.items()}
     events = [e for e in learner.segment(demo) if e.type == "add"]
     logs, pos = [], 0
@@ -92,17 +110,24 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
     """Structural accuracy and held-out log-likelihood by training-set size."""
     rng = np.random.default_rng(seed)
     N = len(demo_set.demos)
-    sa, ll = {}, {}
+    sa, ll, po, aside = {}, {}, {}, {}
+    groups = sum(1 for r in (demo_set.reference or ()) if "unordered" in r)
     for n in sizes:
         if n > N:
             break
-        accs, lls = [], []
+        accs, lls, orders, asides = [], [], [], []
         for _ in range(repeats):
             idx = rng.choice(N, size=n, replace=False)
             learner = learn.create(learner_name, **params)
             sk = learner.fit([demo_set.demos[i] for i in idx])
+            asides.append(len(sk.report.get("set_aside", ())))
             if demo_set.reference is not None:
-                accs.append(metrics.structural_accuracy(sk, demo_set.reference))
+                acc = metrics.structural_accuracy(sk, demo_set.reference,
+                                                  names=reference_names(sk, demo_set.features))
+                accs.append(acc)
+                if groups:
+                    orders.append(metrics.partial_order_recovered(sk, demo_set.reference,
+                                                                  names=reference_names(sk, demo_set.features)))
             held = [demo_set.demos[i] for i in range(N) if i not in set(idx)]
             vals = [v for v in (heldout_loglik(sk, d, learner) for d in held) if v is not None]
             if vals:
@@ -111,10 +136,16 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
                 progress(1)
         if accs:
             sa[n] = float(np.mean(accs))
+        if orders:
+            po[n] = float(np.mean(orders))
         if lls:
             ll[n] = float(np.mean(lls))
-    return {"task": demo_set.name, "learner": learner_name, "structural_accuracy_by_n": sa,
-            "heldout_loglik_by_n": ll}
+        aside[n] = float(np.mean(asides))
+    out = {"task": demo_set.name, "learner": learner_name, "structural_accuracy_by_n": sa,
+           "heldout_loglik_by_n": ll, "set_aside_by_n": aside}
+    if po:
+        out["partial_order_by_n"] = po
+    return out
 
 
 def summary(rows: list[dict]) -> list[dict]:

@@ -31,6 +31,23 @@ def learn(task, progress=None) -> TaskSkeleton:
     return learner.fit(task.load_demos(), progress=progress)
 
 
+def bind_to_scene(skeleton: TaskSkeleton, task) -> TaskSkeleton:
+    """The skeleton with its objects renamed to the task's scene objects, matched by features.
+
+    Scene objects' features come from the task file (``features:``) or, as for
+    demonstrations without a sidecar, from their names.
+    """
+    from .features import NameFeatures
+
+    names = [o.name for o in task.objects]
+    given = [o.features for o in task.objects]
+    if all(given) and len({len(f) for f in given}) == 1:
+        feats = np.array(given, float)
+    else:
+        feats = NameFeatures()(names)
+    return skeleton.renamed(skeleton.bind(names, feats))
+
+
 def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
              gui: bool = False, record_dir=None, on_tick=None, backend=None, resume_wait: float = 0.0) -> dict:
     """Run ``task``; in simulation unless a ``backend`` (a BridgeBackend) is given.
@@ -49,6 +66,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
     robot = load_robot(task.path.parent / task.robot["config"])
     if skeleton is None:
         skeleton = learn(task)
+    skeleton = bind_to_scene(skeleton, task)
     skeleton.save(out / "skeleton.yaml")
     objects = {o.name for o in task.objects}
     if tree_file is None:

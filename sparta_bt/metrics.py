@@ -61,35 +61,51 @@ def orderings(reference: Sequence[dict]):
             yield h + tail
 
 
-def _group_matches(chains: list[list], ref_group: list[list], strict: bool) -> bool:
-    if len(chains) != len(ref_group):
-        return False
-    ref_flat = [list(next(orderings(g))) for g in ref_group]
-    for perm in itertools.permutations(range(len(ref_flat))):
-        if all(len(c) == len(ref_flat[p]) and all(step_matches(s, r, strict) for s, r in zip(c, ref_flat[p]))
-               for c, p in zip(chains, perm)):
-            return True
-    return False
+def skeleton_orderings(skeleton):
+    """Every flat step sequence a skeleton admits (its unordered groups' chains interleaved)."""
+    parts = []
+    for item in skeleton.structure():
+        if isinstance(item, dict):
+            parts.append(list(_interleavings([list(c) for c in item["unordered"]])))
+        else:
+            parts.append([[item]])
+    for combo in itertools.product(*parts):
+        yield [s for part in combo for s in part]
+
+
+MAX_ORDERINGS = 5000
+
+
+def _matches(steps, ref, strict) -> bool:
+    return len(steps) == len(ref) and all(step_matches(s, r, strict) for s, r in zip(steps, ref))
 
 
 def structural_accuracy(skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None) -> int:
-    """1 if the skeleton's steps follow an order the reference admits and each of its
-    unordered groups is one of the reference's (the same chains); else 0.
+    """1 if every step order the skeleton admits is one the reference admits; else 0.
 
-    A skeleton without a group where the reference has one is right when its order is one
-    the reference admits (its demonstrations may all have shown one order); a group where
-    the reference fixes the order is wrong. ``names`` maps skeleton object names to the
-    reference's (objects matched by features, for demonstrations with other names).
+    Steps match when they move the same objects into the same graph with the reference's
+    placement objects among theirs. A skeleton that fixes an order where the reference
+    leaves it free is right (its demonstrations may all have shown that order); one that
+    leaves free what the reference fixes is wrong. ``names`` maps skeleton object names to
+    the reference's (objects matched by features, for demonstrations with other names).
     """
     if names:
         skeleton = skeleton.renamed(names)
-    steps = list(skeleton.steps)
-    if not any(len(steps) == len(ref) and all(step_matches(s, r, strict) for s, r in zip(steps, ref))
-               for ref in orderings(reference)):
-        return 0
-    ref_groups = [r["unordered"] for r in reference if "unordered" in r]
-    for g in getattr(skeleton, "unordered", ()):
-        chains = [[steps[k] for k in c] for c in g]
-        if not any(_group_matches(chains, rg, strict) for rg in ref_groups):
+    refs = list(itertools.islice(orderings(reference), MAX_ORDERINGS))
+    seen = 0
+    for steps in skeleton_orderings(skeleton):
+        seen += 1
+        if seen > MAX_ORDERINGS or not any(_matches(steps, r, strict) for r in refs):
             return 0
-    return 1
+    return int(seen > 0)
+
+
+def partial_order_recovered(skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None) -> int:
+    """1 if the skeleton is right (:func:`structural_accuracy`) and admits every order the reference admits."""
+    if not structural_accuracy(skeleton, reference, strict, names):
+        return 0
+    if names:
+        skeleton = skeleton.renamed(names)
+    mine = list(itertools.islice(skeleton_orderings(skeleton), MAX_ORDERINGS))
+    return int(all(any(_matches(m, r, strict) for m in mine)
+                   for r in itertools.islice(orderings(reference), MAX_ORDERINGS)))

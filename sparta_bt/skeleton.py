@@ -180,6 +180,35 @@ class TaskSkeleton:
         return TaskSkeleton(objects, steps, self.learner, dict(self.hyperparameters), self.n_demos, self.unordered,
                             dict(self.report))
 
+    def bind(self, names, features) -> dict:
+        """Skeleton object name -> scene object name, matched by features (Hungarian).
+
+        ``names`` and ``features (O, F)`` describe the scene's objects. Manipulators stay as
+        they are (the robot's arms stand in for them). When the feature vectors differ in
+        length, objects are bound by equal names. A :class:`SkeletonFormatError` names the
+        objects that cannot be bound.
+        """
+        from scipy.optimize import linear_sum_assignment
+
+        from .features import similarity
+
+        objs = [o for o in self.objects if o.role != "manipulator"]
+        names = list(names)
+        feats = np.asarray(features, float).reshape(len(names), -1) if len(names) else np.zeros((0, 0))
+        if objs and all(len(o.features) == feats.shape[1] for o in objs) and feats.shape[1] > 0:
+            cost = -np.log(similarity(np.array([o.features for o in objs]), feats))
+            # equal names settle ties of equal features (two cups of one class)
+            cost = cost - 1e-6 * (np.array([o.name for o in objs])[:, None] == np.array(names)[None, :])
+            rows, cols = linear_sum_assignment(cost)
+            out = {objs[r].name: names[c] for r, c in zip(rows, cols)}
+        else:
+            out = {o.name: o.name for o in objs if o.name in names}
+        missing = [o.name for o in objs if o.name not in out]
+        if missing:
+            raise SkeletonFormatError("<skeleton>", "objects", f"no scene object for {', '.join(missing)} "
+                                      f"(the scene has {len(names)} objects: {', '.join(names)})")
+        return out
+
     def structure(self) -> list:
         """Steps and unordered groups in order: a step, or ``{"unordered": [[step, ...], ...]}``."""
         starts = {min(i for c in g for i in c): g for g in self.unordered}

@@ -717,17 +717,14 @@ def _s(o, to, ref):
 
 REFERENCES = {
     "two_hands": f"""\
-# Both objects are held at once in every demonstration (the second grasp comes before the
-# first release), so the skeleton's steps are the two grasps, in either order, then the two
-# releases, in either order. (A release at the very same frame would make one Add of both
-# objects; the releases here are always at least 0.1 s apart.)
+# Each hand's carry is a chain (its grasp, then its release); the two chains may come in
+# any order or interleave. Here both objects are always held at once (the second grasp
+# comes before the first release). A release at the very same frame would make one Add of
+# both objects; the releases here are always at least 0.1 s apart.
 reference:
   - unordered:
-      - [{_s('cup', 'left_hand', 'left_hand')}]
-      - [{_s('bowl', 'right_hand', 'right_hand')}]
-  - unordered:
-      - [{_s('cup', 'world', 'coaster')}]
-      - [{_s('bowl', 'world', 'mat')}]
+      - [{_s('cup', 'left_hand', 'left_hand')}, {_s('cup', 'world', 'coaster')}]
+      - [{_s('bowl', 'right_hand', 'right_hand')}, {_s('bowl', 'world', 'mat')}]
 """,
     "glitchy": f"""\
 # The brush is not a grasp: no step for the brushed distractor.
@@ -748,14 +745,11 @@ reference:
 """,
     "interleaved": f"""\
 # The demonstrations show the four events in all six orders that put each grasp before its
-# release; a learner that follows one demonstration's order (SparTa's E^-) gives one of them.
-# This syntax cannot say "grasp before release", so it admits every order of the four steps.
+# release: each hand's carry is a chain (grasp, then release), and the chains interleave.
 reference:
   - unordered:
-      - [{_s('fork', 'left_hand', 'left_hand')}]
-      - [{_s('fork', 'world', 'plate')}]
-      - [{_s('knife', 'right_hand', 'right_hand')}]
-      - [{_s('knife', 'world', 'plate')}]
+      - [{_s('fork', 'left_hand', 'left_hand')}, {_s('fork', 'world', 'plate')}]
+      - [{_s('knife', 'right_hand', 'right_hand')}, {_s('knife', 'world', 'plate')}]
 """,
     "renamed": f"""\
 # Canonical identity names: map a skeleton's objects to them by feature similarity with the

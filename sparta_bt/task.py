@@ -86,6 +86,7 @@ class SceneObject:
     random: dict                 # x, y (m), yaw (rad): uniform half-ranges
     grasp: dict                  # how a hand holds it: offset (xyz in object frame), approach axis
     distractor: bool = False
+    features: tuple = ()         # the object's feature vector (as in demonstrations' sidecars); () = from its name
 
     @property
     def footprint(self) -> float:
@@ -294,9 +295,14 @@ def load_task(path) -> Task:
         if any(not isinstance(v, (int, float)) or v < 0 for v in rnd.values()):
             r.fail(r.line_of(o, "random"), "field 'random': half-ranges must be non-negative numbers")
         grasp = o.get("grasp", {}) or {}
+        feats = o.get("features", []) or []
+        if not isinstance(feats, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                  and np.isfinite(v) for v in feats):
+            r.fail(r.line_of(o, "features"), "field 'features': expected a list of finite numbers")
         objects.append(SceneObject(oname, str(o.get("class", oname)), parts, float(mass), colour,
                                    _pose([float(xyz[0]), float(xyz[1]), float(z)], [float(v) for v in rpy]),
-                                   {k: float(v) for k, v in rnd.items()}, dict(grasp), bool(o.get("distractor", False))))
+                                   {k: float(v) for k, v in rnd.items()}, dict(grasp), bool(o.get("distractor", False)),
+                                   tuple(float(v) for v in feats)))
     robot = raw.get("robot", {}) or {}
     if "config" in robot and not (path.parent / robot["config"]).exists():
         r.fail(r.line_of(robot, "config"), f"robot config {robot['config']!r} not found next to the task file")
@@ -380,3 +386,96 @@ def _check_step(r: _Reader, step, names, script):
         target = step[rel[0]] if rel[0] != "at" else (step["at"] or {}).get("relative_to")
         if target not in names and target != "table":
             r.fail(line, f"{kind}: unknown target object {target!r}")
+
+
+@dataclass
+class DemoSetFile:
+    """A set of recorded demonstrations with a reference skeleton, without a scene.
+
+    For recordings (stress sets, a user's own) that are evaluated but not executed:
+
+        name: stress_interleaved
+        demos: {dir: interleaved/demos}
+        learner: {name: sparta, params: {}}        # optional
+        reference: [...]                             # as in task files
+        features: {cup: [0.1, ...], ...}             # optional: reference names by feature vector
+
+    With ``features``, skeleton objects are mapped to the reference's names by feature
+    similarity (for demonstrations whose object names are arbitrary).
+    """
+
+    path: Path
+    name: str
+    description: str
+    demos: dict
+    learner: str
+    learner_params: dict
+    reference: list | None
+    features: dict
+    raw: dict = field(repr=False, default_factory=dict)
+
+    @property
+    def demo_dir(self) -> Path:
+        return (self.path.parent / self.demos["dir"]).resolve()
+
+    def load_demos(self):
+        from .demo import load_dir
+
+        return load_dir(self.demo_dir)
+
+
+def is_set_file(raw) -> bool:
+    """A YAML mapping without a scene (no ``table`` / ``objects``) is a demonstration-set file."""
+    return isinstance(raw, dict) and "table" not in raw and "objects" not in raw
+
+
+def load_any_task(path):
+    """A :class:`Task` or, for a file without a scene, a :class:`DemoSetFile`."""
+    path = Path(path)
+    try:
+        raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
+    except FileNotFoundError:
+        raise TaskError(path, None, "no such file") from None
+    except (yaml.YAMLError, UnicodeDecodeError):
+        return load_task(path)          # the task loader reports the error with its line
+    return load_set(path, raw) if is_set_file(raw) else load_task(path)
+
+
+def load_set(path, raw=None) -> DemoSetFile:
+    """Read and validate a demonstration-set file (see :class:`DemoSetFile`)."""
+    path = Path(path)
+    if raw is None:
+        try:
+            raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
+        except FileNotFoundError:
+            raise TaskError(path, None, "no such file") from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            raise TaskError(path, mark.line + 1 if mark else None, f"malformed YAML: {getattr(exc, 'problem', exc)}") from None
+    r = _Reader(path)
+    if not isinstance(raw, dict):
+        r.fail(1, "expected a mapping with name, demos and reference")
+    name = r.need(raw, "name", str, "the set's name")
+    demos = r.need(raw, "demos", dict, "a mapping with dir")
+    if not isinstance(demos.get("dir"), str):
+        r.fail(r.line_of(raw, "demos"), "field 'demos': expected a mapping with dir (a folder next to this file)")
+    learner = raw.get("learner", {}) or {}
+    if not isinstance(learner, dict):
+        r.fail(r.line_of(raw, "learner"), "field 'learner': expected a mapping with name and params")
+    feats = raw.get("features", {}) or {}
+    if not isinstance(feats, dict) or not all(
+            isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+            for v in feats.values()):
+        r.fail(r.line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of numbers")
+    out = DemoSetFile(path, name, str(raw.get("description", "")), dict(demos), str(learner.get("name", "sparta")),
+                      dict(learner.get("params", {}) or {}), None, {k: [float(x) for x in v] for k, v in feats.items()},
+                      raw)
+    if raw.get("reference") is not None:
+        if feats:
+            names = set(feats)
+        else:
+            names = set()
+            for d in out.load_demos():
+                names |= set(d.names)
+        out.reference = _reference(r, raw["reference"], names)
+    return out

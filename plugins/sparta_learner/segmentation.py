@@ -6,7 +6,8 @@ The pipeline, per demonstration:
    windowed MVN mutual information of every object pair (:mod:`.mi`); no pairs of two
    manipulators.
 2. Edges. A run of frames with MI >= alpha_MI collects the pair's distances Z; once
-   |Z| > alpha_Z, a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
+   |Z| > alpha_Z, and if the pair moved more together than apart over those frames
+   (:func:`together`), a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
    least ``min_edge_std``, so a perfectly rigid pair does not get a zero spread), and
    ``p_e = exp(-z^2 / 2)`` (the model's likelihood relative to its peak, in [0, 1]) scores
    every frame's windowed distance (the mean over a centred window of alpha_w frames). The edge runs from the first high-MI frame until ``p_e < alpha_e``; later
@@ -21,20 +22,21 @@ The pipeline, per demonstration:
 5. Pruning: an edge between a manipulator and an object ends where the object came to
    rest: its end moves back while the object's pose stays within its resting distribution
    around its final pose (the median of its last alpha_w frames; chi-square p-value
-   >= alpha_rest). Only runs of at least two frames outside the distribution count as
-   motion, since a per-frame test at p = alpha_rest is bound to fail somewhere in a long
-   rest. The manipulator itself is not
+   >= alpha_rest). Only runs of at least two visible frames outside the distribution
+   count as motion, since a per-frame test at p = alpha_rest is bound to fail somewhere in
+   a long rest; frames where another hand's edge holds the object count as motion (it is
+   being handed over, not resting). The manipulator itself is not
    tested: after a release the hand may linger and then leave, and it is the object that
    defines the effective end of the manipulation.
    An object-object edge starts no earlier than a hand's release of either object when
    its MI onset comes after that release (an object set down on another joins it when the
    hand lets go, not in the last frames of the placement).
-6. Two hands join only through what they hold (:func:`_resolve_hands`): a hand's edge to
-   an object that another hand holds counts only when the hand is as near the object as
-   this recording's hands are to what they hold alone (at most twice the largest such
-   distance model mean), and an object-object edge does not join two objects held by two
-   different hands. Hands that merely move alike (both carrying something, an idle hand
-   drifting) would otherwise make Merge / Split pairs.
+6. Two hands join only through what they hold (:func:`_resolve_hands`): while two hands
+   have edges to one object, one whose median distance to it is more than twice the
+   other's does not hold it, and an object-object edge does not join two objects held by
+   two different hands; what is left of such an edge without MI evidence of its own goes.
+   Hands that merely move alike (both carrying something, an idle hand drifting) would
+   otherwise make Merge / Split pairs and put objects into the wrong hand.
 7. G_t for every frame from the active edges, sparsified into G_s: the frames where some
    manipulator's subgraph H_m changes; a membership change undone within alpha_w frames
    (one MI window, the shortest span the MI can resolve) is no change (debounced per node,
@@ -143,12 +145,31 @@ def smooth(dist: np.ndarray, w: int) -> np.ndarray:
     return np.where(ok, num / np.maximum(cnt, 1.0), np.nan)
 
 
-def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None) -> list[Edge]:
+def together(z_dist: np.ndarray, centre: np.ndarray) -> bool:
+    """Whether a pair moved more together than apart over the frames of Z.
+
+    The spread of the pair's distance must be below the spread of its midpoint's path
+    (both RMS about their means): a carried object keeps its distance to the hand to
+    millimetres while both travel centimetres; a hand walking away from an object that
+    the other hand carries changes its distance as fast as the two move. High MI alone
+    says only that both moved; without this test such a pair gets a connectivity model
+    so wide (tens of centimetres) that its edge never ends.
+    """
+    ok = np.isfinite(z_dist) & np.isfinite(centre).all(axis=-1)
+    if ok.sum() < 2:
+        return True
+    zd, c = z_dist[ok], centre[ok]
+    return float(np.std(zd)) < float(np.sqrt(np.mean(np.sum((c - c.mean(axis=0)) ** 2, axis=-1))))
+
+
+def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None) -> list[Edge]:
     """The edges of one object pair from its MI signal and its distances (NaN where hidden).
 
     The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
     ``scored``, the distances averaged over a centred window (the windowed observation of
     the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
+    With ``centre`` (the pair's midpoints, (T, 3)), a run of high MI whose pair did not move
+    more together than apart (:func:`together`) forms no edge and refines none.
     """
     z_dist = dist
     dist = dist if scored is None else scored
@@ -162,12 +183,17 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None) -> list[Edge]:
         k += 1
         if s <= prev_end or (e - s) <= prm.alpha_Z:
             continue
+        if centre is not None and not together(z_dist[s:e], centre[s:e]):
+            continue
         z = [z_dist[s:e]]
         mu, sigma = _fit(z[0], prm.min_edge_std)
         b = _extend(dist, s, mu, sigma, prm.alpha_e)
         while k < len(runs) and runs[k][0] <= b:   # later high-MI runs inside the edge refine it
-            z.append(z_dist[runs[k][0]:runs[k][1]])
+            r0, r1 = runs[k]
             k += 1
+            if centre is not None and not together(z_dist[r0:r1], centre[r0:r1]):
+                continue
+            z.append(z_dist[r0:r1])
             mu, sigma = _fit(np.concatenate(z), prm.min_edge_std)
             b = max(b, _extend(dist, s, mu, sigma, prm.alpha_e))
         a = _back(dist, s, prev_end, mu, sigma, prm.alpha_e)
@@ -195,69 +221,69 @@ def _after_releases(edges: list[Edge], manip: np.ndarray) -> None:
                 e.start = m.end + 1
 
 
-def _split_edge(e: Edge, drop: np.ndarray, min_frames: int) -> list[Edge]:
-    """The parts of edge ``e`` outside the frames ``drop`` (bool over the whole demo), each >= min_frames long."""
+def _split_edge(e: Edge, drop: np.ndarray, evidence: np.ndarray) -> list[Edge]:
+    """The parts of edge ``e`` outside the frames ``drop`` that hold MI evidence of their own.
+
+    ``drop`` and ``evidence`` (the pair's frames with MI >= alpha_MI) are bools over the
+    whole demonstration. A part without a high-MI frame was only ever back-propagated
+    from evidence that has been ruled out, so it goes too.
+    """
     keep = np.zeros(len(drop), bool)
     keep[e.start : e.end + 1] = True
     keep &= ~drop
     out = []
     for a, b in _runs(keep):
-        if b - a >= min_frames:
-            out.append(Edge(e.i, e.j, a, max(a, e.onset), b - 1, b - 1, e.mu, e.sigma))
+        hits = np.flatnonzero(evidence[a:b])
+        if len(hits):
+            out.append(Edge(e.i, e.j, a, a + int(hits[0]), b - 1, b - 1, e.mu, e.sigma))
     return out
 
 
-def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, min_frames: int) -> list[Edge]:
+NEAR_RATIO = 2.0  # a second hand holds an object only if no more than this much farther than the first
+
+
+def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, distance) -> list[Edge]:
     """Join two hands' graphs only through what they hold (see the module docstring, step 6).
 
-    - A manipulator-object edge while another manipulator also holds the object (a
-      would-be Merge) is kept only if the hand is near the object the way this
-      recording's hands are near what they hold: its distance model's mean is at most
-      twice the largest mean of the manipulator-object edges that hold an object alone for
-      at least ``min_frames`` frames. A hand that merely moves like an object carried by the
-      other hand, from afar, does not hold it.
+    - Two hands' edges to one object at the same time (a would-be Merge): a hand whose
+      median distance to the object over those frames is more than ``NEAR_RATIO`` times the
+      other's does not hold the object in those frames. Two hands that both hold a box, or pass it on, are both near
+      it; a hand that merely moves like the object carried by the other, from afar, is not.
     - An object-object edge does not join two objects while each is held by a different
       manipulator and neither by both: moving alike in two hands is not being joined.
+
+    Parts of an edge that lose their only MI evidence this way are dropped
+    (:func:`_split_edge`); ``evidence(e)`` gives the pair's high-MI frames, ``distance(e)``
+    its distances (NaN where hidden).
     """
     O = len(manip)
     hm = [e for e in edges if manip[e.i] != manip[e.j]]
-    holders = np.zeros((T, O), np.int64)
-    bit = {m: np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
+    obj = {id(e): (e.j if manip[e.i] else e.i) for e in hm}
+    out: list[Edge] = [e for e in edges if not manip[e.i] and not manip[e.j]]
+    kept: list[Edge] = []
     for e in hm:
+        o = obj[id(e)]
+        drop = np.zeros(T, bool)
+        for f in hm:
+            if f is e or obj[id(f)] != o or f.end < e.start or f.start > e.end:
+                continue
+            lap = slice(max(e.start, f.start), min(e.end, f.end) + 1)
+            with np.errstate(all="ignore"):
+                de, df = np.nanmedian(distance(e)[lap]), np.nanmedian(distance(f)[lap])
+            if np.isfinite(de) and np.isfinite(df) and de > NEAR_RATIO * max(df, 1e-9):
+                drop[lap] = True
+        kept += _split_edge(e, drop, evidence(e)) if drop.any() else [e]
+    bit = {m: np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
+    holders = np.zeros((T, O), np.int64)
+    for e in kept:
         m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
         holders[e.start : e.end + 1, o] |= bit[m]
-
-    def alone(e):
-        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
-        span = holders[e.start : e.end + 1, o]
-        return int(np.sum(span == bit[m]))
-
-    solo = [e.mu for e in hm if alone(e) >= min_frames]
-    reach = 2.0 * max(solo) if solo else np.inf
-    out: list[Edge] = []
-    for e in edges:
-        if manip[e.i] == manip[e.j]:
-            continue
-        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
-        shared = (holders[:, o] & ~bit[m]) != 0
-        if e.mu > reach and shared[e.start : e.end + 1].any():
-            out += _split_edge(e, shared, min_frames)
-        else:
-            out.append(e)
-    holders[:] = 0
+    final: list[Edge] = list(kept)
     for e in out:
-        m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
-        holders[e.start : e.end + 1, o] |= bit[m]
-    for e in edges:
-        if manip[e.i] or manip[e.j]:
-            continue
         hi, hj = holders[:, e.i], holders[:, e.j]
         apart = (hi != 0) & (hj != 0) & ((hi & hj) == 0)
-        if apart[e.start : e.end + 1].any():
-            out += _split_edge(e, apart, min_frames)
-        else:
-            out.append(e)
-    return out
+        final += _split_edge(e, apart, evidence(e)) if apart[e.start : e.end + 1].any() else [e]
+    return final
 
 
 def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
@@ -276,17 +302,20 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         i, j = pairs[p]
         both = mask[:, i] & mask[:, j]
         dist = np.where(both, np.linalg.norm(pos[:, i] - pos[:, j], axis=-1), np.nan)
-        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w))
+        centre = np.where(both[:, None], 0.5 * (pos[:, i] + pos[:, j]), np.nan)
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre)
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]
-    rest_var = mi_mod.noise_variance(x, resting)
+    # the resting noise, never below the whole trajectory's robust estimate: an object that
+    # rests only briefly (picked up at once, carried to the end) has too few resting frames
+    # for its own estimate, which is then often far too small
+    rest_var = np.maximum(mi_mod.noise_variance(x, resting), mi_mod.noise_variance(x, mask))
     d = x.shape[-1]
     sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
     limit = chi2.isf(prm.alpha_rest, d)
-    for e in edges:
-        if manip[e.i] == manip[e.j]:
-            continue
+    hand_edges = [e for e in edges if manip[e.i] != manip[e.j]]
+    for e in hand_edges:
         o = e.j if manip[e.i] else e.i
         seg = slice(e.start, e.raw_end + 1)
         tail = np.flatnonzero(mask[seg, o])[-prm.alpha_w:] + e.start
@@ -294,12 +323,23 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
             continue
         ref = np.median(x[tail, o], axis=0)          # the final pose, robust to one noisy frame
         dev = np.sum((x[seg, o] - ref) ** 2 / sig2[o], axis=-1)
-        moving = ~(mask[seg, o] & (dev <= limit))
+        moving = mask[seg, o] & (dev > limit)        # hidden frames are not evidence of motion
+        for f in hand_edges:                         # nor of rest while another hand holds it
+            if f is not e and o in (f.i, f.j) and f.raw_end >= e.start and f.start <= e.raw_end:
+                moving[max(f.start, e.start) - e.start : min(f.raw_end, e.raw_end) - e.start + 1] = True
         runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
         e.end = e.start + runs[-1][1] - 1 if runs else e.start
 
     _after_releases(edges, manip)
-    edges = _resolve_hands(edges, manip, T, prm.alpha_w)
+    high = mi >= prm.alpha_MI
+    column = {(int(i), int(j)): p for p, (i, j) in enumerate(pairs)}
+    pos = x[..., :3]
+
+    def distance(e):
+        both = mask[:, e.i] & mask[:, e.j]
+        return np.where(both, np.linalg.norm(pos[:, e.i] - pos[:, e.j], axis=-1), np.nan)
+
+    edges = _resolve_hands(edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance)
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges, min_frames=prm.alpha_w)
     return seg_

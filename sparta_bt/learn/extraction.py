@@ -5,14 +5,17 @@
 2. The activated set A_T: objects added to a manipulator graph in more than alpha_A of the
    demonstrations. Other objects are removed from every Add's G' and from manipulator
    graphs (Adds left empty disappear).
-3. The template (the paper's E^-) by consensus: every demonstration's Add events are
-   compared with every other's (as multisets of (objects, receiving graph): order is
-   left to step 7); the demonstration that agrees most with the others
-   (sum of |shared| / max(|mine|, |theirs|)) is the template, ties going to the one with
-   the fewest events (the paper's rule). With three or more demonstrations, one whose Adds
-   cover no more than alpha_A of the template's is set aside: it disagrees with the rest
-   (a failed recording or segmentation), and the skeleton is fitted without it
-   (:func:`fit_skeleton` matches objects again without it and reports it).
+3. The template (the paper's E^-) by consensus: demonstrations' Add events are compared
+   as multisets of (objects, receiving graph) (order is left to step 7). A demonstration
+   may be the template only if, for more than alpha_A of the others, it has at least
+   alpha_A of their Adds; among those, the one with the fewest events is the template (the
+   paper's rule), so one that failed (few or no events) is not taken for the task. (By
+   counts alone, a demonstration that lost exactly half of its events cannot be told from
+   a minimal one beside demonstrations with an extra, optional pick; it may be taken.)
+   With three or more demonstrations, one that has no more than alpha_A of the
+   template's Adds is set aside: it disagrees with the rest (a failed recording or
+   segmentation), and the skeleton is fitted without it (:func:`fit_skeleton` matches
+   objects again without it and reports it).
 4. For every Add in E^-, in order, the candidate events of every other demonstration:
    same G' and same receiving graph H_m for a manipulator Add; same G' and an overlapping
    world graph for an Add to the world (``H_W,i ∩ H_W,j ≠ ∅``). A record of the objects
@@ -82,14 +85,16 @@ def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
     return out
 
 
-def _pose_at(demo, frame: int, o: int, search: int = 10):
-    """The pose of object o at frame, or at the nearest visible frame within ``search``."""
-    vis = demo.visible[:, o]
-    for d in range(search + 1):
-        for f in (frame - d, frame + d):
-            if 0 <= f < demo.n_frames and vis[f]:
-                return demo.poses[f, o]
-    return None
+def _pose_at(demo, frame: int, o: int):
+    """The pose of object o at frame, or at the nearest frame where it is visible.
+
+    Tracking drops out; an object that rests (a placement's reference, typically) is
+    where it was last seen, so the nearest visible frame stands in however far it is.
+    """
+    vis = np.flatnonzero(demo.visible[:, o])
+    if not len(vis):
+        return None
+    return demo.poses[int(vis[np.argmin(np.abs(vis - frame))]), o]
 
 
 def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
@@ -246,19 +251,33 @@ class Extractor:
         return Counter((e.objects, e.to) for e in self.gevents[n] if e.type == "add")
 
     def consensus(self) -> tuple[int, list[float]]:
-        """The template demonstration and, per demonstration, the fraction of its Adds it covers."""
+        """The template demonstration and, per demonstration, the fraction of the template's Adds it has.
+
+        A demonstration can be the template when, for more than alpha_A of the others, it
+        has at least alpha_A of their Adds; among those, the one with the fewest events is
+        the template (the paper's E^-). Without any such demonstration,
+        the one that shares most with the others is.
+        """
         adds = [self._adds(n) for n in range(self.N)]
         sizes = [sum(a.values()) for a in adds]
 
-        def agree(a, b):
-            top = max(sizes[a], sizes[b])
-            return 1.0 if top == 0 else sum((adds[a] & adds[b]).values()) / top
+        def shared(a, b):
+            return sum((adds[a] & adds[b]).values())
 
-        score = [sum(agree(n, m) for m in range(self.N) if m != n) for n in range(self.N)]
-        order = sorted(range(self.N), key=lambda n: (-round(score[n], 9), len(self.gevents[n]), n))
-        tpl = order[0] if order else 0
+        def has_most(a, b):                     # a has at least alpha_A of b's Adds
+            return sizes[b] == 0 or shared(a, b) / sizes[b] >= self.alpha_A
+
+        others = max(self.N - 1, 1)
+        valid = [n for n in range(self.N)
+                 if self.N == 1 or sum(has_most(n, m) for m in range(self.N) if m != n) / others > self.alpha_A]
+        score = [sum(shared(n, m) / max(sizes[n], sizes[m], 1) for m in range(self.N) if m != n)
+                 for n in range(self.N)]
+        if valid:
+            tpl = min(valid, key=lambda n: (len(self.gevents[n]), -score[n], n))
+        else:
+            tpl = min(range(self.N), key=lambda n: (-score[n], len(self.gevents[n]), n)) if self.N else 0
         K = sizes[tpl] if self.N else 0
-        cover = [1.0 if K == 0 else sum((adds[n] & adds[tpl]).values()) / K for n in range(self.N)]
+        cover = [1.0 if K == 0 else shared(n, tpl) / K for n in range(self.N)]
         return tpl, cover
 
     # -- 3-7 -------------------------------------------------------------------------------------

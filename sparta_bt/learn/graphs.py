@@ -9,7 +9,8 @@ emits the events between consecutive G_s:
 - Add(G', H_m) for objects that join a manipulator's graph without coming from a graph
   that shares a manipulator with it, and Add(G', world) for objects that leave every
   manipulator graph. Objects that change membership in the same transition and to the
-  same graph form one G'. An object that joins a merged graph of several manipulators is
+  same graph form one G' (for the world: those that also leave the same graph; two hands
+  letting go at once make two Adds). An object that joins a merged graph of several manipulators is
   added to the first of them in name order. Within one transition the order is: Adds to
   manipulators, Merges and Splits, Adds to the world.
 """
@@ -143,13 +144,17 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
             elif was and not now:
                 merges.append(Event("split", manipulators=frozenset([a, b]), t=t, frame=frame, graph=prev[a]))
     adds: dict[str, set] = {}
+    released: dict[frozenset, set] = {}
     for o in objects:
         po, co = owners(prev, o), owners(cur, o)
         if po == co or (po & co):
             continue
-        dest = min(co) if co else WORLD
-        adds.setdefault(dest, set()).add(o)
+        if co:
+            adds.setdefault(min(co), set()).add(o)
+        else:
+            released.setdefault(po, set()).add(o)
     world = frozenset(o for o in objects if not owners(cur, o))
-    grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds) if d != WORLD]
-    releases = [Event("add", frozenset(adds[WORLD]), WORLD, t=t, frame=frame, graph=world)] if WORLD in adds else []
+    grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds)]
+    releases = [Event("add", frozenset(released[src]), WORLD, t=t, frame=frame, graph=world)
+                for src in sorted(released, key=lambda s: sorted(s))]
     return grasps + merges + releases

@@ -141,10 +141,18 @@ def roles(demo, events) -> np.ndarray:
     return out
 
 
-def object_costs(demos, events=None) -> dict:
+MATCH_FLOOR = 0.5  # similarities below this are all "no match" alike
+
+
+def object_costs(demos, events=None, floor: float = MATCH_FLOOR) -> dict:
     """Pairwise costs between the objects of every two demonstrations.
 
-    The cost is -log(similarity) of the objects' features (SparTa IV-C). When ``events``
+    The cost is -log(max(similarity, floor)) of the objects' features (SparTa IV-C uses
+    -log(similarity)). Every object of the smallest demonstration must be matched, so a
+    distractor seen in one demonstration only is matched to *something*; with the plain
+    log it takes the partner most like it, even when that partner is the true match of
+    another object (a remote "like" a plate by 0.2 pushes the plate onto an apple, 0.22).
+    Below ``floor`` all similarities mean "not the same object" and cost the same. When ``events``
     (one list per demonstration) are given, a small role term ``ROLE_COST * |r_a - r_b|``
     (:func:`roles`: when the object is first grasped) is added: it is far below any
     feature difference that matters and only decides between objects whose features are
@@ -160,7 +168,7 @@ def object_costs(demos, events=None) -> dict:
             raise ValueError(
                 f"feature vectors of {da.source or 'demonstration %d' % a} and {db.source or 'demonstration %d' % b} "
                 f"differ in length ({da.features.shape[1]} vs {db.features.shape[1]})")
-        c = -np.log(similarity(da.features, db.features))
+        c = -np.log(np.maximum(similarity(da.features, db.features), floor))
         c = c + MISMATCH_COST * (np.asarray(da.manipulator)[:, None] != np.asarray(db.manipulator)[None, :])
         if rl is not None:
             c = c + ROLE_COST * np.abs(rl[a][:, None] - rl[b][None, :])
@@ -168,6 +176,6 @@ def object_costs(demos, events=None) -> dict:
     return costs
 
 
-def match_objects(demos, events=None, method: str = "A") -> np.ndarray:
+def match_objects(demos, events=None, method: str = "A", floor: float = MATCH_FLOOR) -> np.ndarray:
     """Phi: ``(|O^-|, N)`` object indices, one row per object matched across all demonstrations."""
-    return k_assignment(object_costs(demos, events), [d.n_objects for d in demos], method=method)
+    return k_assignment(object_costs(demos, events, floor), [d.n_objects for d in demos], method=method)

@@ -26,6 +26,35 @@ class CompileError(ValueError):
     pass
 
 
+def _grouped(skeleton, blocks) -> list[list[str]]:
+    """Blocks in order; the blocks of an unordered group under one Sequence named for it.
+
+    The chains of a group may run in any order; the tree runs them in the order the
+    skeleton lists them (one order the demonstrations showed), and a user may reorder
+    them in the file.
+    """
+    group_of = {}
+    for g in getattr(skeleton, "unordered", ()):
+        for c in g:
+            for k in c:
+                group_of[k] = g
+    out: list[list[str]] = []
+    done: set = set()
+    for last, lines in blocks:
+        g = group_of.get(last)
+        if g is None:
+            out.append(lines)
+            continue
+        if id(g) in done:
+            continue
+        done.add(id(g))
+        members = [b for b in blocks if group_of.get(b[0]) is g]
+        first, end = min(k for c in g for k in c) + 1, max(k for c in g for k in c) + 1
+        head = f'<Sequence name={quoteattr(f"Steps {first}-{end} in any order")} memory="true">'
+        out.append([head] + ["  " + line for _, b in members for line in b] + ["</Sequence>"])
+    return out
+
+
 def _attrs(cls, values: dict) -> str:
     order = list(cls.INPUT_PORTS)
     out = []
@@ -45,7 +74,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
     """The XML text of the tree that executes ``skeleton`` with ``robot``."""
     roles = {o.name: o.role for o in skeleton.objects}
     held: dict[str, tuple[str, str, int]] = {}        # object -> (arm, primary object, step index)
-    blocks: list[list[str]] = []
+    blocks: list[tuple[int, list[str]]] = []          # (index of the block's last step, XML lines)
     pending: dict[str, str] = {}                      # arm -> Grasp XML
     for i, step in enumerate(skeleton.steps, 1):
         if step.to != "world":
@@ -74,7 +103,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
         attrs = _attrs(Place, {"object": obj, "arm": arm, "mean": format_vector(g.mean), "sd": _sd(g.cov),
                                "step": str(i), "timeout": f"{timeout:g}", "reference": g.reference})
         hold = _attrs(Hold, {"object": obj, "arm": arm})
-        blocks.append([
+        blocks.append((i - 1, [
             f'<Retry name={quoteattr(f"Steps {gi}-{i}: {obj}")} num_failures="{retries + 1}">',
             f'  <Sequence name={quoteattr(f"Move {obj} (steps {gi}-{i})")} memory="true">',
             f"    {pending.pop(arm)}",
@@ -83,14 +112,14 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
             "    </Hold>",
             "  </Sequence>",
             "</Retry>",
-        ])
+        ]))
         for o in step.objects:
             held.pop(o, None)
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<root BTCPP_format="4" main_tree_to_execute={quoteattr(name)}>',
              f"  <BehaviorTree ID={quoteattr(name)}>",
              f'    <Sequence name={quoteattr(name)} memory="true">']
-    for b in blocks:
+    for b in _grouped(skeleton, blocks):
         lines += ["      " + line for line in b]
     lines += ["    </Sequence>", "  </BehaviorTree>"] + _model() + ["</root>", ""]
     return "\n".join(lines)

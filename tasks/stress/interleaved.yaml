@@ -4,14 +4,11 @@ description: The left hand lays the fork left of the plate, the right the knife 
 demos: {dir: interleaved/demos, count: 8, seed: 7300}
 generator: {module: sparta_bt.stress, scenario: interleaved, switches: {}, decimals: 5}
 # The demonstrations show the four events in all six orders that put each grasp before its
-# release; a learner that follows one demonstration's order (SparTa's E^-) gives one of them.
-# This syntax cannot say "grasp before release", so it admits every order of the four steps.
+# release: each hand's carry is a chain (grasp, then release), and the chains interleave.
 reference:
   - unordered:
-      - [{objects: [fork], to: left_hand, reference: [left_hand]}]
-      - [{objects: [fork], to: world, reference: [plate]}]
-      - [{objects: [knife], to: right_hand, reference: [right_hand]}]
-      - [{objects: [knife], to: world, reference: [plate]}]
+      - [{objects: [fork], to: left_hand, reference: [left_hand]}, {objects: [fork], to: world, reference: [plate]}]
+      - [{objects: [knife], to: right_hand, reference: [right_hand]}, {objects: [knife], to: world, reference: [plate]}]
 # per demonstration: recording rate (Hz) and what was varied
 takes:
   demo_00.csv: {rate: 30.0, order: Gk Gf Rk Rf, distractors: [keys, sponge, book]}
