@@ -41,7 +41,7 @@ class SpartaLearner(EventLearner):
 
     def __init__(self, alpha_w: int = 8, alpha_Z: int = 3, alpha_MI: float = 0.18, alpha_e: float = 0.1,
                  alpha_A: float = 0.5, alpha_rest: float = 0.01, positions_only: bool = False,
-                 floor_scale: float = 10.0, min_edge_std: float = 0.005, glitch_scale: float = 10.0,
+                 floor_scale: float = 10.0, min_edge_std: float = 0.005, glitch_scale: float = 5.0,
                  matching: str = "A", minimize: bool = False, goal_floor_pos: float = 1e-5,
                  goal_floor_rot: float = 1e-4, rate: float | None = None, n_jobs: int | None = None):
         super().__init__(alpha_A=alpha_A, matching=matching, minimize=minimize, goal_floor_pos=goal_floor_pos,

@@ -7,16 +7,20 @@ raise mutual information with whatever moves nearby, break resting tests and cut
 hidden frames as unobserved everywhere (MI needs a fully visible window, edges neither
 end nor extend on hidden frames, goals take the nearest visible pose).
 
-A frame t of an object is a glitch when its position is far from the median of the five
-frames around it (t-2..t+2, visible ones only) *and* that distance is not explained by the
-object's motion: the residual ``r_t = |x_t - median|`` must exceed both ``scale`` times the
+A frame t of an object is a glitch when its position is far from where its neighbours put
+it (a quadratic through frames t-3, t-2, t+2 and t+3, all visible, read at t: so a glitch
+of one or two frames does not pull the prediction) *and* that distance is not explained by
+the object's motion: the residual ``r_t = |x_t - prediction|`` must exceed both ``scale`` times the
 object's robust noise level (median absolute second difference, as in the MI noise floor,
-never below 1 mm) and three times the displacement per frame of the outer neighbours
-``|x_{t+2} - x_{t-2}| / 4``. A smooth motion, however fast, stays near its running median;
-a jump and return does not. Two-frame glitches are caught too (the median of five is not
-moved by two outliers, and the outer neighbours lie outside them).
+never below 1 mm) and three times the motion's own local curvature (the median of the
+second differences' magnitudes over t-4..t+4, which two outlying frames do not move), and
+the straight lines from either side must agree with each other better than with x_t (a
+jump that comes back, not a step). A smooth motion, however fast, stays close to the
+quadratic through its neighbours; a jump and return does not.
 """
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -24,39 +28,69 @@ from numpy.lib.stride_tricks import sliding_window_view
 MIN_NOISE = 1e-3  # m: the noise level is taken to be at least this
 
 
-def glitch_frames(demo, scale: float = 10.0) -> np.ndarray:
-    """(T, O) bool: visible frames whose position is a tracking glitch (see the module docstring)."""
+def _residuals(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """|x_t - prediction| and |left - right| ``(T, O)`` (NaN where a frame or a predictor is hidden).
+
+    The prediction is a quadratic through t-3, t-2, t+2, t+3 (leaving out t and its
+    neighbours), read at t; left and right are the straight-line extrapolations to t from
+    (t-3, t-2) and from (t+3, t+2). A glitch jumps away and comes back, so the two sides
+    agree with each other and not with x_t; a step (a short, abrupt move) has sides that
+    disagree by the step.
+    """
+    O = x.shape[1]
+    pad = np.full((3, O, 3), np.nan)
+    xp = np.concatenate([pad, x, pad])
+    m3, m2, p2, p3 = xp[:-6], xp[1:-5], xp[5:-1], xp[6:]
+    pred = 0.9 * (m2 + p2) - 0.4 * (m3 + p3)
+    left, right = 3 * m2 - 2 * m3, 3 * p2 - 2 * p3
+    return np.linalg.norm(x - pred, axis=-1), np.linalg.norm(left - right, axis=-1)
+
+
+def _local_curvature(x: np.ndarray) -> np.ndarray:
+    """Median |second difference| over t-4..t+4 ``(T, O)``: how much the motion itself bends."""
+    T, O = x.shape[:2]
+    curv = np.full((T, O), np.nan)
+    curv[1:-1] = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=-1)
+    cpad = np.concatenate([np.full((4, O), np.nan), curv, np.full((4, O), np.nan)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return np.nanmedian(sliding_window_view(cpad, 9, axis=0), axis=-1)
+
+
+def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
+    """(T, O) bool: visible frames whose position is a tracking glitch (see the module docstring).
+
+    Frames are taken out one local maximum at a time (within +-3 frames), since a glitch
+    also throws off the prediction of the frames around it until it is removed.
+    """
     vis = np.asarray(demo.visible)
     T, O = vis.shape
     out = np.zeros((T, O), bool)
-    if T < 5:
+    if T < 7:
         return out
     x = np.where(vis[..., None], demo.poses[..., :3, 3], np.nan)          # (T, O, 3)
-    pad = np.full((2, O, 3), np.nan)
-    xp = np.concatenate([pad, x, pad])
-    win = sliding_window_view(xp, 5, axis=0)                              # (T, O, 3, 5)
-    n_ok = np.isfinite(win[:, :, 0, :]).sum(axis=-1)
-    srt = np.sort(win, axis=-1)                                           # NaNs last
-    lo = np.clip((n_ok - 1) // 2, 0, 4)
-    hi = np.clip(n_ok // 2, 0, 4)
-    idx_lo = np.broadcast_to(lo[:, :, None, None], (T, O, 3, 1))
-    idx_hi = np.broadcast_to(hi[:, :, None, None], (T, O, 3, 1))
-    med = 0.5 * (np.take_along_axis(srt, idx_lo, -1) + np.take_along_axis(srt, idx_hi, -1))[..., 0]
-    r = np.linalg.norm(x - med, axis=-1)                                  # (T, O), NaN where hidden
-    outer = np.linalg.norm(xp[4:] - xp[:-4], axis=-1) / 4.0               # |x_{t+2} - x_{t-2}| / 4
     dd = x[2:] - 2 * x[1:-1] + x[:-2]
     mad = np.zeros((O, 3))
-    seen = np.isfinite(dd[..., 0]).any(axis=0) if len(dd) else np.zeros(O, bool)
+    seen = np.isfinite(dd[..., 0]).any(axis=0)
     if seen.any():
         mad[seen] = np.nanmedian(np.abs(dd[:, seen]), axis=0)
-    noise = np.sqrt(np.nansum(((np.nan_to_num(mad) / 0.6745) ** 2) / 6.0, axis=-1))   # (O,) 3-D noise std
-    noise = np.maximum(noise, MIN_NOISE)
-    with np.errstate(invalid="ignore"):
-        out = vis & (n_ok >= 4) & (r > scale * noise[None, :]) & ~(r <= 3.0 * np.nan_to_num(outer, nan=np.inf))
+    noise = np.maximum(np.sqrt(np.sum((mad / 0.6745) ** 2 / 6.0, axis=-1)), MIN_NOISE)   # (O,) 3-D noise std
+    for _ in range(max_rounds):
+        r, sides = _residuals(x)
+        with np.errstate(invalid="ignore"):
+            bad = (np.isfinite(r) & (r > scale * noise[None, :]) & (sides < r)
+                   & (r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf)))
+        if not bad.any():
+            break
+        rr = np.where(bad, r, -1.0)
+        rp = np.concatenate([np.full((3, O), -1.0), rr, np.full((3, O), -1.0)])
+        peak = bad & (rr >= sliding_window_view(rp, 7, axis=0).max(axis=-1))
+        out |= peak
+        x[peak] = np.nan
     return out
 
 
-def mask_glitches(demo, scale: float = 10.0):
+def mask_glitches(demo, scale: float = 5.0):
     """``demo`` with its glitch frames hidden (the same object if there are none)."""
     g = glitch_frames(demo, scale)
     if not g.any():

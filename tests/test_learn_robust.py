@@ -1,0 +1,220 @@
+"""The learner on data it was not tuned on: each stress phenomenon, on seeds the shipped sets do not use.
+
+The stress generator (``sparta_bt.stress``) switches each phenomenon on by itself; the
+seeds here (20000 + ...) are not those of ``tasks/stress``, so nothing below can pass by
+having been tuned to the shipped recordings.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sparta_bt import learn, metrics, stress
+from sparta_bt.evaluate import reference_names
+from sparta_bt.events import Event
+from sparta_bt.learn.clean import glitch_frames
+from sparta_bt.learn.graphs import graph_events
+from sparta_bt.skeleton import TaskSkeleton
+from sparta_bt.synthetic import Script
+from sparta_bt.task import load_any_task
+
+ROOT = Path(__file__).resolve().parents[1]
+SETS = ROOT / "tasks" / "stress"
+SEED = 20000
+
+
+def reference(name):
+    return load_any_task(SETS / f"{name}.yaml")
+
+
+@pytest.fixture(scope="module")
+def sparta():
+    return learn.create("sparta")
+
+
+def segment_all(learner, demos, skip=()):
+    out = []
+    for k, d in enumerate(demos):
+        if k in skip:
+            continue
+        gen = learner.segment(d)
+        out.append((d, gen, metrics.eds(d.events, gen), metrics.sd(d.events, gen)))
+    return out
+
+
+def test_two_hands_moving_alike_never_merge(sparta):
+    """Both hands carry at once (in half the demonstrations with identical motion), the idle hand drifts."""
+    demos = stress.two_hands(SEED, 6)
+    for d, gen, _, _ in segment_all(sparta, demos):
+        assert not [e for e in gen if e.type in ("merge", "split")], (d.source, [str(e) for e in gen])
+        grasps = {next(iter(e.objects)): e.to for e in gen if e.type == "add" and e.to != "world"}
+        assert grasps == {"cup": "left_hand", "bowl": "right_hand"}, [str(e) for e in gen]   # the right hand each
+        releases = [e for e in gen if e.type == "add" and e.to == "world"]
+        assert sorted(len(e.objects) for e in releases) == [1, 1]      # two hands letting go: two Adds
+
+
+def test_a_real_merge_still_merges(sparta):
+    """A handover: the second hand takes the box while the first still holds it."""
+    rows = segment_all(sparta, stress.handover(SEED + 1, 6))
+    assert np.mean([r[2] for r in rows]) == 1.0, [[str(e) for e in r[1]] for r in rows if not r[2]]
+    assert all(abs(r[3]) < 1e-9 for r in rows)
+
+
+def test_glitches_dropouts_and_brushes_leave_a_plain_pick_and_place(sparta):
+    demos = stress.glitchy(SEED + 2, 6)
+    rows = segment_all(sparta, demos)
+    assert [r[2] for r in rows] == [1] * len(rows), [[str(e) for e in r[1]] for r in rows]
+    assert np.mean([r[3] for r in rows]) <= 0.1
+
+
+def test_glitch_frames_are_found_and_motion_is_not_one():
+    s = Script(rate=30, noise_pos=0.002, seed=5, glitches=1.0)
+    s.add("block", [0.5, 0.0, 0.8]).add_hand("right_hand", [0.3, -0.3, 1.0])
+    s.move("right_hand", [0.5, 0.0, 0.85], 0.5).grasp("right_hand", "block")
+    s.move("right_hand", [0.9, 0.3, 1.1], 0.4)          # fast: about 1.5 m/s
+    s.release("right_hand").move("right_hand", [0.3, -0.3, 1.0], 1.0).wait(3.0)
+    d = s.demonstration()
+    g = glitch_frames(d)
+    injected = {(o, f + k) for o, f, n, size in s.defects["glitches"] for k in range(n)}
+    assert injected, "the script injected no glitch"
+    found = {(d.names[o], int(f)) for f, o in zip(*np.nonzero(g))}
+    assert injected <= found                                        # every injected frame is hidden
+    assert len(found - injected) <= 1                               # and (almost) nothing else
+
+
+def test_flicker_is_debounced():
+    """A release and regrasp 2 frames apart is no event; a real release after a long hold is one."""
+    d = Script(rate=30).add("o", [0, 0, 0]).add_hand("h", [0, 0, 0.1]).wait(4.0).demonstration(labels=False)
+
+    class E:
+        def __init__(self, i, j, a, b):
+            self.i, self.j, self.start, self.end = i, j, a, b
+
+    edges = [E(0, 1, 10, 50), E(0, 1, 53, 100)]
+    _, raw = graph_events(d, edges)
+    _, debounced = graph_events(d, edges, min_frames=8)
+    assert len(raw) == 4 and [str(e).split(" @")[0] for e in debounced] == ["add(o -> h)", "add(o -> world)"]
+
+
+def test_interleaved_steps_become_an_unordered_group(sparta):
+    demos = stress.interleaved(SEED + 3, 8)
+    sk = sparta.fit(demos)
+    ref = reference("interleaved").reference
+    assert metrics.structural_accuracy(sk, ref) == 1
+    assert metrics.partial_order_recovered(sk, ref) == 1
+    assert len(sk.unordered) == 1 and len(sk.unordered[0]) == 2
+    chains = [{sk.steps[k].objects[0] for k in c} for c in sk.unordered[0]]
+    assert sorted(map(sorted, chains)) == [["fork"], ["knife"]]
+    again = TaskSkeleton.from_dict(__import__("yaml").safe_load(sk.to_yaml()))
+    assert again.unordered == sk.unordered and again.report == sk.report
+
+
+def test_structural_accuracy_of_partial_orders():
+    from sparta_bt.skeleton import Step
+
+    a, b = Step(("a",), "h"), Step(("a",), "world")
+    c, d = Step(("c",), "h"), Step(("c",), "world")
+    ref = [{"unordered": [[{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"}],
+                          [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]]}]
+    fixed = [{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"},
+             {"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]
+
+    def sk(steps, groups=()):
+        return TaskSkeleton((), tuple(steps), unordered=groups)
+
+    assert metrics.structural_accuracy(sk([a, c, b, d]), ref) == 1           # one interleaving, flat
+    assert metrics.partial_order_recovered(sk([a, c, b, d]), ref) == 0       # ... but not every order
+    grouped = sk([a, b, c, d], (((0, 1), (2, 3)),))
+    assert metrics.structural_accuracy(grouped, ref) == metrics.partial_order_recovered(grouped, ref) == 1
+    assert metrics.structural_accuracy(grouped, fixed) == 0                   # freedom the task does not have
+    assert metrics.structural_accuracy(sk([a, b, c, d]), fixed) == 1
+    assert metrics.structural_accuracy(sk([b, a, c, d]), fixed) == 0
+
+
+def test_one_failed_recording_is_set_aside_and_changes_nothing(sparta):
+    demos = stress.one_failed(SEED + 4, 8)
+    bad = demos.info["corrupted"][0]
+    clean = [d for k, d in enumerate(demos) if k != bad]
+    with_bad, without = sparta.fit(demos), sparta.fit(clean)
+    assert [a["demo"] for a in with_bad.report["set_aside"]] == [f"demonstration {bad}"]
+    assert "disagrees" in with_bad.report["set_aside"][0]["reason"]
+    assert [s.describe() for s in with_bad.steps] == [s.describe() for s in without.steps]
+    for s, t in zip(with_bad.steps, without.steps):
+        for g, h in zip(s.goals, t.goals):
+            np.testing.assert_allclose(g.mean, h.mean, atol=1e-9)
+            np.testing.assert_allclose(g.cov, h.cov, atol=1e-9)
+    assert metrics.structural_accuracy(with_bad, reference("one_failed").reference) == 1
+
+
+def test_more_demonstrations_never_make_the_skeleton_worse(sparta):
+    for name in ("one_failed", "two_hands"):
+        demos = stress.SCENARIOS[name](SEED + 5, 8)
+        ref = reference(name).reference
+        assert metrics.structural_accuracy(sparta.fit(demos[:5]), ref) <= metrics.structural_accuracy(sparta.fit(demos), ref)
+        assert metrics.structural_accuracy(sparta.fit(demos), ref) == 1
+
+
+def test_renaming_every_object_changes_nothing_but_the_names(sparta):
+    demos = stress.glitchy(SEED + 6, 6, glitches=False, dropouts=False)
+    rng = np.random.default_rng(3)
+    renamed, maps = [], []
+    for d in demos:
+        new = [n if m else f"obj_{rng.integers(1 << 30):08x}" for n, m in zip(d.names, d.manipulator)]
+        renamed.append(d.renamed(new))                   # features stay: they carry the identity
+        maps.append(dict(zip(d.names, new)))
+    a, b = sparta.fit(demos), sparta.fit(renamed)
+    assert a.report["template"] == b.report["template"]
+    k = int(a.report["template"].split()[-1])                     # "demonstration K" (made in memory)
+    back = b.renamed({v: n for n, v in maps[k].items()})
+    assert [s.describe() for s in back.steps] == [s.describe() for s in a.steps]
+    assert len(a.steps) == 2
+    for s, t in zip(back.steps, a.steps):
+        for g, h in zip(s.goals, t.goals):
+            assert (g.object, g.reference) == (h.object, h.reference)
+            np.testing.assert_allclose(g.mean, h.mean, atol=1e-9)
+
+
+def test_identity_from_the_features_sidecar(sparta):
+    """Cups named cup_1..cup_3 in shuffled order, other names random: the features decide."""
+    t = reference("renamed")
+    demos = stress.renamed(SEED + 7, 6)
+    sk = sparta.fit(demos)
+    names = reference_names(sk, t.features)
+    assert metrics.structural_accuracy(sk, t.reference, names=names) == 1
+    assert len({d.names for d in demos}) == len(demos)            # every demonstration names them otherwise
+
+
+def test_run_time_binding_by_features():
+    demos = stress.renamed(SEED + 8, 4)
+    sk = learn.create("sparta").fit(demos)
+    feats = reference("renamed").features
+    scene = list(feats)
+    bound = sk.bind(scene, np.array([feats[n] for n in scene]))
+    canon = reference_names(sk, feats)
+    assert bound == canon
+    with pytest.raises(Exception, match="no scene object"):
+        sk.bind(["a"], np.zeros((1, 3)))
+
+
+def test_eval_scores_a_set_file(tmp_path):
+    from sparta_bt.evaluate import DemoSet, model_rows
+
+    t = reference("interleaved")
+    ds = DemoSet(t.name, t.load_demos(), t.reference, {}, t.features)
+    rows = model_rows(ds, "sparta", {}, sizes=[5], repeats=2)
+    assert rows["structural_accuracy_by_n"][5] == 1.0
+    assert "partial_order_by_n" in rows and "set_aside_by_n" in rows
+
+
+def test_event_learner_params_come_from_the_signature():
+    lrn = learn.create("merlo", window=30)
+    assert lrn.get_params()["window"] == 30 and "alpha_A" in lrn.get_params()
+    assert set(learn.hyperparameters("sparta")) == set(learn.create("sparta").get_params())
+    with pytest.raises(ValueError, match="no hyperparameter"):
+        learn.create("sparta").set_params(alpha_q=1)
+    assert isinstance(learn.create("merlo"), learn.EventLearner)
+
+
+def test_merge_event_api_unchanged():
+    e = Event("merge", manipulators=frozenset(["a", "b"]))
+    assert e.key() == ("merge", frozenset(["a", "b"]))
