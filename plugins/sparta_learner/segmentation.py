@@ -6,8 +6,9 @@ The pipeline, per demonstration:
    windowed MVN mutual information of every object pair (:mod:`.mi`); no pairs of two
    manipulators.
 2. Edges. A run of frames with MI >= alpha_MI collects the pair's distances Z; once
-   |Z| > alpha_Z, and if the pair moved more together than apart over those frames
-   (:func:`together`), a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
+   |Z| > alpha_Z, and if the pair moved more together than apart over those frames (one
+   object's position in the other's frame spreads less than their midpoint's path,
+   :func:`together`), a connectivity model N(distance; mu, sigma) is fitted to Z (sigma at
    least ``min_edge_std``, so a perfectly rigid pair does not get a zero spread), and
    ``p_e = exp(-z^2 / 2)`` (the model's likelihood relative to its peak, in [0, 1]) scores
    every frame's windowed distance (the mean over a centred window of alpha_w frames). The edge runs from the first high-MI frame until ``p_e < alpha_e``; later
@@ -24,8 +25,8 @@ The pipeline, per demonstration:
    around its final pose (the median of its last alpha_w frames; chi-square p-value
    >= alpha_rest). Only runs of at least two visible frames outside the distribution
    count as motion, since a per-frame test at p = alpha_rest is bound to fail somewhere in
-   a long rest; frames where another hand's edge holds the object count as motion (it is
-   being handed over, not resting). The manipulator itself is not
+   a long rest. Frames where another hand that is near the object (step 6) holds it (by
+   that edge's own first pruning) count as motion: it is being handed over, not resting. The manipulator itself is not
    tested: after a release the hand may linger and then leave, and it is the object that
    defines the effective end of the manipulation.
    An object-object edge starts no earlier than a hand's release of either object when
@@ -145,31 +146,36 @@ def smooth(dist: np.ndarray, w: int) -> np.ndarray:
     return np.where(ok, num / np.maximum(cnt, 1.0), np.nan)
 
 
-def together(z_dist: np.ndarray, centre: np.ndarray) -> bool:
+def _spread(v: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=-1))))
+
+
+def together(rel: np.ndarray, centre: np.ndarray) -> bool:
     """Whether a pair moved more together than apart over the frames of Z.
 
-    The spread of the pair's distance must be below the spread of its midpoint's path
-    (both RMS about their means): a carried object keeps its distance to the hand to
-    millimetres while both travel centimetres; a hand walking away from an object that
-    the other hand carries changes its distance as fast as the two move. High MI alone
-    says only that both moved; without this test such a pair gets a connectivity model
-    so wide (tens of centimetres) that its edge never ends.
+    ``rel`` is one object's position in the other's frame, ``centre`` the pair's midpoint
+    (both (n, 3)). The spread of ``rel`` must be below the spread of the midpoint's path
+    (both RMS about their means): a carried object sits still in the hand's frame to
+    millimetres while both travel centimetres; a hand walking away from an object that the
+    other hand carries, or past it, moves in its frame as fast as the two move. High MI
+    alone says only that both moved; without this test such a pair gets a connectivity
+    model so wide (tens of centimetres) that its edge never ends.
     """
-    ok = np.isfinite(z_dist) & np.isfinite(centre).all(axis=-1)
+    ok = np.isfinite(rel).all(axis=-1) & np.isfinite(centre).all(axis=-1)
     if ok.sum() < 2:
         return True
-    zd, c = z_dist[ok], centre[ok]
-    return float(np.std(zd)) < float(np.sqrt(np.mean(np.sum((c - c.mean(axis=0)) ** 2, axis=-1))))
+    return _spread(rel[ok]) < _spread(centre[ok])
 
 
-def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None) -> list[Edge]:
+def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, rel=None) -> list[Edge]:
     """The edges of one object pair from its MI signal and its distances (NaN where hidden).
 
     The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
     ``scored``, the distances averaged over a centred window (the windowed observation of
     the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
-    With ``centre`` (the pair's midpoints, (T, 3)), a run of high MI whose pair did not move
-    more together than apart (:func:`together`) forms no edge and refines none.
+    With ``centre`` and ``rel`` (the pair's midpoints and j's position in i's frame, (T, 3)),
+    a run of high MI whose pair did not move more together than apart (:func:`together`)
+    forms no edge and refines none.
     """
     z_dist = dist
     dist = dist if scored is None else scored
@@ -183,7 +189,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None) -
         k += 1
         if s <= prev_end or (e - s) <= prm.alpha_Z:
             continue
-        if centre is not None and not together(z_dist[s:e], centre[s:e]):
+        if centre is not None and not together(rel[s:e], centre[s:e]):
             continue
         z = [z_dist[s:e]]
         mu, sigma = _fit(z[0], prm.min_edge_std)
@@ -191,7 +197,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None) -
         while k < len(runs) and runs[k][0] <= b:   # later high-MI runs inside the edge refine it
             r0, r1 = runs[k]
             k += 1
-            if centre is not None and not together(z_dist[r0:r1], centre[r0:r1]):
+            if centre is not None and not together(rel[r0:r1], centre[r0:r1]):
                 continue
             z.append(z_dist[r0:r1])
             mu, sigma = _fit(np.concatenate(z), prm.min_edge_std)
@@ -242,7 +248,18 @@ def _split_edge(e: Edge, drop: np.ndarray, evidence: np.ndarray) -> list[Edge]:
 NEAR_RATIO = 2.0  # a second hand holds an object only if no more than this much farther than the first
 
 
-def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, distance) -> list[Edge]:
+def _near(d_this: np.ndarray, d_other: np.ndarray) -> bool:
+    """Whether a hand at distances ``d_this`` from an object is near it the way another hand,
+    at ``d_other`` over the same frames, is: median distance at most NEAR_RATIO times the other's."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        a, b = np.nanmedian(d_this), np.nanmedian(d_other)
+    return not (np.isfinite(a) and np.isfinite(b) and a > NEAR_RATIO * max(b, 1e-9))
+
+
+def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, distance, w: int = 1) -> list[Edge]:
     """Join two hands' graphs only through what they hold (see the module docstring, step 6).
 
     - Two hands' edges to one object at the same time (a would-be Merge): a hand whose
@@ -250,7 +267,8 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
       other's does not hold the object in those frames. Two hands that both hold a box, or pass it on, are both near
       it; a hand that merely moves like the object carried by the other, from afar, is not.
     - An object-object edge does not join two objects while each is held by a different
-      manipulator and neither by both: moving alike in two hands is not being joined.
+      manipulator and neither by both: moving alike in two hands is not being joined; MI
+      from windows (``w`` frames) that saw them so is no evidence for the edge either.
 
     Parts of an edge that lose their only MI evidence this way are dropped
     (:func:`_split_edge`); ``evidence(e)`` gives the pair's high-MI frames, ``distance(e)``
@@ -268,9 +286,7 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
             if f is e or obj[id(f)] != o or f.end < e.start or f.start > e.end:
                 continue
             lap = slice(max(e.start, f.start), min(e.end, f.end) + 1)
-            with np.errstate(all="ignore"):
-                de, df = np.nanmedian(distance(e)[lap]), np.nanmedian(distance(f)[lap])
-            if np.isfinite(de) and np.isfinite(df) and de > NEAR_RATIO * max(df, 1e-9):
+            if not _near(distance(e)[lap], distance(f)[lap]):
                 drop[lap] = True
         kept += _split_edge(e, drop, evidence(e)) if drop.any() else [e]
     bit = {m: np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
@@ -282,7 +298,13 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
     for e in out:
         hi, hj = holders[:, e.i], holders[:, e.j]
         apart = (hi != 0) & (hj != 0) & ((hi & hj) == 0)
-        final += _split_edge(e, apart, evidence(e)) if apart[e.start : e.end + 1].any() else [e]
+        if not apart.any():
+            final.append(e)
+            continue
+        # MI whose window saw the two apart in two hands is no evidence of a joint
+        seen_apart = np.convolve(apart.astype(float), np.ones(w), mode="full")[:T] > 0
+        ev = evidence(e) & ~seen_apart
+        final += _split_edge(e, apart, ev) if (apart[e.start : e.end + 1].any() or not ev[e.start : e.end + 1].all()) else [e]
     return final
 
 
@@ -303,7 +325,9 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         both = mask[:, i] & mask[:, j]
         dist = np.where(both, np.linalg.norm(pos[:, i] - pos[:, j], axis=-1), np.nan)
         centre = np.where(both[:, None], 0.5 * (pos[:, i] + pos[:, j]), np.nan)
-        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre)
+        Ri = demo.poses[:, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (T, 3, 3))
+        rel = np.where(both[:, None], np.einsum("tji,tj->ti", Ri, pos[:, j] - pos[:, i]), np.nan)
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre, rel)
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]
@@ -314,7 +338,13 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     d = x.shape[-1]
     sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
     limit = chi2.isf(prm.alpha_rest, d)
+
+    def distance(e):
+        both = mask[:, e.i] & mask[:, e.j]
+        return np.where(both, np.linalg.norm(pos[:, e.i] - pos[:, e.j], axis=-1), np.nan)
+
     hand_edges = [e for e in edges if manip[e.i] != manip[e.j]]
+    moving_of = {}
     for e in hand_edges:
         o = e.j if manip[e.i] else e.i
         seg = slice(e.start, e.raw_end + 1)
@@ -323,23 +353,32 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
             continue
         ref = np.median(x[tail, o], axis=0)          # the final pose, robust to one noisy frame
         dev = np.sum((x[seg, o] - ref) ** 2 / sig2[o], axis=-1)
-        moving = mask[seg, o] & (dev > limit)        # hidden frames are not evidence of motion
-        for f in hand_edges:                         # nor of rest while another hand holds it
-            if f is not e and o in (f.i, f.j) and f.raw_end >= e.start and f.start <= e.raw_end:
-                moving[max(f.start, e.start) - e.start : min(f.raw_end, e.raw_end) - e.start + 1] = True
+        moving_of[id(e)] = mask[seg, o] & (dev > limit)   # hidden frames are not evidence of motion
+
+    def prune(e, moving):
         runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
-        e.end = e.start + runs[-1][1] - 1 if runs else e.start
+        return e.start + runs[-1][1] - 1 if runs else e.start
+
+    first = {id(e): prune(e, moving_of[id(e)]) for e in hand_edges if id(e) in moving_of}
+    for e in hand_edges:                             # nor of rest while a near hand holds it
+        if id(e) not in moving_of:
+            continue
+        o = e.j if manip[e.i] else e.i
+        moving = moving_of[id(e)].copy()
+        for f in hand_edges:
+            if f is e or o not in (f.i, f.j):
+                continue
+            f_end = first.get(id(f), f.raw_end)
+            lap = slice(max(f.start, e.start), min(f_end, e.raw_end) + 1)
+            if lap.stop > lap.start and _near(distance(f)[lap], distance(e)[lap]):
+                moving[lap.start - e.start : lap.stop - e.start] = True
+        e.end = prune(e, moving)
 
     _after_releases(edges, manip)
     high = mi >= prm.alpha_MI
     column = {(int(i), int(j)): p for p, (i, j) in enumerate(pairs)}
-    pos = x[..., :3]
-
-    def distance(e):
-        both = mask[:, e.i] & mask[:, e.j]
-        return np.where(both, np.linalg.norm(pos[:, e.i] - pos[:, e.j], axis=-1), np.nan)
-
-    edges = _resolve_hands(edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance)
+    edges = _resolve_hands(edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance,
+                           prm.alpha_w)
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges, min_frames=prm.alpha_w)
     return seg_

@@ -121,10 +121,23 @@ def graph_events(demo, edges, min_frames: int = 1):
         state = {names[m]: frozenset(names[k] for k in range(O) if (row[k] >> b) & 1) for b, m in enumerate(midx)}
         if not steps or steps[-1][1] != state:
             steps.append((f, state))
+    # ties within one transition: a release whose hand stayed longer (raw end) comes later,
+    # a grasp whose motion began later (onset) too
+    hint: dict = {}
+    for e in edges:
+        if manip[e.i] != manip[e.j]:
+            o = names[e.j if manip[e.i] else e.i]
+            hint[(e.end + 1, o)] = float(getattr(e, "raw_end", e.end))
+            hint[(e.start, o)] = float(getattr(e, "onset", e.start))
     events: list[Event] = []
     for (_, prev), (f, cur) in zip(steps, steps[1:]):
-        events += transition_events(prev, cur, names, manip, f, float(demo.t[f]))
+        evs = transition_events(prev, cur, names, manip, f, float(demo.t[f]))
+        events += sorted(evs, key=lambda ev, f=f: (_KIND[ev.type if ev.type != "add" or ev.to != WORLD else "release"],
+                                                   min(hint.get((f, o), 0.0) for o in ev.objects) if ev.objects else 0.0))
     return steps, events
+
+
+_KIND = {"add": 0, "merge": 1, "split": 1, "release": 2}
 
 
 def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float) -> list[Event]:
