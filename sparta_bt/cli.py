@@ -55,7 +55,8 @@ def _demo_sets(paths):
 
             task = load_any_task(p)
             sets.append(DemoSet(task.name, task.load_demos(), task.reference, dict(task.learner_params),
-                                dict(getattr(task, "features", {}) or {}), task.learner))
+                                dict(getattr(task, "features", {}) or {}), task.learner,
+                                list(getattr(task, "corrupted", []) or [])))
         else:
             sets.append(DemoSet(p.stem if p.is_file() else p.name, load_any(p)))
     return sets
@@ -112,6 +113,32 @@ def cmd_demos_import(args) -> int:
     written = boxed.import_scenes(args.scenes, args.output, rate=args.rate,
                                   progress=lambda p: print(f"wrote {p}"))
     print(f"{len(written)} scene(s) converted into {args.output}")
+    return 0
+
+
+def _positive_int(text: str) -> int:
+    import argparse
+
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {v}")
+    return v
+
+
+def cmd_demos_stress(args) -> int:
+    from . import stress
+
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise PluginError(f"{out}: expected a folder for the stress sets, found a file")
+    unknown = [n for n in (args.only or ()) if n not in stress.SCENARIOS]
+    if unknown:
+        raise PluginError(f"--only {unknown[0]!r}: no such stress scenario (known: {', '.join(stress.SCENARIOS)})")
+    for path in stress.write_all(out, args.seed, args.n, args.only):
+        print(f"wrote {path}")
     return 0
 
 
@@ -225,6 +252,11 @@ def cmd_skeleton_show(args) -> int:
                           " ".join(f"{v:+.0f}" for v in rpy), " ".join(f"{v * 1e3:.1f}" for v in sd[:3]),
                           " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]))
     con.print(table)
+    for gi, g in enumerate(sk.unordered, 1):
+        chains = " | ".join(", ".join(str(k + 1) for k in c) for c in g)
+        con.print(f"unordered group {gi}: chains of steps {chains} may run in any order")
+    for a in sk.report.get("set_aside", ()):
+        con.print(f"set aside when learning: {a['demo']}: {a['reason']}")
     return 0
 
 
@@ -253,6 +285,8 @@ def cmd_eval(args) -> int:
                                              progress=lambda k: bar.advance(task, k)))
     summ = summary(rows)
     sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
+    po = {(m["task"], m["learner"]): m.get("partial_order_by_n", {}) for m in models}
+    aside = {(m["task"], m["learner"]): m.get("set_aside_by_n", {}) for m in models}
     table = Table(title="EDS: labelled events found in order; SD: (generated - labelled) / labelled; "
                         "SA: structural accuracy by number of training demonstrations")
     for col in ("set", "learner", "demos", "EDS", "SD", "SA (n: value)"):
@@ -263,6 +297,20 @@ def cmd_eval(args) -> int:
                       "  ".join(f"{n}: {v:.2f}" for n, v in by_n.items()) or "-")
     con = _console()
     con.print(table)
+    extra = [(k, po[k], aside[k]) for k in po if po[k] or any(aside[k].values())]
+    if extra:
+        xt = Table(title="partial order recovered (every order the reference admits) and demonstrations set aside, "
+                         "by number of training demonstrations")
+        for col in ("set", "learner", "partial order (n: value)", "set aside per fit (n: mean)"):
+            xt.add_column(col)
+        for (sname, lname), p_, a_ in extra:
+            xt.add_row(sname, lname, "  ".join(f"{n}: {v:.2f}" for n, v in p_.items()) or "-",
+                       "  ".join(f"{n}: {v:.1f}" for n, v in a_.items()))
+        con.print(xt)
+    marked = [r for r in rows if r.get("corrupted")]
+    for r in marked:
+        con.print(f"left out of the means (marked corrupted in its set file): {r['file']} "
+                  f"({r['learner']}: EDS {r['eds']}, {r['events_generated']} events for {r['events_labelled']} labels)")
     if models and any(m["heldout_loglik_by_n"] for m in models):
         mt = Table(title="held-out log-likelihood by number of training demonstrations")
         for col in ("task", "learner", "n: mean log-likelihood of the held-out demonstrations"):
@@ -531,6 +579,15 @@ def build_parser() -> argparse.ArgumentParser:
     gen.add_argument("--seed", type=int, default=None, help="first seed (default: the task's demos.seed)")
     gen.add_argument("-o", "--output", default=None, metavar="DIR", help="default: the task's demos.dir")
     gen.set_defaults(func=cmd_demos_generate)
+
+    st = dsub.add_parser("stress", help="write the stress demonstration sets (two hands at once, glitches, "
+                                        "handovers, interleaved steps, renamed objects, a failed recording)")
+    st.add_argument("-o", "--output", default="tasks/stress", metavar="DIR", help="default: tasks/stress")
+    st.add_argument("--seed", type=int, default=7000, help="base seed; scenario i uses seed + 100 i (default 7000)")
+    st.add_argument("-n", type=_positive_int, default=8, help="demonstrations per scenario (default 8)")
+    st.add_argument("--only", action="append", default=None, metavar="NAME",
+                    help="only this scenario (repeatable): two_hands, glitchy, handover, interleaved, renamed, one_failed")
+    st.set_defaults(func=cmd_demos_stress)
 
     simsub = _group(sub, "sim", "the PyBullet world of a task")
     sshow = simsub.add_parser("show", help="render the initial scene with the robot (TinyRenderer)")

@@ -30,6 +30,7 @@ class DemoSet:
     learner_params: dict = field(default_factory=dict)
     features: dict = field(default_factory=dict)     # reference name -> feature vector (names by features)
     learner: str = "sparta"
+    corrupted: list = field(default_factory=list)    # file names of recordings known to be broken
 
 
 def reference_names(skeleton, features: dict) -> dict:
@@ -48,13 +49,17 @@ def reference_names(skeleton, features: dict) -> dict:
 
 def segmentation_rows(demo_set: DemoSet, learner_name: str, learner) -> list[dict]:
     rows = []
+    bad = set(demo_set.corrupted)
     for d in demo_set.demos:
         if not d.events:
             continue
         gen = learner.segment(d)
-        rows.append({"set": demo_set.name, "file": str(d.source), "learner": learner_name,
-                     "eds": metrics.eds(d.events, gen), "sd": metrics.sd(d.events, gen),
-                     "events_generated": len(gen), "events_labelled": len(d.events)})
+        row = {"set": demo_set.name, "file": str(d.source), "learner": learner_name,
+               "eds": metrics.eds(d.events, gen), "sd": metrics.sd(d.events, gen),
+               "events_generated": len(gen), "events_labelled": len(d.events)}
+        if Path(str(d.source)).name in bad:
+            row["corrupted"] = True        # its labels say what was done, not what the data shows
+        rows.append(row)
     return rows
 
 
@@ -149,9 +154,11 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
 
 
 def summary(rows: list[dict]) -> list[dict]:
-    """Mean EDS / SD per (set, learner)."""
+    """Mean EDS / SD per (set, learner); recordings marked corrupted are left out of the means."""
     out: dict[tuple, list] = {}
     for r in rows:
+        if r.get("corrupted"):
+            continue
         out.setdefault((r["set"], r["learner"]), []).append(r)
     return [{"set": s, "learner": l, "demos": len(rs), "eds": float(np.mean([r["eds"] for r in rs])),
              "sd": float(np.mean([r["sd"] for r in rs]))} for (s, l), rs in out.items()]

@@ -412,6 +412,7 @@ class DemoSetFile:
     learner_params: dict
     reference: list | None
     features: dict
+    corrupted: list = field(default_factory=list)
     raw: dict = field(repr=False, default_factory=dict)
 
     @property
@@ -467,9 +468,12 @@ def load_set(path, raw=None) -> DemoSetFile:
             isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
             for v in feats.values()):
         r.fail(r.line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of numbers")
+    corrupted = raw.get("corrupted", []) or []
+    if not isinstance(corrupted, list) or not all(isinstance(c, str) for c in corrupted):
+        r.fail(r.line_of(raw, "corrupted"), "field 'corrupted': expected a list of demonstration file names")
     out = DemoSetFile(path, name, str(raw.get("description", "")), dict(demos), str(learner.get("name", "sparta")),
                       dict(learner.get("params", {}) or {}), None, {k: [float(x) for x in v] for k, v in feats.items()},
-                      raw)
+                      list(corrupted), raw)
     if raw.get("reference") is not None:
         if feats:
             names = set(feats)

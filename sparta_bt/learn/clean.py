@@ -20,8 +20,6 @@ quadratic through its neighbours; a jump and return does not.
 """
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
@@ -52,9 +50,16 @@ def _local_curvature(x: np.ndarray) -> np.ndarray:
     curv = np.full((T, O), np.nan)
     curv[1:-1] = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=-1)
     cpad = np.concatenate([np.full((4, O), np.nan), curv, np.full((4, O), np.nan)])
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return np.nanmedian(sliding_window_view(cpad, 9, axis=0), axis=-1)
+    return _nanmedian(sliding_window_view(cpad, 9, axis=0))
+
+
+def _nanmedian(a: np.ndarray) -> np.ndarray:
+    """Median over the last axis of the finite values (NaN where there are none), without warnings."""
+    srt = np.sort(a, axis=-1)                                             # NaNs sort last
+    n = np.isfinite(a).sum(axis=-1)
+    lo = np.take_along_axis(srt, np.clip((n - 1) // 2, 0, None)[..., None], -1)[..., 0]
+    hi = np.take_along_axis(srt, np.clip(n // 2, 0, a.shape[-1] - 1)[..., None], -1)[..., 0]
+    return np.where(n > 0, 0.5 * (lo + hi), np.nan)
 
 
 def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
@@ -70,10 +75,7 @@ def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
         return out
     x = np.where(vis[..., None], demo.poses[..., :3, 3], np.nan)          # (T, O, 3)
     dd = x[2:] - 2 * x[1:-1] + x[:-2]
-    mad = np.zeros((O, 3))
-    seen = np.isfinite(dd[..., 0]).any(axis=0)
-    if seen.any():
-        mad[seen] = np.nanmedian(np.abs(dd[:, seen]), axis=0)
+    mad = np.nan_to_num(_nanmedian(np.moveaxis(np.abs(dd), 0, -1)))      # (O, 3)
     noise = np.maximum(np.sqrt(np.sum((mad / 0.6745) ** 2 / 6.0, axis=-1)), MIN_NOISE)   # (O,) 3-D noise std
     for _ in range(max_rounds):
         r, sides = _residuals(x)
