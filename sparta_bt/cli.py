@@ -421,11 +421,11 @@ def cmd_bridge_keygen(args) -> int:
 def cmd_eval_run(args) -> int:
     import json
 
-    from .executive import learn, run_task
+    from .executive import learn_task, run_task
     from .task import load_task
 
     task = load_task(args.task)
-    skeleton = learn(task)
+    skeleton = learn_task(task)
     seeds = [args.first_seed + k for k in range(args.episodes)]
     results = []
     with _progress() as bar:

@@ -26,7 +26,8 @@ from .tree.xml import _short
 from .tree.nodes import Context
 
 
-def learn(task, progress=None) -> TaskSkeleton:
+def learn_task(task, progress=None) -> TaskSkeleton:
+    """The skeleton the task's learner (with its parameters) fits to the task's demonstrations."""
     learner = learn.create(task.learner, **task.learner_params)
     return learner.fit(task.load_demos(), progress=progress)
 
@@ -65,7 +66,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
     out.mkdir(parents=True, exist_ok=True)
     robot = load_robot(task.path.parent / task.robot["config"])
     if skeleton is None:
-        skeleton = learn(task)
+        skeleton = learn_task(task)
     skeleton = bind_to_scene(skeleton, task)
     skeleton.save(out / "skeleton.yaml")
     objects = {o.name for o in task.objects}
