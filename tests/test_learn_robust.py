@@ -218,3 +218,43 @@ def test_event_learner_params_come_from_the_signature():
 def test_merge_event_api_unchanged():
     e = Event("merge", manipulators=frozenset(["a", "b"]))
     assert e.key() == ("merge", frozenset(["a", "b"]))
+
+
+def test_a_skeleton_from_renamed_recordings_runs_on_the_scene_by_features():
+    """The executive binds skeleton objects to the task's scene objects by their features."""
+    from sparta_bt.executive import bind_to_scene
+    from sparta_bt.task import load_task
+
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    demos = task.load_demos()[:4]
+    rng = np.random.default_rng(11)
+    renamed = [d.renamed([n if m else f"thing_{rng.integers(1 << 20):05x}" for n, m in zip(d.names, d.manipulator)])
+               for d in demos]
+    learned = learn.create("sparta").fit(renamed)
+    assert not {o.name for o in learned.objects if o.role == "object"} & {o.name for o in task.objects}
+    bound = bind_to_scene(learned, task)
+    direct = learn.create("sparta").fit(demos)
+    assert [s.describe() for s in bound.steps] == [s.describe() for s in direct.steps]
+
+
+def test_an_unordered_group_on_two_arms_compiles_to_a_parallel(tmp_path):
+    import py_trees
+
+    from sparta_bt.robot import load_robot
+    from sparta_bt.tree import xml as tree_xml
+    from sparta_bt.tree.compile import compile_skeleton
+
+    sk = learn.create("sparta").fit(stress.interleaved(SEED + 9, 6))
+    text = compile_skeleton(sk, load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"), "interleaved")
+    assert '<Parallel name="Steps 1-4 at once" success_count="-1" failure_count="1">' in text
+    path = tmp_path / "tree.xml"
+    path.write_text(text)
+    root = tree_xml.load(path)
+    par = [n for n in root.iterate() if isinstance(n, py_trees.composites.Parallel)]
+    assert len(par) == 1 and isinstance(par[0].policy, py_trees.common.ParallelPolicy.SuccessOnAll)
+    assert sorted(c.name.rsplit(".", 1)[-1].split(":")[0] for c in par[0].children) == ["Left arm", "Right arm"]
+    assert tree_xml.to_xml(root, "interleaved") == text                 # written back, byte for byte
+    bad = text.replace('success_count="-1"', 'success_count="1"')
+    path.write_text(bad)
+    with pytest.raises(tree_xml.TreeFileError, match="success_count"):
+        tree_xml.load(path)

@@ -12,7 +12,7 @@ NAMES = [p.stem for p in TASKS]
 
 
 def test_the_shipped_tasks():
-    assert set(NAMES) == {"toast", "stack", "set_table", "tray_carry", "bimanual_box", "pour"}
+    assert set(NAMES) == {"toast", "stack", "set_table", "tray_carry", "bimanual_box", "pour", "two_arms"}
 
 
 @pytest.mark.parametrize("path", TASKS, ids=NAMES)
@@ -66,12 +66,15 @@ def test_the_pr2_reaches_every_grasp_over_the_randomisation_range(path):
 
     task = load_task(path)
     robot = load_robot(task.path.parent / task.robot["config"])
-    chain = robot.chain(["torso_lift_joint", *robot.groups["right_arm"]], "r_gripper_tool_frame")
     bx, by, byaw = task.robot["base"]
     base = np.eye(4)
     base[:2, 3] = bx, by
-    grasped = {s.get("grasp") or s.get("pick_place") for s in _flat(task.script)} - {None}
-    for name in grasped:
+    grasped = {(s.get("grasp") or s.get("pick_place"), s.get("hand", "right_hand")) for s in _flat(task.script)}
+    for name, hand in grasped:
+        if name is None:
+            continue
+        arm = robot.arms[robot.demo_hands[hand]]
+        chain = robot.chain(["torso_lift_joint", *robot.groups[arm.group]], arm.tool_frame)
         obj = task.object(name)
         for sx in (-1, 0, 1):
             for sy in (-1, 0, 1):

@@ -137,3 +137,22 @@ def test_deleting_a_node_removes_its_step(baseline, tree_text, skeleton):
     assert grasp_order(trace) == ["Grasp green_block with right arm"]
     assert not report["predicates"]["on(blue_block, green_block)"]
     assert len(report["steps"]) == 1
+
+
+def test_two_arms_run_an_unordered_group_at_once(tmp_path):
+    """Demonstrations in either order -> an unordered group -> a Parallel -> both arms move together."""
+    import json
+
+    task = load_task(ROOT / "tasks" / "two_arms.yaml")
+    result = run_task(task, seed=11, out_dir=tmp_path)
+    assert result["success"], result
+    text = (tmp_path / "tree.xml").read_text()
+    assert "<Parallel" in text
+    rows = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]
+
+    def span(node):
+        ts = [r["t"] for r in rows if r["node"] == node and r["status"] in ("RUNNING", "SUCCESS")]
+        return min(ts), max(ts)
+
+    left, right = span("Place green_block with left arm"), span("Place red_block with right arm")
+    assert min(left[1], right[1]) - max(left[0], right[0]) > 1.0       # the two placements overlap in time

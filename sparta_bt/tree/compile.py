@@ -27,31 +27,47 @@ class CompileError(ValueError):
 
 
 def _grouped(skeleton, blocks) -> list[list[str]]:
-    """Blocks in order; the blocks of an unordered group under one Sequence named for it.
+    """Blocks in order; the blocks of an unordered group under one node named for it.
 
-    The chains of a group may run in any order; the tree runs them in the order the
-    skeleton lists them (one order the demonstrations showed), and a user may reorder
-    them in the file.
+    The chains of a group may run in any order. When each chain uses an arm of its own, the
+    chains run at once under a ``Parallel`` (every chain must succeed); otherwise they run
+    one after the other under a ``Sequence``, in the order the skeleton lists them (one the
+    demonstrations showed), which a user may change in the file.
     """
-    group_of = {}
+    chain_of = {}
     for g in getattr(skeleton, "unordered", ()):
         for c in g:
             for k in c:
-                group_of[k] = g
+                chain_of[k] = (g, c)
     out: list[list[str]] = []
     done: set = set()
-    for last, lines in blocks:
-        g = group_of.get(last)
-        if g is None:
+    for last, _, lines in blocks:
+        if last not in chain_of:
             out.append(lines)
             continue
+        g, _ = chain_of[last]
         if id(g) in done:
             continue
         done.add(id(g))
-        members = [b for b in blocks if group_of.get(b[0]) is g]
+        members = [b for b in blocks if b[0] in chain_of and chain_of[b[0]][0] is g]
+        arms_of = {}
+        for b_last, arm, _ in members:
+            arms_of.setdefault(chain_of[b_last][1], set()).add(arm)
         first, end = min(k for c in g for k in c) + 1, max(k for c in g for k in c) + 1
-        head = f'<Sequence name={quoteattr(f"Steps {first}-{end} in any order")} memory="true">'
-        out.append([head] + ["  " + line for _, b in members for line in b] + ["</Sequence>"])
+        one_arm_each = all(len(a) == 1 for a in arms_of.values()) and \
+            len({next(iter(a)) for a in arms_of.values()}) == len(arms_of) > 1
+        if one_arm_each:
+            body = []
+            for c, arms in arms_of.items():
+                seq = [b[2] for b in members if chain_of[b[0]][1] == c]
+                label = f"{next(iter(arms)).capitalize()} arm: steps " + ", ".join(str(k + 1) for k in c)
+                body += [f'<Sequence name={quoteattr(label)} memory="true">']
+                body += ["  " + line for b in seq for line in b] + ["</Sequence>"]
+            head = f'<Parallel name={quoteattr(f"Steps {first}-{end} at once")} success_count="-1" failure_count="1">'
+            out.append([head] + ["  " + line for line in body] + ["</Parallel>"])
+        else:
+            head = f'<Sequence name={quoteattr(f"Steps {first}-{end} in any order")} memory="true">'
+            out.append([head] + ["  " + line for _, _, b in members for line in b] + ["</Sequence>"])
     return out
 
 
@@ -74,7 +90,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
     """The XML text of the tree that executes ``skeleton`` with ``robot``."""
     roles = {o.name: o.role for o in skeleton.objects}
     held: dict[str, tuple[str, str, int]] = {}        # object -> (arm, primary object, step index)
-    blocks: list[tuple[int, list[str]]] = []          # (index of the block's last step, XML lines)
+    blocks: list[tuple[int, str, list[str]]] = []     # (index of the block's last step, arm, XML lines)
     pending: dict[str, str] = {}                      # arm -> Grasp XML
     for i, step in enumerate(skeleton.steps, 1):
         if step.to != "world":
@@ -103,7 +119,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
         attrs = _attrs(Place, {"object": obj, "arm": arm, "mean": format_vector(g.mean), "sd": _sd(g.cov),
                                "step": str(i), "timeout": f"{timeout:g}", "reference": g.reference})
         hold = _attrs(Hold, {"object": obj, "arm": arm})
-        blocks.append((i - 1, [
+        blocks.append((i - 1, arm, [
             f'<Retry name={quoteattr(f"Steps {gi}-{i}: {obj}")} num_failures="{retries + 1}">',
             f'  <Sequence name={quoteattr(f"Move {obj} (steps {gi}-{i})")} memory="true">',
             f"    {pending.pop(arm)}",

@@ -20,7 +20,8 @@ import py_trees
 
 from .nodes import NODE_TYPES, Hold, parse_vector
 
-BUILTIN = {"Sequence": {"memory"}, "Selector": {"memory"}, "Fallback": {"memory"}, "Retry": {"num_failures"}}
+BUILTIN = {"Sequence": {"memory"}, "Selector": {"memory"}, "Fallback": {"memory"}, "Retry": {"num_failures"},
+           "Parallel": {"success_count", "failure_count"}}
 MODEL_KIND = {"Grasp": "Action", "Place": "Action", "Hold": "Decorator", "IsHolding": "Condition", "AtGoal": "Condition"}
 
 
@@ -64,6 +65,14 @@ def _check_node(el: _El, path, objects: set | None):
         unknown = set(el.attrs) - BUILTIN[el.tag] - {"name"}
         if unknown:
             raise TreeFileError(path, el.line, f"<{el.tag}>: unknown attribute {sorted(unknown)[0]!r}")
+        if el.tag == "Parallel":
+            for k in ("success_count", "failure_count"):
+                v = el.attrs.get(k, "-1" if k == "success_count" else "1")
+                if not (v.lstrip("-").isdigit() and (int(v) >= 1 or int(v) == -1)):
+                    raise TreeFileError(path, el.line, f"<Parallel>: {k} must be a whole number >= 1, or -1 (all)")
+            if el.attrs.get("success_count", "-1") not in ("-1", str(len(el.children))):
+                raise TreeFileError(path, el.line, "<Parallel>: success_count must be -1 or the number of children "
+                                                   "(every child must succeed)")
         if el.tag == "Retry":
             if len(el.children) != 1:
                 raise TreeFileError(path, el.line, "<Retry> must have exactly one child")
@@ -140,9 +149,26 @@ def load(path, objects: set | None = None) -> py_trees.behaviour.Behaviour:
     main = validate(text, path, objects)
     registry = {**py_trees.ports.get_ports_registry(), **NODE_TYPES}
     try:
-        return parse_behaviour_tree_xml(str(path), main_tree_id=main, node_registry=registry)
+        root = parse_behaviour_tree_xml(str(path), main_tree_id=main, node_registry=registry)
     except Exception as exc:  # the parser's own errors, located as well as it can
         raise TreeFileError(path, None, f"py_trees could not build the tree: {exc}") from None
+    tree = next(t for t in _parse(text, path).children if t.tag == "BehaviorTree" and t.attrs.get("ID") == main)
+    _parallel_policies(tree.children[0], root)
+    return root
+
+
+def _parallel_policies(el: _El, node) -> None:
+    """Give every Parallel BT.CPP's meaning (succeed when all children have; fail when one fails).
+
+    py_trees' parser reads its own ``policy`` attribute, not BT.CPP's ``success_count``; the
+    validator allows only success_count = -1 or all children, which is SuccessOnAll.
+    """
+    if isinstance(node, py_trees.composites.Parallel):
+        node.policy = py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=True)
+    kids = list(node.children) if isinstance(node, py_trees.composites.Composite) else \
+        [node.decorated] if isinstance(node, py_trees.decorators.Decorator) else []
+    for c_el, c in zip(el.children, kids):
+        _parallel_policies(c_el, c)
 
 
 # ---- writing ------------------------------------------------------------------------------
@@ -170,6 +196,9 @@ def _node_xml(node, depth: int) -> list[str]:
         tag = "Sequence" if isinstance(node, py_trees.composites.Sequence) else "Selector"
         head = f"{pad}<{tag} name={quoteattr(name)} memory={quoteattr(str(node.memory).lower())}>"
         return [head] + [line for c in node.children for line in _node_xml(c, depth + 1)] + [f"{pad}</{tag}>"]
+    if isinstance(node, py_trees.composites.Parallel):
+        head = f'{pad}<Parallel name={quoteattr(name)} success_count="-1" failure_count="1">'
+        return [head] + [line for c in node.children for line in _node_xml(c, depth + 1)] + [f"{pad}</Parallel>"]
     if isinstance(node, py_trees.decorators.Retry):
         head = f"{pad}<Retry name={quoteattr(name)} num_failures=\"{node.num_failures}\">"
         return [head] + _node_xml(node.decorated, depth + 1) + [f"{pad}</Retry>"]
