@@ -243,18 +243,25 @@ def _predicate(r: _Reader, text, line, names) -> Predicate:
     return Predicate(name, tuple(objs), line)
 
 
-def load_task(path) -> Task:
-    """Read and validate a task file."""
-    path = Path(path)
+def _read_yaml(path: Path, what: str = "task file"):
+    """The YAML of ``path`` (with line numbers), or a located :class:`TaskError`."""
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise TaskError(path, None, "no such task file") from None
+        raise TaskError(path, None, f"no such {what}") from None
+    except UnicodeDecodeError as exc:
+        raise TaskError(path, None, f"not UTF-8 text (byte {exc.start})") from None
     try:
-        raw = yaml.load(text, Loader=_Loader)
+        return yaml.load(text, Loader=_Loader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         raise TaskError(path, mark.line + 1 if mark else None, f"malformed YAML: {getattr(exc, 'problem', exc)}") from None
+
+
+def load_task(path) -> Task:
+    """Read and validate a task file."""
+    path = Path(path)
+    raw = _read_yaml(path)
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, table, objects, robot, demos, learner, success")
@@ -433,12 +440,7 @@ def is_set_file(raw) -> bool:
 def load_any_task(path):
     """A :class:`Task` or, for a file without a scene, a :class:`DemoSetFile`."""
     path = Path(path)
-    try:
-        raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
-    except FileNotFoundError:
-        raise TaskError(path, None, "no such file") from None
-    except (yaml.YAMLError, UnicodeDecodeError):
-        return load_task(path)          # the task loader reports the error with its line
+    raw = _read_yaml(path)
     return load_set(path, raw) if is_set_file(raw) else load_task(path)
 
 
@@ -446,13 +448,7 @@ def load_set(path, raw=None) -> DemoSetFile:
     """Read and validate a demonstration-set file (see :class:`DemoSetFile`)."""
     path = Path(path)
     if raw is None:
-        try:
-            raw = yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
-        except FileNotFoundError:
-            raise TaskError(path, None, "no such file") from None
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            raise TaskError(path, mark.line + 1 if mark else None, f"malformed YAML: {getattr(exc, 'problem', exc)}") from None
+        raw = _read_yaml(path, "demonstration-set file")
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, demos and reference")
