@@ -73,11 +73,74 @@ def skeleton_orderings(skeleton):
         yield [s for part in combo for s in part]
 
 
-MAX_ORDERINGS = 5000
+def _precedence(elements) -> tuple[list, set]:
+    """Items in order and the pairs (i, j) an order must keep: i before j.
+
+    ``elements`` is a list of steps and ``{"unordered": [chain, ...]}`` groups. Steps of
+    different elements keep the elements' order; within a group, each chain keeps its own.
+    """
+    items, prec, placed = [], set(), []
+    for el in elements:
+        if isinstance(el, dict) and "unordered" in el:
+            chains = [list(next(orderings(c))) if any(isinstance(x, dict) and "unordered" in x for x in c) else list(c)
+                      for c in el["unordered"]]
+            idx = []
+            for c in chains:
+                ids = list(range(len(items), len(items) + len(c)))
+                items += c
+                prec |= {(a, b) for k, a in enumerate(ids) for b in ids[k + 1:]}
+                idx += ids
+        else:
+            idx = [len(items)]
+            items.append(el)
+        prec |= {(a, b) for a in placed for b in idx}
+        placed += idx
+    return items, prec
 
 
-def _matches(steps, ref, strict) -> bool:
-    return len(steps) == len(ref) and all(step_matches(s, r, strict) for s, r in zip(steps, ref))
+MAX_ASSIGNMENTS = 10000
+
+
+def _assignments(steps, refs, strict):
+    """Bijections skeleton step -> reference step that match (backtracking, at most MAX_ASSIGNMENTS)."""
+    cands = [[r for r, ref in enumerate(refs) if step_matches(s, ref, strict)] for s in steps]
+    out: list[list[int]] = []
+
+    def go(k, used, acc):
+        if len(out) >= MAX_ASSIGNMENTS:
+            return
+        if k == len(steps):
+            out.append(list(acc))
+            return
+        for r in cands[k]:
+            if r not in used:
+                used.add(r)
+                acc.append(r)
+                go(k + 1, used, acc)
+                acc.pop()
+                used.discard(r)
+
+    if len(steps) == len(refs):
+        go(0, set(), [])
+    return out
+
+
+def _compare(skeleton, reference, strict, names) -> tuple[bool, bool]:
+    """(sound, complete): the skeleton admits only / all of the step orders the reference admits."""
+    if names:
+        skeleton = skeleton.renamed(names)
+    steps, p_s = _precedence(skeleton.structure())
+    refs, p_r = _precedence(list(reference))
+    best = (False, False)
+    for sigma in _assignments(steps, refs, strict):
+        inv = {r: k for k, r in enumerate(sigma)}
+        sound = all((inv[a], inv[b]) in p_s for a, b in p_r)
+        if sound:
+            complete = all((sigma[a], sigma[b]) in p_r for a, b in p_s)
+            best = (True, best[1] or complete)
+            if complete:
+                break
+    return best
 
 
 def structural_accuracy(skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None) -> int:
@@ -88,24 +151,11 @@ def structural_accuracy(skeleton, reference: Sequence[dict], strict: bool = Fals
     leaves it free is right (its demonstrations may all have shown that order); one that
     leaves free what the reference fixes is wrong. ``names`` maps skeleton object names to
     the reference's (objects matched by features, for demonstrations with other names).
+    Decided on the precedence constraints, not by listing orders.
     """
-    if names:
-        skeleton = skeleton.renamed(names)
-    refs = list(itertools.islice(orderings(reference), MAX_ORDERINGS))
-    seen = 0
-    for steps in skeleton_orderings(skeleton):
-        seen += 1
-        if seen > MAX_ORDERINGS or not any(_matches(steps, r, strict) for r in refs):
-            return 0
-    return int(seen > 0)
+    return int(_compare(skeleton, reference, strict, names)[0])
 
 
 def partial_order_recovered(skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None) -> int:
     """1 if the skeleton is right (:func:`structural_accuracy`) and admits every order the reference admits."""
-    if not structural_accuracy(skeleton, reference, strict, names):
-        return 0
-    if names:
-        skeleton = skeleton.renamed(names)
-    mine = list(itertools.islice(skeleton_orderings(skeleton), MAX_ORDERINGS))
-    return int(all(any(_matches(m, r, strict) for m in mine)
-                   for r in itertools.islice(orderings(reference), MAX_ORDERINGS)))
+    return int(all(_compare(skeleton, reference, strict, names)))

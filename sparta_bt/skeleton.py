@@ -153,6 +153,21 @@ class TaskSkeleton:
     unordered: tuple = ()          # ((chain, chain, ...), ...) of 0-based step indices
     report: dict = field(default_factory=dict, compare=False)   # demonstrations used / set aside
 
+    def __post_init__(self):
+        spans = []
+        for g in self.unordered:
+            flat = [k for c in g for k in c]
+            ok = (len(g) >= 2 and all(len(c) for c in g) and all(0 <= k < len(self.steps) for k in flat)
+                  and sorted(flat) == list(range(min(flat), max(flat) + 1))
+                  and all(list(c) == sorted(set(c)) for c in g))
+            if not ok:
+                raise ValueError(f"unordered group {g!r}: expected two or more increasing chains that cover a run "
+                                 f"of consecutive steps of the {len(self.steps)}, each once")
+            spans.append((min(flat), max(flat)))
+        spans.sort()
+        if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
+            raise ValueError("unordered groups must not overlap")
+
     def object(self, name: str) -> SkeletonObject:
         for o in self.objects:
             if o.name == name:
@@ -201,6 +216,13 @@ class TaskSkeleton:
             cost = cost - 1e-6 * (np.array([o.name for o in objs])[:, None] == np.array(names)[None, :])
             rows, cols = linear_sum_assignment(cost)
             out = {objs[r].name: names[c] for r, c in zip(rows, cols)}
+            from .learn.matching import MATCH_FLOOR
+
+            weak = [f"{objs[r].name} -> {names[c]}" for r, c in zip(rows, cols) if cost[r, c] > -np.log(MATCH_FLOOR) + 1e-9]
+            if weak:
+                raise SkeletonFormatError("<skeleton>", "objects", f"no scene object is like {', '.join(weak)} "
+                                          f"(feature similarity below {MATCH_FLOOR}); give the task's objects features "
+                                          "like the demonstrations'")
         else:
             out = {o.name: o.name for o in objs if o.name in names}
         missing = [o.name for o in objs if o.name not in out]
@@ -290,6 +312,8 @@ class TaskSkeleton:
                 raise SkeletonFormatError(path, where, f"expected step numbers 1..{len(steps)}, got {flat}")
             if sorted(flat) != list(range(min(flat), max(flat) + 1)):
                 raise SkeletonFormatError(path, where, "the chains must cover a run of consecutive steps, each once")
+            if any(list(c) != sorted(set(c)) for c in g):
+                raise SkeletonFormatError(path, where, "each chain lists its steps in order (a grasp before its release)")
             groups.append(tuple(tuple(k - 1 for k in c) for c in g))
         spans = sorted((min(k for c in g for k in c), max(k for c in g for k in c)) for g in groups)
         if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
@@ -297,8 +321,11 @@ class TaskSkeleton:
         report = d.get("report") or {}
         if not isinstance(report, dict):
             raise SkeletonFormatError(path, "report", "expected a mapping")
-        return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
-                   int(d.get("n_demos", 0)), tuple(groups), report)
+        try:
+            return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
+                       int(d.get("n_demos", 0)), tuple(groups), report)
+        except ValueError as exc:
+            raise SkeletonFormatError(path, "unordered", str(exc)) from None
 
     @classmethod
     def load(cls, path) -> "TaskSkeleton":

@@ -464,6 +464,9 @@ def load_set(path, raw=None) -> DemoSetFile:
             isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
             for v in feats.values()):
         r.fail(r.line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of numbers")
+    if feats and (len({len(v) for v in feats.values()}) != 1
+                  or not all(np.isfinite(x) for v in feats.values() for x in v)):
+        r.fail(r.line_of(raw, "features"), "field 'features': every vector needs the same length and finite numbers")
     corrupted = raw.get("corrupted", []) or []
     if not isinstance(corrupted, list) or not all(isinstance(c, str) for c in corrupted):
         r.fail(r.line_of(raw, "corrupted"), "field 'corrupted': expected a list of demonstration file names")

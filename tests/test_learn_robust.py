@@ -148,10 +148,11 @@ def test_one_failed_recording_is_set_aside_and_changes_nothing(sparta):
 
 def test_more_demonstrations_never_make_the_skeleton_worse(sparta):
     for name in ("one_failed", "two_hands"):
-        demos = stress.SCENARIOS[name](SEED + 5, 8)
         ref = reference(name).reference
-        assert metrics.structural_accuracy(sparta.fit(demos[:5]), ref) <= metrics.structural_accuracy(sparta.fit(demos), ref)
-        assert metrics.structural_accuracy(sparta.fit(demos), ref) == 1
+        for seed in (SEED + 5, SEED + 15):
+            demos = stress.SCENARIOS[name](seed, 8)
+            by_n = [metrics.structural_accuracy(sparta.fit(demos[:n]), ref) for n in (3, 5, 8)]
+            assert by_n == [1, 1, 1], (name, seed, by_n)
 
 
 def test_renaming_every_object_changes_nothing_but_the_names(sparta):
@@ -190,10 +191,13 @@ def test_run_time_binding_by_features():
     feats = reference("renamed").features
     scene = list(feats)
     bound = sk.bind(scene, np.array([feats[n] for n in scene]))
-    canon = reference_names(sk, feats)
-    assert bound == canon
+    k = int(sk.report["template"].split()[-1])                     # the template's names are the skeleton's
+    truth = {used: identity for identity, used in demos.info["names"][k].items()}
+    assert bound == {o.name: truth[o.name] for o in sk.objects if o.role == "object"}
     with pytest.raises(Exception, match="no scene object"):
         sk.bind(["a"], np.zeros((1, 3)))
+    with pytest.raises(Exception, match="no scene object is like"):      # nothing like them: refused, not guessed
+        sk.bind(scene, -np.array([feats[n] for n in scene]))
 
 
 def test_eval_scores_a_set_file(tmp_path):
@@ -201,9 +205,9 @@ def test_eval_scores_a_set_file(tmp_path):
 
     t = reference("interleaved")
     ds = DemoSet(t.name, t.load_demos(), t.reference, {}, t.features)
-    rows = model_rows(ds, "sparta", {}, sizes=[5], repeats=2)
-    assert rows["structural_accuracy_by_n"][5] == 1.0
-    assert "partial_order_by_n" in rows and "set_aside_by_n" in rows
+    rows = model_rows(ds, "sparta", {}, sizes=[5, 8], repeats=2)
+    assert rows["structural_accuracy_by_n"] == {5: 1.0, 8: 1.0}
+    assert rows["partial_order_by_n"][8] == 1.0 and rows["set_aside_by_n"][8] == 0.0   # all six orders shown
 
 
 def test_event_learner_params_come_from_the_signature():
@@ -258,3 +262,71 @@ def test_an_unordered_group_on_two_arms_compiles_to_a_parallel(tmp_path):
     path.write_text(bad)
     with pytest.raises(tree_xml.TreeFileError, match="success_count"):
         tree_xml.load(path)
+
+
+def test_a_learned_group_admits_no_order_never_shown():
+    """A, then B placed on A, always in that order; C sometimes first: C is free, B stays after A."""
+    from sparta_bt.learn.extraction import partial_order
+    from sparta_bt.skeleton import Step
+
+    steps = [Step(("a",), "h"), Step(("a",), "world"), Step(("b",), "h"), Step(("b",), "world"),
+             Step(("c",), "h"), Step(("c",), "world")]
+    frames = [{0: 10, 1: 70}, {0: 20, 1: 80}, {0: 30, 1: 90}, {0: 40, 1: 100}, {0: 50, 1: 10}, {0: 60, 1: 20}]
+    groups = partial_order(steps, frames)
+    assert groups == (((0, 1, 2, 3), (4, 5)),)
+    ref = [{"unordered": [[{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"},
+                           {"objects": ["b"], "to": "h"}, {"objects": ["b"], "to": "world"}],
+                          [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]]}]
+    sk = TaskSkeleton((), tuple(steps), unordered=groups)
+    assert metrics.structural_accuracy(sk, ref) == metrics.partial_order_recovered(sk, ref) == 1
+
+
+def test_unordered_groups_are_checked_when_read():
+    import yaml
+
+    from sparta_bt.skeleton import SkeletonFormatError
+
+    sk = learn.create("sparta").fit(stress.interleaved(SEED + 10, 5))
+    d = yaml.safe_load(sk.to_yaml())
+    for bad, why in (([[[2, 1], [3, 4]]], "in order"), ([[[1, 3], [2, 5]]], "1..4"), ([[[1, 2]]], "two or more"),
+                     ([[[1, 3], [4]]], "consecutive")):
+        d["unordered"] = bad
+        with pytest.raises(SkeletonFormatError, match=why):
+            TaskSkeleton.from_dict(d, "sk.yaml")
+    with pytest.raises(ValueError, match="unordered group"):
+        TaskSkeleton(sk.objects, sk.steps[:2], unordered=sk.unordered)
+
+
+def test_structural_accuracy_does_not_list_orders():
+    """Three chains of four steps (34,650 orders): decided on the precedence constraints at once."""
+    import time
+
+    from sparta_bt.skeleton import Step
+
+    chains = [[Step((f"o{c}{k}",), "h") for k in range(4)] for c in range(3)]
+    flat = [s for c in chains for s in c]
+    sk = TaskSkeleton((), tuple(flat), unordered=((tuple(range(0, 4)), tuple(range(4, 8)), tuple(range(8, 12))),))
+    ref = [{"unordered": [[{"objects": list(s.objects), "to": "h"} for s in c] for c in chains]}]
+    t0 = time.perf_counter()
+    assert metrics.structural_accuracy(sk, ref) == metrics.partial_order_recovered(sk, ref) == 1
+    assert time.perf_counter() - t0 < 5.0
+
+
+def test_chains_on_one_arm_run_in_a_sequence_and_parallel_ports_are_checked(tmp_path):
+    from sparta_bt.robot import load_robot
+    from sparta_bt.task import load_task
+    from sparta_bt.tree import xml as tree_xml
+    from sparta_bt.tree.compile import compile_skeleton
+
+    task = load_task(ROOT / "tasks" / "set_table.yaml")
+    sk = learn.create("sparta").fit(task.load_demos())
+    assert sk.unordered
+    text = compile_skeleton(sk, load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"), "set_table")
+    assert "in any order" in text and "<Parallel" not in text          # fork and knife share the right arm
+    two = compile_skeleton(learn.create("sparta").fit(stress.interleaved(SEED + 11, 6)),
+                           load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"), "interleaved")
+    for edit, why in (('failure_count="1"', 'failure_count="2"'), ('success_count="-1"', 'success_count="--1"')):
+        path = tmp_path / "t.xml"
+        path.write_text(two.replace(edit, why))
+        with pytest.raises(tree_xml.TreeFileError, match=why.split("=")[0]):
+            tree_xml.load(path)

@@ -31,8 +31,8 @@ class SpartaLearner(EventLearner):
       moving (pruning); ``positions_only`` segment on positions only (for noisy rotations);
       ``floor_scale`` observation-noise floor as a multiple of the estimated noise variance;
       ``min_edge_std`` smallest spread of a connectivity model (m); ``glitch_scale``
-      tracking glitches (positions this many noise levels off their running median and not
-      explained by the motion) are treated as unseen frames (0 turns it off).
+      tracking glitches (positions this many noise levels off a quadratic through their
+      neighbours, not explained by the motion's curvature, and jumping back) are treated as unseen frames (0 turns it off).
     - the shared ones of :class:`~sparta_bt.learn.EventLearner`: ``matching``, ``minimize``,
       ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``.
     """

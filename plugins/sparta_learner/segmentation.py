@@ -241,7 +241,8 @@ def _split_edge(e: Edge, drop: np.ndarray, evidence: np.ndarray) -> list[Edge]:
     for a, b in _runs(keep):
         hits = np.flatnonzero(evidence[a:b])
         if len(hits):
-            out.append(Edge(e.i, e.j, a, a + int(hits[0]), b - 1, b - 1, e.mu, e.sigma))
+            raw_end = e.raw_end if b - 1 == e.end else b - 1      # the hand's own end, where the part keeps it
+            out.append(Edge(e.i, e.j, a, a + int(hits[0]), raw_end, b - 1, e.mu, e.sigma))
     return out
 
 
@@ -251,11 +252,8 @@ NEAR_RATIO = 2.0  # a second hand holds an object only if no more than this much
 def _near(d_this: np.ndarray, d_other: np.ndarray) -> bool:
     """Whether a hand at distances ``d_this`` from an object is near it the way another hand,
     at ``d_other`` over the same frames, is: median distance at most NEAR_RATIO times the other's."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        a, b = np.nanmedian(d_this), np.nanmedian(d_other)
+    a = np.median(d_this[np.isfinite(d_this)]) if np.isfinite(d_this).any() else np.nan
+    b = np.median(d_other[np.isfinite(d_other)]) if np.isfinite(d_other).any() else np.nan
     return not (np.isfinite(a) and np.isfinite(b) and a > NEAR_RATIO * max(b, 1e-9))
 
 

@@ -33,11 +33,12 @@
    its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
    A step seen in no more than alpha_A of the demonstrations is dropped (when there are
    several demonstrations).
-7. Partial order: two steps are unordered when some demonstration shows them in the other
+7. Partial order: two steps are free when some demonstration shows them in the other
    order than another does (by the frames of the events chosen for them). Template ranges
-   spanned by such pairs form blocks; a block's steps fall into chains (steps linked by a
-   shared moved object, in template order), and a block of two or more chains becomes an
-   ``unordered`` group of the skeleton: its chains may run in any order, or at once.
+   spanned by free pairs form blocks; a block's steps fall into chains (steps that are not
+   free of each other, or move a shared object, in template order), and a block of two or
+   more chains becomes an ``unordered`` group of the skeleton: its chains may run in any
+   order, or at once. Every two steps in different chains were seen in both orders.
 """
 from __future__ import annotations
 
@@ -341,15 +342,23 @@ class Extractor:
 
 
 def partial_order(steps, frames) -> tuple:
-    """Unordered groups ``((chain, chain, ...), ...)`` of step indices (see the module docstring, 7)."""
+    """Unordered groups ``((chain, chain, ...), ...)`` of step indices (see the module docstring, 7).
+
+    Two steps are *free* when some demonstration shows them in the other order than
+    another. Ranges of the template spanned by free pairs form blocks; within a block,
+    steps that are not free of each other (always in one order, or moving a shared
+    object) fall into one chain, in template order. So every pair of steps in different
+    chains was seen in both orders, and the skeleton admits no order of two steps that the
+    demonstrations never showed.
+    """
     K = len(steps)
-    spans = []
-    for i in range(K):
-        for j in range(i + 1, K):
-            common = set(frames[i]) & set(frames[j])
-            if any(frames[j][n] < frames[i][n] for n in common):
-                spans.append([i, j])
-    spans.sort()
+
+    def free(i, j):
+        common = set(frames[i]) & set(frames[j])
+        before = [frames[i][n] < frames[j][n] for n in common if frames[i][n] != frames[j][n]]
+        return any(before) and not all(before)
+
+    spans = sorted([i, j] for i in range(K) for j in range(i + 1, K) if free(i, j))
     blocks: list[list[int]] = []
     for a, b in spans:
         if blocks and a <= blocks[-1][1]:
@@ -361,7 +370,8 @@ def partial_order(steps, frames) -> tuple:
         idx = list(range(a, b + 1))
         chains: list[list[int]] = []
         for i in idx:
-            linked = [c for c in chains if any(set(steps[i].objects) & set(steps[k].objects) for k in c)]
+            linked = [c for c in chains
+                      if any(set(steps[i].objects) & set(steps[k].objects) or not free(i, k) for k in c)]
             merged = sorted({k for c in linked for k in c} | {i})
             chains = [c for c in chains if c not in linked] + [merged]
         if len(chains) > 1:

@@ -66,13 +66,13 @@ def _check_node(el: _El, path, objects: set | None):
         if unknown:
             raise TreeFileError(path, el.line, f"<{el.tag}>: unknown attribute {sorted(unknown)[0]!r}")
         if el.tag == "Parallel":
-            for k in ("success_count", "failure_count"):
-                v = el.attrs.get(k, "-1" if k == "success_count" else "1")
-                if not (v.lstrip("-").isdigit() and (int(v) >= 1 or int(v) == -1)):
-                    raise TreeFileError(path, el.line, f"<Parallel>: {k} must be a whole number >= 1, or -1 (all)")
-            if el.attrs.get("success_count", "-1") not in ("-1", str(len(el.children))):
-                raise TreeFileError(path, el.line, "<Parallel>: success_count must be -1 or the number of children "
-                                                   "(every child must succeed)")
+            sc, fc = el.attrs.get("success_count", "-1"), el.attrs.get("failure_count", "1")
+            if sc not in ("-1", str(len(el.children))):
+                raise TreeFileError(path, el.line, f"<Parallel>: success_count {sc!r}: expected -1 or the number of "
+                                                   f"children ({len(el.children)}): every child must succeed")
+            if fc != "1":
+                raise TreeFileError(path, el.line, f"<Parallel>: failure_count {fc!r}: expected 1 (one failing child "
+                                                   "fails the Parallel)")
         if el.tag == "Retry":
             if len(el.children) != 1:
                 raise TreeFileError(path, el.line, "<Retry> must have exactly one child")
