@@ -61,18 +61,6 @@ def orderings(reference: Sequence[dict]):
             yield h + tail
 
 
-def skeleton_orderings(skeleton):
-    """Every flat step sequence a skeleton admits (its unordered groups' chains interleaved)."""
-    parts = []
-    for item in skeleton.structure():
-        if isinstance(item, dict):
-            parts.append(list(_interleavings([list(c) for c in item["unordered"]])))
-        else:
-            parts.append([[item]])
-    for combo in itertools.product(*parts):
-        yield [s for part in combo for s in part]
-
-
 def _precedence(elements) -> tuple[list, set]:
     """Items in order and the pairs (i, j) an order must keep: i before j.
 
