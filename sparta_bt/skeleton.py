@@ -136,6 +136,31 @@ class Step:
         return verb + refs
 
 
+def group_problem(groups, n_steps: int, first: int = 0) -> str | None:
+    """What is wrong with unordered ``groups`` of step numbers counted from ``first``, or None.
+
+    Each group holds two or more chains; each chain lists step numbers in increasing order;
+    a group's chains cover a run of consecutive steps, each once; groups do not overlap.
+    """
+    spans = []
+    for gi, g in enumerate(groups):
+        where = f"group {gi + 1}"
+        if not isinstance(g, (list, tuple)) or len(g) < 2 or not all(isinstance(c, (list, tuple)) and c for c in g):
+            return f"{where}: expected a list of two or more chains, each a list of step numbers"
+        flat = [k for c in g for k in c]
+        if not all(isinstance(k, int) and not isinstance(k, bool) and first <= k < n_steps + first for k in flat):
+            return f"{where}: expected step numbers {first}..{n_steps + first - 1}, got {flat}"
+        if sorted(flat) != list(range(min(flat), max(flat) + 1)):
+            return f"{where}: the chains must cover a run of consecutive steps, each once"
+        if any(list(c) != sorted(set(c)) for c in g):
+            return f"{where}: each chain lists its steps in order (a grasp before its release)"
+        spans.append((min(flat), max(flat)))
+    spans.sort()
+    if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
+        return "groups must not overlap"
+    return None
+
+
 @dataclass(frozen=True)
 class SkeletonObject:
     name: str
@@ -154,19 +179,9 @@ class TaskSkeleton:
     report: dict = field(default_factory=dict, compare=False)   # demonstrations used / set aside
 
     def __post_init__(self):
-        spans = []
-        for g in self.unordered:
-            flat = [k for c in g for k in c]
-            ok = (len(g) >= 2 and all(len(c) for c in g) and all(0 <= k < len(self.steps) for k in flat)
-                  and sorted(flat) == list(range(min(flat), max(flat) + 1))
-                  and all(list(c) == sorted(set(c)) for c in g))
-            if not ok:
-                raise ValueError(f"unordered group {g!r}: expected two or more increasing chains that cover a run "
-                                 f"of consecutive steps of the {len(self.steps)}, each once")
-            spans.append((min(flat), max(flat)))
-        spans.sort()
-        if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
-            raise ValueError("unordered groups must not overlap")
+        reason = group_problem(self.unordered, len(self.steps), first=0)
+        if reason:
+            raise ValueError(f"unordered {reason}")
 
     def object(self, name: str) -> SkeletonObject:
         for o in self.objects:
@@ -302,30 +317,16 @@ class TaskSkeleton:
                 raise
             except (KeyError, TypeError, ValueError, AttributeError) as exc:
                 raise SkeletonFormatError(path, where, f"malformed step ({exc!r})") from None
-        groups = []
-        for gi, g in enumerate(d.get("unordered", []) or []):
-            where = f"unordered[{gi}]"
-            if not isinstance(g, list) or len(g) < 2 or not all(isinstance(c, list) and c for c in g):
-                raise SkeletonFormatError(path, where, "expected a list of two or more chains, each a list of step numbers")
-            flat = [k for c in g for k in c]
-            if not all(isinstance(k, int) and not isinstance(k, bool) and 1 <= k <= len(steps) for k in flat):
-                raise SkeletonFormatError(path, where, f"expected step numbers 1..{len(steps)}, got {flat}")
-            if sorted(flat) != list(range(min(flat), max(flat) + 1)):
-                raise SkeletonFormatError(path, where, "the chains must cover a run of consecutive steps, each once")
-            if any(list(c) != sorted(set(c)) for c in g):
-                raise SkeletonFormatError(path, where, "each chain lists its steps in order (a grasp before its release)")
-            groups.append(tuple(tuple(k - 1 for k in c) for c in g))
-        spans = sorted((min(k for c in g for k in c), max(k for c in g for k in c)) for g in groups)
-        if any(b[0] <= a[1] for a, b in zip(spans, spans[1:])):
-            raise SkeletonFormatError(path, "unordered", "groups must not overlap")
+        raw_groups = d.get("unordered", []) or []
+        reason = group_problem(raw_groups, len(steps), first=1)
+        if reason:
+            raise SkeletonFormatError(path, "unordered", reason)
+        groups = [tuple(tuple(k - 1 for k in c) for c in g) for g in raw_groups]
         report = d.get("report") or {}
         if not isinstance(report, dict):
             raise SkeletonFormatError(path, "report", "expected a mapping")
-        try:
-            return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
-                       int(d.get("n_demos", 0)), tuple(groups), report)
-        except ValueError as exc:
-            raise SkeletonFormatError(path, "unordered", str(exc)) from None
+        return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
+                   int(d.get("n_demos", 0)), tuple(groups), report)
 
     @classmethod
     def load(cls, path) -> "TaskSkeleton":
