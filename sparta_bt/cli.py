@@ -382,7 +382,7 @@ def cmd_bridge_serve(args) -> int:
         from .task import load_task
 
         task = load_task(args.sim)
-        robot = load_robot(task.path.parent / task.robot["config"])
+        robot = load_robot(task.robot_config)
         world = World(task, robot=robot, initial_poses=sample_layout(task, np.random.default_rng(args.seed)))
         world.settle(0.3)
         adapter = SimAdapter(SimBackend(world), robot)

@@ -14,16 +14,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 from scipy.spatial.transform import Rotation
 
 from . import geometry
+from .files import LocatedError, atomic_write, brief, load_yaml, read_text
 from .events import EVENT_TYPES, WORLD, Event
 from .features import NameFeatures
 
@@ -44,19 +42,16 @@ CSV_COLUMNS = ("t", "object", "manipulator", "visible", "x", "y", "z", "qx", "qy
 POSE_COLUMNS = CSV_COLUMNS[4:]
 QUAT_TOLERANCE = 1e-3
 NPZ_FORMAT_VERSION = 1
+POSITION_BOUND = 100.0         # metres: a position farther from the origin is a tracking error
+ROTATION_TOLERANCE = 1e-3      # an NPZ rotation block may differ this much from a rotation
 
 
-class DemoFormatError(ValueError):
+class DemoFormatError(LocatedError):
     """A demonstration file that cannot be read; says where (file, line, column) and why."""
 
     def __init__(self, path, line: int | None, column: str | None, reason: str):
-        self.path = str(path)
-        self.line = line
-        self.column = column
-        self.reason = reason
-        where = self.path + (f":{line}" if line is not None else "")
-        col = f" column {column!r}:" if column is not None else ""
-        super().__init__(f"{where}:{col} {reason}")
+        super().__init__(path, line, f"column {column!r}: {reason}" if column is not None else reason)
+        self.column, self.reason = column, reason
 
 
 # --------------------------------------------------------------------------------------
@@ -256,12 +251,12 @@ def _floats(values, path, lines, column, required) -> np.ndarray:
             except ValueError:
                 if required[i]:
                     raise DemoFormatError(path, int(lines[i]), column,
-                                          f"expected a number, got {v!r}") from None
+                                          f"expected a number, got {brief(v)}") from None
     bad = required & ~np.isfinite(out)
     if bad.any():
         i = int(np.argmax(bad))
         raise DemoFormatError(path, int(lines[i]), column,
-                              f"expected a finite number in a visible row, got {values[i]!r}")
+                              f"expected a finite number in a visible row, got {brief(values[i])}")
     return out
 
 
@@ -270,20 +265,8 @@ def _flags(values, path, lines, column) -> np.ndarray:
     ok = (arr == "0") | (arr == "1")
     if not ok.all():
         i = int(np.argmax(~ok))
-        raise DemoFormatError(path, int(lines[i]), column, f"expected 0 or 1, got {values[i]!r}")
+        raise DemoFormatError(path, int(lines[i]), column, f"expected 0 or 1, got {brief(values[i])}")
     return arr == "1"
-
-
-def _read_text(path: Path) -> str:
-    try:
-        return path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DemoFormatError(path, None, None, "no such file") from None
-    except UnicodeDecodeError as exc:
-        line = exc.object[: exc.start].count(b"\n") + 1
-        raise DemoFormatError(path, line, None, f"not UTF-8 text ({exc.reason})") from None
-    except OSError as exc:
-        raise DemoFormatError(path, None, None, f"cannot read: {exc.strerror}") from None
 
 
 def _csv_rows(path: Path, text: str):
@@ -304,8 +287,12 @@ def _csv_rows(path: Path, text: str):
     return [n for n, _ in numbered], rows
 
 
-def read_csv(path, sidecars: bool = True) -> Demonstration:
-    """Read a demonstration in the CSV long form (and its sidecars, unless ``sidecars=False``)."""
+def read_csv(path, sidecars: bool = True, max_position: float = POSITION_BOUND) -> Demonstration:
+    """Read a demonstration in the CSV long form (and its sidecars, unless ``sidecars=False``).
+
+    A visible position farther than ``max_position`` metres from the origin on any axis is
+    refused with its line (a tracker that lost an object may report 1e30).
+    """
     path = Path(path)
     lines, rows = _csv_rows(path, _read_text(path))
     header = [h.strip() for h in rows[0]]
@@ -330,7 +317,7 @@ def read_csv(path, sidecars: bool = True) -> Demonstration:
     if back.any():
         i = int(np.argmax(back)) + 1
         raise DemoFormatError(path, int(dlines[i]), "t",
-                              f"time goes backwards ({t[i]!r} after {t[i - 1]!r}); rows must be in time order")
+                              f"time goes backwards ({t[i]:g} after {t[i - 1]:g}); rows must be in time order")
     objects = [o.strip() for o in cols["object"]]
     for i, o in enumerate(objects):
         if not o:
@@ -348,14 +335,14 @@ def read_csv(path, sidecars: bool = True) -> Demonstration:
     if dup.size:
         i = int(order[dup[0] + 1])
         raise DemoFormatError(path, int(dlines[i]), "object",
-                              f"a second row for object {objects[i]!r} at t={t[i]!r}")
+                              f"a second row for object {brief(objects[i])} at t={t[i]:g}")
     first = np.full(len(names), -1)
     first[oidx[::-1]] = np.arange(n)[::-1]
     changed = manip != manip[first[oidx]]
     if changed.any():
         i = int(np.argmax(changed))
         raise DemoFormatError(path, int(dlines[i]), "manipulator",
-                              f"the manipulator flag of {objects[i]!r} changes (it was {int(manip[first[oidx[i]]])} "
+                              f"the manipulator flag of {brief(objects[i])} changes (it was {int(manip[first[oidx[i]]])} "
                               f"on line {int(dlines[first[oidx[i]]])}); it must be constant per object")
     quat = np.stack([vals[c] for c in ("qx", "qy", "qz", "qw")], axis=1)
     norm = np.linalg.norm(quat, axis=1)
@@ -364,6 +351,12 @@ def read_csv(path, sidecars: bool = True) -> Demonstration:
         i = int(np.argmax(off))
         raise DemoFormatError(path, int(dlines[i]), "qx,qy,qz,qw",
                               f"quaternion norm {norm[i]:.6g} is not 1 (tolerance {QUAT_TOLERANCE})")
+    for c in ("x", "y", "z"):
+        far = vis & (np.abs(vals[c]) > max_position)
+        if far.any():
+            i = int(np.argmax(far))
+            raise DemoFormatError(path, int(dlines[i]), c, f"position {vals[c][i]:g} m is beyond the plausible "
+                                  f"bound of {max_position:g} m (a tracking error?)")
     T, O = len(frame_t), len(names)
     visible = np.zeros((T, O), bool)
     visible[fidx[vis], oidx[vis]] = True
@@ -376,6 +369,14 @@ def read_csv(path, sidecars: bool = True) -> Demonstration:
         raise DemoFormatError(path, None, "t", "frame times are not increasing")
     demo = Demonstration(tuple(names), m, frame_t, poses, visible, source=str(path))
     return _with_sidecars(demo, path) if sidecars else demo
+
+
+def _read_text(path: Path) -> str:
+    return read_text(path, "demonstration file", _DemoError)
+
+
+def _DemoError(path, line, reason):
+    return DemoFormatError(path, line, None, reason)
 
 
 def _index(objects, names) -> np.ndarray:
@@ -413,17 +414,18 @@ def read_features(path, names) -> np.ndarray:
             raise DemoFormatError(path, ln, None, f"expected {len(header)} fields, got {len(r)}")
         name = r[0].strip()
         if name not in index:
-            raise DemoFormatError(path, ln, "object", f"unknown object {name!r}; the demonstration has {', '.join(names)}")
+            raise DemoFormatError(path, ln, "object", f"unknown object {brief(name)}; the demonstration has "
+                                  f"{', '.join(names)}")
         if name in seen:
-            raise DemoFormatError(path, ln, "object", f"a second row for object {name!r}")
+            raise DemoFormatError(path, ln, "object", f"a second row for object {brief(name)}")
         seen.add(name)
         for c, v in zip(header[1:], r[1:]):
             try:
                 x = float(v)
             except ValueError:
-                raise DemoFormatError(path, ln, c, f"expected a number, got {v!r}") from None
+                raise DemoFormatError(path, ln, c, f"expected a number, got {brief(v)}") from None
             if not np.isfinite(x):
-                raise DemoFormatError(path, ln, c, f"expected a finite number, got {v!r}")
+                raise DemoFormatError(path, ln, c, f"expected a finite number, got {brief(v)}")
             feats[index[name], header.index(c) - 1] = x
     missing = [n for n in names if n not in seen]
     if missing:
@@ -434,39 +436,31 @@ def read_features(path, names) -> np.ndarray:
 def read_events(path, names, manipulator) -> tuple[Event, ...]:
     """The ``events.yaml`` sidecar (labels), with the line of every bad entry."""
     path = Path(path)
-    text = _read_text(path)
-    try:
-        loader = yaml.SafeLoader(text)
-        try:
-            root = loader.get_single_node()
-        finally:
-            loader.dispose()
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise DemoFormatError(path, mark.line + 1 if mark else None, None, f"malformed YAML: {exc}") from None
+    root = load_yaml(path, "labels file", _DemoError)
     if root is None:
         raise DemoFormatError(path, 1, None, "empty file: expected a mapping with an 'events' list")
-    if not isinstance(root, yaml.MappingNode):
-        raise DemoFormatError(path, root.start_mark.line + 1, None, "expected a mapping with an 'events' list")
-    seq = next((v for k, v in root.value if k.value == "events"), None)
-    if not isinstance(seq, yaml.SequenceNode):
-        raise DemoFormatError(path, root.start_mark.line + 1, "events", "expected a list under 'events'")
-    constructor = yaml.SafeLoader("")
+    if not isinstance(root, dict):
+        raise DemoFormatError(path, 1, None, "expected a mapping with an 'events' list")
+    seq = root.get("events")
+    if not isinstance(seq, list):
+        raise DemoFormatError(path, getattr(root, "lines", {}).get("events", 1), "events",
+                              "expected a list under 'events'")
     events = []
-    for node in seq.value:
-        line = node.start_mark.line + 1
-        item = constructor.construct_object(node, deep=True)
+    for item, line in zip(seq, seq.item_lines):
         if not isinstance(item, dict):
             raise DemoFormatError(path, line, None, "expected a mapping such as {type: add, objects: [x], to: hand}")
         kind = item.get("type")
         if kind not in EVENT_TYPES:
-            raise DemoFormatError(path, line, "type", f"expected one of {', '.join(EVENT_TYPES)}, got {kind!r}")
+            raise DemoFormatError(path, line, "type", f"expected one of {', '.join(EVENT_TYPES)}, got {brief(kind)}")
         for fld in ("objects", "manipulators"):
             if fld in item and not (isinstance(item[fld], list) and all(isinstance(x, str) for x in item[fld])):
                 raise DemoFormatError(path, line, fld, "expected a list of object names")
         tval = item.get("t")
-        if tval is not None and not isinstance(tval, (int, float)):
-            raise DemoFormatError(path, line, "t", f"expected a time in seconds, got {tval!r}")
+        if tval is not None and not (isinstance(tval, (int, float)) and not isinstance(tval, bool)
+                                     and np.isfinite(tval) and tval >= 0):
+            raise DemoFormatError(path, line, "t", f"expected a time in seconds >= 0, got {brief(tval)}")
+        if "to" in item and not isinstance(item["to"], str):
+            raise DemoFormatError(path, line, "to", f"expected an object name or 'world', got {brief(item['to'])}")
         try:
             ev = Event(kind, frozenset(item.get("objects", ())), item.get("to"),
                        frozenset(item.get("manipulators", ())), None if tval is None else float(tval))
@@ -475,19 +469,6 @@ def read_events(path, names, manipulator) -> tuple[Event, ...]:
             raise DemoFormatError(path, line, None, str(exc)) from None
         events.append(ev)
     return tuple(events)
-
-
-def _atomic_write(path: Path, writer) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            writer(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def csv_text(demo: Demonstration, decimals: int | None = None) -> str:
@@ -522,7 +503,7 @@ def write_csv(demo: Demonstration, path, sidecars: bool = True, decimals: int | 
     """Write ``demo`` as CSV; with ``sidecars``, also its features (unless ``features=False``,
     for features that come from names anyway) and, if any, its labels."""
     path = Path(path)
-    _atomic_write(path, lambda fh: fh.write(csv_text(demo, decimals).encode()))
+    atomic_write(path, lambda fh: fh.write(csv_text(demo, decimals).encode()))
     if sidecars:
         fpath, epath = sidecar_paths(path)
         if features:
@@ -535,12 +516,12 @@ def write_features(demo: Demonstration, path) -> None:
     F = demo.features.shape[1]
     lines = ["object," + ",".join(f"f{i}" for i in range(F))]
     lines += [n + "," + ",".join(repr(float(v)) for v in row) for n, row in zip(demo.names, demo.features)]
-    _atomic_write(Path(path), lambda fh: fh.write(("\n".join(lines) + "\n").encode()))
+    atomic_write(Path(path), lambda fh: fh.write(("\n".join(lines) + "\n").encode()))
 
 
 def write_events(events, path) -> None:
     lines = ["events:"] + [f"  - {json.dumps(e.to_dict())}" for e in events]
-    _atomic_write(Path(path), lambda fh: fh.write(("\n".join(lines) + "\n").encode()))
+    atomic_write(Path(path), lambda fh: fh.write(("\n".join(lines) + "\n").encode()))
 
 
 # --------------------------------------------------------------------------------------
@@ -558,10 +539,11 @@ def write_npz(demo: Demonstration, path) -> None:
         features=demo.features,
         events=np.array(json.dumps([e.to_dict() for e in demo.events])),
     )
-    _atomic_write(Path(path), lambda fh: np.savez_compressed(fh, **arrays))
+    atomic_write(Path(path), lambda fh: np.savez_compressed(fh, **arrays))
 
 
-def read_npz(path) -> Demonstration:
+def read_npz(path, max_position: float = POSITION_BOUND) -> Demonstration:
+    """The native form; pose blocks must be rigid transforms within ``max_position`` of the origin."""
     path = Path(path)
     try:
         with np.load(path, allow_pickle=False) as z:
@@ -578,27 +560,53 @@ def read_npz(path) -> Demonstration:
     if int(a["format_version"]) > NPZ_FORMAT_VERSION:
         raise DemoFormatError(path, None, "format_version",
                               f"version {int(a['format_version'])} is newer than this sparta-bt reads ({NPZ_FORMAT_VERSION})")
+    for k, kinds in (("names", "U"), ("manipulator", "b"), ("visible", "b"), ("t", "fiu"), ("poses", "fiu"),
+                     ("features", "fiu"), ("format_version", "iu"), ("events", "U")):
+        if a[k].dtype.kind not in kinds:
+            raise DemoFormatError(path, None, k, f"unexpected array type {a[k].dtype}")
     try:
         labels = json.loads(str(a["events"]))
+        if not isinstance(labels, list) or not all(isinstance(d, dict) for d in labels):
+            raise ValueError("events: expected a JSON list of event mappings")
         events = tuple(Event(d["type"], frozenset(d.get("objects", ())), d.get("to"),
                              frozenset(d.get("manipulators", ())), d.get("t")) for d in labels)
-        return Demonstration(tuple(a["names"].tolist()), a["manipulator"], a["t"], a["poses"],
+        demo = Demonstration(tuple(a["names"].tolist()), a["manipulator"], a["t"], a["poses"],
                              a["visible"], a["features"], events, str(path))
-    except (ValueError, KeyError, TypeError) as exc:
-        raise DemoFormatError(path, None, None, f"inconsistent arrays: {exc}") from None
+    except (ValueError, KeyError, TypeError, RecursionError) as exc:
+        raise DemoFormatError(path, None, None, f"inconsistent arrays: {brief(str(exc))}") from None
+    _check_rigid(demo, path, max_position)
+    return demo
+
+
+def _check_rigid(demo: Demonstration, path, max_position: float) -> None:
+    """Visible poses are rigid transforms (a rotation and [0 0 0 1]) within the position bound."""
+    P = demo.poses[demo.visible]
+    if not len(P):
+        return
+    R = P[:, :3, :3]
+    err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
+    bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0) \
+        | (np.abs(P[:, 3] - [0, 0, 0, 1]).max(axis=1) > 1e-9)
+    far = np.abs(P[:, :3, 3]).max(axis=1) > max_position
+    for mask, what in ((bad, "is not a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)"),
+                       (far, f"has a position beyond the plausible bound of {max_position:g} m")):
+        if mask.any():
+            f, o = np.argwhere(demo.visible)[int(np.argmax(mask))]
+            raise DemoFormatError(path, None, "poses", f"the pose of {brief(demo.names[o])} at frame {f} "
+                                  f"(t={demo.t[f]:g} s) {what}")
 
 
 # --------------------------------------------------------------------------------------
 # Files and folders
 
 
-def load(path) -> Demonstration:
+def load(path, max_position: float = POSITION_BOUND) -> Demonstration:
     """A demonstration from ``.csv`` (with sidecars) or ``.npz``."""
     path = Path(path)
     if path.suffix == ".npz":
-        return read_npz(path)
+        return read_npz(path, max_position)
     if path.suffix == ".csv":
-        return read_csv(path)
+        return read_csv(path, max_position=max_position)
     raise DemoFormatError(path, None, None, "expected a .csv or .npz demonstration")
 
 
@@ -620,7 +628,7 @@ def demo_files(folder) -> list[Path]:
     return files
 
 
-def load_dir(folder) -> list[Demonstration]:
+def load_dir(folder, max_position: float = POSITION_BOUND) -> list[Demonstration]:
     """Every demonstration in ``folder`` (``*.csv`` and ``*.npz``), sorted by file name."""
     folder = Path(folder)
     if not folder.is_dir():
@@ -628,7 +636,7 @@ def load_dir(folder) -> list[Demonstration]:
     files = demo_files(folder)
     if not files:
         raise DemoFormatError(folder, None, None, "no demonstrations (*.csv or *.npz) in this folder")
-    return [load(p) for p in files]
+    return [load(p, max_position) for p in files]
 
 
 def load_any(path) -> list[Demonstration]:

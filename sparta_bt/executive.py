@@ -64,7 +64,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
     wall0 = time.perf_counter()
     out = Path(out_dir or Path("runs") / task.name)
     out.mkdir(parents=True, exist_ok=True)
-    robot = load_robot(task.path.parent / task.robot["config"])
+    robot = load_robot(task.robot_config)
     if skeleton is None:
         skeleton = learn_task(task)
     skeleton = bind_to_scene(skeleton, task)

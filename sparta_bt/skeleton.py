@@ -15,8 +15,6 @@ in 6D form (xyz, rotation vector). Skeletons are written as YAML with a ``format
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,17 +23,22 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from . import geometry
+from .files import LocatedError, atomic_write, brief, finite, line_of, load_yaml
 
 FORMAT_VERSION = 1
 LOG_2PI = float(np.log(2 * np.pi))
 
 
-class SkeletonFormatError(ValueError):
-    """A skeleton file that cannot be read: names the file, the field and what was expected."""
+COV_RANGE = (1e-12, 1e4)       # eigenvalues of a goal covariance (m^2, rad^2) a controller can use
+MEAN_BOUND = 100.0             # metres, of a goal's mean position
 
-    def __init__(self, path, where: str, reason: str):
-        self.path, self.where, self.reason = str(path), where, reason
-        super().__init__(f"{path}: {where}: {reason}")
+
+class SkeletonFormatError(LocatedError):
+    """A skeleton file that cannot be read: names the file, the line, the field and what was expected."""
+
+    def __init__(self, path, where: str, reason: str, line: int | None = None):
+        super().__init__(path, line, f"{where}: {reason}")
+        self.where, self.reason = where, reason
 
 
 def residuals(poses, mean6) -> np.ndarray:
@@ -261,81 +264,133 @@ class TaskSkeleton:
         return out
 
     def to_yaml(self) -> str:
-        return yaml.safe_dump(self.to_dict(), sort_keys=False, default_flow_style=None, width=120)
+        return yaml.dump(self.to_dict(), Dumper=_NoAliases, sort_keys=False, default_flow_style=None, width=120)
 
     def save(self, path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-        with os.fdopen(fd, "w") as fh:
-            fh.write(self.to_yaml())
-        os.replace(tmp, path)
-        return path
+        return atomic_write(path, self.to_yaml())
 
     @classmethod
     def from_dict(cls, d: dict, path="<skeleton>") -> "TaskSkeleton":
+        """A skeleton from its YAML form, every field checked (with its line when ``d`` came from a file)."""
+        def fail(node, where, reason, key=None):
+            raise SkeletonFormatError(path, where, reason, line_of(node, key))
+
         if not isinstance(d, dict):
-            raise SkeletonFormatError(path, "top level", "expected a mapping")
+            fail(d, "top level", "expected a mapping with format_version, objects and steps")
         v = d.get("format_version")
         if v is None:
-            raise SkeletonFormatError(path, "format_version", "missing")
-        if not isinstance(v, int) or v > FORMAT_VERSION:
-            raise SkeletonFormatError(path, "format_version", f"{v!r} is not a version this sparta-bt reads (<= {FORMAT_VERSION})")
-        try:
-            objects = tuple(SkeletonObject(str(o["name"]), str(o["role"]), tuple(float(x) for x in o.get("features", ())))
-                            for o in d.get("objects", []))
-        except (KeyError, TypeError, ValueError) as exc:
-            raise SkeletonFormatError(path, "objects", f"each object needs a name and a role ({exc})") from None
-        names = {o.name for o in objects}
-        steps = []
-        for i, s in enumerate(d.get("steps", []) or []):
-            where = f"steps[{i}]"
-            try:
-                goals = []
-                for j, g in enumerate(s.get("goals", []) or []):
-                    arr = {k: np.asarray(g[k], float) for k in ("mean", "cov", "inv_mean", "inv_cov")}
-                    for k, shape in (("mean", (6,)), ("cov", (6, 6)), ("inv_mean", (6,)), ("inv_cov", (6, 6))):
-                        if arr[k].shape != shape:
-                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", f"expected shape {shape}, got {arr[k].shape}")
-                    for k in ("cov", "inv_cov"):
-                        if not np.all(np.isfinite(arr[k])) or np.any(np.linalg.eigvalsh(0.5 * (arr[k] + arr[k].T)) <= 0):
-                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", "expected a positive definite covariance")
-                    for k in ("object", "reference"):
-                        if g[k] not in names:
-                            raise SkeletonFormatError(path, f"{where}.goals[{j}].{k}", f"unknown object {g[k]!r}")
-                    goals.append(RelativePoseGoal(g["object"], g["reference"], arr["mean"], arr["cov"],
-                                                  arr["inv_mean"], arr["inv_cov"], float(g.get("entropy", 0.0))))
-                objs = tuple(str(o) for o in s["objects"])
-                for o in objs:
-                    if o not in names:
-                        raise SkeletonFormatError(path, f"{where}.objects", f"unknown object {o!r}")
-                to = str(s["to"])
-                if to != "world" and to not in names:
-                    raise SkeletonFormatError(path, f"{where}.to", f"expected 'world' or an object of the skeleton, got {to!r}")
-                steps.append(Step(objs, to, tuple(goals), int(s.get("support", 0)), str(s.get("type", "add"))))
-            except SkeletonFormatError:
-                raise
-            except (KeyError, TypeError, ValueError, AttributeError) as exc:
-                raise SkeletonFormatError(path, where, f"malformed step ({exc!r})") from None
+            fail(d, "format_version", "missing")
+        if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= FORMAT_VERSION:
+            fail(d, "format_version", f"{brief(v)} is not a version this sparta-bt reads (1..{FORMAT_VERSION})",
+                 "format_version")
+        raw_objects = d.get("objects", []) or []
+        if not isinstance(raw_objects, list):
+            fail(d, "objects", "expected a list of {name, role, features}", "objects")
+        objects = []
+        for i, o in enumerate(raw_objects):
+            where = f"objects[{i}]"
+            if not isinstance(o, dict) or not isinstance(o.get("name"), str) or not o["name"]:
+                fail(o if isinstance(o, dict) else raw_objects, where, "expected a mapping with a name and a role")
+            if o.get("role") not in ("manipulator", "object"):
+                fail(o, f"{where}.role", f"expected manipulator or object, got {brief(o.get('role'))}", "role")
+            feats = o.get("features", []) or []
+            if not isinstance(feats, list) or not all(finite(x) for x in feats):
+                fail(o, f"{where}.features", "expected a list of finite numbers", "features")
+            objects.append(SkeletonObject(o["name"], o["role"], tuple(float(x) for x in feats)))
+        names = [o.name for o in objects]
+        if len(set(names)) != len(names):
+            fail(d, "objects", "an object is listed twice", "objects")
+        raw_steps = d.get("steps", []) or []
+        if not isinstance(raw_steps, list):
+            fail(d, "steps", "expected a list of steps", "steps")
+        steps = [_step(st, f"steps[{i}]", set(names), fail) for i, st in enumerate(raw_steps)]
         raw_groups = d.get("unordered", []) or []
         reason = group_problem(raw_groups, len(steps), first=1)
         if reason:
-            raise SkeletonFormatError(path, "unordered", reason)
+            fail(d, "unordered", reason, "unordered")
         groups = [tuple(tuple(k - 1 for k in c) for c in g) for g in raw_groups]
-        report = d.get("report") or {}
-        if not isinstance(report, dict):
-            raise SkeletonFormatError(path, "report", "expected a mapping")
-        return cls(objects, tuple(steps), str(d.get("learner", "")), dict(d.get("hyperparameters") or {}),
-                   int(d.get("n_demos", 0)), tuple(groups), report)
+        for key, kind, what in (("report", dict, "a mapping"), ("hyperparameters", dict, "a mapping"),
+                                ("learner", str, "a learner's name")):
+            if d.get(key) is not None and not isinstance(d[key], kind):
+                fail(d, key, f"expected {what}, got {brief(d[key])}", key)
+        n = d.get("n_demos", 0)
+        if not isinstance(n, int) or isinstance(n, bool) or n < 0:
+            fail(d, "n_demos", f"expected a whole number >= 0, got {brief(n)}", "n_demos")
+        return cls(tuple(objects), tuple(steps), str(d.get("learner") or ""), dict(d.get("hyperparameters") or {}),
+                   n, tuple(groups), dict(d.get("report") or {}))
 
     @classmethod
     def load(cls, path) -> "TaskSkeleton":
         path = Path(path)
-        try:
-            d = yaml.safe_load(path.read_text())
-        except FileNotFoundError:
-            raise SkeletonFormatError(path, "file", "no such file") from None
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            raise SkeletonFormatError(path, f"line {mark.line + 1}" if mark else "file", f"malformed YAML: {exc}") from None
-        return cls.from_dict(d, path)
+        return cls.from_dict(load_yaml(path, "skeleton file", _FileError), path)
+
+
+class _NoAliases(yaml.SafeDumper):
+    """Writes every value out (skeleton files are read without anchors and aliases)."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
+def _FileError(path, line, reason):
+    return SkeletonFormatError(path, "file", reason, line)
+
+
+def _step(s, where, names, fail) -> Step:
+    """One step of a skeleton file, every field checked."""
+    if not isinstance(s, dict):
+        fail(s, where, "expected a mapping with objects, to and goals")
+    objs = s.get("objects")
+    if not isinstance(objs, list) or not objs or not all(isinstance(o, str) for o in objs):
+        fail(s, f"{where}.objects", "expected a list of object names", "objects")
+    for o in objs:
+        if o not in names:
+            fail(s, f"{where}.objects", f"unknown object {brief(o)}", "objects")
+    to = s.get("to")
+    if not isinstance(to, str) or (to != "world" and to not in names):
+        fail(s, f"{where}.to", f"expected 'world' or an object of the skeleton, got {brief(to)}", "to")
+    support = s.get("support", 0)
+    if not isinstance(support, int) or isinstance(support, bool) or support < 0:
+        fail(s, f"{where}.support", f"expected a whole number >= 0, got {brief(support)}", "support")
+    kind = s.get("type", "add")
+    if kind not in ("add", "merge", "split"):
+        fail(s, f"{where}.type", f"expected add, merge or split, got {brief(kind)}", "type")
+    raw_goals = s.get("goals", []) or []
+    if not isinstance(raw_goals, list):
+        fail(s, f"{where}.goals", "expected a list of goals", "goals")
+    goals = []
+    for j, g in enumerate(raw_goals):
+        gw = f"{where}.goals[{j}]"
+        if not isinstance(g, dict):
+            fail(raw_goals, gw, "expected a mapping with object, reference, mean, cov, inv_mean, inv_cov")
+        for k in ("object", "reference"):
+            if not isinstance(g.get(k), str) or g[k] not in names:
+                fail(g, f"{gw}.{k}", f"unknown object {brief(g.get(k))}", k)
+        arr = {}
+        for k, n in (("mean", 6), ("cov", 6), ("inv_mean", 6), ("inv_cov", 6)):
+            v = g.get(k)
+            ok = isinstance(v, list) and len(v) == n and (
+                all(finite(x) for x in v) if k.endswith("mean")
+                else all(isinstance(r, list) and len(r) == 6 and all(finite(x) for x in r) for r in v))
+            if not ok:
+                shape = "6 finite numbers" if k.endswith("mean") else "6 rows of 6 finite numbers"
+                fail(g, f"{gw}.{k}", f"expected {shape}", k)
+            arr[k] = np.array(v, float)
+        for k in ("mean", "inv_mean"):
+            if np.abs(arr[k][:3]).max() > MEAN_BOUND or np.linalg.norm(arr[k][3:]) > np.pi + 1e-6:
+                fail(g, f"{gw}.{k}", f"expected a position within {MEAN_BOUND:g} m and a rotation vector of "
+                     "norm <= pi", k)
+        for k in ("cov", "inv_cov"):
+            c = arr[k]
+            if np.abs(c - c.T).max() > 1e-9 * max(1.0, np.abs(c).max()):
+                fail(g, f"{gw}.{k}", "expected a symmetric covariance", k)
+            eig = np.linalg.eigvalsh(c)
+            if eig.min() < COV_RANGE[0] or eig.max() > COV_RANGE[1]:
+                fail(g, f"{gw}.{k}", f"expected a positive definite covariance with eigenvalues in "
+                     f"{COV_RANGE[0]:g}..{COV_RANGE[1]:g} (got {eig.min():.3g}..{eig.max():.3g})", k)
+        ent = g.get("entropy", 0.0)
+        if not finite(ent):
+            fail(g, f"{gw}.entropy", f"expected a finite number, got {brief(ent)}", "entropy")
+        goals.append(RelativePoseGoal(g["object"], g["reference"], arr["mean"], arr["cov"], arr["inv_mean"],
+                                      arr["inv_cov"], float(ent)))
+    return Step(tuple(objs), to, tuple(goals), support, kind)

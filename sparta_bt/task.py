@@ -11,61 +11,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
+
+from .files import LocatedError, brief, finite, line_of, load_yaml
+from .demo import POSITION_BOUND
 
 SHAPES = ("box", "cylinder", "sphere", "compound")
 PREDICATES = {"on": 2, "inside": 2, "near": 3, "upright": 1}
 
 
-class TaskError(ValueError):
+class TaskError(LocatedError):
     """A task file that cannot be used: file, line and reason."""
-
-    def __init__(self, path, line: int | None, reason: str):
-        self.path, self.line, self.reason = str(path), line, reason
-        super().__init__(f"{path}:{line}: {reason}" if line else f"{path}: {reason}")
-
-
-class _Map(dict):
-    """A mapping that remembers the line of each key (``lines``) and its own (``line``)."""
-
-    line: int = 0
-    lines: dict
-
-
-class _List(list):
-    line: int = 0
-
-
-class _Loader(yaml.SafeLoader):
-    """YAML with line numbers, where only true/false are booleans (``on: plate`` stays a key)."""
-
-
-_Loader.yaml_implicit_resolvers = {k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-                                   for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
-                              list("tTfF"))
-
-
-def _map(loader, node):
-    m = _Map()
-    m.line = node.start_mark.line + 1
-    m.lines = {}
-    for k, v in node.value:
-        key = loader.construct_object(k, deep=True)
-        m[key] = loader.construct_object(v, deep=True)
-        m.lines[key] = k.start_mark.line + 1
-    return m
-
-
-def _seq(loader, node):
-    s = _List(loader.construct_object(v, deep=True) for v in node.value)
-    s.line = node.start_mark.line + 1
-    s.item_lines = [v.start_mark.line + 1 for v in node.value]
-    return s
-
-
-_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _map)
-_Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _seq)
 
 
 @dataclass
@@ -149,10 +104,16 @@ class Task:
     def demo_dir(self) -> Path:
         return (self.path.parent / self.demos["dir"]).resolve()
 
+    @property
+    def robot_config(self) -> Path | str:
+        """The robot description: a file next to the task, or the shipped PR2."""
+        cfg = self.robot.get("config")
+        return (self.path.parent / cfg) if cfg else "pr2"
+
     def load_demos(self):
         from .demo import load_dir
 
-        return load_dir(self.demo_dir)
+        return load_dir(self.demo_dir, max_position=self.demos["max_position"])
 
 
 def _pose(xyz, rpy) -> np.ndarray:
@@ -164,98 +125,210 @@ def _pose(xyz, rpy) -> np.ndarray:
     return T
 
 
+MAX_EXTENT = 100.0      # metres: no size or position in a task file is larger
+
+
 class _Reader:
+    """Field-by-field checks that fail with the file, the line and what was expected."""
+
     def __init__(self, path: Path):
         self.path = path
 
     def fail(self, where, reason):
-        line = where if isinstance(where, int) else getattr(where, "line", None)
+        line = where if isinstance(where, int) or where is None else line_of(where)
         raise TaskError(self.path, line, reason)
 
-    def line_of(self, m, key):
-        return getattr(m, "lines", {}).get(key, getattr(m, "line", None))
+    line_of = staticmethod(line_of)
 
     def need(self, m, key, kind, what):
         if not isinstance(m, dict) or key not in m:
             self.fail(m, f"missing field '{key}' ({what})")
         v = m[key]
         if kind is not None and not isinstance(v, kind):
-            self.fail(self.line_of(m, key), f"field '{key}': expected {what}, got {v!r}")
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
         return v
 
-    def numbers(self, m, key, n, what, positive=False):
+    def mapping(self, m, key, what):
+        v = m.get(key)
+        if v is None:
+            return {}
+        if not isinstance(v, dict):
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
+        return v
+
+    def text(self, m, key, what, default=None):
+        v = m.get(key, default)
+        if not isinstance(v, str) or not v.strip():
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
+        return v
+
+    def number(self, m, key, what, default=None, lo=None, hi=None, positive=False, integer=False):
+        """A finite number (``integer``: a whole one) within ``[lo, hi]`` (``positive``: > 0)."""
+        if key not in m and default is not None:
+            return default
+        v = m.get(key)
+        ok = finite(v) and (not integer or float(v).is_integer()) and (lo is None or v >= lo) \
+            and (hi is None or v <= hi) and (not positive or v > 0)
+        if not ok:
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
+        return int(v) if integer else float(v)
+
+    def numbers(self, m, key, n, what, positive=False, lo=None, hi=None):
+        """A list of ``n`` (an int or a tuple of allowed lengths) finite numbers."""
         v = m[key]
-        line = self.line_of(m, key)
-        if not isinstance(v, list) or (n is not None and len(v) != n) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-            self.fail(line, f"field '{key}': expected {what}, got {v!r}")
+        sizes = (n,) if isinstance(n, int) else n
+        if not isinstance(v, list) or (n is not None and len(v) not in sizes) or not all(finite(x) for x in v) \
+                or any(abs(x) > MAX_EXTENT for x in v):
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
         if positive and any(x <= 0 for x in v):
-            self.fail(line, f"field '{key}': sizes must be positive, got {v!r}")
+            self.fail(line_of(m, key), f"field '{key}': expected {what} (all positive), got {brief(v)}")
+        if (lo is not None and any(x < lo for x in v)) or (hi is not None and any(x > hi for x in v)):
+            self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
         return [float(x) for x in v]
+
+    def flag(self, m, key, default=False):
+        v = m.get(key, default)
+        if not isinstance(v, bool):
+            self.fail(line_of(m, key), f"field '{key}': expected true or false, got {brief(v)}")
+        return v
+
+    def only(self, m, keys, what):
+        """Refuse a field ``m`` does not know (a typo silently ignored is a bug later)."""
+        for k in m:
+            if k not in keys:
+                self.fail(line_of(m, k), f"unknown field {brief(k)} in {what}; expected {', '.join(keys)}")
 
 
 def _parts(r: _Reader, o) -> list[Part]:
     shape = r.need(o, "shape", str, f"one of {', '.join(SHAPES)}")
     if shape not in SHAPES:
-        r.fail(r.line_of(o, "shape"), f"unknown shape {shape!r}; expected one of {', '.join(SHAPES)}")
+        r.fail(line_of(o, "shape"), f"unknown shape {brief(shape)}; expected one of {', '.join(SHAPES)}")
     if shape == "compound":
         parts = r.need(o, "parts", list, "a list of box / cylinder / sphere parts")
+        if not parts:
+            r.fail(line_of(o, "parts"), "field 'parts': expected at least one part")
         out = []
         for p in parts:
             if not isinstance(p, dict):
                 r.fail(parts, "each part is a mapping with shape, size and offset")
-            sub = _parts(r, p)
-            if any(s.shape == "compound" for s in sub):
+            r.only(p, ("shape", "size", "offset"), "a part")
+            if p.get("shape") == "compound":
                 r.fail(p, "a compound part cannot itself be compound")
-            out += sub
+            out += _parts(r, p)
         return out
     n = {"box": 3, "cylinder": 2, "sphere": 1}[shape]
     r.need(o, "size", list, f"{n} positive numbers for a {shape}")
-    size = r.numbers(o, "size", n, f"{n} positive numbers for a {shape}", positive=True)
+    size = r.numbers(o, "size", n, f"{n} positive numbers (metres) for a {shape}", positive=True)
     half = {"box": lambda s: s[2] / 2, "cylinder": lambda s: s[1] / 2, "sphere": lambda s: s[0]}[shape](size)
-    off = o.get("offset", [0, 0, half])  # by default a shape stands on the object's origin
-    if not isinstance(off, list) or len(off) not in (3, 6):
-        r.fail(r.line_of(o, "offset"), "field 'offset': expected [x, y, z] or [x, y, z, roll, pitch, yaw]")
-    off = [float(v) for v in off] + [0.0] * (6 - len(off))
+    off = r.numbers(o, "offset", (3, 6), "[x, y, z] or [x, y, z, roll, pitch, yaw]") if "offset" in o else [0, 0, half]
+    off = list(off) + [0.0] * (6 - len(off))
     return [Part(shape, tuple(size), _pose(off[:3], off[3:]))]
 
 
 def _predicate(r: _Reader, text, line, names) -> Predicate:
-    m = re.fullmatch(r"\s*(\w+)\s*\(([^)]*)\)\s*", str(text))
+    if not isinstance(text, str):
+        r.fail(line, f"success predicate {brief(text)}: expected text such as on(toast, plate)")
+    m = re.fullmatch(r"\s*(\w+)\s*\(([^)]*)\)\s*", text)
     if not m:
-        r.fail(line, f"success predicate {text!r}: expected NAME(args), e.g. on(toast, plate)")
+        r.fail(line, f"success predicate {brief(text)}: expected NAME(args), e.g. on(toast, plate)")
     name, args = m.group(1), [a.strip() for a in m.group(2).split(",") if a.strip()]
     if name not in PREDICATES:
-        r.fail(line, f"unknown predicate {name!r}; expected one of {', '.join(PREDICATES)}")
+        r.fail(line, f"unknown predicate {brief(name)}; expected one of {', '.join(PREDICATES)}")
     if len(args) != PREDICATES[name]:
         r.fail(line, f"{name} takes {PREDICATES[name]} arguments, got {len(args)}")
     objs = args[:2] if name != "upright" else args[:1]
     for a in objs:
         if a not in names:
-            r.fail(line, f"predicate {text!r}: unknown object {a!r}; the scene has {', '.join(sorted(names))}")
+            r.fail(line, f"predicate {brief(text)}: unknown object {brief(a)}; the scene has {', '.join(sorted(names))}")
     if name == "near":
         try:
             d = float(args[2])
         except ValueError:
-            r.fail(line, f"near(a, b, d): d must be a distance in metres, got {args[2]!r}")
-        if d <= 0:
-            r.fail(line, "near(a, b, d): d must be positive")
+            d = float("nan")
+        if not (np.isfinite(d) and d > 0):
+            r.fail(line, f"near(a, b, d): d must be a positive distance in metres, got {brief(args[2])}")
         return Predicate(name, (args[0], args[1], d), line)
     return Predicate(name, tuple(objs), line)
 
 
 def _read_yaml(path: Path, what: str = "task file"):
     """The YAML of ``path`` (with line numbers), or a located :class:`TaskError`."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TaskError(path, None, f"no such {what}") from None
-    except UnicodeDecodeError as exc:
-        raise TaskError(path, None, f"not UTF-8 text (byte {exc.start})") from None
-    try:
-        return yaml.load(text, Loader=_Loader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise TaskError(path, mark.line + 1 if mark else None, f"malformed YAML: {getattr(exc, 'problem', exc)}") from None
+    return load_yaml(path, what, TaskError)
+
+
+OBJECT_FIELDS = ("name", "class", "shape", "size", "parts", "offset", "mass", "colour", "pose", "random", "grasp",
+                 "distractor", "features")
+TASK_FIELDS = ("name", "description", "table", "robot", "objects", "demos", "script", "learner", "success",
+               "reference", "time_limit")
+HANDS = ("right_hand", "left_hand")
+
+
+def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
+    if not isinstance(o, dict):
+        r.fail(objs_raw, "each object is a mapping with name, shape, size and pose")
+    r.only(o, OBJECT_FIELDS, "an object")
+    oname = r.text(o, "name", "the object's name")
+    if oname in names or oname in HANDS or oname in ("world", "table"):
+        r.fail(line_of(o, "name"), f"object {brief(oname)} is defined twice or is a reserved name")
+    names.add(oname)
+    parts = _parts(r, o)
+    mass = r.number(o, "mass", "a positive mass in kg", 0.2, positive=True, hi=1000.0)
+    colour = r.numbers(o, "colour", (3, 4), "[r, g, b] or [r, g, b, a] in 0..1", lo=0.0, hi=1.0) \
+        if "colour" in o else [0.6, 0.6, 0.6, 1.0]
+    colour = tuple(colour) + ((1.0,) if len(colour) == 3 else ())
+    pose = r.need(o, "pose", dict, "a mapping with xyz (z may be 'table') and rpy")
+    r.only(pose, ("xyz", "rpy"), "a pose")
+    xyz = pose.get("xyz")
+    if not isinstance(xyz, list) or len(xyz) != 3:
+        r.fail(line_of(pose, "xyz"), f"field 'xyz': expected [x, y, z] with z a number or 'table', got {brief(xyz)}")
+    z = table_height if xyz[2] == "table" else xyz[2]
+    if not all(finite(v) and abs(v) <= MAX_EXTENT for v in (xyz[0], xyz[1], z)):
+        r.fail(line_of(pose, "xyz"), f"field 'xyz': expected finite numbers in metres (z may be 'table'), got {brief(xyz)}")
+    rpy = r.numbers(pose, "rpy", 3, "[roll, pitch, yaw] in radians") if "rpy" in pose else [0.0, 0.0, 0.0]
+    rnd = r.mapping(o, "random", "a mapping of x, y (m) and yaw (rad) half-ranges")
+    r.only(rnd, ("x", "y", "yaw"), "'random'")
+    rnd = {k: r.number(rnd, k, "a half-range >= 0", lo=0.0, hi=MAX_EXTENT) for k in rnd}
+    grasp = r.mapping(o, "grasp", "a mapping with offset [x, y, z] (and half_width for two hands)")
+    r.only(grasp, ("offset", "half_width"), "'grasp'")
+    if "offset" in grasp:
+        r.numbers(grasp, "offset", 3, "[x, y, z] in metres")
+    if "half_width" in grasp:
+        r.number(grasp, "half_width", "a positive half width in metres", positive=True, hi=MAX_EXTENT)
+    feats = o.get("features", []) or []
+    if not isinstance(feats, list) or not all(finite(v) for v in feats):
+        r.fail(line_of(o, "features"), f"field 'features': expected a list of finite numbers, got {brief(feats)}")
+    cls = o.get("class", oname)
+    if not isinstance(cls, str):
+        r.fail(line_of(o, "class"), f"field 'class': expected text, got {brief(cls)}")
+    return SceneObject(oname, cls, parts, mass, colour, _pose([float(xyz[0]), float(xyz[1]), float(z)], rpy),
+                       rnd, dict(grasp), r.flag(o, "distractor"), tuple(float(v) for v in feats))
+
+
+DEMOS_FIELDS = ("dir", "count", "seed", "rate", "noise_pos", "noise_rot_deg", "occlusions", "distractor_pick",
+                "max_position")
+
+
+def _demos(r: _Reader, raw, default_dir=None) -> dict:
+    demos = r.need(raw, "demos", dict, "a mapping with dir, count, seed")
+    r.only(demos, DEMOS_FIELDS, "'demos'")
+    return {"dir": r.text(demos, "dir", "a folder next to this file", default_dir),
+            "count": r.number(demos, "count", "a whole number of demonstrations >= 1", 8, lo=1, hi=10000, integer=True),
+            "seed": r.number(demos, "seed", "a whole number >= 0", 0, lo=0, hi=2**32 - 1, integer=True),
+            "rate": r.number(demos, "rate", "a rate in Hz, 1..10000", 30.0, lo=1.0, hi=10000.0),
+            "noise_pos": r.number(demos, "noise_pos", "a standard deviation >= 0 in metres", 0.002, lo=0.0, hi=1.0),
+            "noise_rot_deg": r.number(demos, "noise_rot_deg", "a standard deviation in degrees, 0..180", 1.0,
+                                      lo=0.0, hi=180.0),
+            "occlusions": r.number(demos, "occlusions", "a probability in 0..1", 0.5, lo=0.0, hi=1.0),
+            "distractor_pick": r.number(demos, "distractor_pick", "a probability in 0..1", 0.3, lo=0.0, hi=1.0),
+            "max_position": r.number(demos, "max_position", "a positive bound in metres on |x|, |y|, |z|",
+                                     POSITION_BOUND, positive=True)}
+
+
+def _learner(r: _Reader, raw) -> tuple[str, dict]:
+    learner = r.mapping(raw, "learner", "a mapping with name and params")
+    r.only(learner, ("name", "params"), "'learner'")
+    name = r.text(learner, "name", "a learner plugin's name (sparta-bt learners)", "sparta")
+    return name, dict(r.mapping(learner, "params", "a mapping of hyperparameter -> value"))
 
 
 def load_task(path) -> Task:
@@ -265,100 +338,79 @@ def load_task(path) -> Task:
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, table, objects, robot, demos, learner, success")
-    name = r.need(raw, "name", str, "the task's name")
+    r.only(raw, TASK_FIELDS, "a task file")
+    name = r.text(raw, "name", "the task's name")
+    if not re.fullmatch(r"[\w.-]+", name):
+        r.fail(line_of(raw, "name"), f"field 'name': expected letters, digits, '_', '-' or '.', got {brief(name)}")
     table = r.need(raw, "table", dict, "a mapping with size [x, y, height] and center [x, y]")
+    r.only(table, ("size", "center"), "'table'")
     r.need(table, "size", list, "[x, y, height] in metres")
     tsize = r.numbers(table, "size", 3, "[x, y, height] in metres", positive=True)
     tcenter = r.numbers(table, "center", 2, "[x, y] in metres") if "center" in table else [0.8, 0.0]
     table_d = {"size": tsize, "center": tcenter, "height": tsize[2]}
     objs_raw = r.need(raw, "objects", list, "a list of objects")
-    objects, names = [], set()
-    for o in objs_raw:
-        if not isinstance(o, dict):
-            r.fail(objs_raw, "each object is a mapping")
-        oname = r.need(o, "name", str, "the object's name")
-        if oname in names:
-            r.fail(r.line_of(o, "name"), f"object {oname!r} is defined twice")
-        names.add(oname)
-        parts = _parts(r, o)
-        mass = o.get("mass", 0.2)
-        if not isinstance(mass, (int, float)) or mass <= 0:
-            r.fail(r.line_of(o, "mass"), f"field 'mass': expected a positive mass in kg, got {mass!r}")
-        colour = o.get("colour", [0.6, 0.6, 0.6, 1.0])
-        if not isinstance(colour, list) or len(colour) not in (3, 4):
-            r.fail(r.line_of(o, "colour"), "field 'colour': expected [r, g, b] or [r, g, b, a] in 0..1")
-        colour = tuple(float(c) for c in colour) + ((1.0,) if len(colour) == 3 else ())
-        pose = r.need(o, "pose", dict, "a mapping with xyz (z may be 'table') and rpy")
-        xyz = pose.get("xyz")
-        if not isinstance(xyz, list) or len(xyz) != 3:
-            r.fail(r.line_of(pose, "xyz"), "field 'xyz': expected [x, y, z] with z a number or 'table'")
-        z = table_d["height"] if xyz[2] == "table" else xyz[2]
-        if not all(isinstance(v, (int, float)) for v in (xyz[0], xyz[1], z)):
-            r.fail(r.line_of(pose, "xyz"), f"field 'xyz': expected numbers (z may be 'table'), got {xyz!r}")
-        rpy = pose.get("rpy", [0, 0, 0])
-        rnd = o.get("random", {}) or {}
-        if not isinstance(rnd, dict) or any(k not in ("x", "y", "yaw") for k in rnd):
-            r.fail(r.line_of(o, "random"), "field 'random': expected a mapping of x, y (m) and yaw (rad) half-ranges")
-        if any(not isinstance(v, (int, float)) or v < 0 for v in rnd.values()):
-            r.fail(r.line_of(o, "random"), "field 'random': half-ranges must be non-negative numbers")
-        grasp = o.get("grasp", {}) or {}
-        feats = o.get("features", []) or []
-        if not isinstance(feats, list) or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                  and np.isfinite(v) for v in feats):
-            r.fail(r.line_of(o, "features"), "field 'features': expected a list of finite numbers")
-        objects.append(SceneObject(oname, str(o.get("class", oname)), parts, float(mass), colour,
-                                   _pose([float(xyz[0]), float(xyz[1]), float(z)], [float(v) for v in rpy]),
-                                   {k: float(v) for k, v in rnd.items()}, dict(grasp), bool(o.get("distractor", False)),
-                                   tuple(float(v) for v in feats)))
-    robot = raw.get("robot", {}) or {}
-    if "config" in robot and not (path.parent / robot["config"]).exists():
-        r.fail(r.line_of(robot, "config"), f"robot config {robot['config']!r} not found next to the task file")
-    demos = r.need(raw, "demos", dict, "a mapping with dir, count, seed")
-    demos = {"dir": demos.get("dir", f"{name}/demos"), "count": int(demos.get("count", 8)),
-             "seed": int(demos.get("seed", 0)), "rate": float(demos.get("rate", 30.0)),
-             "noise_pos": float(demos.get("noise_pos", 0.002)), "noise_rot_deg": float(demos.get("noise_rot_deg", 1.0)),
-             "occlusions": float(demos.get("occlusions", 0.5)), "distractor_pick": float(demos.get("distractor_pick", 0.3))}
+    names: set = set()
+    objects = [_object(r, o, objs_raw, names, table_d["height"]) for o in objs_raw]
+    robot = r.mapping(raw, "robot", "a mapping with config (a robot description file) and base [x, y, yaw]")
+    r.only(robot, ("config", "base"), "'robot'")
+    if "config" in robot:
+        cfg = r.text(robot, "config", "a robot description (.yaml) next to the task file")
+        if not (path.parent / cfg).is_file():
+            r.fail(line_of(robot, "config"), f"robot config {brief(cfg)} not found next to the task file")
+    if "base" in robot:
+        r.numbers(robot, "base", (2, 3), "[x, y] or [x, y, yaw] (metres, radians)")
+    demos = _demos(r, raw, f"{name}/demos")
     script = raw.get("script", []) or []
-    for k, step in enumerate(script):
+    if not isinstance(script, list):
+        r.fail(line_of(raw, "script"), "field 'script': expected a list of steps")
+    for step in script:
         _check_step(r, step, names, script)
-    learner = raw.get("learner", {}) or {}
-    lname = str(learner.get("name", "sparta"))
-    lparams = dict(learner.get("params", {}) or {})
+    lname, lparams = _learner(r, raw)
     success = []
     succ = raw.get("success", []) or []
+    if not isinstance(succ, list):
+        r.fail(line_of(raw, "success"), "field 'success': expected a list of predicates such as on(toast, plate)")
     for k, text in enumerate(succ):
         success.append(_predicate(r, text, succ.item_lines[k] if hasattr(succ, "item_lines") else None, names))
     reference = raw.get("reference")
     if reference is not None:
-        reference = _reference(r, reference, names)
-    limit = raw.get("time_limit", 120)
-    if not isinstance(limit, (int, float)) or limit <= 0:
-        r.fail(r.line_of(raw, "time_limit"), "field 'time_limit': expected a positive number of seconds")
-    return Task(path, name, str(raw.get("description", "")), table_d, objects, dict(robot), demos, list(script),
-                lname, lparams, success, reference, float(limit), raw)
+        reference = _reference(r, reference, names, line_of(raw, "reference"))
+    limit = r.number(raw, "time_limit", "a positive number of seconds", 120.0, positive=True, hi=1e6)
+    description = raw.get("description", "")
+    if not isinstance(description, str):
+        r.fail(line_of(raw, "description"), f"field 'description': expected text, got {brief(description)}")
+    return Task(path, name, description, table_d, objects, dict(robot), demos, list(script),
+                lname, lparams, success, reference, limit, raw)
 
 
-HANDS = ("right_hand", "left_hand")
-
-
-def _reference(r: _Reader, steps, names) -> list:
+def _reference(r: _Reader, steps, names, line=None) -> list:
     """Reference steps; ``{unordered: [[steps], [steps]]}`` admits the groups in any order."""
+    if not isinstance(steps, list):
+        r.fail(line, f"field 'reference': expected a list of steps, got {brief(steps)}")
     out = []
     for k, step in enumerate(steps):
-        line = steps.item_lines[k] if hasattr(steps, "item_lines") else None
+        line = steps.item_lines[k] if hasattr(steps, "item_lines") else line
         if isinstance(step, dict) and "unordered" in step:
             groups = step["unordered"]
             if not isinstance(groups, list) or not all(isinstance(g, list) for g in groups):
                 r.fail(line, "'unordered' takes a list of step lists")
-            out.append({"unordered": [_reference(r, g, names) for g in groups]})
+            out.append({"unordered": [_reference(r, g, names, line) for g in groups]})
             continue
         if not isinstance(step, dict) or "objects" not in step or "to" not in step:
             r.fail(line, "each reference step needs 'objects' and 'to'")
-        for o in list(step["objects"]) + list(step.get("reference", []) or []) + [step["to"]]:
-            if o not in names and o not in HANDS and o != "world":
-                r.fail(line, f"reference step names unknown object {o!r}")
-        out.append({"objects": list(step["objects"]), "to": step["to"], "reference": list(step.get("reference", []) or [])})
+        r.only(step, ("objects", "to", "reference"), "a reference step")
+        objs, refs, to = step["objects"], step.get("reference", []) or [], step["to"]
+        if not isinstance(objs, list) or not objs or not isinstance(refs, list):
+            r.fail(line, "a reference step's 'objects' and 'reference' are lists of object names")
+        for o in list(objs) + list(refs) + [to]:
+            if not isinstance(o, str) or (o not in names and o not in HANDS and o != "world"):
+                r.fail(line, f"reference step names unknown object {brief(o)}")
+        out.append({"objects": list(objs), "to": to, "reference": list(refs)})
     return out
+
+
+STEP_KINDS = ("grasp", "place", "pick_place", "tilt", "wait")
+STEP_FIELDS = STEP_KINDS + ("hand", "on", "inside", "at", "jitter", "offset", "keep_yaw", "over", "angle")
 
 
 def _check_step(r: _Reader, step, names, script):
@@ -367,32 +419,56 @@ def _check_step(r: _Reader, step, names, script):
         r.fail(getattr(script, "line", None), "each script step is a mapping such as {grasp: toast, hand: right_hand}")
     if "unordered" in step:
         groups = step["unordered"]
-        if not isinstance(groups, list) or not all(isinstance(g, list) for g in groups):
+        if len(step) != 1 or not isinstance(groups, list) or not all(isinstance(g, list) for g in groups):
             r.fail(line, "'unordered' takes a list of step lists, performed in a random order")
         for g in groups:
             for s in g:
-                _check_step(r, s, names, script)
+                _check_step(r, s, names, g)
         return
-    kinds = [k for k in ("grasp", "place", "pick_place", "tilt", "wait") if k in step]
+    r.only(step, STEP_FIELDS, "a script step")
+    kinds = [k for k in STEP_KINDS if k in step]
     if len(kinds) != 1:
         r.fail(line, "a step has exactly one of grasp, place, pick_place, tilt, wait")
     kind = kinds[0]
     if kind == "wait":
+        r.number(step, "wait", "seconds, 0..3600", lo=0.0, hi=3600.0)
         return
     obj = step[kind]
-    if obj not in names:
-        r.fail(line, f"{kind}: unknown object {obj!r}; the scene has {', '.join(sorted(names))}")
+    if not isinstance(obj, str) or obj not in names:
+        r.fail(line, f"{kind}: unknown object {brief(obj)}; the scene has {', '.join(sorted(names))}")
     hands = step.get("hand", "right_hand")
+    if isinstance(hands, list) and not 1 <= len(hands) <= 2:
+        r.fail(line, f"hand: expected one or two of {', '.join(HANDS)}")
     for h in hands if isinstance(hands, list) else [hands]:
-        if h not in HANDS:
-            r.fail(line, f"hand: expected {' or '.join(HANDS)}, got {h!r}")
+        if not isinstance(h, str) or h not in HANDS:
+            r.fail(line, f"hand: expected {' or '.join(HANDS)}, got {brief(h)}")
+    if "jitter" in step:
+        r.numbers(step, "jitter", 3, "[dx, dy, dyaw] half-ranges >= 0", lo=0.0)
+    if "offset" in step:
+        r.numbers(step, "offset", 2, "[x, y] in metres")
+    if "angle" in step:
+        r.number(step, "angle", "an angle in degrees, -360..360", lo=-360.0, hi=360.0)
+    if "over" in step and step["over"] not in names:
+        r.fail(line_of(step, "over"), f"over: unknown object {brief(step['over'])}")
+    r.flag(step, "keep_yaw")
     if kind in ("place", "pick_place"):
         rel = [k for k in ("on", "inside", "at") if k in step]
         if len(rel) != 1:
             r.fail(line, f"{kind} needs one target: on: OBJECT, inside: OBJECT or at: {{relative_to: OBJECT, xyz: [...]}}")
-        target = step[rel[0]] if rel[0] != "at" else (step["at"] or {}).get("relative_to")
-        if target not in names and target != "table":
-            r.fail(line, f"{kind}: unknown target object {target!r}")
+        if rel[0] == "at":
+            at = step["at"]
+            if not isinstance(at, dict):
+                r.fail(line_of(step, "at"), "at: expected {relative_to: OBJECT, xyz: [x, y, z], yaw: radians}")
+            r.only(at, ("relative_to", "xyz", "yaw"), "'at'")
+            target = at.get("relative_to")
+            if "xyz" in at:
+                r.numbers(at, "xyz", 3, "[x, y, z] in metres")
+            if "yaw" in at:
+                r.number(at, "yaw", "an angle in radians")
+        else:
+            target = step[rel[0]]
+        if not isinstance(target, str) or (target not in names and target != "table"):
+            r.fail(line, f"{kind}: unknown target object {brief(target)}")
 
 
 @dataclass
@@ -429,7 +505,7 @@ class DemoSetFile:
     def load_demos(self):
         from .demo import load_dir
 
-        return load_dir(self.demo_dir)
+        return load_dir(self.demo_dir, max_position=self.demos["max_position"])
 
 
 def is_set_file(raw) -> bool:
@@ -452,27 +528,28 @@ def load_set(path, raw=None) -> DemoSetFile:
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, demos and reference")
-    name = r.need(raw, "name", str, "the set's name")
-    demos = r.need(raw, "demos", dict, "a mapping with dir")
-    if not isinstance(demos.get("dir"), str):
-        r.fail(r.line_of(raw, "demos"), "field 'demos': expected a mapping with dir (a folder next to this file)")
-    learner = raw.get("learner", {}) or {}
-    if not isinstance(learner, dict):
-        r.fail(r.line_of(raw, "learner"), "field 'learner': expected a mapping with name and params")
+    r.only(raw, ("name", "description", "demos", "learner", "reference", "features", "corrupted"),
+           "a demonstration-set file")
+    name = r.text(raw, "name", "the set's name")
+    r.need(raw, "demos", dict, "a mapping with dir (a folder next to this file)")
+    if "dir" not in raw["demos"]:
+        r.fail(line_of(raw, "demos"), "field 'demos': expected a mapping with dir (a folder next to this file)")
+    demos = _demos(r, raw)
+    lname, lparams = _learner(r, raw)
     feats = raw.get("features", {}) or {}
     if not isinstance(feats, dict) or not all(
-            isinstance(v, list) and v and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
-            for v in feats.values()):
-        r.fail(r.line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of numbers")
-    if feats and (len({len(v) for v in feats.values()}) != 1
-                  or not all(np.isfinite(x) for v in feats.values() for x in v)):
-        r.fail(r.line_of(raw, "features"), "field 'features': every vector needs the same length and finite numbers")
+            isinstance(v, list) and v and all(finite(x) for x in v) for v in feats.values()):
+        r.fail(line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of finite numbers")
+    if feats and len({len(v) for v in feats.values()}) != 1:
+        r.fail(line_of(raw, "features"), "field 'features': every vector needs the same length")
     corrupted = raw.get("corrupted", []) or []
     if not isinstance(corrupted, list) or not all(isinstance(c, str) for c in corrupted):
-        r.fail(r.line_of(raw, "corrupted"), "field 'corrupted': expected a list of demonstration file names")
-    out = DemoSetFile(path, name, str(raw.get("description", "")), dict(demos), str(learner.get("name", "sparta")),
-                      dict(learner.get("params", {}) or {}), None, {k: [float(x) for x in v] for k, v in feats.items()},
-                      list(corrupted), raw)
+        r.fail(line_of(raw, "corrupted"), "field 'corrupted': expected a list of demonstration file names")
+    description = raw.get("description", "")
+    if not isinstance(description, str):
+        r.fail(line_of(raw, "description"), f"field 'description': expected text, got {brief(description)}")
+    out = DemoSetFile(path, name, description, demos, lname, lparams, None,
+                      {str(k): [float(x) for x in v] for k, v in feats.items()}, list(corrupted), raw)
     if raw.get("reference") is not None:
         if feats:
             names = set(feats)
@@ -480,5 +557,5 @@ def load_set(path, raw=None) -> DemoSetFile:
             names = set()
             for d in out.load_demos():
                 names |= set(d.names)
-        out.reference = _reference(r, raw["reference"], names)
+        out.reference = _reference(r, raw["reference"], names, line_of(raw, "reference"))
     return out

@@ -98,7 +98,7 @@ def _flat(script):
 
 @pytest.mark.parametrize("edit,line,message", [
     ("  - on(toast, plat)", None, "unknown object 'plat'"),
-    ("    size: [0.10, -0.03, 0.14]", None, "sizes must be positive"),
+    ("    size: [0.10, -0.03, 0.14]", None, "(all positive)"),
     ("    shape: blob", None, "unknown shape 'blob'"),
     ("  - below(toast, plate)", None, "unknown predicate 'below'"),
 ])

@@ -58,7 +58,7 @@ def edit(text, old, new, count=1):
     (lambda t: edit(t, "<Grasp ", "<Grab "), "unknown node type <Grab>"),
     (lambda t: re.sub(r' arm="right"', "", t, count=1), "missing port 'arm'"),
     (lambda t: re.sub(r'mean="[^"]*"', 'mean="0 0 0.1"', t, count=1), "port 'mean': expected 6 finite numbers"),
-    (lambda t: re.sub(r'sd="[^"]*"', 'sd="0.01 0.01 0.01 0.1 0.1 -0.1"', t, count=1), "must be positive"),
+    (lambda t: re.sub(r'sd="[^"]*"', 'sd="0.01 0.01 0.01 0.1 0.1 -0.1"', t, count=1), "must lie in 1e-06..1000"),
     (lambda t: edit(t, 'arm="right"', 'arm="middle"'), "expected right or left"),
     (lambda t: edit(t, 'reference="red_block"', 'reference="purple_block"'), "unknown object 'purple_block'"),
     (lambda t: edit(t, 'object="blue_block"', 'object="bleu_block"'), "unknown object 'bleu_block'"),

@@ -144,8 +144,7 @@ class World:
         from ..robot import load_robot
 
         p = self.p
-        cfg = self.task.robot.get("config")
-        self.model = robot or load_robot(self.task.path.parent / cfg if cfg else "pr2")
+        self.model = robot or load_robot(self.task.robot_config)
         base = self.task.robot.get("base", [0.0, 0.0, 0.0])
         with _quiet():
             self.robot = p.loadURDF(str(self.model.urdf_path), basePosition=[base[0], base[1], 0.0],

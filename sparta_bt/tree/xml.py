@@ -10,6 +10,7 @@ missing or mistyped port, an unknown object), and then builds the tree with
 """
 from __future__ import annotations
 
+import re
 import xml.parsers.expat
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +19,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import py_trees
 
+from ..files import LocatedError, atomic_write, brief, read_text
 from .nodes import NODE_TYPES, Hold, parse_vector
 
 BUILTIN = {"Sequence": {"memory"}, "Selector": {"memory"}, "Fallback": {"memory"}, "Retry": {"num_failures"},
@@ -25,10 +27,13 @@ BUILTIN = {"Sequence": {"memory"}, "Selector": {"memory"}, "Fallback": {"memory"
 MODEL_KIND = {"Grasp": "Action", "Place": "Action", "Hold": "Decorator", "IsHolding": "Condition", "AtGoal": "Condition"}
 
 
-class TreeFileError(ValueError):
-    def __init__(self, path, line: int | None, reason: str):
-        self.path, self.line, self.reason = str(path), line, reason
-        super().__init__(f"{path}:{line}: {reason}" if line else f"{path}: {reason}")
+MAX_DEPTH = 64                 # nesting of tree elements
+SD_RANGE = (1e-6, 1e3)         # a goal's standard deviations (m, rad) a controller can use
+TIME_RANGE = (1e-3, 1e6)       # seconds of a node's timeout
+
+
+class TreeFileError(LocatedError):
+    """A tree file that cannot be used: file, line and reason."""
 
 
 @dataclass
@@ -45,12 +50,16 @@ def _parse(text: str, path) -> _El:
     p = xml.parsers.expat.ParserCreate()
 
     def start(tag, attrs):
+        if len(stack) >= MAX_DEPTH:
+            raise TreeFileError(path, p.CurrentLineNumber, f"elements nested deeper than {MAX_DEPTH} levels")
         el = _El(tag, dict(attrs), p.CurrentLineNumber)
         (stack[-1].children if stack else root).append(el)
         stack.append(el)
 
     p.StartElementHandler = start
     p.EndElementHandler = lambda tag: stack.pop()
+    # the text is decoded already: the declaration's encoding no longer applies
+    text = re.sub(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""", r"\1", text, count=1)
     try:
         p.Parse(text, True)
     except xml.parsers.expat.ExpatError as exc:
@@ -64,7 +73,9 @@ def _check_node(el: _El, path, objects: set | None):
     if el.tag in BUILTIN:
         unknown = set(el.attrs) - BUILTIN[el.tag] - {"name"}
         if unknown:
-            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown attribute {sorted(unknown)[0]!r}")
+            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown attribute {brief(sorted(unknown)[0])}")
+        if "memory" in el.attrs and el.attrs["memory"] not in ("true", "false"):
+            raise TreeFileError(path, el.line, f"<{el.tag}>: memory {brief(el.attrs['memory'])}: expected true or false")
         if el.tag == "Parallel":
             sc, fc = el.attrs.get("success_count", "-1"), el.attrs.get("failure_count", "1")
             if sc not in ("-1", str(len(el.children))):
@@ -76,19 +87,19 @@ def _check_node(el: _El, path, objects: set | None):
         if el.tag == "Retry":
             if len(el.children) != 1:
                 raise TreeFileError(path, el.line, "<Retry> must have exactly one child")
-            if not el.attrs.get("num_failures", "").isdigit():
-                raise TreeFileError(path, el.line, "<Retry>: num_failures must be a whole number")
+            if not re.fullmatch(r"[0-9]{1,6}", el.attrs.get("num_failures", "")) or int(el.attrs["num_failures"]) < 1:
+                raise TreeFileError(path, el.line, "<Retry>: num_failures must be a whole number >= 1")
         for c in el.children:
             _check_node(c, path, objects)
         return
     cls = NODE_TYPES.get(el.tag)
     if cls is None:
         known = ", ".join(sorted(NODE_TYPES) + sorted(BUILTIN))
-        raise TreeFileError(path, el.line, f"unknown node type <{el.tag}>; known: {known}")
+        raise TreeFileError(path, el.line, f"unknown node type <{el.tag[:60]}>; known: {known}")
     ports = cls.INPUT_PORTS
     for k in el.attrs:
         if k != "name" and k not in ports:
-            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown port {k!r} (ports: {', '.join(ports)})")
+            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown port {brief(k)} (ports: {', '.join(ports)})")
     for k, info in ports.items():
         if info.required and k not in el.attrs:
             raise TreeFileError(path, el.line, f"<{el.tag}>: missing port {k!r}")
@@ -98,25 +109,36 @@ def _check_node(el: _El, path, objects: set | None):
             parse_vector(a["mean"], 6, "port 'mean'")
         if "sd" in a:
             sd = parse_vector(a["sd"], 6, "port 'sd'")
-            if np.any(sd <= 0):
-                raise ValueError("port 'sd': standard deviations must be positive")
-        for k in ("timeout", "tolerance"):
-            if k in a:
-                float(a[k])
+            if np.any(sd < SD_RANGE[0]) or np.any(sd > SD_RANGE[1]):
+                raise ValueError(f"port 'sd': standard deviations must lie in {SD_RANGE[0]:g}..{SD_RANGE[1]:g}")
+        if "timeout" in a:
+            _number(a["timeout"], "port 'timeout'", "seconds", *TIME_RANGE)
+        if "tolerance" in a:
+            _number(a["tolerance"], "port 'tolerance'", "a tolerance", 1e-9, 1e6)
     except ValueError as exc:
         raise TreeFileError(path, el.line, f"<{el.tag}>: {exc}") from None
     if "arm" in a and a["arm"] not in ("right", "left"):
-        raise TreeFileError(path, el.line, f"<{el.tag}>: port 'arm': expected right or left, got {a['arm']!r}")
+        raise TreeFileError(path, el.line, f"<{el.tag}>: port 'arm': expected right or left, got {brief(a['arm'])}")
     if objects is not None:
         for k in ("object", "reference"):
             if k in a and a[k] not in objects and a[k] != "world":
-                raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {a[k]!r}")
+                raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(a[k])}")
     if cls is Hold and len(el.children) != 1:
         raise TreeFileError(path, el.line, "<Hold> must have exactly one child")
     if cls is not Hold and el.children:
         raise TreeFileError(path, el.line, f"<{el.tag}> takes no children")
     for c in el.children:
         _check_node(c, path, objects)
+
+
+def _number(text: str, what: str, unit: str, lo: float, hi: float) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not lo <= v <= hi:           # also refuses NaN
+        raise ValueError(f"{what}: expected {unit} in {lo:g}..{hi:g}, got {brief(text)}")
+    return v
 
 
 def validate(text: str, path="<tree>", objects: set | None = None) -> str:
@@ -130,7 +152,7 @@ def validate(text: str, path="<tree>", objects: set | None = None) -> str:
     main = root.attrs.get("main_tree_to_execute", trees[0].attrs.get("ID"))
     tree = next((t for t in trees if t.attrs.get("ID") == main), None)
     if tree is None:
-        raise TreeFileError(path, root.line, f"main_tree_to_execute names no <BehaviorTree ID={main!r}>")
+        raise TreeFileError(path, root.line, f"main_tree_to_execute names no <BehaviorTree ID={brief(main)}>")
     if len(tree.children) != 1:
         raise TreeFileError(path, tree.line, "a <BehaviorTree> holds exactly one root node")
     _check_node(tree.children[0], path, objects)
@@ -139,22 +161,34 @@ def validate(text: str, path="<tree>", objects: set | None = None) -> str:
 
 def load(path, objects: set | None = None) -> py_trees.behaviour.Behaviour:
     """Validate and build the tree of a BT.CPP v4 file (with py_trees' XML parser)."""
-    from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
-
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise TreeFileError(path, None, "no such tree file") from None
+    text = read_text(path, "tree file", TreeFileError, xml=True)
     main = validate(text, path, objects)
     registry = {**py_trees.ports.get_ports_registry(), **NODE_TYPES}
     try:
-        root = parse_behaviour_tree_xml(str(path), main_tree_id=main, node_registry=registry)
+        root = _build(text, main, registry, path.parent)
     except Exception as exc:  # the parser's own errors, located as well as it can
         raise TreeFileError(path, None, f"py_trees could not build the tree: {exc}") from None
     tree = next(t for t in _parse(text, path).children if t.tag == "BehaviorTree" and t.attrs.get("ID") == main)
     _parallel_policies(tree.children[0], root)
     return root
+
+
+def _build(text: str, main: str, registry: dict, folder: Path):
+    """py_trees' parser over the validated text (from a UTF-8 copy: the file may use another encoding)."""
+    import os
+    import tempfile
+
+    from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
+
+    text = re.sub(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""", r"\1", text, count=1)
+    fd, tmp = tempfile.mkstemp(suffix=".xml")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        return parse_behaviour_tree_xml(tmp, main_tree_id=main, node_registry=registry, search_paths=[str(folder)])
+    finally:
+        os.unlink(tmp)
 
 
 def _parallel_policies(el: _El, node) -> None:
@@ -234,13 +268,4 @@ def to_xml(root, tree_id: str) -> str:
 
 
 def save(text: str, path) -> Path:
-    import os
-    import tempfile
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-    return path
+    return atomic_write(path, text)
