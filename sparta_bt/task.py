@@ -328,7 +328,15 @@ def _learner(r: _Reader, raw) -> tuple[str, dict]:
     learner = r.mapping(raw, "learner", "a mapping with name and params")
     r.only(learner, ("name", "params"), "'learner'")
     name = r.text(learner, "name", "a learner plugin's name (sparta-bt learners)", "sparta")
-    return name, dict(r.mapping(learner, "params", "a mapping of hyperparameter -> value"))
+    params = dict(r.mapping(learner, "params", "a mapping of hyperparameter -> value"))
+    from . import learn
+    from .registry import PluginError
+
+    try:
+        learn.check_params(name, params)
+    except PluginError as exc:
+        r.fail(line_of(learner, "params" if "params" in learner and "hyperparameter" in str(exc) else "name"), str(exc))
+    return name, params
 
 
 def load_task(path) -> Task:

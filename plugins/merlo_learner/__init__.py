@@ -85,6 +85,9 @@ class MerloLearner(EventLearner):
 
     name = "merlo"
 
+    PARAM_RANGES = {**EventLearner.PARAM_RANGES, "window": (2, 100000), "mi_threshold": (0.0, 1e6),
+                    "manipulator_distance": (0.0, 100.0), "object_distance": (0.0, 100.0), "min_frames": (1, 100000)}
+
     def __init__(self, window: int = 40, mi_threshold: float = 0.25, manipulator_distance: float = 0.20,
                  object_distance: float = 0.12, speed_bins: tuple = (0.01, 0.05, 0.15, 0.4), min_frames: int = 3,
                  alpha_A: float = 0.5, matching: str = "A", minimize: bool = False):

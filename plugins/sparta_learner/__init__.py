@@ -39,6 +39,10 @@ class SpartaLearner(EventLearner):
 
     name = "sparta"
 
+    PARAM_RANGES = {**EventLearner.PARAM_RANGES, "alpha_w": (3, 100000), "alpha_Z": (1, 100000),
+                    "alpha_MI": (0.0, 1e6), "alpha_e": (0.0, 1.0), "alpha_rest": (0.0, 1.0),
+                    "floor_scale": (0.0, 1e6), "min_edge_std": (0.0, 1.0), "glitch_scale": (0.0, 1e6)}
+
     def __init__(self, alpha_w: int = 8, alpha_Z: int = 3, alpha_MI: float = 0.18, alpha_e: float = 0.1,
                  alpha_A: float = 0.5, alpha_rest: float = 0.01, positions_only: bool = False,
                  floor_scale: float = 10.0, min_edge_std: float = 0.005, glitch_scale: float = 5.0,

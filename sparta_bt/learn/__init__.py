@@ -23,11 +23,13 @@ import inspect
 from typing import Protocol, runtime_checkable
 
 from .. import registry
+from ..files import brief, finite
 from .base import EventLearner
 
 GROUP = "sparta_bt.learners"
 
-__all__ = ["EventLearner", "Learner", "available", "create", "hyperparameters", "learner_class", "GROUP"]
+__all__ = ["EventLearner", "Learner", "available", "check_params", "create", "hyperparameters", "learner_class",
+           "GROUP"]
 
 
 @runtime_checkable
@@ -61,11 +63,48 @@ def hyperparameters(name: str) -> dict:
 
 
 def create(name: str, **params):
-    """An instance of learner ``name``; unknown hyperparameters are refused by name."""
+    """An instance of learner ``name``; unknown hyperparameters, values of the wrong type and values
+    outside the learner's declared ranges (``PARAM_RANGES``, ``PARAM_CHOICES``) are refused by name."""
+    check_params(name, params)
+    return learner_class(name)(**params)
+
+
+def check_params(name: str, params: dict) -> None:
+    """A :class:`~sparta_bt.registry.PluginError` naming the first hyperparameter of ``params`` that
+    learner ``name`` lacks, or whose value has the wrong type or lies outside its range."""
     cls = learner_class(name)
+    sig = inspect.signature(cls)
     known = hyperparameters(name)
-    unknown = [k for k in params if k not in known]
-    if unknown:
-        raise registry.PluginError(
-            f"learner {name!r} has no hyperparameter {unknown[0]!r} (it has: {', '.join(known)})")
-    return cls(**params)
+    for key, value in params.items():
+        if key not in known:
+            raise registry.PluginError(
+                f"learner {name!r} has no hyperparameter {key!r} (it has: {', '.join(known)})")
+        problem = _value_problem(value, sig.parameters[key].annotation, getattr(cls, "PARAM_RANGES", {}).get(key),
+                                 getattr(cls, "PARAM_CHOICES", {}).get(key))
+        if problem:
+            raise registry.PluginError(f"learner {name!r}, hyperparameter {key!r}: expected {problem}, "
+                                       f"got {brief(value)}")
+
+
+def _value_problem(value, annotation, bounds, choices) -> str | None:
+    """What ``value`` should have been, or None when it fits the annotation, range and choices."""
+    kinds = [k.strip() for k in str(annotation).split("|")] if annotation is not inspect.Parameter.empty else []
+    if value is None:
+        return None if "None" in kinds or not kinds else "a value, not null"
+    if "tuple" in kinds:
+        ok = isinstance(value, (list, tuple)) and all(finite(v) for v in value)
+        return None if ok else "a list of finite numbers"
+    if "bool" in kinds:
+        return None if isinstance(value, bool) else "true or false"
+    if "int" in kinds and "float" not in kinds:
+        if isinstance(value, bool) or not isinstance(value, int):
+            return "a whole number" + (f" in {bounds[0]:g}..{bounds[1]:g}" if bounds else "")
+    elif "float" in kinds and not finite(value):
+        return "a finite number" + (f" in {bounds[0]:g}..{bounds[1]:g}" if bounds else "")
+    elif "str" in kinds and not isinstance(value, str):
+        return "text" + (f": one of {', '.join(choices)}" if choices else "")
+    if bounds and finite(value) and not bounds[0] <= value <= bounds[1]:
+        return f"a value in {bounds[0]:g}..{bounds[1]:g}"
+    if choices and value not in choices:
+        return f"one of {', '.join(choices)}"
+    return None

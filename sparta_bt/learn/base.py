@@ -37,6 +37,10 @@ class EventLearner:
 
     name = "event-learner"
 
+    PARAM_RANGES = {"alpha_A": (0.0, 1.0), "goal_floor_pos": (1e-12, 1.0), "goal_floor_rot": (1e-12, 10.0),
+                    "rate": (1e-3, 1e4), "n_jobs": (1, 1024)}
+    PARAM_CHOICES = {"matching": ("A", "local", "exact")}
+
     def __init__(self, alpha_A: float = 0.5, matching: str = "A", minimize: bool = False,
                  goal_floor_pos: float = 1e-5, goal_floor_rot: float = 1e-4, rate: float | None = None,
                  n_jobs: int | None = None):

@@ -378,15 +378,48 @@ def demonstrate(task: Task, seed: int) -> Demonstration:
     return Demonstrator(task, seed).run()
 
 
-def generate(task: Task, n: int, seed: int, out_dir, progress=None) -> list[Path]:
-    """``n`` demonstrations with seeds ``seed, seed + 1, ...`` as ``out_dir/demo_KK.csv`` (+ labels)."""
+def generate(task: Task, n: int, seed: int, out_dir, progress=None, force: bool = False) -> list[Path]:
+    """``n`` demonstrations with seeds ``seed, seed + 1, ...`` as ``out_dir/demo_KK.csv`` (+ labels).
+
+    A folder that already holds demonstrations is refused unless ``force``, which replaces
+    them (never a mix of two runs). The set is written to a temporary folder first and moved
+    into place only when complete, so an interrupted run leaves the folder as it was; the
+    task, seeds and sparta-bt version are recorded in ``out_dir/generated.yaml``.
+    """
+    import shutil
+    import tempfile
+
+    import yaml
+
+    from .. import __version__
+    from ..demo import demo_files, sidecar_paths
+    from ..files import OutputError, atomic_write
+
     out_dir = Path(out_dir)
-    out = []
-    for k in range(n):
-        demo = demonstrate(task, seed + k)
-        path = out_dir / f"demo_{k:02d}.csv"
-        write_csv(demo, path, decimals=5, features=False)
-        out.append(path)
-        if progress:
-            progress(path)
-    return out
+    old = demo_files(out_dir) if out_dir.is_dir() else []
+    if old and not force:
+        raise OutputError(out_dir, None, f"already holds {len(old)} demonstrations ({old[0].name}, ...); pass --force "
+                          "to replace them, or choose another folder")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=".generating-", dir=out_dir))
+    try:
+        written = []
+        for k in range(n):
+            demo = demonstrate(task, seed + k)
+            path = staging / f"demo_{k:02d}.csv"
+            write_csv(demo, path, decimals=5, features=False)
+            written.append(path)
+            if progress:
+                progress(path)
+        for f in old:                                     # the complete new set replaces the old one
+            for q in (f, *sidecar_paths(f)):
+                q.unlink(missing_ok=True)
+        for f in sorted(staging.iterdir()):
+            f.replace(out_dir / f.name)
+        out = [out_dir / p.name for p in written]
+        manifest = {"task": str(task.path), "first_seed": seed, "count": n,
+                    "seeds": {p.name: seed + k for k, p in enumerate(out)}, "sparta_bt": __version__}
+        atomic_write(out_dir / "generated.yaml", yaml.safe_dump(manifest, sort_keys=False))
+        return out
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)

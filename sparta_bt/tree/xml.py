@@ -32,6 +32,9 @@ SD_RANGE = (1e-6, 1e3)         # a goal's standard deviations (m, rad) a control
 TIME_RANGE = (1e-3, 1e6)       # seconds of a node's timeout
 
 
+_DECL_ENCODING = re.compile(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""")
+
+
 class TreeFileError(LocatedError):
     """A tree file that cannot be used: file, line and reason."""
 
@@ -58,8 +61,7 @@ def _parse(text: str, path) -> _El:
 
     p.StartElementHandler = start
     p.EndElementHandler = lambda tag: stack.pop()
-    # the text is decoded already: the declaration's encoding no longer applies
-    text = re.sub(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""", r"\1", text, count=1)
+    text = _DECL_ENCODING.sub(r"\1", text, count=1)   # decoded already: the declared encoding no longer applies
     try:
         p.Parse(text, True)
     except xml.parsers.expat.ExpatError as exc:
@@ -162,13 +164,18 @@ def validate(text: str, path="<tree>", objects: set | None = None) -> str:
 def load(path, objects: set | None = None) -> py_trees.behaviour.Behaviour:
     """Validate and build the tree of a BT.CPP v4 file (with py_trees' XML parser)."""
     path = Path(path)
-    text = read_text(path, "tree file", TreeFileError, xml=True)
+    return loads(read_text(path, "tree file", TreeFileError, xml=True), path, objects)
+
+
+def loads(text: str, path="<tree>", objects: set | None = None) -> py_trees.behaviour.Behaviour:
+    """Validate and build the tree of BT.CPP v4 ``text`` (``path`` names it in errors and for imports)."""
+    path = Path(path)
     main = validate(text, path, objects)
     registry = {**py_trees.ports.get_ports_registry(), **NODE_TYPES}
     try:
         root = _build(text, main, registry, path.parent)
     except Exception as exc:  # the parser's own errors, located as well as it can
-        raise TreeFileError(path, None, f"py_trees could not build the tree: {exc}") from None
+        raise TreeFileError(path, None, f"py_trees could not build the tree: {brief(str(exc))}") from None
     tree = next(t for t in _parse(text, path).children if t.tag == "BehaviorTree" and t.attrs.get("ID") == main)
     _parallel_policies(tree.children[0], root)
     return root
@@ -181,7 +188,7 @@ def _build(text: str, main: str, registry: dict, folder: Path):
 
     from py_trees.parsers.behaviour_tree_xml import parse_behaviour_tree_xml
 
-    text = re.sub(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""", r"\1", text, count=1)
+    text = _DECL_ENCODING.sub(r"\1", text, count=1)
     fd, tmp = tempfile.mkstemp(suffix=".xml")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
@@ -268,4 +275,5 @@ def to_xml(root, tree_id: str) -> str:
 
 
 def save(text: str, path) -> Path:
-    return atomic_write(path, text)
+    """Write a tree file as UTF-8 (whatever encoding the text was read from)."""
+    return atomic_write(path, _DECL_ENCODING.sub(r'\1 encoding="UTF-8"', text, count=1))
