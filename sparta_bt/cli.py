@@ -6,21 +6,18 @@ unknown plugin) are printed as one ``error:`` line with the location, and exit w
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 
 from . import __version__
-from .demo import DemoFormatError
+from .files import LocatedError, atomic_write, check_output, read_text
 from .registry import PluginError
 from .robot.model import RobotConfigError
-from .skeleton import SkeletonFormatError
-from .task import TaskError
 from .tree.compile import CompileError
-from .tree.xml import TreeFileError
 from .bridge.client import BridgeError
 
-USER_ERRORS: tuple[type[Exception], ...] = (DemoFormatError, PluginError, SkeletonFormatError, TaskError,
-                                            RobotConfigError, TreeFileError, CompileError, BridgeError, FileNotFoundError)
+USER_ERRORS: tuple[type[Exception], ...] = (LocatedError, PluginError, RobotConfigError, CompileError, BridgeError)
 
 
 def _progress():
@@ -81,7 +78,7 @@ def cmd_demos_info(args) -> int:
         if p.is_dir():
             found = demo_files(p)
             if not found:
-                raise DemoFormatError(p, None, None, "no demonstrations (*.csv or *.npz) in this folder")
+                raise LocatedError(p, None, "no demonstrations (*.csv or *.npz) in this folder")
             files += found
         else:
             files.append(p)
@@ -116,16 +113,51 @@ def cmd_demos_import(args) -> int:
     return 0
 
 
-def _positive_int(text: str) -> int:
-    import argparse
+def _int_arg(lo: int, hi: int):
+    """An argparse type: a whole number in ``lo..hi``."""
+    def parse(text: str) -> int:
+        import re
 
-    try:
+        if not re.fullmatch(r"[+-]?[0-9]{1,20}", text):
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:40]!r}")
         v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {v}")
-    return v
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"expected a whole number in {lo}..{hi}, got {v}")
+        return v
+    return parse
+
+
+def _float_arg(lo: float, hi: float, low_open: bool = False):
+    """An argparse type: a finite number in ``lo..hi`` (above ``lo`` with ``low_open``)."""
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}") from None
+        if not (lo < v <= hi if low_open else lo <= v <= hi):      # also refuses NaN
+            raise argparse.ArgumentTypeError(f"expected a number {'>' if low_open else '>='} {lo:g} and <= {hi:g}, "
+                                             f"got {text[:40]}")
+        return v
+    return parse
+
+
+def _out(*suffixes: str, folder: bool = False):
+    """An argparse type: a path to write (a file with one of ``suffixes``, or a folder), checked now."""
+    def parse(text: str) -> str:
+        if not text:
+            raise argparse.ArgumentTypeError("expected a path")
+        if suffixes and Path(text).suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(f"{text[:80]}: expected a file name ending {' or '.join(suffixes)}")
+        try:
+            check_output(text, folder=folder)
+        except LocatedError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+        return text
+    return parse
+
+
+SEED = _int_arg(0, 2**32 - 1)
+IMAGE = (".png", ".svg", ".pdf", ".jpg")
 
 
 def cmd_demos_stress(args) -> int:
@@ -149,10 +181,10 @@ def cmd_demos_generate(args) -> int:
     task = load_task(args.task)
     n = args.n if args.n is not None else task.demos["count"]
     seed = args.seed if args.seed is not None else task.demos["seed"]
-    out = Path(args.output) if args.output else task.demo_dir
+    out = check_output(Path(args.output) if args.output else task.demo_dir, folder=True)
     with _progress() as bar:
         job = bar.add_task(f"{task.name}: demonstrating", total=n)
-        files = generate(task, n, seed, out, progress=lambda p: bar.advance(job, 1))
+        files = generate(task, n, seed, out, progress=lambda p: bar.advance(job, 1), force=args.force)
     print(f"wrote {len(files)} demonstrations (seeds {seed}..{seed + n - 1}) into {out}")
     return 0
 
@@ -189,10 +221,16 @@ def cmd_learners(args) -> int:
 def cmd_learn(args) -> int:
     from . import learn
 
+    default, defaults = "sparta", {}
+    if Path(args.source).suffix in (".yaml", ".yml"):
+        from .task import load_any_task
+
+        t = load_any_task(args.source)
+        default, defaults = t.learner, t.learner_params
+    name = args.learner or default
+    params = {**(defaults if name == default else {}), **_settings(args.set)}
+    learner = learn.create(name, **params)            # refused before any demonstration is read
     (dset,) = _demo_sets([args.source])
-    name = args.learner or dset.learner
-    params = {**(dset.learner_params if name == dset.learner else {}), **_settings(args.set)}
-    learner = learn.create(name, **params)
     with _progress() as bar:
         task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
         skeleton = learner.fit(dset.demos, progress=lambda k: bar.advance(task, k))
@@ -320,7 +358,7 @@ def cmd_eval(args) -> int:
                        "  ".join(f"{n}: {v:.1f}" for n, v in m["heldout_loglik_by_n"].items()) or "-")
         con.print(mt)
     if args.json:
-        Path(args.json).write_text(json.dumps({"demos": rows, "summary": summ, "tasks": models}, indent=2))
+        atomic_write(args.json, json.dumps({"demos": rows, "summary": summ, "tasks": models}, indent=2))
         print(f"wrote {args.json}")
     if args.plot:
         print(f"wrote {plot(summ, models, args.plot)}")
@@ -343,7 +381,7 @@ def cmd_run(args) -> int:
     if args.bridge:
         from .bridge.client import BridgeBackend
 
-        backend = BridgeBackend(args.bridge, keys=args.keys)
+        backend = BridgeBackend(args.bridge, keys=args.keys, takeover=args.takeover)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     out = Path(args.output) if args.output else Path("runs") / task.name
     con = _console()
@@ -367,6 +405,20 @@ def cmd_run(args) -> int:
     verdict = "[green]task achieved[/green]" if report["success"] else f"[red]task not achieved[/red] {report['reason']}"
     con.print(f"{verdict}  (sim {report['sim_time_s']:.1f} s, wall {report['wall_time_s']:.1f} s); wrote {out}/")
     return 0 if report["success"] else 1
+
+
+def _bridge_port(text: str) -> int:
+    """``--port``: the first of the bridge's three ports."""
+    import re
+
+    from .bridge.protocol import check_port
+
+    if not re.fullmatch(r"[0-9]{1,5}", text):
+        raise argparse.ArgumentTypeError(f"expected a port number (digits), got {text[:40]!r}")
+    try:
+        return check_port(int(text))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("port: ")) from None
 
 
 def cmd_bridge_serve(args) -> int:
@@ -438,7 +490,7 @@ def cmd_eval_run(args) -> int:
     print(f"{task.name}: {sum(r['success'] for r in results)}/{len(results)} episodes achieved ({rate:.0%}); "
           f"seeds {seeds[0]}..{seeds[-1]}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"task": task.name, "success_rate": rate, "episodes": results}, indent=2))
+        atomic_write(args.json, json.dumps({"task": task.name, "success_rate": rate, "episodes": results}, indent=2))
         print(f"wrote {args.json}")
     return 0
 
@@ -464,13 +516,13 @@ def cmd_tree_render(args) -> int:
     dot = py_trees.display.dot_tree(root)
     out = Path(args.output)
     dot_path = out.with_suffix(".dot")
-    dot_path.write_text(dot.to_string())
+    atomic_write(dot_path, dot.to_string())
     if shutil.which("dot") is None:
         print(f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
               f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})")
         return 0
     fmt = out.suffix[1:] or "svg"
-    out.write_bytes(dot.create(format=fmt))
+    atomic_write(out, dot.create(format=fmt))
     print(f"wrote {out} and {dot_path}")
     return 0
 
@@ -485,20 +537,71 @@ def cmd_trace_show(args) -> int:
         table.add_column(col)
     colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
     path = Path(args.file)
-    for k, line in enumerate(path.read_text().splitlines(), 1):
+    for k, line in enumerate(read_text(path, "trace file").splitlines(), 1):
         if not line.strip():
             continue
         try:
             r = json.loads(line)
-            t, node, status = r["t"], r["node"], r["status"]
-        except (json.JSONDecodeError, KeyError, TypeError):
-            raise DemoFormatError(path, k, None, "expected a JSON object with t, node, status") from None
+            if "event" in r and "node" not in r:       # a halt or a resume of the run
+                r = {"t": r["t"], "node": "(run)", "status": str(r["event"]).upper(), "message": r.get("message")}
+            t, node, status = float(r["t"]), str(r["node"]), str(r["status"])
+        except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+            raise LocatedError(path, k, "expected a JSON object with t, node, status") from None
         if status == "INVALID" and not args.all:
             continue
         msg = (r.get("message") or "").rsplit(": ", 1)[-1]
         table.add_row(f"{t:.2f}", node, f"[{colours.get(status, '')}]{status}[/]", msg[:70])
     _console().print(table)
     return 0
+
+
+def check_file(path) -> str:
+    """What a user file is, after reading it as sparta-bt would (a :class:`LocatedError` if it is not usable)."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if path.is_dir():
+        from .demo import load_dir
+
+        demos = load_dir(path)
+        return f"folder of {len(demos)} demonstrations"
+    if suffix in (".csv", ".npz"):
+        from .demo import load
+
+        d = load(path)
+        return f"demonstration: {d.n_objects} objects, {d.n_frames} frames, {len(d.events)} labels"
+    if suffix == ".xml":
+        from .tree import xml as tree_xml
+
+        root = tree_xml.load(path)
+        return f"tree: {sum(1 for _ in root.iterate())} nodes"
+    if suffix in (".yaml", ".yml"):
+        from .files import load_yaml
+
+        raw = load_yaml(path, "YAML file")
+        if isinstance(raw, dict) and "format_version" in raw:
+            from .skeleton import TaskSkeleton
+
+            sk = TaskSkeleton.load(path)
+            return f"skeleton: {len(sk.steps)} steps, {len(sk.objects)} objects"
+        from .task import load_any_task
+
+        t = load_any_task(path)
+        if hasattr(t, "objects"):
+            return f"task {t.name!r}: {len(t.objects)} objects, {len(t.success)} success predicates"
+        return f"demonstration set {t.name!r}"
+    raise LocatedError(path, None, "expected a task, set or skeleton (.yaml), a tree (.xml) or a demonstration "
+                                   "(.csv, .npz, or a folder of them)")
+
+
+def cmd_check(args) -> int:
+    bad = 0
+    for f in args.files:
+        try:
+            print(f"ok     {f}: {check_file(f)}")
+        except USER_ERRORS as exc:
+            bad += 1
+            print(f"error: {exc}", file=sys.stderr)
+    return 2 if bad else 0
 
 
 # ---- bench -------------------------------------------------------------------------------
@@ -531,13 +634,14 @@ def build_parser() -> argparse.ArgumentParser:
     info.set_defaults(func=cmd_demos_info)
     plot = dsub.add_parser("plot", help="per-object speed over time, visibility and labels, as an image")
     plot.add_argument("file", metavar="FILE")
-    plot.add_argument("-o", "--output", required=True, metavar="OUT.png")
+    plot.add_argument("-o", "--output", required=True, metavar="OUT.png", type=_out(*IMAGE))
     plot.set_defaults(func=cmd_demos_plot)
     imp = dsub.add_parser("import", help="convert recordings of another format into demonstrations")
     imp.add_argument("source", choices=["boxed"], help="the recording format")
     imp.add_argument("scenes", nargs="+", metavar="SCENE_DIR")
-    imp.add_argument("-o", "--output", required=True, metavar="OUT_DIR")
-    imp.add_argument("--rate", type=float, default=20.0, help="frame rate of the output grid in Hz (default 20)")
+    imp.add_argument("-o", "--output", required=True, metavar="OUT_DIR", type=_out(folder=True))
+    imp.add_argument("--rate", type=_float_arg(0.0, 10000.0, low_open=True), default=20.0,
+                     help="frame rate of the output grid in Hz (default 20)")
     imp.set_defaults(func=cmd_demos_import)
 
     lp = sub.add_parser("learners", help="the installed learner plugins and their hyperparameters")
@@ -545,14 +649,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     learn = sub.add_parser("learn", help="learn a task skeleton from demonstrations")
     learn.add_argument("source", metavar="TASK.yaml|DEMO_DIR")
-    learn.add_argument("-o", "--output", required=True, metavar="skeleton.yaml")
+    learn.add_argument("-o", "--output", required=True, metavar="skeleton.yaml", type=_out(".yaml", ".yml"))
     learn.add_argument("--learner", default=None, help="learner plugin (default: the task's, else sparta)")
     learn.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
     learn.set_defaults(func=cmd_learn)
 
     seg = sub.add_parser("segment", help="segment one demonstration and draw MI, edges, rest and events")
     seg.add_argument("file", metavar="DEMO")
-    seg.add_argument("-o", "--output", required=True, metavar="seg.png")
+    seg.add_argument("-o", "--output", required=True, metavar="seg.png", type=_out(*IMAGE))
     seg.add_argument("--learner", default="sparta")
     seg.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
     seg.set_defaults(func=cmd_segment)
@@ -566,25 +670,30 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("sources", nargs="+", metavar="DIR_OR_TASK")
     ev.add_argument("--learner", default="sparta", help="comma-separated learner plugins (default: sparta)")
     ev.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
-    ev.add_argument("--json", metavar="FILE", help="also write machine-readable results")
-    ev.add_argument("--plot", metavar="FILE.png", help="also draw the results")
+    ev.add_argument("--json", metavar="FILE", type=_out(".json"), help="also write machine-readable results")
+    ev.add_argument("--plot", metavar="FILE.png", type=_out(*IMAGE), help="also draw the results")
     ev.add_argument("--models", action="store_true",
                     help="also fit models on training subsets for sets without a reference (held-out likelihood)")
-    ev.add_argument("--repeats", type=int, default=10, help="random training subsets per size (default 10)")
+    ev.add_argument("--repeats", type=_int_arg(1, 100000), default=10,
+                    help="random training subsets per size (default 10)")
     ev.set_defaults(func=cmd_eval)
 
     gen = dsub.add_parser("generate", help="record demonstrations of a task with the scripted demonstrator")
     gen.add_argument("task", metavar="TASK.yaml")
-    gen.add_argument("-n", type=int, default=None, help="how many (default: the task's demos.count)")
-    gen.add_argument("--seed", type=int, default=None, help="first seed (default: the task's demos.seed)")
-    gen.add_argument("-o", "--output", default=None, metavar="DIR", help="default: the task's demos.dir")
+    gen.add_argument("-n", type=_int_arg(1, 10000), default=None, help="how many (default: the task's demos.count)")
+    gen.add_argument("--seed", type=SEED, default=None, help="first seed (default: the task's demos.seed)")
+    gen.add_argument("-o", "--output", default=None, metavar="DIR", type=_out(folder=True),
+                     help="default: the task's demos.dir")
+    gen.add_argument("--force", action="store_true",
+                     help="replace the demonstrations already in the folder (default: refuse to mix them)")
     gen.set_defaults(func=cmd_demos_generate)
 
     st = dsub.add_parser("stress", help="write the stress demonstration sets (two hands at once, glitches, "
                                         "handovers, interleaved steps, renamed objects, a failed recording)")
-    st.add_argument("-o", "--output", default="tasks/stress", metavar="DIR", help="default: tasks/stress")
-    st.add_argument("--seed", type=int, default=7000, help="base seed; scenario i uses seed + 100 i (default 7000)")
-    st.add_argument("-n", type=_positive_int, default=8, help="demonstrations per scenario (default 8)")
+    st.add_argument("-o", "--output", default="tasks/stress", metavar="DIR", type=_out(folder=True),
+                    help="default: tasks/stress")
+    st.add_argument("--seed", type=_int_arg(0, 2**32 - 1000), default=7000, help="base seed; scenario i uses seed + 100 i (default 7000)")
+    st.add_argument("-n", type=_int_arg(1, 1000), default=8, help="demonstrations per scenario (default 8)")
     st.add_argument("--only", action="append", default=None, metavar="NAME",
                     help="only this scenario (repeatable): two_hands, glitchy, handover, interleaved, renamed, one_failed")
     st.set_defaults(func=cmd_demos_stress)
@@ -592,46 +701,49 @@ def build_parser() -> argparse.ArgumentParser:
     simsub = _group(sub, "sim", "the PyBullet world of a task")
     sshow = simsub.add_parser("show", help="render the initial scene with the robot (TinyRenderer)")
     sshow.add_argument("task", metavar="TASK.yaml")
-    sshow.add_argument("-o", "--output", required=True, metavar="scene.png")
-    sshow.add_argument("--width", type=int, default=800)
-    sshow.add_argument("--height", type=int, default=600)
+    sshow.add_argument("-o", "--output", required=True, metavar="scene.png", type=_out(".png", ".jpg"))
+    sshow.add_argument("--width", type=_int_arg(16, 8192), default=800, help="pixels (16..8192, default 800)")
+    sshow.add_argument("--height", type=_int_arg(16, 8192), default=600, help="pixels (16..8192, default 600)")
     sshow.set_defaults(func=cmd_sim_show)
 
     run = sub.add_parser("run", help="learn a task, compile its tree and execute it on the PR2")
     run.add_argument("task", metavar="TASK.yaml")
     run.add_argument("--sim", action="store_true", help="run in the PyBullet simulation")
     run.add_argument("--gui", action="store_true", help="show the PyBullet window")
-    run.add_argument("--seed", type=int, default=0, help="randomises the initial scene (default 0)")
+    run.add_argument("--seed", type=SEED, default=0, help="randomises the initial scene (default 0)")
     run.add_argument("--tree", metavar="FILE", help="run this (edited) tree instead of compiling one")
     run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
-    run.add_argument("--record", metavar="DIR", help="save 10 frames per simulated second here")
-    run.add_argument("-o", "--output", metavar="DIR", help="default: runs/TASK")
+    run.add_argument("--record", metavar="DIR", type=_out(folder=True), help="save 10 frames per simulated second here")
+    run.add_argument("-o", "--output", metavar="DIR", type=_out(folder=True), help="default: runs/TASK")
     run.add_argument("--bridge", metavar="tcp://HOST:PORT", help="run through a robot-side bridge server")
     run.add_argument("--keys", metavar="DIR", help="CURVE keys (sparta-bt bridge keygen) for the bridge")
-    run.add_argument("--resume-wait", type=float, default=0.0, metavar="S",
+    run.add_argument("--resume-wait", type=_float_arg(0.0, 3600.0), default=0.0, metavar="S",
                      help="when the bridge is lost, wait this long for it to come back (default: halt)")
+    run.add_argument("--takeover", action="store_true",
+                     help="take the robot from another client that holds it (the robot first stops)")
     run.set_defaults(func=cmd_run)
 
     bsub = _group(sub, "bridge", "the ZeroMQ bridge to a robot")
     serve = bsub.add_parser("serve", help="the robot side: serve a simulated PR2 (--sim TASK.yaml) or the real one (--ros)")
     serve.add_argument("--sim", metavar="TASK.yaml", help="a PyBullet world of this task")
     serve.add_argument("--ros", action="store_true", help="the PR2 through ROS (rospy)")
-    serve.add_argument("--seed", type=int, default=0)
+    serve.add_argument("--seed", type=SEED, default=0)
     serve.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
-    serve.add_argument("--port", type=int, default=5555, help="state port; commands +1, requests +2")
+    serve.add_argument("--port", type=_bridge_port, default=5555, help="state port (1..65533); commands +1, requests +2")
     serve.add_argument("--keys", metavar="DIR", help="serve with CURVE; accept the public keys in DIR/clients")
-    serve.add_argument("--watchdog", type=float, default=0.1, help="seconds without a command before the arms stop")
+    serve.add_argument("--watchdog", type=_float_arg(0.0, 10.0, low_open=True), default=0.1, help="seconds without a command before the arms stop")
     serve.set_defaults(func=cmd_bridge_serve)
     kg = bsub.add_parser("keygen", help="make CURVE keys for a server and a client")
-    kg.add_argument("folder", metavar="DIR")
+    kg.add_argument("folder", metavar="DIR", type=_out(folder=True))
     kg.set_defaults(func=cmd_bridge_keygen)
 
     er = sub.add_parser("eval-run", help="run a task on randomised scenes and report the success rate")
     er.add_argument("task", metavar="TASK.yaml")
-    er.add_argument("--episodes", type=int, default=20)
-    er.add_argument("--first-seed", type=int, default=100, help="seeds other than the demonstrations' (default 100..)")
-    er.add_argument("--runs", default="runs", help="where each episode's run folder goes")
-    er.add_argument("--json", metavar="FILE")
+    er.add_argument("--episodes", type=_int_arg(1, 100000), default=20)
+    er.add_argument("--first-seed", type=_int_arg(0, 2**31), default=100,
+                    help="seeds other than the demonstrations' (default 100..)")
+    er.add_argument("--runs", default="runs", type=_out(folder=True), help="where each episode's run folder goes")
+    er.add_argument("--json", metavar="FILE", type=_out(".json"))
     er.set_defaults(func=cmd_eval_run)
 
     tsub = _group(sub, "tree", "inspect behaviour-tree files")
@@ -640,7 +752,7 @@ def build_parser() -> argparse.ArgumentParser:
     tshow.set_defaults(func=cmd_tree_show)
     trender = tsub.add_parser("render", help="draw the tree (Graphviz if installed, else the .dot file)")
     trender.add_argument("file", metavar="tree.xml")
-    trender.add_argument("-o", "--output", required=True, metavar="tree.svg")
+    trender.add_argument("-o", "--output", required=True, metavar="tree.svg", type=_out(".svg", ".png", ".pdf", ".dot"))
     trender.set_defaults(func=cmd_tree_render)
 
     trsub = _group(sub, "trace", "inspect run traces")
@@ -649,21 +761,38 @@ def build_parser() -> argparse.ArgumentParser:
     trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
     trshow.set_defaults(func=cmd_trace_show)
 
+    chk = sub.add_parser("check", help="read files as sparta-bt would and say what is wrong with each, by line")
+    chk.add_argument("files", nargs="+", metavar="FILE",
+                     help="task / set / skeleton YAML, tree XML, demonstration CSV / NPZ or a folder of them")
+    chk.set_defaults(func=cmd_check)
+
     bench = sub.add_parser("bench", help="benchmarks that print their figures")
     bench.add_argument("name", choices=["demo-io", "learn", "robot", "control", "bridge"], help="what to measure")
     bench.add_argument("--small", action="store_true", help="a small size (as CI runs it)")
-    bench.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    bench.add_argument("--json", metavar="FILE", type=_out(".json"), help="also write the figures as JSON")
     bench.set_defaults(func=cmd_bench)
     return p
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main(argv=None) -> int:
+    import threading
+
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+        signal.signal(signal.SIGTERM, _interrupt)     # a terminated run still writes its report
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except USER_ERRORS as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:          # a path the user gave that cannot be read or written
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

@@ -556,14 +556,17 @@ def read_npz(path, max_position: float = POSITION_BOUND) -> Demonstration:
     except FileNotFoundError:
         raise DemoFormatError(path, None, None, "no such file") from None
     except Exception as exc:
-        raise DemoFormatError(path, None, None, f"not a readable NPZ archive ({exc})") from None
-    if int(a["format_version"]) > NPZ_FORMAT_VERSION:
-        raise DemoFormatError(path, None, "format_version",
-                              f"version {int(a['format_version'])} is newer than this sparta-bt reads ({NPZ_FORMAT_VERSION})")
+        raise DemoFormatError(path, None, None, f"not a readable NPZ archive ({brief(str(exc))})") from None
     for k, kinds in (("names", "U"), ("manipulator", "b"), ("visible", "b"), ("t", "fiu"), ("poses", "fiu"),
                      ("features", "fiu"), ("format_version", "iu"), ("events", "U")):
         if a[k].dtype.kind not in kinds:
             raise DemoFormatError(path, None, k, f"unexpected array type {a[k].dtype}")
+    for k in ("format_version", "events"):
+        if a[k].shape != ():
+            raise DemoFormatError(path, None, k, f"expected a single value, got an array of shape {a[k].shape}")
+    if int(a["format_version"]) > NPZ_FORMAT_VERSION:
+        raise DemoFormatError(path, None, "format_version",
+                              f"version {int(a['format_version'])} is newer than this sparta-bt reads ({NPZ_FORMAT_VERSION})")
     try:
         labels = json.loads(str(a["events"]))
         if not isinstance(labels, list) or not all(isinstance(d, dict) for d in labels):

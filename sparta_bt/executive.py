@@ -8,6 +8,7 @@ root finishes or the task's time limit (simulated seconds) passes.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -17,7 +18,8 @@ import py_trees
 from py_trees.common import Status
 
 from . import learn, predicates
-from .bridge.client import BridgeError
+from .files import atomic_write, check_output, read_text
+from .bridge.client import BridgeError, BridgeLost
 from .robot import load_robot
 from .skeleton import TaskSkeleton
 from .tree import xml as tree_xml
@@ -62,27 +64,30 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
     from .sim.world import World
 
     wall0 = time.perf_counter()
-    out = Path(out_dir or Path("runs") / task.name)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output(out_dir or Path("runs") / task.name, folder=True)
+    if record_dir is not None:
+        check_output(record_dir, folder=True)
     robot = load_robot(task.robot_config)
+    objects = {o.name for o in task.objects}
+    if tree_file is not None:           # checked before anything in ``out`` is replaced
+        root = tree_xml.load(tree_file, objects)
+        text = read_text(tree_file, "tree file", tree_xml.TreeFileError, xml=True)
     if skeleton is None:
         skeleton = learn_task(task)
     skeleton = bind_to_scene(skeleton, task)
-    skeleton.save(out / "skeleton.yaml")
-    objects = {o.name for o in task.objects}
     if tree_file is None:
         text = compile_skeleton(skeleton, robot, task.name)
-        tree_xml.save(text, out / "tree.xml")
-        tree_file = out / "tree.xml"
-    elif Path(tree_file).resolve() != (out / "tree.xml").resolve():
-        tree_xml.save(Path(tree_file).read_text(), out / "tree.xml")
-    root = tree_xml.load(tree_file, objects)
+        root = tree_xml.loads(text, out / "tree.xml", objects)
+    out.mkdir(parents=True, exist_ok=True)
+    skeleton.save(out / "skeleton.yaml")
+    tree_xml.save(text, out / "tree.xml")
     world = None
     if backend is None:
         poses = sample_layout(task, np.random.default_rng(seed))
         world = World(task, gui=gui, robot=robot, initial_poses=poses)
-    try:
+    with contextlib.ExitStack() as stack:
         if world is not None:
+            stack.callback(world.close)
             world.settle(0.3)
             backend = SimBackend(world)
         ctx = Context(backend, robot, objects, robot.demo_hand_in_tool,
@@ -92,9 +97,14 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
         tree.setup(timeout=5.0, context=ctx)
         last: dict[str, str] = {}
         starts: dict[str, float] = {}
-        steps, trace_lines = [], []
+        steps: list = []
+        trace = Trace(out / "trace.jsonl")
+        stack.callback(trace.close)
         frames = 0
         lost = ""
+        report = {"task": task.name, "seed": seed, "success": False, "tree_status": "running",
+                  "reason": "interrupted before the run ended", "predicates": {}, "steps": steps}
+        stack.callback(lambda: report.get("wall_time_s") is None and _write_report(out, report, backend, wall0))
         while True:
             ctx.publish_poses()
             tree.tick()
@@ -103,8 +113,8 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
                 st = node.status.name
                 if last.get(node.name) != st:
                     last[node.name] = st
-                    trace_lines.append(json.dumps({"t": round(t, 3), "node": _short(node.name), "type": type(node).__name__,
-                                                   "status": st, "message": node.feedback_message}))
+                    trace.write({"t": round(t, 3), "node": _short(node.name), "type": type(node).__name__,
+                                 "status": st, "message": node.feedback_message})
                     if node.parent is root:
                         if st == "RUNNING":
                             starts[node.name] = t
@@ -122,11 +132,11 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
             try:
                 backend.step()
             except BridgeError as exc:
-                trace_lines.append(json.dumps({"t": round(t, 3), "event": "halted", "message": str(exc),
-                                               "wall": round(time.perf_counter() - wall0, 3)}))
-                if resume_wait > 0 and backend.reconnect(resume_wait):
-                    trace_lines.append(json.dumps({"t": round(backend.time(), 3), "event": "resumed",
-                                                   "wall": round(time.perf_counter() - wall0, 3)}))
+                trace.write({"t": round(t, 3), "event": "halted", "message": str(exc),
+                             "wall": round(time.perf_counter() - wall0, 3)})
+                if resume_wait > 0 and isinstance(exc, BridgeLost) and backend.reconnect(resume_wait):
+                    trace.write({"t": round(backend.time(), 3), "event": "resumed",
+                                 "wall": round(time.perf_counter() - wall0, 3)})
                     continue
                 lost = str(exc)
                 break
@@ -140,17 +150,32 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
             reason = _failure_reason(root)
         else:
             reason = ""
-        results = dict(ctx.blackboard.results)
-        report = {"task": task.name, "seed": seed, "success": bool(root.status == Status.SUCCESS and all(preds.values())),
-                  "tree_status": root.status.name.lower(), "reason": reason, "predicates": preds, "steps": steps,
-                  "nodes": results,
-                  "sim_time_s": round(backend.time(), 3), "wall_time_s": round(time.perf_counter() - wall0, 3)}
-        (out / "trace.jsonl").write_text("\n".join(trace_lines) + "\n")
-        (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
-        return report
-    finally:
-        if world is not None:
-            world.close()
+        report.update({"success": bool(root.status == Status.SUCCESS and all(preds.values())),
+                       "tree_status": root.status.name.lower(), "reason": reason, "predicates": preds,
+                       "nodes": dict(ctx.blackboard.results)})
+        return _write_report(out, report, backend, wall0)
+
+
+class Trace:
+    """``trace.jsonl``, one JSON line per event, on disk as each tick ends (a killed run keeps its trace)."""
+
+    def __init__(self, path: Path):
+        self.fh = open(path, "w", encoding="utf-8")
+
+    def write(self, record: dict) -> None:
+        self.fh.write(json.dumps(record) + "\n")
+        self.fh.flush()
+
+    def close(self) -> None:
+        self.fh.close()
+
+
+def _write_report(out: Path, report: dict, backend, wall0: float) -> dict:
+    """Complete ``report`` with the times and write ``report.json`` (atomically)."""
+    report.update({"sim_time_s": round(backend.time(), 3) if backend is not None else 0.0,
+                   "wall_time_s": round(time.perf_counter() - wall0, 3)})
+    atomic_write(out / "report.json", json.dumps(report, indent=2) + "\n")
+    return report
 
 
 def _failure_reason(node) -> str:

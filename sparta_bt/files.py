@@ -182,8 +182,9 @@ def load_yaml(path, what: str = "file", error: type[LocatedError] = LocatedError
     """The YAML document of ``path`` (its :class:`Map` / :class:`List` carry line numbers)."""
     if text is None:
         text = read_text(path, what, error)
-    loader = _Loader(text)
+    loader = None
     try:
+        loader = _Loader(text)
         return loader.get_single_data()
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
@@ -192,7 +193,8 @@ def load_yaml(path, what: str = "file", error: type[LocatedError] = LocatedError
     except RecursionError:
         raise error(path, None, f"malformed YAML: nested deeper than {MAX_DEPTH} levels") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def line_of(node, key=None) -> int | None:
@@ -215,11 +217,12 @@ def check_output(path, folder: bool = False, overwrite: bool = True) -> Path:
     and is writable; a file path is not a folder (and, without ``overwrite``, not an
     existing file); a folder path is not a file.
     """
+    trailing = str(path).endswith(("/", os.sep))
     path = Path(path)
     if folder:
         if path.exists() and not path.is_dir():
             raise OutputError(path, None, "is a file; expected a folder to write into")
-    elif path.is_dir() or str(path).endswith(os.sep):
+    elif path.is_dir() or trailing:
         raise OutputError(path, None, "is a folder; expected a file name to write")
     elif path.exists() and not overwrite:
         raise OutputError(path, None, "exists; choose another name or remove it")
@@ -230,9 +233,21 @@ def check_output(path, folder: bool = False, overwrite: bool = True) -> Path:
         raise OutputError(path, None, f"cannot be made: {probe} is a file")
     if not os.access(probe, os.W_OK | os.X_OK):
         raise OutputError(path, None, f"cannot write here: {probe} is read-only")
+    try:                       # what access() cannot see: read-only mounts, special file systems
+        fd, tmp = tempfile.mkstemp(prefix=".sparta-bt-probe.", dir=probe)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        raise OutputError(path, None, f"cannot write in {probe}: {exc.strerror}") from None
     if not folder and path.exists() and not os.access(path, os.W_OK):
         raise OutputError(path, None, "is read-only")
     return path
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def atomic_write(path, data: bytes | str | Callable) -> Path:
@@ -256,6 +271,7 @@ def atomic_write(path, data: bytes | str | Callable) -> Path:
                 fh.write(data.encode("utf-8") if isinstance(data, str) else data)
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())       # as open() would have made it
         os.replace(tmp, path)
     except BaseException as exc:
         try:

@@ -528,6 +528,9 @@ def load_any_task(path):
     return load_set(path, raw) if is_set_file(raw) else load_task(path)
 
 
+SET_PROVENANCE = ("generator", "takes", "names", "corruption")   # how a set was made: kept, never read
+
+
 def load_set(path, raw=None) -> DemoSetFile:
     """Read and validate a demonstration-set file (see :class:`DemoSetFile`)."""
     path = Path(path)
@@ -536,7 +539,7 @@ def load_set(path, raw=None) -> DemoSetFile:
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, demos and reference")
-    r.only(raw, ("name", "description", "demos", "learner", "reference", "features", "corrupted"),
+    r.only(raw, ("name", "description", "demos", "learner", "reference", "features", "corrupted") + SET_PROVENANCE,
            "a demonstration-set file")
     name = r.text(raw, "name", "the set's name")
     r.need(raw, "demos", dict, "a mapping with dir (a folder next to this file)")
@@ -550,6 +553,8 @@ def load_set(path, raw=None) -> DemoSetFile:
         r.fail(line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of finite numbers")
     if feats and len({len(v) for v in feats.values()}) != 1:
         r.fail(line_of(raw, "features"), "field 'features': every vector needs the same length")
+    if not isinstance(raw.get("generator", {}) or {}, dict):
+        r.fail(line_of(raw, "generator"), "field 'generator': expected a mapping (how the set was made)")
     corrupted = raw.get("corrupted", []) or []
     if not isinstance(corrupted, list) or not all(isinstance(c, str) for c in corrupted):
         r.fail(line_of(raw, "corrupted"), "field 'corrupted': expected a list of demonstration file names")
