@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 
@@ -172,12 +171,10 @@ def load_robot(path="pr2") -> RobotModel:
     path = Path(path)
     if path.suffix not in (".yaml", ".yml"):
         path = ROBOTS_DIR / str(path) / f"{path.name}.yaml"
-    try:
-        cfg = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise RobotConfigError(f"{path}: no such robot description") from None
-    except yaml.YAMLError as exc:
-        raise RobotConfigError(f"{path}: malformed YAML ({exc})") from None
+    from ..files import load_yaml
+
+    cfg = load_yaml(path, "robot description", lambda p, line, reason: RobotConfigError(
+        f"{p}:{line}: {reason}" if line else f"{p}: {reason}"))
     if not isinstance(cfg, dict) or "urdf" not in cfg:
         raise RobotConfigError(f"{path}: expected a mapping with a 'urdf' field")
     return RobotModel(path.parent / cfg["urdf"], cfg, path)
