@@ -332,6 +332,10 @@ class _NoAliases(yaml.SafeDumper):
         return True
 
 
+_NoAliases.add_multi_representer(dict, yaml.representer.SafeRepresenter.represent_dict)    # as read, with lines
+_NoAliases.add_multi_representer(list, yaml.representer.SafeRepresenter.represent_list)
+
+
 def _FileError(path, line, reason):
     return SkeletonFormatError(path, "file", reason, line)
 
