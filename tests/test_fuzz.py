@@ -127,6 +127,17 @@ def _delete(doc, path):
     del node[path[-1]]
 
 
+def field_mutation(data: st.DataObject, doc, delete: bool, forbids) -> bool:
+    """Delete a node of ``doc`` or replace it by a bad value; whether ``forbids(path, value)`` says the docs forbid it."""
+    target = data.draw(st.sampled_from([p for p, _ in _leaves(doc) if p]))
+    if delete:
+        _delete(doc, target)
+        return False
+    value = data.draw(st.sampled_from(BAD_VALUES))
+    _set(doc, target, value)
+    return forbids(target, value)
+
+
 BOMB = "x: &a [0, 0, 0, 0, 0, 0, 0, 0, 0]\n" + "".join(
     f"x{k}: &a{k} [{', '.join(['*a' if k == 0 else f'*a{k - 1}'] * 9)}]\n" for k in range(9))
 
@@ -212,15 +223,7 @@ def test_task_files(tmp_path_factory, data):
         raw, forbidden = text_mutation(data, TASK_TEXT)
     else:
         doc = json.loads(json.dumps(TASK_DOC))
-        paths = [p for p, _ in _leaves(doc) if p]
-        target = data.draw(st.sampled_from(paths))
-        if kind == "delete":
-            _delete(doc, target)
-        else:
-            value = data.draw(st.sampled_from(BAD_VALUES))
-            _set(doc, target, value)
-            forbidden = task_forbidden(target, value)
-            located = forbidden
+        forbidden = located = field_mutation(data, doc, kind == "delete", task_forbidden)
         raw = _dump(doc).encode()
     path.write_bytes(raw)
     rc, out, err = run_cli(["check", str(path)])
@@ -271,8 +274,6 @@ def test_skeleton_files(tmp_path_factory, data):
     forbidden = located = False
     if kind == "text":
         raw, forbidden = text_mutation(data, SKELETON_TEXT)
-        if raw.startswith(b"deep") or b"format_version" not in raw[:4000]:
-            forbidden = False
     else:
         doc = json.loads(json.dumps(SKELETON_DOC))
         if kind == "cov":                 # positive definite on paper, useless to a controller
@@ -280,14 +281,7 @@ def test_skeleton_files(tmp_path_factory, data):
             doc["steps"][0]["goals"][0]["cov"] = (np.eye(6) * scale).tolist()
             forbidden = located = True
         else:
-            paths = [p for p, _ in _leaves(doc) if p]
-            target = data.draw(st.sampled_from(paths))
-            if kind == "delete":
-                _delete(doc, target)
-            else:
-                value = data.draw(st.sampled_from(BAD_VALUES))
-                _set(doc, target, value)
-                forbidden = located = skeleton_forbidden(target, value)
+            forbidden = located = field_mutation(data, doc, kind == "delete", skeleton_forbidden)
         raw = _dump(doc).encode()
     path.write_bytes(raw)
     rc, out, err = run_cli(["check", str(path)])
@@ -402,6 +396,15 @@ def _demo_files(folder: Path):
     return path
 
 
+def events_forbidden(path: tuple, value) -> bool:
+    where = "/".join(map(str, path))
+    if re.fullmatch(r"events/\d+/type", where):
+        return True                      # every bad value is no event type
+    if re.fullmatch(r"events/\d+/t", where):
+        return value is not None and not (is_number(value) and value >= 0)
+    return False
+
+
 CELL_VALUES = ["nan", "inf", "-inf", "1e30", "abc", "", "2", "-0", "0x10", "1e-400", " 1", "１"]
 
 
@@ -461,14 +464,7 @@ def test_demonstration_csv(tmp_path_factory, data):
             raw, forbidden = text_mutation(data, text)
             events.write_bytes(raw)
         else:
-            paths = [p for p, _ in _leaves(doc) if p]
-            tgt = data.draw(st.sampled_from(paths))
-            value = data.draw(st.sampled_from(BAD_VALUES))
-            _set(doc, tgt, value)
-            where = "/".join(map(str, tgt))
-            forbidden = bool(re.fullmatch(r"events/\d+/type", where)) or \
-                (bool(re.fullmatch(r"events/\d+/t", where)) and value is not None
-                 and not (is_number(value) and value >= 0))
+            forbidden = field_mutation(data, doc, False, events_forbidden)
             events.write_text(_dump(doc))
     rc, out, err = run_cli(["check", str(checked)])
     judge("demo-csv", rc, err, folder, forbidden)
