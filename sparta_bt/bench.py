@@ -258,13 +258,18 @@ def bench_bridge(small: bool) -> dict:
         port = free_port()
         proc = null_server(port, rate, seconds + 3.0)
         ctx = zmq.Context()
-        push, sub = ctx.socket(zmq.PUSH), ctx.socket(zmq.SUB)
+        push, sub, req = ctx.socket(zmq.PUSH), ctx.socket(zmq.SUB), ctx.socket(zmq.REQ)
         sub.setsockopt(zmq.SUBSCRIBE, b"")
         sub.setsockopt(zmq.RCVHWM, 100000)
         push.connect(f"tcp://127.0.0.1:{port + 1}")
         sub.connect(f"tcp://127.0.0.1:{port}")
+        req.connect(f"tcp://127.0.0.1:{port + 2}")
         try:
             sub.poll(5000)
+            req.send(P.encode("hello", 0))                 # the robot obeys only the session that holds it
+            if not req.poll(5000):
+                raise RuntimeError(f"the bridge server on port {port} did not answer hello")
+            session = P.decode(req.recv(), expect={"reply"})["session"]
             sent, rtt, seqs = {}, [], []
             k, period = 0, 1.0 / rate
             t_end = time.perf_counter() + seconds
@@ -274,7 +279,8 @@ def bench_bridge(small: bool) -> dict:
                 if now >= nxt:
                     k += 1
                     sent[k] = now
-                    push.send(P.encode("command", k, mode="position", names=["j0"], values=[0.001 * (k % 100)]))
+                    push.send(P.encode("command", k, session=session, mode="position", names=["j0"],
+                                       values=[0.001 * (k % 100)]))
                     nxt += period
                 while sub.poll(0):
                     m = P.decode(sub.recv(), expect={"state"})
@@ -289,8 +295,8 @@ def bench_bridge(small: bool) -> dict:
             print(f"  {rate:5.0f} Hz: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
                   f"{r['states']} states received, {lost} lost")
         finally:
-            push.close(0)
-            sub.close(0)
+            for s in (push, sub, req):
+                s.close(0)
             ctx.term()
             proc.wait(timeout=seconds + 10)
     return out

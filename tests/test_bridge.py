@@ -1,7 +1,7 @@
 """The ZeroMQ bridge: protocol, the robot side's safety, the executive through real sockets."""
 import json
-import os
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -12,21 +12,24 @@ import msgpack
 import numpy as np
 import pytest
 import zmq
+from conftest import ROOT
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT
-from sparta_bt.bench import free_port, null_server
+from sparta_bt.bench import free_port
 from sparta_bt.bridge import protocol as P
-from sparta_bt.bridge.client import BridgeBackend, BridgeError
+from sparta_bt.bridge.client import BridgeBackend, BridgeError, BridgeLost
 from sparta_bt.bridge.server import NullAdapter, RobotServer
 
+EYE = [float(x) for x in np.eye(4).reshape(-1)]
 VALID = [
-    P.encode("command", 3, mode="position", names=["a", "b"], values=[0.1, 0.2]),
-    P.encode("gripper", 4, side="right", action="close", effort=10.0),
-    P.encode("hello", 1), P.encode("mode", 2, mode="resume"), P.encode("heartbeat", 5),
-    P.encode("state", 9, q={"a": 1.0}, qd={"a": 0.0}, held={"right": None}, last_cmd=3,
-             objects={"cup": {"pose": [float(x) for x in np.eye(4).reshape(-1)], "stamp": 1.0, "valid": True}}),
+    P.encode("command", 3, session="ab" * 16, mode="position", names=["a", "b"], values=[0.1, 0.2]),
+    P.encode("gripper", 4, session="ab" * 16, side="right", action="close", effort=10.0),
+    P.encode("hello", 1, takeover=True), P.encode("mode", 2, session="ab" * 16, mode="resume"),
+    P.encode("heartbeat", 5, session="ab" * 16), P.encode("estop", 0), P.encode("describe", 7),
+    P.encode("state", 9, q={"a": 1.0}, qd={"a": 0.0}, held={"right": None}, last_cmd=3, owner="1234abcd",
+             stopped=False, estop=False, stop_latched=True,
+             objects={"cup": {"pose": EYE, "stamp": 1.0, "valid": True}}),
 ]
 
 
@@ -34,6 +37,13 @@ def test_every_message_type_round_trips():
     for raw in VALID:
         m = P.decode(raw)
         assert m["v"] == P.VERSION and isinstance(m["seq"], int)
+
+
+def test_the_decoder_refuses_sequence_numbers_beyond_2_53():
+    assert P.decode(P.encode("heartbeat", P.MAX_SEQ - 1))["seq"] == P.MAX_SEQ - 1
+    for seq in (P.MAX_SEQ, 2**63, 2**64 - 1, -1):
+        with pytest.raises(P.ProtocolError, match="seq"):
+            P.decode(msgpack.packb({"v": P.VERSION, "type": "heartbeat", "seq": seq, "t": 1.0}))
 
 
 def mutate(data: st.DataObject) -> bytes:
@@ -45,43 +55,108 @@ def mutate(data: st.DataObject) -> bytes:
         return base[: data.draw(st.integers(0, len(base) - 1))]
     m = msgpack.unpackb(base, raw=False)
     if kind == "version":
-        m["v"] = data.draw(st.sampled_from([0, 2, 99, "1", None]))
+        m["v"] = data.draw(st.sampled_from([0, 1, 3, 99, "2", None]))
     elif kind == "type":
-        m["type"] = data.draw(st.sampled_from(["stat", "", 7, None, "COMMAND"]))
+        m["type"] = data.draw(st.sampled_from(["stat", "", 7, None, "COMMAND", "x" * 10000]))
     elif kind == "nan":
         m["t"] = float("nan")
     else:
         key = data.draw(st.sampled_from(sorted(k for k in m if k not in ("v", "type"))))
-        m[key] = data.draw(st.sampled_from([None, "x", -1, [1, "a"], {"a": "b"}, 1e400, True]))
+        m[key] = data.draw(st.sampled_from(JUNK))
     return msgpack.packb(m, use_bin_type=True)
 
 
-@settings(max_examples=600, deadline=None)
+JUNK = [None, "x", -1, [1, "a"], {"a": "b"}, 1e400, True, 2**53, 2**63, "s" * 65, b"\x00"]
+
+
+@settings(max_examples=600, deadline=None, derandomize=True)
 @given(data=st.data())
 def test_malformed_messages_are_rejected_with_protocol_errors_only(data):
     raw = mutate(data)
     try:
         P.decode(raw)
-    except P.ProtocolError:
-        pass   # anything else propagates and fails the test
+    except P.ProtocolError as exc:
+        assert len(str(exc)) < 200      # an error reply never echoes a large field back
+    # anything else propagates and fails the test
+
+
+class Robot:
+    """A NullAdapter server in a thread of this process, for tests that look inside it."""
+
+    def __init__(self, **kw):
+        self.port = free_port()
+        kw = {"rate": 200.0, "watchdog": 0.1, "lease": 0.5, **kw}
+        self.server = RobotServer(NullAdapter(dt=1.0 / kw["rate"]), port=self.port, **kw)
+        self.thread = threading.Thread(target=self.server.serve, daemon=True)
+        self.thread.start()
+        self.address = f"tcp://127.0.0.1:{self.port}"
+
+    @property
+    def q(self):
+        return float(self.server.adapter.q[0])
+
+    def ticks(self, n: int = 3):
+        """Wait for ``n`` more loop iterations."""
+        end = self.server.seq + n
+        while self.server.seq < end and self.thread.is_alive():
+            time.sleep(0.001)
+
+    def stop(self):
+        self.server.running = False
+        self.thread.join(5)
 
 
 @pytest.fixture
-def null_robot():
-    port = free_port()
-    server = RobotServer(NullAdapter(dt=0.005), port=port, rate=200.0, watchdog=0.1)
-    th = threading.Thread(target=server.serve, kwargs={"duration": 30.0}, daemon=True)
-    th.start()
-    yield server, port
-    server.running = False
-    th.join(5)
+def robot():
+    r = Robot()
+    yield r
+    assert r.thread.is_alive(), "the server died"
+    r.stop()
 
 
-def test_fuzzed_sockets_never_take_the_server_down(null_robot):
-    server, port = null_robot
-    ctx = zmq.Context()
-    push = ctx.socket(zmq.PUSH)
-    push.connect(f"tcp://127.0.0.1:{port + 1}")
+class Raw:
+    """Bare sockets to a server: what any other process that reaches its ports can send."""
+
+    def __init__(self, port):
+        self.port = port
+        self.ctx = zmq.Context()
+        self.push = self._socket(zmq.PUSH, 1)
+
+    def _socket(self, kind, offset):
+        s = self.ctx.socket(kind)
+        s.setsockopt(zmq.LINGER, 0)
+        s.connect(f"tcp://127.0.0.1:{self.port + offset}")
+        return s
+
+    def send(self, kind, seq, **fields):
+        self.push.send(P.encode(kind, seq, **fields))
+
+    def request(self, frames, kind=zmq.REQ, wait=2.0):
+        """Every reply (a list of frames) that comes back to one request."""
+        s = self._socket(kind, 2)
+        try:
+            s.send_multipart(frames)
+            replies = []
+            while s.poll(wait * 1000 if not replies else 100):
+                replies.append(s.recv_multipart())
+                if kind == zmq.REQ:
+                    break
+            return replies
+        finally:
+            s.close(0)
+
+    def ask(self, kind, **fields) -> dict:
+        (reply,) = self.request([P.encode(kind, 1, **fields)])
+        return P.decode(reply[-1])
+
+    def close(self):
+        self.push.close(0)
+        self.ctx.term()
+
+
+def test_fuzzed_sockets_never_take_the_server_down(robot):
+    server = robot.server
+    raw = Raw(robot.port)
     rng = np.random.default_rng(0)
     bad = []
     for k in range(500):
@@ -97,34 +172,305 @@ def test_fuzzed_sockets_never_take_the_server_down(null_robot):
             bad.append(msgpack.packb(m))
         else:
             bad.append(P.encode("command", 10, mode="fly", names=["j0"], values=[1.0]))
-    for raw in bad:
-        push.send(raw)
-    req = ctx.socket(zmq.REQ)
-    req.connect(f"tcp://127.0.0.1:{port + 2}")
-    for raw in bad[:50]:                                  # requests too: each gets an error reply
-        req.send(raw)
-        assert req.poll(2000)
-        assert P.decode(req.recv())["type"] == "error"
-    time.sleep(0.3)
-    client = BridgeBackend(f"tcp://127.0.0.1:{port}")
+    for b in bad:
+        raw.push.send(b)
+    for b in bad[:50]:                                    # requests too: each gets an error reply
+        (reply,) = raw.request([b])
+        assert P.decode(reply[-1])["type"] == "error"
+    robot.ticks(5)
+    client = BridgeBackend(robot.address)
     assert client.request("hello")["version"] == P.VERSION   # still serving
     assert server.rejected >= 550
     client.close()
-    for s in (push, req):
-        s.close(0)
-    ctx.term()
+    raw.close()
 
 
-def test_watchdog_limits_and_stale_commands(null_robot):
-    server, port = null_robot
-    client = BridgeBackend(f"tcp://127.0.0.1:{port}")
+def test_every_request_gets_exactly_one_reply_whatever_its_frames(robot):
+    """Hole 1: a two-frame request used to kill the server (REP: 'Operation cannot be accomplished')."""
+    raw = Raw(robot.port)
+    hello = P.encode("hello", 1)
+    (reply,) = raw.request([hello, b"x"])                    # REQ, two frames: the report's message
+    m = P.decode(reply[-1])
+    assert m["type"] == "error" and "one frame" in m["reason"]
+    for frames, kind in [([b""], zmq.REQ),                   # an empty body
+                         ([hello, b"x", b"y"], zmq.REQ),
+                         ([b"", hello, b"x"], zmq.DEALER),    # REQ-like envelope, two frames
+                         ([b""], zmq.DEALER),                 # a delimiter and nothing after it
+                         ([b"x", b"y"], zmq.DEALER)]:         # no delimiter, two frames
+        replies = raw.request(frames, kind)
+        assert len(replies) == 1 and P.decode(replies[0][-1])["type"] == "error", frames
+    replies = raw.request([P.encode("describe", 5)], zmq.DEALER)     # no delimiter: the same envelope back
+    assert len(replies) == 1 and len(replies[0]) == 1 and P.decode(replies[0][0])["joints"]["names"][0] == "j0"
+    replies = raw.request([b"", P.encode("describe", 6)], zmq.DEALER)
+    assert len(replies) == 1 and replies[0][0] == b"" and P.decode(replies[0][1])["seq"] == 6
+    assert raw.ask("hello")["session"]
+    assert robot.thread.is_alive() and robot.server.rejected == 6
+    raw.close()
+
+
+def steps(client, n=5, **command):
+    for _ in range(n):
+        if command:
+            client.command(["j0"], **command)
+        client.step()
+
+
+def test_stop_and_estop_work_from_anyone_whatever_their_seq_and_latch(robot):
+    """Hole 2: a heartbeat with seq 2**63 used to make every later command, the e-stop included, stale."""
+    server = robot.server
+    owner = BridgeBackend(robot.address)
+    raw = Raw(robot.port)
+    raw.send("heartbeat", 2**63)                           # refused by the decoder
+    raw.send("heartbeat", 2**63, session=owner.session)
+    raw.send("heartbeat", P.MAX_SEQ, session=owner.session)
+    robot.ticks()
+    assert server.rejected == 3
+    good = owner.seq
+    owner.seq += P.MAX_JUMP                                 # the owner's own jump past the bound: refused
+    steps(owner, 1, positions=[1.0])
+    assert robot.q == 0.0 and server.owner.seq == good
+    owner.seq = good
+    steps(owner, 3, positions=[0.5])
+    assert robot.q == 0.5
+
+    raw.send("estop", 10)                                  # no session, any seq: the report's e-stop
+    robot.ticks()
+    steps(owner, 3, positions=[1.0])
+    assert owner.state["estop"] and owner.state["stopped"] and robot.q == 0.5
+    assert raw.ask("mode", mode="resume")["type"] == "error"          # only the owner clears it ...
+    assert raw.ask("mode", mode="resume", session=owner.owner)["type"] == "error"   # (its public id is no token)
+    assert owner.request("mode", mode="run")["estop"] is True         # ... and only with resume
+    steps(owner, 3, positions=[1.0])
+    assert robot.q == 0.5
+    assert owner.request("mode", mode="resume")["estop"] is False
+    steps(owner, 3, positions=[1.0])
+    assert robot.q == 1.0
+
+    raw.send("stop", P.MAX_SEQ - 1, session="not a session")          # a stop latches until run or resume
+    robot.ticks()
+    steps(owner, 3, positions=[0.0])
+    assert owner.state["stop_latched"] and robot.q == 1.0
+    assert owner.request("mode", mode="run")["stop_latched"] is False
+    steps(owner, 3, positions=[0.0])
+    assert robot.q == 0.0
+    assert owner.request("mode", mode="idle")["stop_latched"] is True   # idle latches a stop too
+    steps(owner, 3, positions=[1.0])
+    assert robot.q == 0.0
+    owner.close()
+    raw.close()
+
+
+def test_only_the_owner_feeds_the_watchdog_which_drops_the_command(robot):
+    """Hole 3: heartbeats from another process used to keep a dead client's velocity command moving the robot."""
+    server = robot.server
+    owner = BridgeBackend(robot.address)
+    steps(owner, 3, velocities=[0.5])
+    assert server.adapter.qd[0] == pytest.approx(0.5)
+    other = Raw(robot.port)
+    fakes = [None, "0" * 32, owner.owner, owner.session[:-1]]     # no session, a made-up one, the public id
+    last = time.monotonic()                                          # the owner falls silent here
+    k = 0
+    while not server.adapter.stopped and time.monotonic() - last < 1.0:
+        k += 1
+        other.send("heartbeat", owner.seq + k, session=fakes[k % len(fakes)])
+        time.sleep(0.002)
+    assert server.adapter.stopped and time.monotonic() - last < server.watchdog + 0.05
+    q = robot.q
+    for j in range(50):                                              # more of them change nothing
+        other.send("heartbeat", owner.seq + k + j, session=fakes[j % len(fakes)])
+        time.sleep(0.004)
+    assert robot.q == q and np.all(server.adapter.qd == 0) and server.pending is None
+    steps(owner, 10)                                                 # the owner is back, heartbeats only:
+    assert robot.q == q and owner.state["stopped"]                  # the dropped command stays dropped
+    steps(owner, 3, velocities=[0.5])
+    assert robot.q > q
+    assert server.refused >= k + 50
+    owner.close()
+    other.close()
+
+
+def test_one_owner_takeover_and_lease(robot):
+    """Hole 4: anyone used to command the robot, and a second client's hello used to succeed silently."""
+    server = robot.server
+    raw = Raw(robot.port)
+    for k in range(1, 20):                                            # never said hello
+        raw.send("command", k, mode="position", names=["j0"], values=[1.0])
+    robot.ticks()
+    assert robot.q == 0.0 and server.refused == 19 and server.owner is None
+    first = BridgeBackend(robot.address)
+    steps(first, 3, positions=[0.5])
+    assert robot.q == 0.5 and first.state["owner"] == first.owner
+    with pytest.raises(BridgeError, match=rf"held by another client \(session {first.owner}, since [0-9:]+\); "
+                                          "pass takeover") as refused:
+        BridgeBackend(robot.address)
+    assert first.session not in str(refused.value)                    # the token stays secret
+    second = BridgeBackend(robot.address, takeover=True)
+    assert second.owner != first.owner and server.adapter.stopped     # the robot stopped first
+    first.command(["j0"], positions=[1.0])
+    with pytest.raises(BridgeError, match="another client took over the robot") as took:
+        first.step()
+    assert not isinstance(took.value, BridgeLost)                     # nothing to wait for: the tree halts
+    assert robot.q == 0.5
+    t = time.monotonic()
+    assert first.reconnect(5.0) is False and time.monotonic() - t < 1.5   # refused at once
+    steps(second, 3, positions=[0.25])
+    assert robot.q == 0.25
+    time.sleep(server.lease + 0.1)                                    # the owner falls silent for its lease
+    assert server.owner is None
+    third = BridgeBackend(robot.address)                             # a new hello gets the robot
+    steps(third, 3, positions=[0.0])
+    assert robot.q == 0.0
+    time.sleep(server.lease + 0.1)                                    # a lapsed session is taken back if free
+    steps(third, 3, positions=[0.5])
+    assert robot.q == 0.5
+    for c in (first, second, third):
+        c.close()
+    raw.close()
+
+
+def test_ports_are_validated():
+    """Hole 5: ``--port 70000`` used to print that port and bind 4464..4466."""
+    for port in (0, 65534, 70000, -1, "x", True):
+        with pytest.raises(ValueError, match="port: expected a port number from 1 to 65533"):
+            RobotServer(NullAdapter(), port=port)
+    for address in ("tcp://127.0.0.1:notaport", "tcp://127.0.0.1:65534", "tcp://127.0.0.1:0", "tcp://127.0.0.1"):
+        with pytest.raises(BridgeError, match="bridge address"):
+            BridgeBackend(address)
+    cli = [sys.executable, "-m", "sparta_bt.cli"]
+    r = subprocess.run(cli + ["bridge", "serve", "--sim", "x.yaml", "--port", "70000"], check=False,
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "argument --port: expected a port number from 1 to 65533" in r.stderr
+    r = subprocess.run(cli + ["run", str(ROOT / "tasks" / "stack.yaml"), "--bridge", "tcp://127.0.0.1:notaport"],
+                       check=False, capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1
+    assert r.stderr.startswith("error: bridge address 'tcp://127.0.0.1:notaport': port: expected")
+
+
+def test_garbage_connections_neither_block_hello_nor_reach_the_robot(robot):
+    """Hole 5: raw TCP connections sending random bytes used to kill the server (read as ZMTP/1.0 frames)."""
+    rng = np.random.default_rng(1)
+    garbage = []
+    for k in range(200):
+        s = socket.create_connection(("127.0.0.1", robot.port + k % 3))
+        if k % 2:
+            s.sendall(rng.bytes(int(rng.integers(1, 2000))))
+        garbage.append(s)
+    try:
+        t = time.perf_counter()
+        client = BridgeBackend(robot.address)                          # hello, describe, the first state
+        assert time.perf_counter() - t < 1.0
+        steps(client, 3, positions=[0.5])
+        assert robot.q == 0.5 and robot.server.rejected == 0           # no garbage became a message
+        t = time.monotonic()
+        for s in garbage[::2]:                                         # silent ones: dropped after the handshake timeout
+            s.settimeout(3.0)
+            try:
+                while s.recv(4096):
+                    pass
+            except ConnectionResetError:
+                pass
+        assert time.monotonic() - t < robot.server.handshake + 1.0
+        client.close()
+    finally:
+        for s in garbage:
+            s.close()
+
+
+# ---- a fuzz through the real sockets: the server never dies, every request gets one reply, no non-owner moves it
+SEQS = st.one_of(st.integers(0, 3), st.sampled_from([P.MAX_JUMP, P.MAX_SEQ - 1, P.MAX_SEQ, 2**63, 2**64 - 1, -1]))
+FIELDS = {"command": {"mode": "position", "names": ["j0", "j1"], "values": [0.5, -0.5]},
+          "gripper": {"side": "right", "action": "open", "effort": 10.0},
+          "mode": {"mode": "resume"}}
+
+
+@pytest.fixture(scope="module")
+def fuzz_robot():
+    r = Robot(rate=1000.0, watchdog=5.0, lease=60.0)                 # the owner below feeds it once per example
+    r.raw = Raw(r.port)
+    r.tokens = []                                                    # every token the owner had: old ones are stale
+    yield r
+    assert r.thread.is_alive(), "the server died"
+    r.raw.close()
+    r.stop()
+
+
+def own(r):
+    """The test's client holds the robot, nothing latched, the watchdog fed (a fuzzed takeover may have taken it)."""
+    s, o, mine = r.server, r.server.owner, (r.tokens or [None])[-1]
+    if o is None or o.token != mine or s.estop or s.stop_latched:
+        token = r.raw.ask("hello", takeover=True, session=mine)["session"]
+        if token != mine:
+            r.tokens.append(token)
+        assert r.raw.ask("mode", mode="resume", session=r.tokens[-1])["type"] == "reply"
+    assert r.raw.ask("hello", session=r.tokens[-1])["session"] == r.tokens[-1]   # now any command would move it
+
+
+def wire(data, kinds, sessions) -> bytes:
+    """A message of one of ``kinds`` from a client that does not hold the robot, perhaps malformed."""
+    kind = data.draw(st.sampled_from(kinds))
+    m = {"v": P.VERSION, "type": kind, "seq": data.draw(SEQS), "t": time.time(), **FIELDS.get(kind, {})}
+    if kind == "hello":                                      # a takeover gives the robot to a session nobody knows
+        m["takeover"] = data.draw(st.booleans())
+    session = sessions[data.draw(st.integers(0, len(sessions) - 1))]
+    if session is not None:
+        m["session"] = session
+    how = data.draw(st.sampled_from(["as is", "as is", "field", "bytes", "truncate"]))
+    if how == "field":
+        m[data.draw(st.sampled_from(sorted(m)))] = data.draw(st.sampled_from(JUNK))
+    raw = msgpack.packb(m, use_bin_type=True)
+    if how == "bytes":
+        return data.draw(st.binary(max_size=64))
+    if how == "truncate":
+        return raw[: data.draw(st.integers(0, len(raw) - 1))]
+    return raw
+
+
+@settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_fuzzed_messages_and_requests_through_the_sockets(fuzz_robot, data):
+    """About 650 commands and 400 requests: the server never dies, every request gets exactly one reply,
+    and nothing from a client that does not hold the robot moves it (while its owner keeps the watchdog fed)."""
+    r, server = fuzz_robot, fuzz_robot.server
+    own(r)
+    stale = (["f" * 32] * 2 + r.tokens[:-1])[-2:]                 # tokens the owner held before, if any
+    sessions = [None, "", "f" * 32, server.owner.id, *stale]          # anything but the owner's token (6 choices:
+                                                                     # a fixed shape keeps hypothesis's draws stable)
+    for _ in range(data.draw(st.integers(0, 6))):
+        r.raw.push.send(wire(data, ["command", "gripper", "heartbeat", "stop", "estop"], sessions))
+    requests = []
+    for _ in range(data.draw(st.integers(1, 3))):
+        frames = [data.draw(st.sampled_from([b"", b"x", b"\xff" * 10]))
+                  if data.draw(st.integers(0, 3)) == 0 else wire(data, ["hello", "describe", "mode", "state"], sessions)
+                  for _ in range(data.draw(st.integers(1, 3)))]
+        requests.append([b"", *frames] if data.draw(st.booleans()) else frames)
+    if data.draw(st.booleans()):
+        for frames in requests:                                        # one REQ socket each
+            (reply,) = r.raw.request(frames)
+            assert P.decode(reply[-1])["type"] in ("reply", "error")
+    else:
+        dealer = r.raw._socket(zmq.DEALER, 2)                          # all at once: count the replies
+        for frames in requests:
+            dealer.send_multipart(frames)
+        replies = []
+        while len(replies) < len(requests) and dealer.poll(2000):
+            replies.append(dealer.recv_multipart())
+        assert len(replies) == len(requests) and not dealer.poll(5), requests    # exactly one each
+        assert all(P.decode(m[-1])["type"] in ("reply", "error") for m in replies)
+        dealer.close(0)
+    r.ticks(3)
+    assert r.thread.is_alive()
+    assert np.all(server.adapter.q == 0) and server.pending is None    # no non-owner moved it
+
+
+def test_watchdog_limits_and_stale_commands(robot):
+    client = BridgeBackend(robot.address)
     client.command(["j0"], positions=[10.0])          # beyond the joint limit: clipped
     client.step()
     time.sleep(0.05)
     client.step()
     assert client.joint_state()["j0"] == pytest.approx(np.pi)
     seq = client.seq
-    client.seq = 5                                      # an old sequence number: dropped
+    client.seq = 0                                      # an old sequence number: dropped
     client.command(["j0"], positions=[0.0])
     time.sleep(0.05)
     client.step()
@@ -147,8 +493,8 @@ def test_watchdog_limits_and_stale_commands(null_robot):
     client.close()
 
 
-def test_killing_the_client_stops_the_robot_within_the_watchdog(null_robot):
-    server, port = null_robot
+def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
+    server, port = robot.server, robot.port
     code = ("import time; from sparta_bt.bridge.client import BridgeBackend; "
             f"b = BridgeBackend('tcp://127.0.0.1:{port}'); k = 0\n"
             "while True:\n    k += 1; b.command(['j0'], positions=[0.001 * (k % 500)]); b.step()")
@@ -223,39 +569,71 @@ def test_toast_through_the_bridge(tmp_path):
         proc.wait()
 
 
-def test_killing_the_server_halts_the_tree_and_the_run_resumes(tmp_path):
+def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_it_for_good(tmp_path):
+    """The server is killed 3 s into the run and restarted; later a second client is refused, and then
+    ``sparta-bt run --takeover`` takes the robot (hole 4: both used to run): the first run halts for good."""
     from sparta_bt.executive import run_task
     from sparta_bt.task import load_task
 
-    task = load_task(ROOT / "tasks" / "stack.yaml")
+    stack = ROOT / "tasks" / "stack.yaml"
     port = free_port()
-    procs = [serve_task(ROOT / "tasks" / "stack.yaml", port)]
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [serve_task(stack, port)]
     wait_for(procs[0])
-    backend = BridgeBackend(f"tcp://127.0.0.1:{port}")
-    killed = {}
+    backend = BridgeBackend(address)
+    reconnects = []
+    reconnect = backend.reconnect
+    backend.reconnect = lambda wait: reconnects.append(wait) or reconnect(wait)
+    tips = []                                         # (wall time, the tree's tip) at each change of tip
+    events = {}
 
-    def kill_and_restart():
+    def on_tick(t, tip):
+        name = getattr(tip, "name", None)
+        if not tips or tips[-1][1] != name:
+            tips.append((time.perf_counter(), name))
+
+    def tip_changes_after(t0):
+        end = time.perf_counter() + 30.0
+        while not [w for w, _ in tips if w > t0] and time.perf_counter() < end:
+            time.sleep(0.05)
+
+    second = [sys.executable, "-m", "sparta_bt.cli", "run", str(stack), "--bridge", address, "-o", str(tmp_path / "2"),
+              "--takeover"]
+
+    def kill_restart_take_over():
+        tip_changes_after(0.0)
         time.sleep(3.0)
         procs[0].send_signal(signal.SIGKILL)
-        killed["wall"] = time.perf_counter()
+        events["killed"] = time.perf_counter()
         time.sleep(1.5)
-        procs.append(serve_task(ROOT / "tasks" / "stack.yaml", port))
+        procs.append(serve_task(stack, port))
+        wait_for(procs[-1])
+        tip_changes_after(time.perf_counter())        # the first run has resumed and goes on
+        try:
+            BridgeBackend(address)
+        except BridgeError as exc:
+            events["refused"] = str(exc)
+        procs.append(subprocess.Popen(second, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
 
-    th = threading.Thread(target=kill_and_restart)
+    th = threading.Thread(target=kill_restart_take_over)
     start = time.perf_counter()
     th.start()
     try:
-        report = run_task(task, backend=backend, out_dir=tmp_path / "run", resume_wait=20.0)
+        report = run_task(load_task(stack), backend=backend, out_dir=tmp_path / "run", resume_wait=20.0,
+                          on_tick=on_tick)
         th.join()
         trace = [json.loads(x) for x in (tmp_path / "run" / "trace.jsonl").read_text().splitlines() if x]
         halted = [r for r in trace if r.get("event") == "halted"]
         resumed = [r for r in trace if r.get("event") == "resumed"]
-        assert halted and "the robot side is gone" in halted[0]["message"]
-        assert halted[0]["wall"] - (killed["wall"] - start) <= 0.5      # halted within 0.5 s of the kill
-        assert resumed and resumed[0]["wall"] > halted[0]["wall"]
-        after = [r for r in trace if "node" in r and r["t"] >= 0 and trace.index(r) > trace.index(resumed[0])]
+        assert len(halted) == 2 and "the robot side is gone" in halted[0]["message"]
+        assert halted[0]["wall"] - (events["killed"] - start) <= 0.5      # halted within 0.5 s of the kill
+        assert len(resumed) == 1 and halted[0]["wall"] < resumed[0]["wall"] < halted[1]["wall"]
+        after = [r for r in trace if "node" in r and trace.index(r) > trace.index(resumed[0])]
         assert after, "nothing ran after the server came back"
-        assert report["tree_status"] in ("success", "failure", "running")
+        assert "the robot is held by another client" in events["refused"] and "--takeover" in events["refused"]
+        assert "another client took over the robot" in halted[1]["message"]
+        assert report["reason"] == f"halted: {halted[1]['message']}"
+        assert reconnects == [20.0]                   # after the kill only: a takeover is not waited out
     finally:
         for p in procs:
             p.kill()

@@ -1,9 +1,15 @@
 """BridgeBackend: the Backend protocol over the bridge, for the executive's side.
 
-The latest state wins (a conflating subscription); commands carry increasing sequence
-numbers, and a period without a command sends a heartbeat instead (the state stream is the
-other direction's heartbeat). ``step()`` waits for the next state; when none comes for ``timeout`` seconds
-(default 0.3) it raises :class:`BridgeError`, so a tree never drives a robot it cannot see.
+Connecting says ``hello`` and so takes the robot (``takeover=True`` takes it from another
+client, which the robot side otherwise refuses); every command and heartbeat carries the
+session's token and an increasing sequence number, and a period without a command sends a
+heartbeat instead (the state stream is the other direction's heartbeat). The latest state
+wins (a conflating subscription). ``step()`` waits for the next state: when none comes for
+``timeout`` seconds (default 0.3) it raises :class:`BridgeLost` (the robot side may come
+back: :meth:`BridgeBackend.reconnect`), and when the state says another client holds the
+robot, :class:`BridgeError`; so a tree never drives a robot it cannot see or does not hold.
+A session that lapsed while this side was silent (learning, a stall) is taken back if
+nobody else took the robot meanwhile.
 """
 from __future__ import annotations
 
@@ -16,21 +22,36 @@ from . import protocol as P
 
 
 class BridgeError(RuntimeError):
-    pass
+    """The bridge cannot go on (refused, another protocol, another client holds the robot)."""
+
+
+class BridgeLost(BridgeError):
+    """No state or no reply from the robot side: it may come back, and reconnecting may help."""
 
 
 class BridgeBackend:
-    def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3):
-        if not endpoint.startswith("tcp://") or ":" not in endpoint[6:]:
+    def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3,
+                 takeover: bool = False):
+        host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
+        if not endpoint.startswith("tcp://") or not host:
             raise BridgeError(f"bridge address {endpoint!r}: expected tcp://HOST:PORT")
-        host, port = endpoint[6:].rsplit(":", 1)
-        self.endpoint, self.host, self.port = endpoint, host, int(port)
+        try:
+            self.port = P.check_port(port, field=f"bridge address {endpoint!r}: port")
+        except ValueError as exc:
+            raise BridgeError(str(exc)) from None
+        self.endpoint, self.host = endpoint, host
         self.timeout = timeout
         self.keys = keys
-        self.seq = int(time.time() * 1000)          # increasing across reconnections
+        self.session = self.owner = None
+        self.seq = 0                  # the session's command sequence number
+        self.requests = 0
         self.state = None
         self.ctx = zmq.Context()
-        self._connect()
+        try:
+            self._connect(takeover)
+        except BaseException:
+            self.ctx.destroy(linger=0)     # a context left to the garbage collector can hang in term()
+            raise
 
     def _socket(self, kind, port):
         s = self.ctx.socket(kind)
@@ -46,38 +67,56 @@ class BridgeBackend:
         s.connect(f"tcp://{self.host}:{port}")
         return s
 
-    def _connect(self):
+    def _connect(self, takeover: bool = False):
         self.sub = self._socket(zmq.SUB, self.port)
         self.push = self._socket(zmq.PUSH, self.port + 1)
-        reply = self.request("hello")
-        if reply.get("version") != P.VERSION:
-            raise BridgeError(f"{self.endpoint} speaks protocol {reply.get('version')}, this side {P.VERSION}")
+        self.state = None
+        self._hello(takeover)
         d = self.request("describe")
         self.base = np.array(d["base"], float).reshape(4, 4)
         self.control_dt = float(d["dt"])
-        self._wait_state(2.0)
+
+    def _hello(self, takeover: bool = False):
+        """Take the robot (again, in the same session if it still holds), then wait for a state that says so."""
+        reply = self.request("hello", takeover=takeover)
+        self.session, self.owner, self.seq = reply["session"], reply["owner"], reply["last_seq"]
+        end = time.monotonic() + 2.0
+        while self.state is None or self.state["owner"] != self.owner:
+            self._wait_state(end, 2.0)
 
     def request(self, kind, **fields) -> dict:
+        """The reply to one request (with this client's session, if it has one)."""
         req = self._socket(zmq.REQ, self.port + 2)
         try:
-            self.seq += 1
-            req.send(P.encode(kind, self.seq, **fields))
+            self.requests += 1
+            req.send(P.encode(kind, self.requests, session=self.session, **fields))
             if not req.poll(1000):
-                raise BridgeError(f"no reply from {self.endpoint} (not running, or it refused this client's key)")
-            m = P.decode(req.recv(), expect={"reply", "error"})
+                raise BridgeLost(f"no reply from {self.endpoint} (not running, or it refused this client's key)")
+            try:
+                m = P.decode(req.recv(), expect={"reply", "error"})
+            except P.ProtocolError as exc:
+                raise BridgeError(f"{self.endpoint}: {exc}") from None
             if m["type"] == "error":
                 raise BridgeError(f"{self.endpoint}: {m.get('reason')}")
             return m
         finally:
             req.close(0)
 
-    def _wait_state(self, timeout):
-        if not self.sub.poll(timeout * 1000):
-            raise BridgeError(f"no state from {self.endpoint} for {timeout:.1f} s: the robot side is gone")
-        self.state = P.decode(self.sub.recv(), expect={"state"})
+    def _wait_state(self, deadline, waited):
+        """The next state into ``self.state``, or :class:`BridgeLost` once ``deadline`` (``waited`` s) passed."""
+        left = deadline - time.monotonic()
+        if left <= 0 or not self.sub.poll(left * 1000):
+            raise BridgeLost(f"no state from {self.endpoint} for {waited:.1f} s: the robot side is gone")
+        try:
+            self.state = P.decode(self.sub.recv(), expect={"state"})
+        except P.ProtocolError as exc:
+            raise BridgeError(f"{self.endpoint}: {exc}") from None
 
     def reconnect(self, wait: float) -> bool:
-        """Try to reach the robot side again for up to ``wait`` seconds."""
+        """Try to reach the robot side again, in the same session if it still holds, for up to ``wait`` seconds.
+
+        False at once when the robot side refuses (another client holds the robot).
+        """
         end = time.monotonic() + wait
         while time.monotonic() < end:
             try:
@@ -85,8 +124,10 @@ class BridgeBackend:
                     s.close(0)
                 self._connect()
                 return True
-            except (BridgeError, zmq.ZMQError):
+            except (BridgeLost, zmq.ZMQError):
                 time.sleep(0.2)
+            except BridgeError:
+                return False
         return False
 
     # ---- Backend protocol --------------------------------------------------------------------
@@ -102,7 +143,7 @@ class BridgeBackend:
     def _send(self, kind, **fields):
         self.seq += 1
         self.sent = True
-        self.push.send(P.encode(kind, self.seq, **fields), zmq.NOBLOCK)
+        self.push.send(P.encode(kind, self.seq, session=self.session, **fields), zmq.NOBLOCK)
 
     def command(self, joint_names, positions=None, velocities=None):
         if positions is not None:
@@ -125,14 +166,13 @@ class BridgeBackend:
         self.sent = False
         last = self.state["seq"]
         end = time.monotonic() + self.timeout
-        while True:
-            left = end - time.monotonic()
-            if left <= 0 or not self.sub.poll(left * 1000):
-                raise BridgeError(f"no state from {self.endpoint} for {self.timeout:.1f} s: the robot side is gone")
-            m = P.decode(self.sub.recv(), expect={"state"})
-            if m["seq"] != last:
-                self.state = m
-                return
+        while self.state["seq"] == last:
+            self._wait_state(end, self.timeout)
+        owner = self.state["owner"]
+        if owner is not None and owner != self.owner:
+            raise BridgeError(f"another client took over the robot (session {owner})")
+        if owner is None:             # this side was silent for a lease (learning, a stall): take the robot back
+            self._hello()
 
     def estop(self):
         self._send("estop")

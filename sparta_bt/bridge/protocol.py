@@ -1,12 +1,15 @@
 """The bridge protocol: versioned msgpack messages between the executive and the robot side.
 
-Every message is a msgpack map ``{"v": VERSION, "type": T, "seq": n, "t": seconds, ...}``.
+Every message is a msgpack map ``{"v": VERSION, "type": T, "seq": n, "t": seconds, ...}``
+with ``0 <= seq < 2**53``. A client that holds the robot puts its session token in
+``session``; the robot side refuses commands, heartbeats and ``mode`` requests without the
+owner's token, except ``stop`` and ``estop``, which it obeys from anyone.
 
 | channel | pattern | types |
 |---|---|---|
-| state (robot -> executive) | PUB / SUB, latest wins | ``state``: ``q``, ``qd`` (joint name -> value), ``held`` (arm -> object or None), ``objects`` (name -> ``{pose: 16 floats row-major, stamp, valid}``), ``last_cmd`` (the last applied command's seq), ``stopped``, ``estop`` |
-| commands (executive -> robot) | PUSH / PULL, latest wins by seq | ``command`` (``mode``: position or velocity, ``names``, ``values``), ``gripper`` (``side``, ``action``: open or close, ``effort``), ``stop``, ``estop``, ``heartbeat`` |
-| requests | REQ / REP | ``hello`` -> ``reply`` with ``version``; ``describe`` -> ``reply`` with ``joints`` (names, lower, upper, velocity) and ``base`` (16 floats); ``mode`` (``mode``: run, idle, resume) -> ``reply``; anything invalid -> ``error`` with ``reason`` |
+| state (robot -> executive) | PUB / SUB, latest wins | ``state``: ``q``, ``qd`` (joint name -> value), ``held`` (arm -> object or None), ``objects`` (name -> ``{pose: 16 floats row-major, stamp, valid}``), ``last_cmd`` (the owner's last accepted seq; -1 without an owner), ``owner`` (the public id of the session that holds the robot, or None), ``stopped`` (the arms are held still), ``estop`` (an e-stop is latched), ``stop_latched`` (a stop is latched) |
+| commands (executive -> robot) | PUSH / PULL | ``command`` (``mode``: position or velocity, ``names``, ``values``), ``gripper`` (``side``, ``action``: open or close, ``effort``), ``heartbeat``: each with the owner's ``session`` and a ``seq`` above the session's last accepted one by at most 2**16 (``MAX_JUMP``); ``stop``, ``estop``: from anyone, ``session`` and ``seq`` not checked |
+| requests | REQ (or DEALER) / ROUTER, one frame each way | ``hello`` (``takeover``: bool, optional; ``session``: the one this client holds, to keep it) -> ``reply`` with ``version``, ``server``, ``session`` (the secret token), ``owner`` (its public id), ``last_seq`` (the session's last accepted seq: its commands go on above it), ``watchdog`` and ``lease`` (seconds); ``describe`` -> ``reply`` with ``joints`` (names, lower, upper, velocity), ``base`` (16 floats) and ``dt``; ``mode`` (``mode``: run clears a stop, idle latches one, resume clears a stop and an e-stop; the owner's ``session``) -> ``reply`` with ``mode``, ``estop``, ``stop_latched``; a reply's ``seq`` is its request's; anything malformed or refused -> ``error`` (``seq`` 0) with ``reason`` |
 
 :func:`decode` checks everything and raises :class:`ProtocolError` (never another exception)
 for bytes that are not msgpack, a wrong version, an unknown type or a field of the wrong
@@ -19,13 +22,28 @@ import time
 
 import msgpack
 
-VERSION = 1
+VERSION = 2
 MAX_BYTES = 1 << 20
+MAX_SEQ = 1 << 53            # sequence numbers stay exact as doubles on every side
+MAX_JUMP = 1 << 16           # how far past the last accepted seq a command may jump
+MAX_PORT = 65533             # the bridge uses a port and the next two
 TYPES = ("state", "command", "gripper", "stop", "estop", "heartbeat", "hello", "describe", "mode", "reply", "error")
+COMMANDS = ("command", "gripper", "stop", "estop", "heartbeat")
+REQUESTS = ("hello", "describe", "mode")
 
 
 class ProtocolError(ValueError):
     pass
+
+
+def check_port(port, field: str = "port") -> int:
+    """``port`` (an int or its digits) as the first of the bridge's three ports, or ValueError naming ``field``."""
+    if isinstance(port, str) and port.isdigit():
+        port = int(port)
+    if not isinstance(port, int) or isinstance(port, bool) or not 1 <= port <= MAX_PORT:
+        raise ValueError(f"{field}: expected a port number from 1 to {MAX_PORT} (the bridge uses it and the next two), "
+                         f"got {port!r}")
+    return port
 
 
 def encode(kind: str, seq: int, **fields) -> bytes:
@@ -36,6 +54,12 @@ def encode(kind: str, seq: int, **fields) -> bytes:
 
 def _num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _short(x) -> str:
+    """``repr(x)``, cut so that an error reply never echoes a large field back."""
+    r = repr(x)
+    return r if len(r) <= 40 else r[:37] + "..."
 
 
 def _need(cond, what):
@@ -56,7 +80,10 @@ def _check_state(m):
         _need(isinstance(o.get("pose"), list) and len(o["pose"]) == 16 and all(_num(x) for x in o["pose"]),
               f"state.objects.{name}.pose: expected 16 numbers")
         _need(_num(o.get("stamp")) and isinstance(o.get("valid"), bool), f"state.objects.{name}: stamp and valid")
-    _need(isinstance(m.get("last_cmd"), int), "state.last_cmd: expected an integer")
+    _need(isinstance(m.get("last_cmd"), int) and not isinstance(m["last_cmd"], bool), "state.last_cmd: expected an integer")
+    _need(m.get("owner") is None or isinstance(m["owner"], str), "state.owner: expected a session id or nil")
+    for k in ("stopped", "estop", "stop_latched"):
+        _need(isinstance(m.get(k), bool), f"state.{k}: expected true or false")
 
 
 def _check_command(m):
@@ -74,6 +101,7 @@ def _check_gripper(m):
 
 
 CHECKS = {"state": _check_state, "command": _check_command, "gripper": _check_gripper,
+          "hello": lambda m: _need(m.get("takeover") is None or isinstance(m["takeover"], bool), "hello.takeover: expected true or false"),
           "mode": lambda m: _need(m.get("mode") in ("run", "idle", "resume"), "mode.mode: expected run, idle or resume")}
 
 
@@ -86,12 +114,15 @@ def decode(data: bytes, expect=None) -> dict:
     except Exception as exc:
         raise ProtocolError(f"not a msgpack message ({type(exc).__name__})") from None
     _need(isinstance(m, dict), "expected a map")
-    _need(m.get("v") == VERSION, f"protocol version {m.get('v')!r}: this side speaks {VERSION}")
+    _need(m.get("v") == VERSION, f"protocol version {_short(m.get('v'))}: this side speaks {VERSION}")
     kind = m.get("type")
-    _need(kind in TYPES, f"unknown message type {kind!r}")
+    _need(kind in TYPES, f"unknown message type {_short(kind)}")
     _need(expect is None or kind in expect, f"unexpected message type {kind!r} here")
-    _need(isinstance(m.get("seq"), int) and not isinstance(m.get("seq"), bool) and m["seq"] >= 0, "seq: expected an integer >= 0")
+    seq = m.get("seq")
+    _need(isinstance(seq, int) and not isinstance(seq, bool) and 0 <= seq < MAX_SEQ, "seq: expected an integer in [0, 2**53)")
     _need(_num(m.get("t")), "t: expected a time in seconds")
+    _need(m.get("session") is None or (isinstance(m["session"], str) and len(m["session"]) <= 64),
+          "session: expected a session token")
     check = CHECKS.get(kind)
     if check:
         check(m)

@@ -1,17 +1,26 @@
 """The robot side of the bridge: serves a robot (simulated, or the PR2 through ROS) over ZeroMQ.
 
-:class:`RobotServer` runs one loop at ``rate`` Hz: it drains the command socket, keeps the
-newest valid command (by sequence number; older or repeated ones are dropped), answers
-requests, applies the command within the robot's limits whatever the client sent, steps the
-adapter and publishes the state. Safety does not depend on the client:
+:class:`RobotServer` runs one loop at ``rate`` Hz: it drains the command socket, answers
+requests, applies the owner's newest command within the robot's limits whatever the client
+sent, steps the adapter and publishes the state. Safety does not depend on the client:
 
-- a **watchdog** stops the arms (holds them where they are, zero velocity) when no valid
-  command or heartbeat arrived for ``watchdog`` seconds (default 0.1);
+- **one owner**: ``hello`` gives the robot to a session (a secret token) when nobody holds
+  it; commands, heartbeats and ``mode`` requests from any other client are refused. A second
+  client gets the robot only by asking ``takeover`` (the robot first stops), or after the
+  owner was silent for ``lease`` seconds (default 1);
+- a **watchdog** stops the arms (holds them where they are, zero velocity) and drops the
+  pending command when the owner sent nothing valid for ``watchdog`` seconds (default 0.1);
+  nobody else can feed it;
+- ``stop`` and ``estop`` are obeyed from anyone, whatever their sequence number, and latch:
+  a stop until the owner asks ``mode`` ``run`` or ``resume``, an e-stop until it asks
+  ``resume`` (``mode`` ``idle`` latches a stop too);
+- the owner's commands must carry increasing sequence numbers, at most ``MAX_JUMP`` apart;
 - position targets are clipped to the joint limits and to what the velocity limits allow in
   one period; velocity commands are clipped to the velocity limits;
-- an ``estop`` message stops the arms and latches: commands are ignored until a ``mode``
-  request with ``resume``;
-- malformed messages are counted and dropped (requests get an ``error`` reply).
+- malformed messages are counted and dropped; every request gets exactly one reply (an
+  ``error`` for a malformed or refused one), whatever its frames;
+- a peer that does not finish the ZeroMQ handshake within ``handshake`` seconds (default 1)
+  is dropped, and raw bytes are never parsed into messages (see :meth:`RobotServer._bind`).
 
 Sockets bind to 127.0.0.1 unless told otherwise; with a key folder (``sparta-bt bridge
 keygen``) the server uses ZeroMQ CURVE and refuses every client whose public key is not in
@@ -19,7 +28,9 @@ keygen``) the server uses ZeroMQ CURVE and refuses every client whose public key
 """
 from __future__ import annotations
 
+import secrets
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 import zmq
@@ -114,11 +125,31 @@ class NullAdapter:
         self.t += self.dt
 
 
+class Refused(Exception):
+    """A well-formed message that this client may not send now (the reason goes back to it)."""
+
+
+@dataclass
+class Session:
+    """The client that holds the robot: a secret token for its messages, a public id for the state stream."""
+
+    heard: float                                  # monotonic time of its last valid message
+    token: str = field(default_factory=lambda: secrets.token_hex(16))
+    id: str = field(default_factory=lambda: secrets.token_hex(4))
+    since: float = field(default_factory=time.time)
+    seq: int = 0                                  # its last accepted command sequence number
+
+
 class RobotServer:
+    BUDGET = 256          # messages read per socket per tick: a flood cannot stall the loop
+
     def __init__(self, adapter, host: str = "127.0.0.1", port: int = 5555, keys=None, watchdog: float = 0.1,
-                 rate: float | None = None, realtime: bool = True):
+                 lease: float = 1.0, rate: float | None = None, realtime: bool = True, handshake: float = 1.0):
+        P.check_port(port)
         self.adapter = adapter
         self.watchdog = watchdog
+        self.lease = lease
+        self.handshake = handshake
         self.period = 1.0 / rate if rate else adapter.dt
         self.realtime = realtime
         self.ctx = zmq.Context()
@@ -131,25 +162,33 @@ class RobotServer:
             self.auth, secure = server_options(self.ctx, keys)
         self.pub = self._bind(zmq.PUB, host, port, secure)
         self.pull = self._bind(zmq.PULL, host, port + 1, secure)
-        self.rep = self._bind(zmq.REP, host, port + 2, secure)
-        self.poller = zmq.Poller()
-        self.poller.register(self.pull, zmq.POLLIN)
-        self.poller.register(self.rep, zmq.POLLIN)
+        self.router = self._bind(zmq.ROUTER, host, port + 2, secure)
         self.seq = 0
-        self.last_cmd = -1
-        self.last_valid = time.monotonic()
+        self.owner: Session | None = None
         self.pending = None
         self.estop = False
-        self.rejected = 0
+        self.stop_latched = False
+        self.rejected = 0          # malformed messages
+        self.refused = 0           # well-formed ones from a client that may not send them
         self.running = True
         self.lo = np.where(np.isfinite(adapter.lower), adapter.lower, -np.inf)
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
         self.index = {n: k for k, n in enumerate(adapter.names)}
 
     def _bind(self, kind, host, port, secure):
+        """A bound socket that drops peers which do not finish the handshake in time.
+
+        With ZAP on (CURVE turns it on; without keys a ZAP domain does) libzmq refuses
+        pre-ZMTP-3 peers, so raw bytes sent to a port are never read as ZMTP/1.0 frames, and
+        then as messages; a frame above 1 MiB closes its connection before it is buffered.
+        """
         s = self.ctx.socket(kind)
         for opt, val in secure.items():
             s.setsockopt(opt, val)
+        if not secure:
+            s.setsockopt(zmq.ZAP_DOMAIN, b"sparta-bt")
+        s.setsockopt(zmq.HANDSHAKE_IVL, int(self.handshake * 1000))
+        s.setsockopt(zmq.MAXMSGSIZE, P.MAX_BYTES)
         s.setsockopt(zmq.LINGER, 0)
         if kind == zmq.PUB:
             s.setsockopt(zmq.SNDHWM, 10000)
@@ -158,57 +197,108 @@ class RobotServer:
         return s
 
     # ---- one loop iteration ---------------------------------------------------------------------
+    def _hold(self):
+        """Hold the arms where they are and forget the pending command."""
+        self.pending = None
+        self.adapter.stop()
+
+    def _owner_sent(self, m) -> Session:
+        """The owner's session, if ``m`` carries its token; else :class:`Refused`."""
+        s = self.owner
+        if s is None or m.get("session") != s.token:
+            raise Refused("this client does not hold the robot (say hello first)")
+        return s
+
     def _commands(self):
-        while True:
+        for _ in range(self.BUDGET):
             try:
                 raw = self.pull.recv(zmq.NOBLOCK)
             except zmq.Again:
                 return
             try:
-                m = P.decode(raw, expect={"command", "gripper", "stop", "estop", "heartbeat"})
+                m = P.decode(raw, expect=P.COMMANDS)
             except P.ProtocolError:
                 self.rejected += 1
                 continue
-            if m["seq"] <= self.last_cmd:          # stale or out of order
-                continue
-            self.last_cmd = m["seq"]
-            self.last_valid = time.monotonic()
             kind = m["type"]
-            if kind == "estop":
-                self.estop = True
-                self.pending = None
-                self.adapter.stop()
-            elif self.estop or kind == "heartbeat":
+            if kind in ("stop", "estop"):          # from anyone, whatever its seq: a stop button always works
+                if kind == "estop":
+                    self.estop = True
+                else:
+                    self.stop_latched = True
+                self._hold()
                 continue
-            elif kind == "stop":
-                self.pending = None
-                self.adapter.stop()
-            elif kind == "gripper":
+            try:
+                s = self._owner_sent(m)
+            except Refused:
+                self.refused += 1
+                continue
+            if not s.seq < m["seq"] <= s.seq + P.MAX_JUMP:     # stale, repeated or a jump
+                self.refused += 1
+                continue
+            s.seq, s.heard = m["seq"], time.monotonic()
+            if kind == "heartbeat" or self.estop or self.stop_latched:
+                continue
+            if kind == "gripper":
                 self.adapter.gripper(m["side"], m["action"])
             else:
                 self.pending = m
 
     def _requests(self):
-        while True:
+        for _ in range(self.BUDGET):
             try:
-                raw = self.rep.recv(zmq.NOBLOCK)
+                frames = self.router.recv_multipart(zmq.NOBLOCK)
             except zmq.Again:
                 return
+            # REQ peers put an empty delimiter after the envelope; a DEALER may not: then the envelope is the id
+            cut = frames.index(b"", 1) + 1 if b"" in frames[1:] else 1
+            envelope, body = frames[:cut], frames[cut:]
             try:
-                m = P.decode(raw, expect={"hello", "describe", "mode"})
+                if len(body) != 1:
+                    raise P.ProtocolError(f"expected a request of one frame, got {len(body)}")
+                reply = self._answer(P.decode(body[0], expect=P.REQUESTS))
             except P.ProtocolError as exc:
                 self.rejected += 1
-                self.rep.send(P.encode("error", 0, reason=str(exc)))
-                continue
-            if m["type"] == "hello":
-                self.rep.send(P.encode("reply", m["seq"], version=P.VERSION, server="sparta-bt"))
-            elif m["type"] == "describe":
-                self.rep.send(P.encode("reply", m["seq"], joints=self.adapter.describe(), base=self.adapter.base(),
-                                       dt=float(self.adapter.dt)))
-            else:
-                if m["mode"] == "resume":
-                    self.estop = False
-                self.rep.send(P.encode("reply", m["seq"], mode=m["mode"], estop=self.estop))
+                reply = P.encode("error", 0, reason=str(exc))
+            except Refused as exc:
+                self.refused += 1
+                reply = P.encode("error", 0, reason=str(exc))
+            self.router.send_multipart(envelope + [reply])   # to a peer that is gone (or not reading): dropped
+
+    def _answer(self, m) -> bytes:
+        kind, seq = m["type"], m["seq"]
+        if kind == "describe":
+            return P.encode("reply", seq, joints=self.adapter.describe(), base=self.adapter.base(),
+                            dt=float(self.adapter.dt))
+        if kind == "hello":
+            s = self._hello(m)
+            return P.encode("reply", seq, version=P.VERSION, server="sparta-bt", session=s.token, owner=s.id,
+                            last_seq=s.seq, watchdog=self.watchdog, lease=self.lease)
+        s = self._owner_sent(m)
+        s.heard = time.monotonic()
+        if m["mode"] == "idle":
+            self.stop_latched = True
+            self._hold()
+        else:
+            self.stop_latched = False
+            if m["mode"] == "resume":
+                self.estop = False
+        return P.encode("reply", seq, mode=m["mode"], estop=self.estop, stop_latched=self.stop_latched)
+
+    def _hello(self, m) -> Session:
+        """The session ``m`` gets: its own again, a new one if the robot is free, or by takeover."""
+        now, s = time.monotonic(), self.owner
+        if s is not None and m.get("session") == s.token:
+            s.heard = now
+            return s
+        if s is not None:
+            if not m.get("takeover"):
+                since = time.strftime("%H:%M:%S", time.localtime(s.since))
+                raise Refused(f"the robot is held by another client (session {s.id}, since {since}); "
+                              "pass takeover (sparta-bt run --takeover) to take it")
+            self._hold()
+        self.owner = Session(heard=now)
+        return self.owner
 
     def _apply(self):
         m = self.pending
@@ -230,17 +320,20 @@ class RobotServer:
     def tick(self):
         self._commands()
         self._requests()
-        if time.monotonic() - self.last_valid > self.watchdog:
+        now, s = time.monotonic(), self.owner
+        if s is not None and now - s.heard > self.lease:       # the owner is gone: the robot is free again
+            self.owner = s = None
+        if s is None or now - s.heard > self.watchdog:
             if not self.adapter.stopped:
                 self.adapter.stop()
             self.pending = None
-        elif not self.estop:
+        elif not (self.estop or self.stop_latched):
             self._apply()
         self.adapter.step()
         self.seq += 1
         st = self.adapter.state()
-        self.pub.send(P.encode("state", self.seq, last_cmd=self.last_cmd, stopped=self.adapter.stopped,
-                               estop=self.estop, **st))
+        self.pub.send(P.encode("state", self.seq, last_cmd=s.seq if s else -1, owner=s.id if s else None,
+                               stopped=self.adapter.stopped, estop=self.estop, stop_latched=self.stop_latched, **st))
 
     def serve(self, duration: float | None = None):
         start = time.monotonic()
