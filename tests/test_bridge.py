@@ -320,6 +320,8 @@ def test_one_owner_takeover_and_lease(robot):
     third = BridgeBackend(robot.address)                             # a new hello gets the robot
     steps(third, 3, positions=[0.0])
     assert robot.q == 0.0
+    with pytest.raises(BridgeError, match=r"took over the robot \(session [0-9a-f]+\) while this client was silent"):
+        second.step()
     time.sleep(server.lease + 0.1)                                    # a lapsed session is taken back if free
     steps(third, 3, positions=[0.5])
     assert robot.q == 0.5

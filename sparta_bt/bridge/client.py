@@ -80,9 +80,11 @@ class BridgeBackend:
         """Take the robot (again, in the same session if it still holds), then wait for a state that says so."""
         reply = self.request("hello", takeover=takeover)
         self.session, self.owner, self.seq = reply["session"], reply["owner"], reply["last_seq"]
+        self.lease = float(reply["lease"])
         end = time.monotonic() + 2.0
         while self.state is None or self.state["owner"] != self.owner:
             self._wait_state(end, 2.0)
+        self.stepped = time.monotonic()
 
     def request(self, kind, **fields) -> dict:
         """The reply to one request (with this client's session, if it has one)."""
@@ -161,6 +163,7 @@ class BridgeBackend:
         return float(self.state.get("sim_time", self.state["t"]))
 
     def step(self):
+        quiet = time.monotonic() - self.stepped
         if not getattr(self, "sent", False):
             self._send("heartbeat")          # a waiting tree is still here: keep the watchdog fed
         self.sent = False
@@ -170,9 +173,11 @@ class BridgeBackend:
             self._wait_state(end, self.timeout)
         owner = self.state["owner"]
         if owner is not None and owner != self.owner:
-            raise BridgeError(f"another client took over the robot (session {owner})")
+            why = f" while this client was silent for {quiet:.1f} s, longer than the lease ({self.lease:g} s)"
+            raise BridgeError(f"another client took over the robot (session {owner}){why if quiet > self.lease else ''}")
         if owner is None:             # this side was silent for a lease (learning, a stall): take the robot back
             self._hello()
+        self.stepped = time.monotonic()
 
     def estop(self):
         self._send("estop")
