@@ -377,12 +377,18 @@ def cmd_run(args) -> int:
               file=sys.stderr)
         return 2
     task = load_task(args.task)
+    skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     backend = None
     if args.bridge:
-        from .bridge.client import BridgeBackend
+        from .bridge.client import BridgeBackend, parse_endpoint
+        from .executive import learn_task
 
+        parse_endpoint(args.bridge)                        # a malformed address is refused before learning
+        if skeleton is None and args.tree is None:      # learn first: a session idle while learning would lapse
+            con = _console()
+            con.print(f"learning {task.name} from {task.demo_dir} ...")
+            skeleton = learn_task(task)
         backend = BridgeBackend(args.bridge, keys=args.keys, takeover=args.takeover)
-    skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     out = Path(args.output) if args.output else Path("runs") / task.name
     con = _console()
     state = {"last": -1.0}

@@ -29,16 +29,21 @@ class BridgeLost(BridgeError):
     """No state or no reply from the robot side: it may come back, and reconnecting may help."""
 
 
+def parse_endpoint(endpoint: str) -> tuple[str, int]:
+    """(host, port) of ``tcp://HOST:PORT``, or a :class:`BridgeError` saying what is wrong with it."""
+    host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
+    if not endpoint.startswith("tcp://") or not host:
+        raise BridgeError(f"bridge address {endpoint!r}: expected tcp://HOST:PORT")
+    try:
+        return host, P.check_port(port, field=f"bridge address {endpoint!r}: port")
+    except ValueError as exc:
+        raise BridgeError(str(exc)) from None
+
+
 class BridgeBackend:
     def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3,
                  takeover: bool = False):
-        host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
-        if not endpoint.startswith("tcp://") or not host:
-            raise BridgeError(f"bridge address {endpoint!r}: expected tcp://HOST:PORT")
-        try:
-            self.port = P.check_port(port, field=f"bridge address {endpoint!r}: port")
-        except ValueError as exc:
-            raise BridgeError(str(exc)) from None
+        host, self.port = parse_endpoint(endpoint)
         self.endpoint, self.host = endpoint, host
         self.timeout = timeout
         self.keys = keys

@@ -38,7 +38,7 @@ class ProtocolError(ValueError):
 
 def check_port(port, field: str = "port") -> int:
     """``port`` (an int or its digits) as the first of the bridge's three ports, or ValueError naming ``field``."""
-    if isinstance(port, str) and port.isdigit():
+    if isinstance(port, str) and port.isascii() and port.isdigit() and len(port) <= 5:
         port = int(port)
     if not isinstance(port, int) or isinstance(port, bool) or not 1 <= port <= MAX_PORT:
         raise ValueError(f"{field}: expected a port number from 1 to {MAX_PORT} (the bridge uses it and the next two), "
