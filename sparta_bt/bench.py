@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .testing import free_port, random_demo
+
 
 def _median_time(fn, repeats: int) -> float:
     times = []
@@ -21,30 +23,6 @@ def _median_time(fn, repeats: int) -> float:
         fn()
         times.append(time.perf_counter() - t0)
     return float(np.median(times))
-
-
-def random_demo(n_objects: int, n_frames: int, seed: int = 0, rate: float = 30.0):
-    """A synthetic demonstration with smooth random motion and a few occlusion gaps."""
-    from scipy.spatial.transform import Rotation
-
-    from .demo import Demonstration
-
-    rng = np.random.default_rng(seed)
-    t = np.arange(n_frames) / rate
-    pos = np.cumsum(rng.normal(0, 0.002, (n_frames, n_objects, 3)), axis=0) + rng.uniform(-0.5, 0.5, (1, n_objects, 3))
-    rv = np.cumsum(rng.normal(0, 0.01, (n_frames, n_objects, 3)), axis=0)
-    poses = np.zeros((n_frames, n_objects, 4, 4))
-    poses[..., :3, :3] = Rotation.from_rotvec(rv.reshape(-1, 3)).as_matrix().reshape(n_frames, n_objects, 3, 3)
-    poses[..., :3, 3] = pos
-    poses[..., 3, 3] = 1
-    visible = np.ones((n_frames, n_objects), bool)
-    for o in range(n_objects):
-        a = rng.integers(0, n_frames)
-        visible[a : a + rng.integers(0, max(2, n_frames // 20)), o] = False
-    manip = np.zeros(n_objects, bool)
-    manip[: max(1, n_objects // 10)] = True
-    names = [f"hand_{i}" if m else f"object_{i}" for i, m in enumerate(manip)]
-    return Demonstration(tuple(names), manip, t, poses, visible)
 
 
 def bench_demo_io(small: bool) -> dict:
@@ -125,8 +103,6 @@ def bench_learn(small: bool) -> dict:
     naive_s = _median_time(lambda: mi.windowed_mi_naive(x, mask, floor, 8, pairs), 1)
     exact_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs), 3)
     pruned_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18), 3)
-    import os
-
     r = {"demos": n_demos, "objects": n_objects, "frames": n_frames, "fit_s": fit_s, "fit_serial_s": serial_s,
          "cores": os.cpu_count(), "target_fit_s": 2.0,
          "eds": float(found), "mi_windows": windows, "mi_naive_us_per_window": naive_s / windows * 1e6,
@@ -214,26 +190,6 @@ def bench_control(small: bool) -> dict:
     print(f"  toppra retiming of a {len(path)}-tick QP path: {out['toppra_ms_per_path']:.1f} ms per path")
     print(f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us")
     return out
-
-
-def free_port(n: int = 3) -> int:
-    """A base port with ``n`` consecutive free ports on 127.0.0.1."""
-    import socket
-
-    for base in range(20000 + (os.getpid() * 7) % 20000, 60000, 3):
-        try:
-            socks = []
-            for k in range(n):
-                s = socket.socket()
-                s.bind(("127.0.0.1", base + k))
-                socks.append(s)
-            for s in socks:
-                s.close()
-            return base
-        except OSError:
-            for s in socks:
-                s.close()
-    raise RuntimeError("no free ports")
 
 
 def null_server(port: int, rate: float, duration: float):

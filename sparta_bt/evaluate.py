@@ -165,9 +165,9 @@ def summary(rows: list[dict]) -> list[dict]:
 
 
 def plot(summ: list[dict], models: list[dict], out) -> Path:
-    from .plots import _pyplot
+    from .plots import pyplot
 
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out)
     fig, axes = plt.subplots(1, 3 if models else 2, figsize=(13 if models else 9, 3.8))
     sets = sorted({r["set"] for r in summ})

@@ -24,7 +24,7 @@ from .robot import load_robot
 from .skeleton import TaskSkeleton
 from .tree import xml as tree_xml
 from .tree.compile import compile_skeleton
-from .tree.xml import _short
+from .tree.xml import short_name
 from .tree.nodes import Context
 
 
@@ -113,13 +113,13 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
                 st = node.status.name
                 if last.get(node.name) != st:
                     last[node.name] = st
-                    trace.write({"t": round(t, 3), "node": _short(node.name), "type": type(node).__name__,
+                    trace.write({"t": round(t, 3), "node": short_name(node.name), "type": type(node).__name__,
                                  "status": st, "message": node.feedback_message})
                     if node.parent is root:
                         if st == "RUNNING":
                             starts[node.name] = t
                         elif st in ("SUCCESS", "FAILURE") and node.name in starts:
-                            steps.append({"name": _short(node.name), "status": st.lower(),
+                            steps.append({"name": short_name(node.name), "status": st.lower(),
                                           "duration_s": round(t - starts.pop(node.name), 3),
                                           "reason": _failure_reason(node) if st == "FAILURE" else ""})
             if on_tick:

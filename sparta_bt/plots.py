@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 
-def _pyplot():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -35,7 +35,7 @@ def _spans(mask: np.ndarray):
 
 def plot_demo(demo, out) -> Path:
     """Speed of every object over time (top), visibility per object (bottom), labels as marks."""
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out)
     O = demo.n_objects
     fig, (ax, axv) = plt.subplots(2, 1, figsize=(11, 4 + 0.22 * O), sharex=True,
@@ -84,7 +84,7 @@ def plot_segmentation(seg, out, max_pairs: int = 8) -> Path:
     pruned end, the pruned-away tail hatched); below, each object's resting frames; events
     as vertical marks.
     """
-    plt = _pyplot()
+    plt = pyplot()
     out = Path(out)
     demo = seg.demo
     t = demo.t

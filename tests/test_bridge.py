@@ -16,7 +16,7 @@ from conftest import ROOT
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sparta_bt.bench import free_port
+from sparta_bt.testing import free_port
 from sparta_bt.bridge import protocol as P
 from sparta_bt.bridge.client import BridgeBackend, BridgeError, BridgeLost
 from sparta_bt.bridge.server import NullAdapter, RobotServer

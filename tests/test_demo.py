@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sparta_bt import demo as dm
-from sparta_bt.bench import random_demo
+from sparta_bt.testing import random_demo
 from sparta_bt.events import Event
 
 HEADER = "t,object,manipulator,visible,x,y,z,qx,qy,qz,qw"

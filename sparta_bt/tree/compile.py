@@ -19,7 +19,7 @@ import numpy as np
 from xml.sax.saxutils import quoteattr
 
 from .nodes import Grasp, Hold, Place, format_vector
-from .xml import _model
+from .xml import node_models
 
 
 class CompileError(ValueError):
@@ -137,5 +137,5 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
              f'    <Sequence name={quoteattr(name)} memory="true">']
     for b in _grouped(skeleton, blocks):
         lines += ["      " + line for line in b]
-    lines += ["    </Sequence>", "  </BehaviorTree>"] + _model() + ["</root>", ""]
+    lines += ["    </Sequence>", "  </BehaviorTree>"] + node_models() + ["</root>", ""]
     return "\n".join(lines)

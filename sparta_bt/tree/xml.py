@@ -214,7 +214,8 @@ def _parallel_policies(el: _El, node) -> None:
 
 # ---- writing ------------------------------------------------------------------------------
 
-def _short(name: str) -> str:
+def short_name(name: str) -> str:
+    """A node's own name, without the dotted path py_trees' parser gives it."""
     return name.rsplit(".", 1)[-1]
 
 
@@ -231,7 +232,7 @@ def _port_values(node) -> dict:
 
 def _node_xml(node, depth: int) -> list[str]:
     pad = "  " * depth
-    name = _short(node.name)
+    name = short_name(node.name)
     kind = type(node).__name__
     if isinstance(node, (py_trees.composites.Sequence, py_trees.composites.Selector)):
         tag = "Sequence" if isinstance(node, py_trees.composites.Sequence) else "Selector"
@@ -251,7 +252,8 @@ def _node_xml(node, depth: int) -> list[str]:
     return [f"{pad}<{kind} name={quoteattr(name)} {attrs}/>"]
 
 
-def _model() -> list[str]:
+def node_models() -> list[str]:
+    """The ``<TreeNodesModel>`` lines that declare sparta-bt's nodes and their ports."""
     lines = ["  <TreeNodesModel>"]
     for name, cls in NODE_TYPES.items():
         lines.append(f"    <{MODEL_KIND[name]} ID=\"{name}\">")
@@ -270,7 +272,7 @@ def to_xml(root, tree_id: str) -> str:
              f'<root BTCPP_format="4" main_tree_to_execute={quoteattr(tree_id)}>',
              f"  <BehaviorTree ID={quoteattr(tree_id)}>"]
     lines += _node_xml(root, 2)
-    lines += ["  </BehaviorTree>"] + _model() + ["</root>", ""]
+    lines += ["  </BehaviorTree>"] + node_models() + ["</root>", ""]
     return "\n".join(lines)
 
 
