@@ -104,7 +104,7 @@ def run_task(task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_fil
         lost = ""
         report = {"task": task.name, "seed": seed, "success": False, "tree_status": "running",
                   "reason": "interrupted before the run ended", "predicates": {}, "steps": steps}
-        stack.callback(lambda: report.get("wall_time_s") is None and _write_report(out, report, backend, wall0))
+        stack.push(lambda kind, exc, tb: _report_on_exit(out, report, backend, wall0, exc))
         while True:
             ctx.publish_poses()
             tree.tick()
@@ -168,6 +168,19 @@ class Trace:
 
     def close(self) -> None:
         self.fh.close()
+
+
+def _report_on_exit(out: Path, report: dict, backend, wall0: float, exc) -> bool:
+    """On a run that ends by an exception (Ctrl-C, a lost bridge, a fault), still write report.json."""
+    if exc is not None and report.get("wall_time_s") is None:
+        if not isinstance(exc, KeyboardInterrupt):
+            report["reason"] = f"stopped by an error: {type(exc).__name__}: {exc}"
+        report.setdefault("nodes", {})
+        try:
+            _write_report(out, report, backend, wall0)
+        except Exception:          # the original exception matters more than a second one
+            pass
+    return False
 
 
 def _write_report(out: Path, report: dict, backend, wall0: float) -> dict:

@@ -22,6 +22,7 @@ import math
 import os
 import re
 import reprlib
+import stat
 import tempfile
 from pathlib import Path
 from typing import Callable
@@ -77,9 +78,12 @@ def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError
     try:
         if path.is_dir():
             raise error(path, None, f"is a folder; expected a {what}")
-        if path.stat().st_size > MAX_BYTES:
+        if not stat.S_ISREG(path.stat().st_mode):      # a FIFO or a device would block or never end
+            raise error(path, None, f"is not a regular file; expected a {what}")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_BYTES + 1)
+        if len(data) > MAX_BYTES:
             raise error(path, None, f"larger than {MAX_BYTES >> 20} MiB; expected a {what}")
-        data = path.read_bytes()
     except FileNotFoundError:
         raise error(path, None, f"no such {what}") from None
     except OSError as exc:
@@ -90,15 +94,20 @@ def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError
         if m:
             encoding = m.group(1).decode("ascii")
             try:
-                codecs.lookup(encoding)
+                known = codecs.lookup(encoding)._is_text_encoding
             except LookupError:
-                raise error(path, 1, f"declares encoding {encoding!r}, which Python does not know") from None
+                known = False
+            if not known:
+                raise error(path, 1, f"declares encoding {brief(encoding)}, which is not a text encoding "
+                                     "Python knows") from None
     encoding = encoding or "utf-8"
     try:
         text = data.decode(encoding)
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
         raise error(path, line, f"not {encoding} text (byte {exc.start}); save the {what} as UTF-8") from None
+    except (LookupError, UnicodeError) as exc:
+        raise error(path, None, f"cannot be decoded as {brief(encoding)} ({brief(str(exc))})") from None
     return text.lstrip("\ufeff")
 
 
@@ -125,6 +134,13 @@ class _Loader(yaml.SafeLoader):
     def __init__(self, stream):
         super().__init__(stream)
         self._depth = 0
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep)
+        except (ValueError, OverflowError) as exc:      # a date like 2001-13-45, !!int abc, a 5,000-digit integer
+            raise yaml.constructor.ConstructorError(None, None, f"cannot read this value ({brief(str(exc))})",
+                                                    node.start_mark) from None
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
@@ -244,10 +260,8 @@ def check_output(path, folder: bool = False, overwrite: bool = True) -> Path:
     return path
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
+_UMASK = os.umask(0o022)       # read once: setting it later would race with other threads
+os.umask(_UMASK)
 
 
 def atomic_write(path, data: bytes | str | Callable) -> Path:
@@ -255,9 +269,14 @@ def atomic_write(path, data: bytes | str | Callable) -> Path:
 
     The data goes to a temporary file in the same folder, which replaces ``path`` only when
     complete; on any failure (or an interrupt) the temporary file is removed and ``path``
-    is left as it was.
+    is left as it was. A symbolic link is followed (its target is replaced), and an existing
+    file keeps its permissions.
     """
-    path = Path(path)
+    path = Path(os.path.realpath(path))
+    try:
+        mode = stat.S_IMODE(path.stat().st_mode)
+    except OSError:
+        mode = 0o666 & ~_UMASK
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -271,7 +290,7 @@ def atomic_write(path, data: bytes | str | Callable) -> Path:
                 fh.write(data.encode("utf-8") if isinstance(data, str) else data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())       # as open() would have made it
+        os.chmod(tmp, mode)                    # as open() would have made it, or as it was
         os.replace(tmp, path)
     except BaseException as exc:
         try:

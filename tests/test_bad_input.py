@@ -382,3 +382,52 @@ def test_generate_refuses_to_mix_and_records_seeds(tmp_path):
 def test_bad_arguments_end_in_one_line(tmp_path, argv, expect):
     task = str(ROOT / "tasks" / "stack.yaml")
     refused([a.format(task=task, tmp=tmp_path) for a in argv], expect)
+
+
+# ---- found in review ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("text", ["name: 2001-13-45\n", "x: !!int abc\n", "x: !!float abc\n",
+                                  "x: !!timestamp 2001-02-30\n", "x: " + "9" * 5000 + "\n"])
+def test_yaml_values_that_yaml_cannot_build_are_one_line(tmp_path, text):
+    p = tmp_path / "t.yaml"
+    p.write_text(text)
+    refused(["check", p], f"{p}:1:", "cannot read this value")
+
+
+def test_a_declared_codec_that_is_not_a_text_encoding(tmp_path):
+    p = tmp_path / "t.xml"
+    p.write_text('<?xml version="1.0" encoding="rot13"?>\n<root/>\n')
+    refused(["check", p], f"{p}:1:", "not a text encoding")
+
+
+def test_a_fifo_is_refused_not_read_forever(tmp_path):
+    p = tmp_path / "t.yaml"
+    os.mkfifo(p)
+    refused(["check", p], "not a regular file")
+
+
+def test_atomic_write_follows_links_and_keeps_modes(tmp_path):
+    from sparta_bt.files import atomic_write
+
+    target, link = tmp_path / "t.json", tmp_path / "l.json"
+    target.write_text("old")
+    target.chmod(0o600)
+    link.symlink_to(target)
+    atomic_write(link, "new")
+    assert link.is_symlink() and target.read_text() == "new" and (target.stat().st_mode & 0o777) == 0o600
+
+
+def test_a_run_stopped_by_an_error_says_so_in_its_report(tmp_path):
+    from sparta_bt.executive import _report_on_exit
+
+    class Gone:
+        def time(self):
+            raise RuntimeError("no state")
+
+    report = {"task": "t", "success": False, "reason": "interrupted before the run ended"}
+    assert _report_on_exit(tmp_path, dict(report), Gone(), time.perf_counter(), None) is False
+    assert not (tmp_path / "report.json").exists()          # a run that ended normally wrote its own
+    _report_on_exit(tmp_path, dict(report), None, time.perf_counter(), ValueError("bad goal"))
+    written = json.loads((tmp_path / "report.json").read_text())
+    assert written["reason"] == "stopped by an error: ValueError: bad goal" and written["nodes"] == {}
+    _report_on_exit(tmp_path, dict(report), Gone(), time.perf_counter(), KeyboardInterrupt())   # no second error

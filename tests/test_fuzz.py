@@ -145,8 +145,17 @@ BOMB = "x: &a [0, 0, 0, 0, 0, 0, 0, 0, 0]\n" + "".join(
 def text_mutation(data: st.DataObject, text: str) -> tuple[bytes, bool]:
     """(bytes, forbidden) of a text-level mutation of a valid UTF-8 file."""
     kind = data.draw(st.sampled_from(["bomb", "alias", "deep", "latin1", "bom", "utf16", "truncate", "flip",
-                                      "nul", "crlf"]))
+                                      "nul", "crlf", "tag", "tag"]))
     lines = text.splitlines(keepends=True)
+    if kind == "tag":                  # values YAML itself cannot build, or should never build from a user file
+        k = data.draw(st.integers(0, len(lines) - 1))
+        m = re.match(r"^(\s*(?:- )?[\w]+:)\s*\S", lines[k])
+        value = data.draw(st.sampled_from(["2001-13-45", "!!int abc", "!!float x", "!!timestamp 2001-02-30",
+                                           "9" * 5000, "!!python/object/apply:os.system [ls]", "!!binary '???'",
+                                           "!!set {a, b}", "!!omap [a: 1]", "? [1, 2]\n  : x"]))
+        if m:
+            lines[k] = f"{m.group(1)} {value}\n"
+        return "".join(lines).encode(), False
     if kind == "bomb":                 # an alias bomb in front, one alias used in a field
         k = data.draw(st.integers(0, len(lines) - 1))
         ln = lines[k]

@@ -205,7 +205,8 @@ class RobotServer:
     def _owner_sent(self, m) -> Session:
         """The owner's session, if ``m`` carries its token; else :class:`Refused`."""
         s = self.owner
-        if s is None or m.get("session") != s.token:
+        token = m.get("session")
+        if s is None or not isinstance(token, str) or not secrets.compare_digest(token.encode(), s.token.encode()):
             raise Refused("this client does not hold the robot (say hello first)")
         return s
 
