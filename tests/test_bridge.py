@@ -556,17 +556,22 @@ def test_toast_through_the_bridge(tmp_path):
     from sparta_bt.executive import run_task
     from sparta_bt.task import load_task
 
+    from sparta_bt.executive import learn_task
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    skeleton = learn_task(task)            # as `run --bridge` does: learn, then take the robot
     port = free_port()
     proc = serve_task(ROOT / "tasks" / "toast.yaml", port)
+    backend = None
     try:
         wait_for(proc)
         backend = BridgeBackend(f"tcp://127.0.0.1:{port}")
         # resume_wait: a loaded machine may stall the server process for a moment; the run goes on after it
-        report = run_task(load_task(ROOT / "tasks" / "toast.yaml"), backend=backend, out_dir=tmp_path / "run",
-                          resume_wait=5.0)
+        report = run_task(task, skeleton=skeleton, backend=backend, out_dir=tmp_path / "run", resume_wait=5.0)
         assert report["success"], report
-        backend.close()
     finally:
+        if backend is not None:
+            backend.close()                # a context left to the garbage collector can block in term()
         proc.kill()
         proc.wait()
 
