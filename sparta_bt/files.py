@@ -138,7 +138,9 @@ class _Loader(yaml.SafeLoader):
     def construct_object(self, node, deep=False):
         try:
             return super().construct_object(node, deep)
-        except (ValueError, OverflowError) as exc:      # a date like 2001-13-45, !!int abc, a 5,000-digit integer
+        except (ValueError, OverflowError, TypeError, AttributeError, IndexError, KeyError) as exc:
+            # PyYAML's constructors fail with these on values they cannot build: a date like 2001-13-45 or
+            # !!timestamp 2001-02-30, !!int abc, a 5,000-digit integer
             raise yaml.constructor.ConstructorError(None, None, f"cannot read this value ({brief(str(exc))})",
                                                     node.start_mark) from None
 
