@@ -25,6 +25,7 @@ From the interaction edges, G_t, G_s and Add / Merge / Split events, object matc
 skeleton extraction are the shared :class:`sparta_bt.learn.EventLearner` pipeline, the same
 as the SparTa learner's, so that only the segmentation differs between the two learners.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -68,7 +69,7 @@ def histogram_mi(a: np.ndarray, b: np.ndarray, ok: np.ndarray, n_bins: int, wind
     onehot = np.zeros((T + 1, n_bins * n_bins))
     onehot[np.arange(1, T + 1), joint] = 1.0
     counts = np.cumsum(onehot, axis=0)
-    win = counts[window:] - counts[:-window]                         # (T - w + 1, B*B)
+    win = counts[window:] - counts[:-window]  # (T - w + 1, B*B)
     pxy = win.reshape(-1, n_bins, n_bins) / window
     px, py = pxy.sum(axis=2), pxy.sum(axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -85,12 +86,27 @@ class MerloLearner(EventLearner):
 
     name = "merlo"
 
-    PARAM_RANGES = {**EventLearner.PARAM_RANGES, "window": (2, 100000), "mi_threshold": (0.0, 1e6),
-                    "manipulator_distance": (0.0, 100.0), "object_distance": (0.0, 100.0), "min_frames": (1, 100000)}
+    PARAM_RANGES = {
+        **EventLearner.PARAM_RANGES,
+        "window": (2, 100000),
+        "mi_threshold": (0.0, 1e6),
+        "manipulator_distance": (0.0, 100.0),
+        "object_distance": (0.0, 100.0),
+        "min_frames": (1, 100000),
+    }
 
-    def __init__(self, window: int = 40, mi_threshold: float = 0.25, manipulator_distance: float = 0.20,
-                 object_distance: float = 0.12, speed_bins: tuple = (0.01, 0.05, 0.15, 0.4), min_frames: int = 3,
-                 alpha_A: float = 0.5, matching: str = "A", minimize: bool = False):
+    def __init__(
+        self,
+        window: int = 40,
+        mi_threshold: float = 0.25,
+        manipulator_distance: float = 0.20,
+        object_distance: float = 0.12,
+        speed_bins: tuple = (0.01, 0.05, 0.15, 0.4),
+        min_frames: int = 3,
+        alpha_A: float = 0.5,
+        matching: str = "A",
+        minimize: bool = False,
+    ):
         super().__init__(alpha_A=alpha_A, matching=matching, minimize=minimize)
         self.window = window
         self.mi_threshold = mi_threshold
@@ -100,6 +116,13 @@ class MerloLearner(EventLearner):
         self.min_frames = min_frames
 
     def interactions(self, demo) -> list[Interaction]:
+        """The object pairs whose motion MI and distance say they interact, with their frame spans.
+
+        One :class:`Interaction` per run of at least ``min_frames`` frames in which the
+        pair's windowed speed MI is at least ``mi_threshold`` (nats) and their distance is
+        below ``manipulator_distance`` (m; with a hand) or ``object_distance`` (m; two
+        objects); pairs of two manipulators are never tested.
+        """
         if int(self.window) < 2:
             raise ValueError(f"window must be at least 2 observations, got {self.window}")
         codes, ok = quantised_speed(demo, np.asarray(self.speed_bins, float))
@@ -113,7 +136,9 @@ class MerloLearner(EventLearner):
                     continue
                 mi = histogram_mi(codes[:, i], codes[:, j], ok[:, i] & ok[:, j], B, int(self.window))
                 both = demo.visible[:, i] & demo.visible[:, j]
-                dist = np.where(both, np.linalg.norm(demo.poses[:, i, :3, 3] - demo.poses[:, j, :3, 3], axis=-1), np.inf)
+                dist = np.where(
+                    both, np.linalg.norm(demo.poses[:, i, :3, 3] - demo.poses[:, j, :3, 3], axis=-1), np.inf
+                )
                 limit = self.manipulator_distance if (manip[i] or manip[j]) else self.object_distance
                 on = (mi >= self.mi_threshold) & (dist < limit)
                 m = np.concatenate([[False], on, [False]]).astype(np.int8)
@@ -124,4 +149,5 @@ class MerloLearner(EventLearner):
         return out
 
     def edges(self, demo) -> list[Interaction]:
+        """The segmentation's edges for the shared pipeline: :meth:`interactions`."""
         return self.interactions(demo)

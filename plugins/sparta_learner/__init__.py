@@ -10,6 +10,7 @@ extraction are the shared :class:`sparta_bt.learn.EventLearner` pipeline.
 Hyperparameters default to the paper's (Sec. V: alpha_w=8, alpha_Z=3, alpha_MI=0.18,
 alpha_e=0.1, alpha_A=0.5); the others are this implementation's and documented where used.
 """
+
 from __future__ import annotations
 
 from sparta_bt.learn import EventLearner
@@ -39,17 +40,46 @@ class SpartaLearner(EventLearner):
 
     name = "sparta"
 
-    PARAM_RANGES = {**EventLearner.PARAM_RANGES, "alpha_w": (3, 100000), "alpha_Z": (1, 100000),
-                    "alpha_MI": (0.0, 1e6), "alpha_e": (0.0, 1.0), "alpha_rest": (0.0, 1.0),
-                    "floor_scale": (0.0, 1e6), "min_edge_std": (0.0, 1.0), "glitch_scale": (0.0, 1e6)}
+    PARAM_RANGES = {
+        **EventLearner.PARAM_RANGES,
+        "alpha_w": (3, 100000),
+        "alpha_Z": (1, 100000),
+        "alpha_MI": (0.0, 1e6),
+        "alpha_e": (0.0, 1.0),
+        "alpha_rest": (0.0, 1.0),
+        "floor_scale": (0.0, 1e6),
+        "min_edge_std": (0.0, 1.0),
+        "glitch_scale": (0.0, 1e6),
+    }
 
-    def __init__(self, alpha_w: int = 8, alpha_Z: int = 3, alpha_MI: float = 0.18, alpha_e: float = 0.1,
-                 alpha_A: float = 0.5, alpha_rest: float = 0.01, positions_only: bool = False,
-                 floor_scale: float = 10.0, min_edge_std: float = 0.005, glitch_scale: float = 5.0,
-                 matching: str = "A", minimize: bool = False, goal_floor_pos: float = 1e-5,
-                 goal_floor_rot: float = 1e-4, rate: float | None = None, n_jobs: int | None = None):
-        super().__init__(alpha_A=alpha_A, matching=matching, minimize=minimize, goal_floor_pos=goal_floor_pos,
-                         goal_floor_rot=goal_floor_rot, rate=rate, n_jobs=n_jobs)
+    def __init__(
+        self,
+        alpha_w: int = 8,
+        alpha_Z: int = 3,
+        alpha_MI: float = 0.18,
+        alpha_e: float = 0.1,
+        alpha_A: float = 0.5,
+        alpha_rest: float = 0.01,
+        positions_only: bool = False,
+        floor_scale: float = 10.0,
+        min_edge_std: float = 0.005,
+        glitch_scale: float = 5.0,
+        matching: str = "A",
+        minimize: bool = False,
+        goal_floor_pos: float = 1e-5,
+        goal_floor_rot: float = 1e-4,
+        rate: float | None = None,
+        n_jobs: int | None = None,
+    ):
+        super().__init__(
+            alpha_A=alpha_A,
+            matching=matching,
+            minimize=minimize,
+            goal_floor_pos=goal_floor_pos,
+            goal_floor_rot=goal_floor_rot,
+            rate=rate,
+            n_jobs=n_jobs,
+        )
         self.alpha_w = alpha_w
         self.alpha_Z = alpha_Z
         self.alpha_MI = alpha_MI
@@ -63,12 +93,19 @@ class SpartaLearner(EventLearner):
     def _params(self) -> SegmentParams:
         if int(self.alpha_w) < 3:
             raise ValueError(f"alpha_w must be at least 3 frames, got {self.alpha_w}")
-        return SegmentParams(alpha_w=int(self.alpha_w), alpha_Z=int(self.alpha_Z), alpha_MI=float(self.alpha_MI),
-                             alpha_e=float(self.alpha_e), alpha_rest=float(self.alpha_rest),
-                             positions_only=bool(self.positions_only), floor_scale=float(self.floor_scale),
-                             min_edge_std=float(self.min_edge_std))
+        return SegmentParams(
+            alpha_w=int(self.alpha_w),
+            alpha_Z=int(self.alpha_Z),
+            alpha_MI=float(self.alpha_MI),
+            alpha_e=float(self.alpha_e),
+            alpha_rest=float(self.alpha_rest),
+            positions_only=bool(self.positions_only),
+            floor_scale=float(self.floor_scale),
+            min_edge_std=float(self.min_edge_std),
+        )
 
     def prepare(self, demo):
+        """The demonstration as segmentation sees it: resampled (``rate``), glitch frames hidden (``glitch_scale``)."""
         demo = super().prepare(demo)
         return mask_glitches(demo, float(self.glitch_scale)) if self.glitch_scale else demo
 
@@ -77,7 +114,9 @@ class SpartaLearner(EventLearner):
         return segment(self.prepare(demo), self._params())
 
     def edges(self, demo):
+        """The connectivity edges of an already prepared demonstration (steps 2-6 of :mod:`.segmentation`)."""
         return segment(demo, self._params()).edges
 
     def events(self, demo):
+        """The Add / Merge / Split events of an already prepared demonstration."""
         return segment(demo, self._params()).events

@@ -24,14 +24,15 @@ the bound is below the threshold cannot reach it, so only the others are compute
 (``threshold``); pass ``threshold=None`` to compute MI for every visible window. :func:`windowed_mi_naive` is the straightforward per-window
 implementation the benchmark compares against.
 """
+
 from __future__ import annotations
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.transform import Rotation
 
-POS_MIN_FLOOR = 1e-6   # m^2: (1 mm)^2
-ROT_MIN_FLOOR = 1e-4   # rad^2: (0.57 deg)^2
+POS_MIN_FLOOR = 1e-6  # m^2: (1 mm)^2
+ROT_MIN_FLOOR = 1e-4  # rad^2: (0.57 deg)^2
 FLOOR_SCALE = 10.0
 
 
@@ -44,7 +45,7 @@ def unwrap_rotvec(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """
     out = rv.copy()
     T = rv.shape[0]
-    big = np.linalg.norm(rv, axis=-1) > 2.0   # only angles this close to pi can wrap
+    big = np.linalg.norm(rv, axis=-1) > 2.0  # only angles this close to pi can wrap
     objs = np.flatnonzero((big & mask).any(axis=0))
     if T < 2 or not len(objs):
         return out
@@ -83,8 +84,8 @@ def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray
     if positions_only:
         return np.where(mask[..., None], pos, 0.0), mask
     T, O = mask.shape
-    first = np.argmax(mask, axis=0)                     # each object's first visible frame
-    R0 = poses[first, np.arange(O), :3, :3]             # (O, 3, 3)
+    first = np.argmax(mask, axis=0)  # each object's first visible frame
+    R0 = poses[first, np.arange(O), :3, :3]  # (O, 3, 3)
     rel = np.einsum("oji,tojk->toik", R0, poses[..., :3, :3])
     rv = Rotation.from_matrix(rel.reshape(-1, 3, 3)).as_rotvec().reshape(T, O, 3)
     rv = unwrap_rotvec(rv, mask)
@@ -111,8 +112,12 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-def noise_floor(x: np.ndarray, mask: np.ndarray, floor_scale: float = FLOOR_SCALE,
-                min_floor: tuple[float, float] = (POS_MIN_FLOOR, ROT_MIN_FLOOR)) -> np.ndarray:
+def noise_floor(
+    x: np.ndarray,
+    mask: np.ndarray,
+    floor_scale: float = FLOOR_SCALE,
+    min_floor: tuple[float, float] = (POS_MIN_FLOOR, ROT_MIN_FLOOR),
+) -> np.ndarray:
     """The per-object diagonal floor ``(O, d)`` added to window covariances (see module doc).
 
     Position dimensions share one value per object (the mean over x, y, z), as do rotation
@@ -162,7 +167,7 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     k, p = np.nonzero(cand)
     if not len(k):
         return out
-    need = np.zeros((K, O), bool)                                    # per-object log-determinants
+    need = np.zeros((K, O), bool)  # per-object log-determinants
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
     covf = cov[kk, oo]
@@ -170,8 +175,8 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     covf[:, diag, diag] += floor[oo]
     ld_i = np.zeros((K, O))
     ld_i[kk, oo] = np.linalg.slogdet(covf)[1]
-    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)      # (K, O, w, d), a view
-    joint = np.concatenate([xw[k, i[p]], xw[k, j[p]]], axis=-1)      # (n, w, 2d)
+    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
+    joint = np.concatenate([xw[k, i[p]], xw[k, j[p]]], axis=-1)  # (n, w, 2d)
     joint = joint - joint.mean(axis=1, keepdims=True)
     cj = np.matmul(np.swapaxes(joint, -1, -2), joint) / (w - 1)
     d2 = np.arange(2 * d)
@@ -209,11 +214,11 @@ def mi_bound(cov: np.ndarray, floor: np.ndarray, i: np.ndarray, j: np.ndarray) -
     gtr = d * tau / (d + tau)
     exact = tau > QUIET_TRACE
     if exact.any():
-        lam = np.clip(np.linalg.eigvalsh(Mn[exact]), 0.0, None)       # ascending
+        lam = np.clip(np.linalg.eigvalsh(Mn[exact]), 0.0, None)  # ascending
         l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
         gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
     g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
-    tail = np.where(exact, np.clip(gtr - g1, 0.0, None), 0.0)        # sum of g_k, k >= 2 (used where exact)
+    tail = np.where(exact, np.clip(gtr - g1, 0.0, None), 0.0)  # sum of g_k, k >= 2 (used where exact)
     r = np.minimum(g1[:, i] * g1[:, j], 1 - 1e-12)
     Fi = np.where(exact[:, j], r + g2[:, i] * tail[:, j], g1[:, i] * gtr[:, j])
     Fj = np.where(exact[:, i], r + g2[:, j] * tail[:, i], g1[:, j] * gtr[:, i])

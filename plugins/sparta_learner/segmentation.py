@@ -44,6 +44,7 @@ The pipeline, per demonstration:
    :func:`sparta_bt.learn.graphs.graph_events`).
 8. Events between consecutive G_s (:mod:`sparta_bt.learn.graphs`).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -56,12 +57,19 @@ from sparta_bt.learn.graphs import graph_events, manipulated
 
 from . import mi as mi_mod
 
-
 MOVING_RUN = 2  # frames in a row outside the resting distribution that count as motion
 
 
 @dataclass(frozen=True)
 class SegmentParams:
+    """The segmentation's hyperparameters (see :class:`~sparta_learner.SpartaLearner` and the module doc).
+
+    ``alpha_w`` (frames), ``alpha_Z`` (observations), ``alpha_MI`` (nats), ``alpha_e`` and
+    ``alpha_rest`` (probabilities); the noise floor is ``floor_scale`` times the estimated
+    noise variance, at least ``min_floor_pos`` (m^2) and ``min_floor_rot`` (rad^2);
+    ``min_edge_std`` (m) is the smallest spread of a connectivity model.
+    """
+
     alpha_w: int = 8
     alpha_Z: int = 3
     alpha_MI: float = 0.18
@@ -76,12 +84,19 @@ class SegmentParams:
 
 @dataclass
 class Edge:
+    """A connectivity edge between objects ``i`` and ``j`` (indices), its frames and its distance model.
+
+    Frames: ``start`` (after back-propagation), ``onset`` (first with high MI), ``raw_end``
+    (last that fits the model) and ``end`` (after pruning); ``mu`` and ``sigma`` (m) are the
+    connectivity model N(distance; mu, sigma).
+    """
+
     i: int
     j: int
-    start: int      # a': after back-propagation
-    onset: int      # a: first frame with MI >= alpha_MI
-    raw_end: int    # b: last frame with p_e >= alpha_e
-    end: int        # b': after pruning (== raw_end for object-object edges)
+    start: int  # a': after back-propagation
+    onset: int  # a: first frame with MI >= alpha_MI
+    raw_end: int  # b: last frame with p_e >= alpha_e
+    end: int  # b': after pruning (== raw_end for object-object edges)
     mu: float
     sigma: float
 
@@ -91,13 +106,13 @@ class Segmentation:
     """Everything segmentation found in one demonstration (what ``sparta-bt segment`` draws)."""
 
     demo: object
-    pairs: np.ndarray            # (P, 2) object indices
-    mi: np.ndarray               # (T, P)
-    floor: np.ndarray            # (O, d)
+    pairs: np.ndarray  # (P, 2) object indices
+    mi: np.ndarray  # (T, P)
+    floor: np.ndarray  # (O, d)
     edges: list[Edge]
-    resting: np.ndarray          # (T, O) bool
+    resting: np.ndarray  # (T, O) bool
     alpha_MI: float = 0.18
-    steps: list[tuple[int, dict]] = field(default_factory=list)   # G_s: (first frame, {manipulator: members})
+    steps: list[tuple[int, dict]] = field(default_factory=list)  # G_s: (first frame, {manipulator: members})
     events: list[Event] = field(default_factory=list)
 
 
@@ -194,7 +209,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, r
         z = [z_dist[s:e]]
         mu, sigma = _fit(z[0], prm.min_edge_std)
         b = _extend(dist, s, mu, sigma, prm.alpha_e)
-        while k < len(runs) and runs[k][0] <= b:   # later high-MI runs inside the edge refine it
+        while k < len(runs) and runs[k][0] <= b:  # later high-MI runs inside the edge refine it
             r0, r1 = runs[k]
             k += 1
             if centre is not None and not together(rel[r0:r1], centre[r0:r1]):
@@ -241,7 +256,7 @@ def _split_edge(e: Edge, drop: np.ndarray, evidence: np.ndarray) -> list[Edge]:
     for a, b in _runs(keep):
         hits = np.flatnonzero(evidence[a:b])
         if len(hits):
-            raw_end = e.raw_end if b - 1 == e.end else b - 1      # the hand's own end, where the part keeps it
+            raw_end = e.raw_end if b - 1 == e.end else b - 1  # the hand's own end, where the part keeps it
             out.append(Edge(e.i, e.j, a, a + int(hits[0]), raw_end, b - 1, e.mu, e.sigma))
     return out
 
@@ -302,7 +317,11 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
         # MI whose window saw the two apart in two hands is no evidence of a joint
         seen_apart = np.convolve(apart.astype(float), np.ones(w), mode="full")[:T] > 0
         ev = evidence(e) & ~seen_apart
-        final += _split_edge(e, apart, ev) if (apart[e.start : e.end + 1].any() or not ev[e.start : e.end + 1].all()) else [e]
+        final += (
+            _split_edge(e, apart, ev)
+            if (apart[e.start : e.end + 1].any() or not ev[e.start : e.end + 1].all())
+            else [e]
+        )
     return final
 
 
@@ -346,19 +365,19 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     for e in hand_edges:
         o = e.j if manip[e.i] else e.i
         seg = slice(e.start, e.raw_end + 1)
-        tail = np.flatnonzero(mask[seg, o])[-prm.alpha_w:] + e.start
+        tail = np.flatnonzero(mask[seg, o])[-prm.alpha_w :] + e.start
         if not len(tail):
             continue
-        ref = np.median(x[tail, o], axis=0)          # the final pose, robust to one noisy frame
+        ref = np.median(x[tail, o], axis=0)  # the final pose, robust to one noisy frame
         dev = np.sum((x[seg, o] - ref) ** 2 / sig2[o], axis=-1)
-        moving_of[id(e)] = mask[seg, o] & (dev > limit)   # hidden frames are not evidence of motion
+        moving_of[id(e)] = mask[seg, o] & (dev > limit)  # hidden frames are not evidence of motion
 
     def prune(e, moving):
         runs = [(a, b) for a, b in _runs(moving) if b - a >= MOVING_RUN]
         return e.start + runs[-1][1] - 1 if runs else e.start
 
     first = {id(e): prune(e, moving_of[id(e)]) for e in hand_edges if id(e) in moving_of}
-    for e in hand_edges:                             # nor of rest while a near hand holds it
+    for e in hand_edges:  # nor of rest while a near hand holds it
         if id(e) not in moving_of:
             continue
         o = e.j if manip[e.i] else e.i
@@ -375,8 +394,9 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     _after_releases(edges, manip)
     high = mi >= prm.alpha_MI
     column = {(int(i), int(j)): p for p, (i, j) in enumerate(pairs)}
-    edges = _resolve_hands(edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance,
-                           prm.alpha_w)
+    edges = _resolve_hands(
+        edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance, prm.alpha_w
+    )
     seg_ = Segmentation(demo, pairs, mi, floor, edges, resting, alpha_MI=prm.alpha_MI)
     seg_.steps, seg_.events = graph_events(demo, edges, min_frames=prm.alpha_w)
     return seg_

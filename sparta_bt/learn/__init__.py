@@ -17,6 +17,7 @@ events), :mod:`.matching` (objects across demonstrations, k-assignment) and
 partial order). A plugin (entry-point group ``sparta_bt.learners``) implements only
 ``edges(demo)``.
 """
+
 from __future__ import annotations
 
 import inspect
@@ -28,8 +29,16 @@ from .base import EventLearner
 
 GROUP = "sparta_bt.learners"
 
-__all__ = ["EventLearner", "Learner", "available", "check_params", "create", "hyperparameters", "learner_class",
-           "GROUP"]
+__all__ = [
+    "EventLearner",
+    "Learner",
+    "available",
+    "check_params",
+    "create",
+    "hyperparameters",
+    "learner_class",
+    "GROUP",
+]
 
 
 @runtime_checkable
@@ -38,11 +47,14 @@ class Learner(Protocol):
 
     name: str
 
-    def fit(self, demos, progress=None): ...
+    def fit(self, demos, progress=None):
+        """Learn a :class:`~sparta_bt.skeleton.TaskSkeleton` from demonstrations; ``progress(1)`` is called per one segmented."""
 
-    def segment(self, demo): ...
+    def segment(self, demo):
+        """The events (:class:`~sparta_bt.events.Event`) this learner finds in one demonstration."""
 
-    def get_params(self) -> dict: ...
+    def get_params(self) -> dict:
+        """The hyperparameters (constructor arguments) and their current values."""
 
 
 def available() -> list[str]:
@@ -58,8 +70,7 @@ def learner_class(name: str):
 def hyperparameters(name: str) -> dict:
     """Constructor arguments of learner ``name`` and their defaults."""
     sig = inspect.signature(learner_class(name))
-    return {k: p.default for k, p in sig.parameters.items()
-            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+    return {k: p.default for k, p in sig.parameters.items() if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
 
 
 def create(name: str, **params):
@@ -77,13 +88,17 @@ def check_params(name: str, params: dict) -> None:
     known = hyperparameters(name)
     for key, value in params.items():
         if key not in known:
-            raise registry.PluginError(
-                f"learner {name!r} has no hyperparameter {key!r} (it has: {', '.join(known)})")
-        problem = _value_problem(value, sig.parameters[key].annotation, getattr(cls, "PARAM_RANGES", {}).get(key),
-                                 getattr(cls, "PARAM_CHOICES", {}).get(key))
+            raise registry.PluginError(f"learner {name!r} has no hyperparameter {key!r} (it has: {', '.join(known)})")
+        problem = _value_problem(
+            value,
+            sig.parameters[key].annotation,
+            getattr(cls, "PARAM_RANGES", {}).get(key),
+            getattr(cls, "PARAM_CHOICES", {}).get(key),
+        )
         if problem:
-            raise registry.PluginError(f"learner {name!r}, hyperparameter {key!r}: expected {problem}, "
-                                       f"got {brief(value)}")
+            raise registry.PluginError(
+                f"learner {name!r}, hyperparameter {key!r}: expected {problem}, got {brief(value)}"
+            )
 
 
 def _value_problem(value, annotation, bounds, choices) -> str | None:

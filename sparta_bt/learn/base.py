@@ -22,6 +22,7 @@ reference), ``goal_floor_pos`` / ``goal_floor_rot`` (variance floors of the goal
 ``rate`` (resample to this rate first), ``n_jobs`` (demonstrations segmented in parallel
 threads; None uses every core; results do not depend on it).
 """
+
 from __future__ import annotations
 
 import inspect
@@ -37,13 +38,25 @@ class EventLearner:
 
     name = "event-learner"
 
-    PARAM_RANGES = {"alpha_A": (0.0, 1.0), "goal_floor_pos": (1e-12, 1.0), "goal_floor_rot": (1e-12, 10.0),
-                    "rate": (1e-3, 1e4), "n_jobs": (1, 1024)}
+    PARAM_RANGES = {
+        "alpha_A": (0.0, 1.0),
+        "goal_floor_pos": (1e-12, 1.0),
+        "goal_floor_rot": (1e-12, 10.0),
+        "rate": (1e-3, 1e4),
+        "n_jobs": (1, 1024),
+    }
     PARAM_CHOICES = {"matching": ("A", "local", "exact")}
 
-    def __init__(self, alpha_A: float = 0.5, matching: str = "A", minimize: bool = False,
-                 goal_floor_pos: float = 1e-5, goal_floor_rot: float = 1e-4, rate: float | None = None,
-                 n_jobs: int | None = None):
+    def __init__(
+        self,
+        alpha_A: float = 0.5,
+        matching: str = "A",
+        minimize: bool = False,
+        goal_floor_pos: float = 1e-5,
+        goal_floor_rot: float = 1e-4,
+        rate: float | None = None,
+        n_jobs: int | None = None,
+    ):
         self.alpha_A = alpha_A
         self.matching = matching
         self.minimize = minimize
@@ -56,8 +69,9 @@ class EventLearner:
     @classmethod
     def _param_names(cls) -> list[str]:
         sig = inspect.signature(cls.__init__)
-        return [k for k, p in sig.parameters.items()
-                if k != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+        return [
+            k for k, p in sig.parameters.items() if k != "self" and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+        ]
 
     def get_params(self) -> dict:
         """The constructor's arguments and their current values (scikit-learn style)."""
@@ -112,6 +126,13 @@ class EventLearner:
                 events = list(pool.map(one, demos))
         else:
             events = [one(d) for d in demos]
-        return fit_skeleton(demos, events, alpha_A=self.alpha_A, matching=self.matching, minimize=self.minimize,
-                            goal_floor=(self.goal_floor_pos, self.goal_floor_rot),
-                            learner=self.name, hyperparameters=self.get_params())
+        return fit_skeleton(
+            demos,
+            events,
+            alpha_A=self.alpha_A,
+            matching=self.matching,
+            minimize=self.minimize,
+            goal_floor=(self.goal_floor_pos, self.goal_floor_rot),
+            learner=self.name,
+            hyperparameters=self.get_params(),
+        )

@@ -18,6 +18,7 @@ the straight lines from either side must agree with each other better than with 
 jump that comes back, not a step). A smooth motion, however fast, stays close to the
 quadratic through its neighbours; a jump and return does not.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -55,7 +56,7 @@ def _local_curvature(x: np.ndarray) -> np.ndarray:
 
 def _nanmedian(a: np.ndarray) -> np.ndarray:
     """Median over the last axis of the finite values (NaN where there are none), without warnings."""
-    srt = np.sort(a, axis=-1)                                             # NaNs sort last
+    srt = np.sort(a, axis=-1)  # NaNs sort last
     n = np.isfinite(a).sum(axis=-1)
     lo = np.take_along_axis(srt, np.clip((n - 1) // 2, 0, None)[..., None], -1)[..., 0]
     hi = np.take_along_axis(srt, np.clip(n // 2, 0, a.shape[-1] - 1)[..., None], -1)[..., 0]
@@ -73,15 +74,19 @@ def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
     out = np.zeros((T, O), bool)
     if T < 7:
         return out
-    x = np.where(vis[..., None], demo.poses[..., :3, 3], np.nan)          # (T, O, 3)
+    x = np.where(vis[..., None], demo.poses[..., :3, 3], np.nan)  # (T, O, 3)
     dd = x[2:] - 2 * x[1:-1] + x[:-2]
-    mad = np.nan_to_num(_nanmedian(np.moveaxis(np.abs(dd), 0, -1)))      # (O, 3)
-    noise = np.maximum(np.sqrt(np.sum((mad / 0.6745) ** 2 / 6.0, axis=-1)), MIN_NOISE)   # (O,) 3-D noise std
+    mad = np.nan_to_num(_nanmedian(np.moveaxis(np.abs(dd), 0, -1)))  # (O, 3)
+    noise = np.maximum(np.sqrt(np.sum((mad / 0.6745) ** 2 / 6.0, axis=-1)), MIN_NOISE)  # (O,) 3-D noise std
     for _ in range(max_rounds):
         r, sides = _residuals(x)
         with np.errstate(invalid="ignore"):
-            bad = (np.isfinite(r) & (r > scale * noise[None, :]) & (sides < r)
-                   & (r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf)))
+            bad = (
+                np.isfinite(r)
+                & (r > scale * noise[None, :])
+                & (sides < r)
+                & (r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf))
+            )
         if not bad.any():
             break
         rr = np.where(bad, r, -1.0)

@@ -40,6 +40,7 @@
    more chains becomes an ``unordered`` group of the skeleton: its chains may run in any
    order, or at once. Every two steps in different chains were seen in both orders.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -70,6 +71,13 @@ class GEvent:
 
 
 def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
+    """Demonstration ``n``'s events in matched-object ids (step 1 of the module docstring).
+
+    ``gid`` maps an object's index in ``demo`` to its matched id; objects outside the match
+    are dropped from each event, an Add left without objects (or whose receiving graph is
+    outside the match) is dropped, and a Merge or Split is kept only while both of its
+    manipulators are matched.
+    """
     out = []
     for e in events:
         objs = frozenset(gid[demo.index(o)] for o in e.objects if demo.index(o) in gid)
@@ -107,7 +115,7 @@ def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
     L, N = rel.shape[:2]
     pos = rel[..., :3, 3]
     dp = pos - pos.mean(axis=1, keepdims=True)
-    U, _, Vt = np.linalg.svd(rel[..., :3, :3].sum(axis=1))            # chordal mean: project the sum onto SO(3)
+    U, _, Vt = np.linalg.svd(rel[..., :3, :3].sum(axis=1))  # chordal mean: project the sum onto SO(3)
     D = np.ones((L, 3))
     D[:, 2] = np.sign(np.linalg.det(U @ Vt))
     Rm = U @ (D[:, :, None] * Vt)
@@ -121,8 +129,15 @@ def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
 
 
 class Extractor:
-    def __init__(self, demos, events, phi, alpha_A=0.5, minimize=False,
-                 goal_floor=(1e-5, 1e-4), max_combinations=256):
+    """Steps 2-7 of the module docstring for one set of demonstrations and their object match.
+
+    ``events`` holds one event list per demonstration and ``phi`` the matched object indices
+    ``(G, N)`` (:func:`~sparta_bt.learn.matching.match_objects`); ``goal_floor`` is the
+    (m^2, rad^2) variance floor of the goals. Building it translates the events and filters
+    them to the activated objects; :meth:`run` extracts the skeleton.
+    """
+
+    def __init__(self, demos, events, phi, alpha_A=0.5, minimize=False, goal_floor=(1e-5, 1e-4), max_combinations=256):
         self.demos = demos
         self.N = len(demos)
         self.alpha_A = alpha_A
@@ -189,14 +204,14 @@ class Extractor:
 
     def _entropies(self, combo, objs) -> dict:
         """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination."""
-        out = {}
+        out: dict = {}
         refs = np.array(self._references(combo, objs), dtype=int)
         if not len(refs):
             return out
-        P = np.stack([self._poses(e) for e in combo])                     # (N, G, 4, 4)
-        inv_refs = geometry.inverse(P[:, refs])                           # (N, L, 4, 4)
+        P = np.stack([self._poses(e) for e in combo])  # (N, G, 4, 4)
+        inv_refs = geometry.inverse(P[:, refs])  # (N, L, 4, 4)
         for o in sorted(objs):
-            rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)   # (L, N, 4, 4)
+            rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)  # (L, N, 4, 4)
             ok = np.isfinite(rel).all(axis=(1, 2, 3))
             if not ok.any():
                 continue
@@ -221,8 +236,12 @@ class Extractor:
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
         mu, sd = pool.mean(), max(pool.std(), 1e-9)
-        scores = [float(np.mean(norm.cdf(np.minimum(0.0, (np.array([s for v in en.values() for s in v[:2]]) - mu) / sd))))
-                  if en else np.inf for en in ents]
+        scores = [
+            float(np.mean(norm.cdf(np.minimum(0.0, (np.array([s for v in en.values() for s in v[:2]]) - mu) / sd))))
+            if en
+            else np.inf
+            for en in ents
+        ]
         best = int(np.argmin(scores))
         return combos[best], ents[best]
 
@@ -238,7 +257,7 @@ class Extractor:
             changed = False
             for i, opts in enumerate(options):
                 for cand in opts:
-                    trial = choice[:i] + [cand] + choice[i + 1:]
+                    trial = choice[:i] + [cand] + choice[i + 1 :]
                     sc = score(trial)
                     if sc < best - 1e-12:
                         best, choice, changed = sc, trial, True
@@ -265,14 +284,16 @@ class Extractor:
         def shared(a, b):
             return sum((adds[a] & adds[b]).values())
 
-        def has_most(a, b):                     # a has at least alpha_A of b's Adds
+        def has_most(a, b):  # a has at least alpha_A of b's Adds
             return sizes[b] == 0 or shared(a, b) / sizes[b] >= self.alpha_A
 
         others = max(self.N - 1, 1)
-        valid = [n for n in range(self.N)
-                 if self.N == 1 or sum(has_most(n, m) for m in range(self.N) if m != n) / others > self.alpha_A]
-        score = [sum(shared(n, m) / max(sizes[n], sizes[m], 1) for m in range(self.N) if m != n)
-                 for n in range(self.N)]
+        valid = [
+            n
+            for n in range(self.N)
+            if self.N == 1 or sum(has_most(n, m) for m in range(self.N) if m != n) / others > self.alpha_A
+        ]
+        score = [sum(shared(n, m) / max(sizes[n], sizes[m], 1) for m in range(self.N) if m != n) for n in range(self.N)]
         if valid:
             tpl = min(valid, key=lambda n: (len(self.gevents[n]), -score[n], n))
         else:
@@ -283,14 +304,19 @@ class Extractor:
 
     # -- 3-7 -------------------------------------------------------------------------------------
     def run(self, learner_name="", hyper=None, template: int | None = None) -> TaskSkeleton:
+        """The task skeleton (steps 3-7): the template's Adds with candidates, goals and partial order.
+
+        ``template`` picks the template demonstration (default: :meth:`consensus`); it is kept
+        in ``nminus``. ``learner_name`` and ``hyper`` are recorded in the skeleton.
+        """
         nminus = (self.consensus()[0] if template is None else template) if self.N else 0
         self.nminus = nminus
         names = self.demos[nminus].names if self.N else ()
         gname = {g: names[int(self.phi[g, nminus])] for g in range(len(self.phi))}
-        used = [set() for _ in range(self.N)]
+        used: list[set[int]] = [set() for _ in range(self.N)]
         held: set = set()
         steps, frames = [], []
-        for e in (self.gevents[nminus] if self.N else []):
+        for e in self.gevents[nminus] if self.N else []:
             if e.type != "add":
                 continue
             objs = (e.objects & held) if e.to == WORLD else e.objects
@@ -328,17 +354,30 @@ class Extractor:
                 held -= objs
             else:
                 held |= objs
-        used_names = {o for s in steps for o in s.objects} | {g.reference for s in steps for g in s.goals} \
-            | {s.to for s in steps if s.to != WORLD} | {gname[g] for g in self.gmanip}
+        used_names = (
+            {o for s in steps for o in s.objects}
+            | {g.reference for s in steps for g in s.goals}
+            | {s.to for s in steps if s.to != WORLD}
+            | {gname[g] for g in self.gmanip}
+        )
         objects = []
         for g in range(len(self.phi)):
             if gname[g] not in used_names:
                 continue
             feats = np.mean([self.demos[n].features[self.phi[g, n]] for n in range(self.N)], axis=0)
-            objects.append(SkeletonObject(gname[g], "manipulator" if g in self.gmanip else "object",
-                                          tuple(float(v) for v in feats)))
-        return TaskSkeleton(tuple(objects), tuple(steps), learner_name, dict(hyper or {}), self.N,
-                            unordered=partial_order(steps, frames))
+            objects.append(
+                SkeletonObject(
+                    gname[g], "manipulator" if g in self.gmanip else "object", tuple(float(v) for v in feats)
+                )
+            )
+        return TaskSkeleton(
+            tuple(objects),
+            tuple(steps),
+            learner_name,
+            dict(hyper or {}),
+            self.N,
+            unordered=partial_order(steps, frames),
+        )
 
 
 def partial_order(steps, frames) -> tuple:
@@ -370,8 +409,9 @@ def partial_order(steps, frames) -> tuple:
         idx = list(range(a, b + 1))
         chains: list[list[int]] = []
         for i in idx:
-            linked = [c for c in chains
-                      if any(set(steps[i].objects) & set(steps[k].objects) or not free(i, k) for k in c)]
+            linked = [
+                c for c in chains if any(set(steps[i].objects) & set(steps[k].objects) or not free(i, k) for k in c)
+            ]
             merged = sorted({k for c in linked for k in c} | {i})
             chains = [c for c in chains if c not in linked] + [merged]
         if len(chains) > 1:
@@ -385,8 +425,16 @@ def _label(demo, n: int) -> str:
     return Path(demo.source).name if getattr(demo, "source", None) else f"demonstration {n}"
 
 
-def fit_skeleton(demos, events, alpha_A: float = 0.5, matching: str = "A", minimize: bool = False,
-                 goal_floor=(1e-5, 1e-4), learner: str = "", hyperparameters=None) -> TaskSkeleton:
+def fit_skeleton(
+    demos,
+    events,
+    alpha_A: float = 0.5,
+    matching: str = "A",
+    minimize: bool = False,
+    goal_floor=(1e-5, 1e-4),
+    learner: str = "",
+    hyperparameters=None,
+) -> TaskSkeleton:
     """Match objects, pick the template by consensus, set aside what disagrees, extract.
 
     The skeleton's ``report`` lists the demonstrations used, the template, and each one set
@@ -401,16 +449,21 @@ def fit_skeleton(demos, events, alpha_A: float = 0.5, matching: str = "A", minim
     keep = [n for n in range(N) if n not in aside]
     if aside:
         kd, ke = [demos[n] for n in keep], [events[n] for n in keep]
-        ex = Extractor(kd, ke, match_objects(kd, ke, method=matching), alpha_A=alpha_A, minimize=minimize,
-                       goal_floor=goal_floor)
+        ex = Extractor(
+            kd, ke, match_objects(kd, ke, method=matching), alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor
+        )
         tpl = keep.index(tpl)
     sk = ex.run(learner, hyperparameters, template=tpl)
     report = {
         "used": [_label(demos[n], n) for n in keep],
         "template": _label(demos[keep[tpl]], keep[tpl]) if N else None,
-        "set_aside": [{"demo": _label(demos[n], n),
-                       "reason": f"its grasps and releases cover {cover[n]:.0%} of the consensus template's "
-                                 f"{K} (at most alpha_A = {alpha_A:g}): it disagrees with the other demonstrations"}
-                      for n in aside],
+        "set_aside": [
+            {
+                "demo": _label(demos[n], n),
+                "reason": f"its grasps and releases cover {cover[n]:.0%} of the consensus template's "
+                f"{K} (at most alpha_A = {alpha_A:g}): it disagrees with the other demonstrations",
+            }
+            for n in aside
+        ],
     }
     return dataclasses.replace(sk, report=report)

@@ -14,7 +14,10 @@ emits the events between consecutive G_s:
   added to the first of them in name order. Within one transition the order is: Adds to
   manipulators, Merges and Splits, Adds to the world.
 """
+
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -92,7 +95,7 @@ def _debounce(col: np.ndarray, min_frames: int) -> np.ndarray:
         done = True
         for k in range(1, len(starts) - 1):
             if ends[k] - starts[k] < min_frames and col[starts[k] - 1] == col[ends[k]]:
-                col[starts[k]:ends[k]] = col[starts[k] - 1]
+                col[starts[k] : ends[k]] = col[starts[k] - 1]
                 done = False
                 break
         if done:
@@ -132,15 +135,28 @@ def graph_events(demo, edges, min_frames: int = 1):
     events: list[Event] = []
     for (_, prev), (f, cur) in zip(steps, steps[1:]):
         evs = transition_events(prev, cur, names, manip, f, float(demo.t[f]))
-        events += sorted(evs, key=lambda ev, f=f: (_KIND[ev.type if ev.type != "add" or ev.to != WORLD else "release"],
-                                                   min(hint.get((f, o), 0.0) for o in ev.objects) if ev.objects else 0.0))
+        events += sorted(evs, key=functools.partial(_event_order, hint=hint, frame=f))
     return steps, events
 
 
 _KIND = {"add": 0, "merge": 1, "split": 1, "release": 2}
 
 
+def _event_order(ev: Event, hint: dict, frame: int) -> tuple:
+    """Sort key of an event within one transition at ``frame``: its kind, then its objects' earliest hint."""
+    return (
+        _KIND[ev.type if ev.type != "add" or ev.to != WORLD else "release"],
+        min(hint.get((frame, o), 0.0) for o in ev.objects) if ev.objects else 0.0,
+    )
+
+
 def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float) -> list[Event]:
+    """The events between two manipulator states of G_s (``{manipulator: members}``) at ``frame``.
+
+    Grasps (Adds to a manipulator graph) come first, then Merges and Splits of two
+    manipulators, then releases (Adds to the world, whose graph is every object no
+    manipulator holds); ``t`` (s) and ``frame`` are stamped on every event.
+    """
     mset = {n for n, m in zip(names, manip) if m}
     objects = [n for n, m in zip(names, manip) if not m]
 
@@ -150,7 +166,7 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
     merges: list[Event] = []
     ms = sorted(mset)
     for a_i, a in enumerate(ms):
-        for b in ms[a_i + 1:]:
+        for b in ms[a_i + 1 :]:
             was, now = b in prev[a], b in cur[a]
             if now and not was:
                 merges.append(Event("merge", manipulators=frozenset([a, b]), t=t, frame=frame, graph=cur[a]))
@@ -168,6 +184,8 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
             released.setdefault(po, set()).add(o)
     world = frozenset(o for o in objects if not owners(cur, o))
     grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds)]
-    releases = [Event("add", frozenset(released[src]), WORLD, t=t, frame=frame, graph=world)
-                for src in sorted(released, key=lambda s: sorted(s))]
+    releases = [
+        Event("add", frozenset(released[src]), WORLD, t=t, frame=frame, graph=world)
+        for src in sorted(released, key=lambda s: sorted(s))
+    ]
     return grasps + merges + releases

@@ -18,6 +18,7 @@ Solvers (``method``):
   rest of the tuples, until no re-assignment lowers the cost. Never worse than ``"A"``.
 - ``"exact"``: enumeration, for tiny problems and tests.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -33,8 +34,7 @@ def _cost(costs, a: int, b: int) -> np.ndarray:
 def total_cost(costs, tuples: np.ndarray) -> float:
     """Total cost of ``tuples`` (m, k)."""
     k = tuples.shape[1]
-    return float(sum(_cost(costs, a, b)[tuples[:, a], tuples[:, b]].sum()
-                     for a in range(k) for b in range(a + 1, k)))
+    return float(sum(_cost(costs, a, b)[tuples[:, a], tuples[:, b]].sum() for a in range(k) for b in range(a + 1, k)))
 
 
 def _fold(costs, sizes, order) -> np.ndarray:
@@ -44,7 +44,7 @@ def _fold(costs, sizes, order) -> np.ndarray:
     tuples[:, first] = np.arange(sizes[first])
     done = [first]
     for p in order[1:]:
-        c = sum(_cost(costs, q, p)[tuples[:, q]] for q in done)       # (m, n_p)
+        c = sum(_cost(costs, q, p)[tuples[:, q]] for q in done)  # (m, n_p)
         rows, cols = linear_sum_assignment(c)
         tuples = tuples[rows]
         tuples[:, p] = cols
@@ -84,7 +84,8 @@ def _exact(costs, sizes) -> np.ndarray:
         c = total_cost(costs, t)
         if c < best:
             best, best_t = c, t
-    return best_t
+    # None only when no assignment has a finite total cost (object_costs' costs are always finite)
+    return best_t  # type: ignore[return-value]
 
 
 def k_assignment(costs: dict, sizes, method: str = "A", n_orders: int = 24, seed: int = 0) -> np.ndarray:
@@ -117,11 +118,12 @@ def k_assignment(costs: dict, sizes, method: str = "A", n_orders: int = 24, seed
         c = total_cost(costs, t)
         if c < best_c - 1e-12:
             best, best_c = t, c
-    return best
+    # None only when no order gives a finite total cost (object_costs' costs are always finite)
+    return best  # type: ignore[return-value]
 
 
 MISMATCH_COST = 1e6  # a manipulator is never matched to an object that is not one
-ROLE_COST = 1e-3     # weight of the role term: breaks ties between objects of equal features only
+ROLE_COST = 1e-3  # weight of the role term: breaks ties between objects of equal features only
 
 
 def roles(demo, events) -> np.ndarray:
@@ -167,7 +169,8 @@ def object_costs(demos, events=None, floor: float = MATCH_FLOOR) -> dict:
         if da.features.shape[1] != db.features.shape[1]:
             raise ValueError(
                 f"feature vectors of {da.source or 'demonstration %d' % a} and {db.source or 'demonstration %d' % b} "
-                f"differ in length ({da.features.shape[1]} vs {db.features.shape[1]})")
+                f"differ in length ({da.features.shape[1]} vs {db.features.shape[1]})"
+            )
         c = -np.log(np.maximum(similarity(da.features, db.features), floor))
         c = c + MISMATCH_COST * (np.asarray(da.manipulator)[:, None] != np.asarray(db.manipulator)[None, :])
         if rl is not None:
