@@ -15,6 +15,7 @@ left perturbation ``R_mu^T R_l^T w``, so ``d log(E) = J_l^-1(log E) R_mu^T R_l^T
 the inverse left Jacobian of SO(3) (:func:`so3_left_jacobian_inv`); the inverse term
 ``o_T_l`` follows the same way. Tests hold both against finite differences.
 """
+
 from __future__ import annotations
 
 import math
@@ -57,9 +58,9 @@ class Term:
     """One Gaussian of the goal: the relative pose of the object to reference ``l`` (or its inverse)."""
 
     reference: str
-    mean: np.ndarray          # 6D (xyz, rotation vector)
-    cov: np.ndarray           # 6x6 tangent covariance
-    inverse: bool = False     # True: the Gaussian is over o_T_l
+    mean: np.ndarray  # 6D (xyz, rotation vector)
+    cov: np.ndarray  # 6x6 tangent covariance
+    inverse: bool = False  # True: the Gaussian is over o_T_l
 
     def __post_init__(self):
         self.mean = np.asarray(self.mean, float)
@@ -81,6 +82,10 @@ class Goal:
 
     @classmethod
     def from_step(cls, step, obj: str, inverse_terms: bool = True) -> "Goal":
+        """The goal of skeleton ``step`` for moved object ``obj``: one term per relative-pose goal of it.
+
+        With ``inverse_terms`` each goal adds a second term, its Gaussian over o_T_l.
+        """
         terms = []
         for g in step.goals:
             if g.object != obj:
@@ -102,6 +107,7 @@ class Goal:
         return np.concatenate(out)
 
     def nll(self, T_o, refs) -> float:
+        """Negative log-likelihood of the object pose ``T_o`` (4x4) given the reference poses ``refs``."""
         r = self.residuals(T_o, refs)
         return float(0.5 * r @ r + self.const)
 
@@ -129,8 +135,8 @@ class Goal:
                 Jk[:3, 3:] = Ro.T @ _skew(pl - po)
                 Jk[3:, 3:] = -so3_left_jacobian_inv(phi) @ (Rm.T @ Ro.T)
             rk[3:] = phi
-            r[6 * k: 6 * k + 6] = t.Linv @ rk
-            J[6 * k: 6 * k + 6] = t.Linv @ Jk
+            r[6 * k : 6 * k + 6] = t.Linv @ rk
+            J[6 * k : 6 * k + 6] = t.Linv @ Jk
         return r, J
 
 
@@ -143,6 +149,7 @@ class AttachedObject:
         self.tool_T_o = np.eye(4) if tool_T_o is None else np.asarray(tool_T_o, float)
 
     def pose(self, q) -> np.ndarray:
+        """World pose (4x4) of the object at joint positions ``q``."""
         return self.base @ self.chain.fk(q) @ self.tool_T_o
 
     def pose_and_jacobian(self, q, with_tool: bool = False):

@@ -15,6 +15,7 @@ speed limit. A step *anneals* when the NLL improved by less than ``anneal_tol`` 
 last ``anneal_window`` ticks; it then says whether the goal was reached (the moved object
 within ``pos_tol`` / ``rot_tol`` of the mean of every term) or not, and why.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -24,7 +25,6 @@ import qpsolvers
 
 from .. import geometry
 from .likelihood import AttachedObject, Goal, residuals_and_jacobian
-
 
 FAST_PIQP = "piqp-dense"
 
@@ -39,30 +39,46 @@ def solvers() -> list[str]:
 
 @dataclass
 class ControllerConfig:
+    """Settings of :class:`LikelihoodQP` (see the module docstring for the QP they enter).
+
+    ``dt`` is the tick (s); ``damping`` the lambda on ||qdot||^2; ``posture_weight`` and
+    ``posture_gain`` (1/s) pull towards a posture; ``solver`` is one of :func:`solvers`.
+    A step anneals when its NLL improved by less than ``anneal_tol`` over ``anneal_window``
+    ticks and stops after ``max_ticks`` in any case; it succeeded within ``pos_tol`` (m)
+    and ``rot_tol`` (rad). ``velocity_scale`` scales joints' velocity limits by name.
+    """
+
     dt: float = 0.01
     damping: float = 1e-4
-    tool_linear_speed: float = 0.25     # m/s, per axis
-    tool_angular_speed: float = 1.0     # rad/s, per axis
+    tool_linear_speed: float = 0.25  # m/s, per axis
+    tool_angular_speed: float = 1.0  # rad/s, per axis
     posture_weight: float = 0.0
     posture_gain: float = 1.0
-    solver: str = FAST_PIQP             # piqp without qpsolvers' per-call conversion; any of solvers()
+    solver: str = FAST_PIQP  # piqp without qpsolvers' per-call conversion; any of solvers()
     anneal_window: int = 50
     anneal_tol: float = 1e-3
     pos_tol: float = 0.01
     rot_tol: float = float(np.radians(3.0))
     max_ticks: int = 3000
-    velocity_scale: dict = field(default_factory=dict)   # per joint name, e.g. a faster torso in simulation
+    velocity_scale: dict = field(default_factory=dict)  # per joint name, e.g. a faster torso in simulation
 
 
 @dataclass
 class StepResult:
+    """How a step run by :meth:`LikelihoodQP.run` ended.
+
+    ``success`` and ``reason`` (for the user) say whether the goal was reached; ``ticks`` run,
+    the final ``nll``, the object's largest distance from the terms' means (``pos_err`` in m,
+    ``rot_err`` in rad) and the joint ``path`` ``(ticks + 1, n)``.
+    """
+
     success: bool
     reason: str
     ticks: int
     nll: float
     pos_err: float
     rot_err: float
-    path: np.ndarray             # (ticks + 1, n) joint positions
+    path: np.ndarray  # (ticks + 1, n) joint positions
 
 
 def goal_errors(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[float, float]:
@@ -90,10 +106,10 @@ class LikelihoodQP:
         self.hi = chain.soft_upper
         self._dense = None
         if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
-            raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: "
-                             f"{', '.join(solvers())})")
+            raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
     def bounds(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint-velocity bounds (rad/s or m/s) at ``q``: velocity limits and position limits over one tick."""
         dt = self.cfg.dt
         lb = np.maximum(-self.v_max, np.where(np.isfinite(self.lo), (self.lo - q) / dt, -np.inf))
         ub = np.minimum(self.v_max, np.where(np.isfinite(self.hi), (self.hi - q) / dt, np.inf))
@@ -144,7 +160,9 @@ class LikelihoodQP:
             qdot, nll, To = self.tick(q, goal, obj, refs, posture)
             if qdot is None:
                 pe, re = goal_errors(goal, To, refs)
-                return StepResult(False, "the QP has no solution (limits cannot all be met)", k, nll, pe, re, np.array(path))
+                return StepResult(
+                    False, "the QP has no solution (limits cannot all be met)", k, nll, pe, re, np.array(path)
+                )
             history.append(nll)
             q = q + qdot * cfg.dt
             path.append(q.copy())
@@ -158,8 +176,12 @@ class LikelihoodQP:
         if ok:
             reason = "goal reached"
         elif len(history) >= cfg.max_ticks:
-            reason = f"no convergence in {cfg.max_ticks} ticks ({pe * 100:.1f} cm, {np.degrees(re):.1f} deg from the goal)"
+            reason = (
+                f"no convergence in {cfg.max_ticks} ticks ({pe * 100:.1f} cm, {np.degrees(re):.1f} deg from the goal)"
+            )
         else:
-            reason = (f"the likelihood annealed {pe * 100:.1f} cm and {np.degrees(re):.1f} deg from the goal: "
-                      "out of reach or blocked by joint limits")
+            reason = (
+                f"the likelihood annealed {pe * 100:.1f} cm and {np.degrees(re):.1f} deg from the goal: "
+                "out of reach or blocked by joint limits"
+            )
         return StepResult(ok, reason, len(history), nll, pe, re, np.array(path))

@@ -16,6 +16,7 @@ Plan mode is the skills above plus :func:`execute` (stream the retimed trajector
 command callback); online mode is :class:`OnlineController` (QP every tick, ruckig
 tracking of its next state, so moving references are followed as they move).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -27,11 +28,14 @@ from .likelihood import AttachedObject, Goal, Term
 from .qp import LikelihoodQP, StepResult
 from .smoothing import Trajectory, retime
 
-VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)    # 1 cm, 5 degrees
+VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
 
 
 @dataclass
 class SkillResult:
+    """How a skill ended: ``success`` and ``reason``, the joint ``path`` ``(N, n)``, each phase's
+    :class:`~.qp.StepResult` and, when retimed and successful, the timed ``trajectory``."""
+
     success: bool
     reason: str
     path: np.ndarray
@@ -40,6 +44,7 @@ class SkillResult:
 
 
 def world_goal(T: np.ndarray, cov=VIA_COV) -> Goal:
+    """A via-point: one Gaussian on the moved object's world pose ``T`` (4x4), tangent covariance ``cov``."""
     return Goal([Term("world", geometry.to_6d(T), cov)])
 
 
@@ -52,6 +57,12 @@ def implied_pose(goal: Goal, refs: dict) -> np.ndarray:
 
 
 class Skills:
+    """Approach, place and retreat in plan mode on one controller (see the module docstring).
+
+    ``a_max`` are the joint acceleration limits for retiming (default 2 per joint); without
+    ``retime_paths`` the skills return untimed joint paths.
+    """
+
     def __init__(self, controller: LikelihoodQP, a_max=None, retime_paths: bool = True):
         self.ctl = controller
         n = controller.chain.n
@@ -68,17 +79,21 @@ class Skills:
             if not res.success:
                 return SkillResult(False, res.reason, np.vstack(path), results)
         full = np.vstack(path)
-        traj = retime(full, self.ctl.v_max, self.a_max, self.ctl.cfg.dt) if self.retime_paths and len(full) > 1 else None
+        traj = (
+            retime(full, self.ctl.v_max, self.a_max, self.ctl.cfg.dt) if self.retime_paths and len(full) > 1 else None
+        )
         return SkillResult(True, "done", full, results, traj)
 
     def approach(self, q, grasp: Goal, tool: AttachedObject, refs, offset: float = 0.10) -> SkillResult:
+        """Move the tool to ``offset`` (m) behind the grasp along its approach axis (+x), then in to the grasp goal."""
         refs_w = {"world": np.eye(4), **refs}
         T = implied_pose(grasp, refs_w)
         pre = T.copy()
-        pre[:3, 3] -= offset * T[:3, 0]              # back along the approach axis
+        pre[:3, 3] -= offset * T[:3, 0]  # back along the approach axis
         return self._run(q, [world_goal(pre), grasp], tool, refs)
 
     def place(self, q, goal: Goal, held: AttachedObject, refs, lift: float = 0.10) -> SkillResult:
+        """Lift the held object by ``lift`` (m), carry it to ``lift`` above the placement, lower it onto the goal."""
         refs_w = {"world": np.eye(4), **refs}
         now = held.pose(q)
         up = now.copy()
@@ -89,6 +104,7 @@ class Skills:
         return self._run(q, [world_goal(up), world_goal(above), goal], held, refs)
 
     def retreat(self, q, tool: AttachedObject, distance: float = 0.10) -> SkillResult:
+        """Move the tool back along its approach axis by ``distance`` (m)."""
         T = tool.pose(q)
         back = T.copy()
         back[:3, 3] -= distance * T[:3, 0]
@@ -115,13 +131,18 @@ class OnlineController:
 
         n = controller.chain.n
         self.ctl = controller
-        self.tracker = Tracker(n, controller.cfg.dt, controller.v_max,
-                               np.full(n, 2.0) if a_max is None else a_max,
-                               np.full(n, 30.0) if j_max is None else j_max)
+        self.tracker = Tracker(
+            n,
+            controller.cfg.dt,
+            controller.v_max,
+            np.full(n, 2.0) if a_max is None else a_max,
+            np.full(n, 30.0) if j_max is None else j_max,
+        )
         self.lookahead = lookahead
         self.history: list[float] = []
 
     def reset(self, q):
+        """Start from joint positions ``q`` at rest, forgetting the likelihood history."""
         self.tracker.reset(q)
         self.q = np.asarray(q, float).copy()
         self.history = []
@@ -133,12 +154,18 @@ class OnlineController:
         if qdot is None:
             raise RuntimeError("the QP has no solution (limits cannot all be met)")
         lo, hi = self.ctl.lo, self.ctl.hi
-        target = np.clip(self.q + qdot * self.ctl.cfg.dt * self.lookahead, np.where(np.isfinite(lo), lo, -np.inf),
-                         np.where(np.isfinite(hi), hi, np.inf))
+        target = np.clip(
+            self.q + qdot * self.ctl.cfg.dt * self.lookahead,
+            np.where(np.isfinite(lo), lo, -np.inf),
+            np.where(np.isfinite(hi), hi, np.inf),
+        )
         q, qd, _ = self.tracker.update(target)
         self.q = q
         self.history.append(nll)
         w = self.ctl.cfg.anneal_window
-        annealed = (len(self.history) > w and self.history[-w - 1] - self.history[-1] < self.ctl.cfg.anneal_tol
-                    and float(np.max(np.abs(qd))) < 1e-2)     # a steady lag behind a moving target is not the end
+        annealed = (
+            len(self.history) > w
+            and self.history[-w - 1] - self.history[-1] < self.ctl.cfg.anneal_tol
+            and float(np.max(np.abs(qd))) < 1e-2
+        )  # a steady lag behind a moving target is not the end
         return q, qd, annealed

@@ -11,6 +11,7 @@
   edition computes trajectories through intermediate waypoints with a cloud service; this
   module never asks for intermediate waypoints, so nothing leaves the machine.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -20,13 +21,16 @@ import numpy as np
 
 @dataclass
 class Trajectory:
-    t: np.ndarray      # (N,)
-    q: np.ndarray      # (N, n)
+    """A timed joint trajectory: times ``t`` (s) and, per sample, positions, velocities and accelerations."""
+
+    t: np.ndarray  # (N,)
+    q: np.ndarray  # (N, n)
     qd: np.ndarray
     qdd: np.ndarray
 
     @property
     def duration(self) -> float:
+        """The time (s) of the last sample, 0 for an empty trajectory."""
         return float(self.t[-1]) if len(self.t) else 0.0
 
 
@@ -56,10 +60,12 @@ def retime(path, v_max, a_max, dt: float = 0.01, max_points: int = 40) -> Trajec
     spline = ta.SplineInterpolator(s / s[-1], path)
     v0, a0 = np.asarray(v_max, float), np.asarray(a_max, float)
     v, a = v0.copy(), a0.copy()
-    for _ in range(4):   # toppra holds the limits at its gridpoints; tighten until they hold in between too
-        inst = algo.TOPPRA([constraint.JointVelocityConstraint(np.c_[-v, v]),
-                            constraint.JointAccelerationConstraint(np.c_[-a, a])],
-                           spline, parametrizer="ParametrizeConstAccel")
+    for _ in range(4):  # toppra holds the limits at its gridpoints; tighten until they hold in between too
+        inst = algo.TOPPRA(
+            [constraint.JointVelocityConstraint(np.c_[-v, v]), constraint.JointAccelerationConstraint(np.c_[-a, a])],
+            spline,
+            parametrizer="ParametrizeConstAccel",
+        )
         traj = inst.compute_trajectory(0.0, 0.0)
         if traj is None:
             raise RuntimeError("toppra found no feasible timing for this path")
@@ -88,6 +94,7 @@ class Tracker:
         self.n = n
 
     def reset(self, q, qd=None, qdd=None):
+        """Set the current state: positions ``q`` and velocities, accelerations (zero when not given)."""
         self.inp.current_position = list(np.asarray(q, float))
         self.inp.current_velocity = list(np.zeros(self.n) if qd is None else qd)
         self.inp.current_acceleration = list(np.zeros(self.n) if qdd is None else qdd)

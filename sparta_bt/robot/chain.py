@@ -9,6 +9,7 @@ mimic joints follow their source. Everything is expressed in the robot's base fr
     T = chain.fk(q)              # 4x4
     J = chain.jacobian(q)        # 6 x n: rows vx, vy, vz, wx, wy, wz
 """
+
 from __future__ import annotations
 
 import math
@@ -23,6 +24,12 @@ def _skew(a):
 
 
 class KinematicChain:
+    """Forward kinematics and the Jacobian of frame ``tip`` over ``joints`` (names) of a robot model.
+
+    Joints on the path that are not in ``joints`` hold their ``fixed`` values (default the
+    model's home pose, else 0); limits are the model's, in chain order.
+    """
+
     def __init__(self, model, joints, tip: str, fixed: dict | None = None):
         self.model = model
         self.joints = tuple(joints)
@@ -50,9 +57,21 @@ class KinematicChain:
             self.segments.append(seg)
             pending = np.eye(4)
         self.tail = pending
-        self._fast = [(seg[0][:3, :3].copy(), seg[0][:3, 3].copy(), seg[1] == "prismatic", seg[0][:3, :3] @ seg[2],
-                       seg[0][:3, :3] @ seg[3], seg[0][:3, :3] @ seg[4], seg[5], seg[6], seg[7], seg[8])
-                      for seg in self.segments]
+        self._fast = [
+            (
+                seg[0][:3, :3].copy(),
+                seg[0][:3, 3].copy(),
+                seg[1] == "prismatic",
+                seg[0][:3, :3] @ seg[2],
+                seg[0][:3, :3] @ seg[3],
+                seg[0][:3, :3] @ seg[4],
+                seg[5],
+                seg[6],
+                seg[7],
+                seg[8],
+            )
+            for seg in self.segments
+        ]
         self._cols = [(seg[5], seg[6], seg[1] == "prismatic") for seg in self.segments]
         self._tail_R, self._tail_t = pending[:3, :3].copy(), pending[:3, 3].copy()
         self.lower, self.upper = model.limits(self.joints, soft=False)
@@ -89,14 +108,14 @@ class KinematicChain:
         O = np.empty((m, 3))
         for i, (Ro, to, prismatic, Ra, RoK, RoK2, k, mult, off, default) in enumerate(self._fast):
             p = p + R @ to
-            a = R @ Ra                                  # joint axis in the base frame
+            a = R @ Ra  # joint axis in the base frame
             A[i] = a
             O[i] = p
             qv = mult * (q[k] if k is not None else default) + off
             if prismatic:
                 p = p + a * qv
                 R = R @ Ro
-            else:                                       # R Ro Rot(axis, qv), Rodrigues folded into Ro
+            else:  # R Ro Rot(axis, qv), Rodrigues folded into Ro
                 R = R @ (Ro + math.sin(qv) * RoK + (1.0 - math.cos(qv)) * RoK2)
         p = p + R @ self._tail_t
         R = R @ self._tail_R
@@ -120,6 +139,7 @@ class KinematicChain:
         return T, J
 
     def jacobian(self, q) -> np.ndarray:
+        """The tip's 6 x n geometric Jacobian (linear rows first) in the base frame."""
         return self.fk_jacobian(q)[1]
 
     def fk_batch(self, Q) -> np.ndarray:
@@ -139,5 +159,6 @@ class KinematicChain:
         return T @ self.tail
 
     def clip(self, q, soft: bool = True) -> np.ndarray:
+        """``q`` clipped into the joint limits, the soft ones unless ``soft`` is False."""
         lo, hi = (self.soft_lower, self.soft_upper) if soft else (self.lower, self.upper)
         return np.clip(q, lo, hi)

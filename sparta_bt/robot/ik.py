@@ -3,6 +3,7 @@
 Used for reachability checks and as a seed for planning; the controller proper is the
 likelihood QP in ``sparta_bt.control``.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -17,8 +18,18 @@ def pose_error(T, target) -> np.ndarray:
     return np.concatenate([dp, dr])
 
 
-def solve(chain, target: np.ndarray, q0=None, iters: int = 200, damping: float = 1e-3, restarts: int = 8,
-          tol_pos: float = 1e-3, tol_rot: float = np.radians(0.5), seed: int = 0, rot_weight: float = 0.3):
+def solve(
+    chain,
+    target: np.ndarray,
+    q0=None,
+    iters: int = 200,
+    damping: float = 1e-3,
+    restarts: int = 8,
+    tol_pos: float = 1e-3,
+    tol_rot: float = np.radians(0.5),
+    seed: int = 0,
+    rot_weight: float = 0.3,
+):
     """Joint values reaching ``target`` (4x4, base frame): ``(q, ok, pos_err_m, rot_err_rad)``.
 
     Starts from ``q0`` (default the home pose), then from random configurations; keeps the
@@ -30,7 +41,7 @@ def solve(chain, target: np.ndarray, q0=None, iters: int = 200, damping: float =
     starts = [chain.model.home_vector(chain.joints) if q0 is None else np.asarray(q0, float)]
     starts += [rng.uniform(lo, hi) for _ in range(restarts)]
     W = np.diag([1, 1, 1, rot_weight, rot_weight, rot_weight])
-    best = None
+    best: tuple | None = None
     for q in starts:
         q = np.clip(q, lo, hi)
         for _ in range(iters):
@@ -48,5 +59,6 @@ def solve(chain, target: np.ndarray, q0=None, iters: int = 200, damping: float =
             best = cand
         if best[0] < tol_pos and best[1] < tol_rot:
             break
+    assert best is not None  # starts is never empty
     pe, re, q = best
     return q, bool(pe < tol_pos * 5 and re < tol_rot * 5), float(pe), float(re)

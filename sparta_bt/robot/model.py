@@ -5,6 +5,7 @@ relations); the YAML (``robots/NAME/NAME.yaml``) gives what planning needs on to
 groups, arms with their tool frames and grippers, and a home pose. Joints are always looked
 up by name: yourdfpy lists them in file order, which is not chain order on the PR2.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -21,27 +22,36 @@ class RobotConfigError(ValueError):
 
 @dataclass(frozen=True)
 class Joint:
+    """One URDF joint: kinematics (origin, axis, type, mimic) and limits (m or rad; m/s or rad/s; N or Nm).
+
+    ``soft_lower`` / ``soft_upper`` are the limits planning keeps to: the URDF safety
+    controller's, or the hard limits less the config's ``soft_limit_margin``.
+    """
+
     name: str
-    type: str                 # revolute, continuous, prismatic, fixed
+    type: str  # revolute, continuous, prismatic, fixed
     parent: str
     child: str
-    origin: np.ndarray        # 4x4, parent link -> joint frame
-    axis: np.ndarray          # (3,) in the joint frame
-    lower: float              # -inf / inf for continuous joints
+    origin: np.ndarray  # 4x4, parent link -> joint frame
+    axis: np.ndarray  # (3,) in the joint frame
+    lower: float  # -inf / inf for continuous joints
     upper: float
     velocity: float
     effort: float
     soft_lower: float
     soft_upper: float
-    mimic: tuple[str, float, float] | None   # (source joint, multiplier, offset)
+    mimic: tuple[str, float, float] | None  # (source joint, multiplier, offset)
 
     @property
     def movable(self) -> bool:
+        """Whether the joint moves (revolute, continuous or prismatic), not fixed."""
         return self.type in ("revolute", "continuous", "prismatic")
 
 
 @dataclass(frozen=True)
 class Arm:
+    """An arm of the config: its joint group, tool frame (a link) and gripper, by name."""
+
     name: str
     group: str
     tool_frame: str
@@ -50,6 +60,8 @@ class Arm:
 
 @dataclass(frozen=True)
 class Gripper:
+    """A gripper of the config: its driving joint and mimic joints, open and closed joint values, finger links."""
+
     name: str
     joint: str
     mimics: tuple[str, ...]
@@ -133,6 +145,7 @@ class RobotModel:
 
     @property
     def movable_joints(self) -> list[str]:
+        """Names of the joints that move on their own (movable, not mimic), in URDF order."""
         return [n for n, j in self.joints.items() if j.movable and j.mimic is None]
 
     def path_to(self, link: str) -> list[Joint]:
@@ -149,17 +162,24 @@ class RobotModel:
         return path[::-1]
 
     def limits(self, joints, soft: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper position limits of ``joints`` (names), the soft ones unless ``soft`` is False."""
         lo = np.array([self.joints[n].soft_lower if soft else self.joints[n].lower for n in joints])
         hi = np.array([self.joints[n].soft_upper if soft else self.joints[n].upper for n in joints])
         return lo, hi
 
     def velocity_limits(self, joints) -> np.ndarray:
+        """Velocity limits (rad/s or m/s; inf where the URDF gives none) of ``joints`` (names)."""
         return np.array([self.joints[n].velocity for n in joints])
 
     def home_vector(self, joints) -> np.ndarray:
+        """The home pose's values of ``joints`` (names), 0 for joints it does not name."""
         return np.array([self.home.get(n, 0.0) for n in joints])
 
     def chain(self, group_or_joints, tip: str, fixed: dict | None = None):
+        """A :class:`~.chain.KinematicChain` of a group (by name) or of joints (names) to link ``tip``.
+
+        Joints on the path that are not in the chain hold ``fixed`` values (default the home pose, else 0).
+        """
         from .chain import KinematicChain
 
         joints = self.groups[group_or_joints] if isinstance(group_or_joints, str) else tuple(group_or_joints)
