@@ -9,6 +9,7 @@ everything and raise :class:`DemoFormatError`, which names the file, the line, t
 and what was expected; a bad file never ends in another exception. Writers replace files
 atomically, so an interrupted write never leaves a half-written demonstration behind.
 """
+
 from __future__ import annotations
 
 import csv
@@ -16,14 +17,15 @@ import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import geometry
-from .files import LocatedError, atomic_write, brief, load_yaml, read_text
 from .events import EVENT_TYPES, WORLD, Event
 from .features import NameFeatures
+from .files import LocatedError, atomic_write, brief, load_yaml, read_text
 
 __all__ = [
     "DemoFormatError",
@@ -42,8 +44,8 @@ CSV_COLUMNS = ("t", "object", "manipulator", "visible", "x", "y", "z", "qx", "qy
 POSE_COLUMNS = CSV_COLUMNS[4:]
 QUAT_TOLERANCE = 1e-3
 NPZ_FORMAT_VERSION = 1
-POSITION_BOUND = 100.0         # metres: a position farther from the origin is a tracking error
-ROTATION_TOLERANCE = 1e-3      # an NPZ rotation block may differ this much from a rotation
+POSITION_BOUND = 100.0  # metres: a position farther from the origin is a tracking error
+ROTATION_TOLERANCE = 1e-3  # an NPZ rotation block may differ this much from a rotation
 
 
 class DemoFormatError(LocatedError):
@@ -79,7 +81,8 @@ class Demonstration:
     t: np.ndarray
     poses: np.ndarray
     visible: np.ndarray
-    features: np.ndarray | None = None
+    # None is accepted and replaced by features from the names in __post_init__: never None afterwards
+    features: np.ndarray = None  # type: ignore[assignment]
     events: tuple[Event, ...] = ()
     source: str | None = field(default=None)
 
@@ -124,14 +127,17 @@ class Demonstration:
     # ---- views -------------------------------------------------------------------------
     @property
     def n_frames(self) -> int:
+        """Number of frames T."""
         return len(self.t)
 
     @property
     def n_objects(self) -> int:
+        """Number of tracked objects O, manipulators included."""
         return len(self.names)
 
     @property
     def duration(self) -> float:
+        """Seconds from the first frame to the last (0 for fewer than two frames)."""
         return float(self.t[-1] - self.t[0]) if len(self.t) > 1 else 0.0
 
     @property
@@ -141,9 +147,11 @@ class Demonstration:
 
     @property
     def manipulators(self) -> tuple[str, ...]:
+        """Names of the manipulators (hands), in object order."""
         return tuple(n for n, m in zip(self.names, self.manipulator) if m)
 
     def index(self, name: str) -> int:
+        """The index of object ``name`` in ``names``; a KeyError naming it if absent."""
         try:
             return self.names.index(name)
         except ValueError:
@@ -151,22 +159,41 @@ class Demonstration:
 
     def with_events(self, events) -> "Demonstration":
         """The same recording with other labels."""
-        return Demonstration(self.names, self.manipulator, self.t, self.poses, self.visible,
-                             self.features, tuple(events), self.source)
+        return Demonstration(
+            self.names, self.manipulator, self.t, self.poses, self.visible, self.features, tuple(events), self.source
+        )
 
     def with_visible(self, visible) -> "Demonstration":
         """The same recording with another visibility mask ``(T, O)``."""
-        return Demonstration(self.names, self.manipulator, self.t, self.poses, np.asarray(visible, bool),
-                             self.features, self.events, self.source)
+        return Demonstration(
+            self.names,
+            self.manipulator,
+            self.t,
+            self.poses,
+            np.asarray(visible, bool),
+            self.features,
+            self.events,
+            self.source,
+        )
 
     def renamed(self, names) -> "Demonstration":
         """The same recording with other object names (labels follow), features kept."""
         names = tuple(str(n) for n in names)
         m = dict(zip(self.names, names))
-        events = tuple(Event(e.type, frozenset(m[o] for o in e.objects), m.get(e.to, e.to) if e.to else e.to,
-                             frozenset(m[o] for o in e.manipulators), e.t, e.frame) for e in self.events)
-        return Demonstration(names, self.manipulator, self.t, self.poses, self.visible, self.features, events,
-                             self.source)
+        events = tuple(
+            Event(
+                e.type,
+                frozenset(m[o] for o in e.objects),
+                m.get(e.to, e.to) if e.to else e.to,
+                frozenset(m[o] for o in e.manipulators),
+                e.t,
+                e.frame,
+            )
+            for e in self.events
+        )
+        return Demonstration(
+            names, self.manipulator, self.t, self.poses, self.visible, self.features, events, self.source
+        )
 
     def equals(self, other: "Demonstration", atol: float = 1e-9) -> bool:
         """Same objects, flags, times, visibility, labels, and poses and features to ``atol``."""
@@ -201,10 +228,10 @@ class Demonstration:
         k1 = np.minimum(k + 1, self.n_frames - 1)
         span = self.t[k1] - self.t[k]
         alpha = np.where(span > 0, (tn - self.t[k]) / np.where(span > 0, span, 1.0), 0.0)
-        vis = self.visible[k]                                   # (n, O) hold-last
+        vis = self.visible[k]  # (n, O) hold-last
         both = vis & self.visible[k1]
-        a = np.where(both, alpha[:, None], 0.0)                 # (n, O)
-        P0 = np.nan_to_num(self.poses[k])                      # (n, O, 4, 4)
+        a = np.where(both, alpha[:, None], 0.0)  # (n, O)
+        P0 = np.nan_to_num(self.poses[k])  # (n, O, 4, 4)
         P1 = np.where(both[..., None, None], np.nan_to_num(self.poses[k1]), P0)
         pos = P0[..., :3, 3] + a[..., None] * (P1[..., :3, 3] - P0[..., :3, 3])
         eye = np.eye(3)
@@ -217,8 +244,7 @@ class Demonstration:
         poses[..., :3, :3] = rot.reshape(n, self.n_objects, 3, 3)
         poses[..., :3, 3] = pos
         poses[..., 3, 3] = 1.0
-        return Demonstration(self.names, self.manipulator, tn, poses, vis, self.features,
-                             self.events, self.source)
+        return Demonstration(self.names, self.manipulator, tn, poses, vis, self.features, self.events, self.source)
 
 
 def _check_event_objects(ev: Event, names, manip) -> None:
@@ -250,13 +276,13 @@ def _floats(values, path, lines, column, required) -> np.ndarray:
                 out[i] = float(v)
             except ValueError:
                 if required[i]:
-                    raise DemoFormatError(path, int(lines[i]), column,
-                                          f"expected a number, got {brief(v)}") from None
+                    raise DemoFormatError(path, int(lines[i]), column, f"expected a number, got {brief(v)}") from None
     bad = required & ~np.isfinite(out)
     if bad.any():
         i = int(np.argmax(bad))
-        raise DemoFormatError(path, int(lines[i]), column,
-                              f"expected a finite number in a visible row, got {brief(values[i])}")
+        raise DemoFormatError(
+            path, int(lines[i]), column, f"expected a finite number in a visible row, got {brief(values[i])}"
+        )
     return out
 
 
@@ -271,8 +297,7 @@ def _flags(values, path, lines, column) -> np.ndarray:
 
 def _csv_rows(path: Path, text: str):
     """(line numbers, rows) of the non-blank, non-comment lines."""
-    numbered = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
-                if ln.strip() and not ln.lstrip().startswith("#")]
+    numbered = [(i + 1, ln) for i, ln in enumerate(text.splitlines()) if ln.strip() and not ln.lstrip().startswith("#")]
     if not numbered:
         raise DemoFormatError(path, 1, None, "empty file: expected a header row and data rows")
     rows = []
@@ -316,8 +341,9 @@ def read_csv(path, sidecars: bool = True, max_position: float = POSITION_BOUND) 
     back = np.diff(t) < 0
     if back.any():
         i = int(np.argmax(back)) + 1
-        raise DemoFormatError(path, int(dlines[i]), "t",
-                              f"time goes backwards ({t[i]:g} after {t[i - 1]:g}); rows must be in time order")
+        raise DemoFormatError(
+            path, int(dlines[i]), "t", f"time goes backwards ({t[i]:g} after {t[i - 1]:g}); rows must be in time order"
+        )
     objects = [o.strip() for o in cols["object"]]
     for i, o in enumerate(objects):
         if not o:
@@ -334,29 +360,39 @@ def read_csv(path, sidecars: bool = True, max_position: float = POSITION_BOUND) 
     dup = np.flatnonzero(np.diff(key[order]) == 0)
     if dup.size:
         i = int(order[dup[0] + 1])
-        raise DemoFormatError(path, int(dlines[i]), "object",
-                              f"a second row for object {brief(objects[i])} at t={t[i]:g}")
+        raise DemoFormatError(
+            path, int(dlines[i]), "object", f"a second row for object {brief(objects[i])} at t={t[i]:g}"
+        )
     first = np.full(len(names), -1)
     first[oidx[::-1]] = np.arange(n)[::-1]
     changed = manip != manip[first[oidx]]
     if changed.any():
         i = int(np.argmax(changed))
-        raise DemoFormatError(path, int(dlines[i]), "manipulator",
-                              f"the manipulator flag of {brief(objects[i])} changes (it was {int(manip[first[oidx[i]]])} "
-                              f"on line {int(dlines[first[oidx[i]]])}); it must be constant per object")
+        raise DemoFormatError(
+            path,
+            int(dlines[i]),
+            "manipulator",
+            f"the manipulator flag of {brief(objects[i])} changes (it was {int(manip[first[oidx[i]]])} "
+            f"on line {int(dlines[first[oidx[i]]])}); it must be constant per object",
+        )
     quat = np.stack([vals[c] for c in ("qx", "qy", "qz", "qw")], axis=1)
     norm = np.linalg.norm(quat, axis=1)
     off = vis & ~(np.abs(norm - 1.0) <= QUAT_TOLERANCE)
     if off.any():
         i = int(np.argmax(off))
-        raise DemoFormatError(path, int(dlines[i]), "qx,qy,qz,qw",
-                              f"quaternion norm {norm[i]:.6g} is not 1 (tolerance {QUAT_TOLERANCE})")
+        raise DemoFormatError(
+            path, int(dlines[i]), "qx,qy,qz,qw", f"quaternion norm {norm[i]:.6g} is not 1 (tolerance {QUAT_TOLERANCE})"
+        )
     for c in ("x", "y", "z"):
         far = vis & (np.abs(vals[c]) > max_position)
         if far.any():
             i = int(np.argmax(far))
-            raise DemoFormatError(path, int(dlines[i]), c, f"position {vals[c][i]:g} m is beyond the plausible "
-                                  f"bound of {max_position:g} m (a tracking error?)")
+            raise DemoFormatError(
+                path,
+                int(dlines[i]),
+                c,
+                f"position {vals[c][i]:g} m is beyond the plausible bound of {max_position:g} m (a tracking error?)",
+            )
     T, O = len(frame_t), len(names)
     visible = np.zeros((T, O), bool)
     visible[fidx[vis], oidx[vis]] = True
@@ -395,8 +431,7 @@ def _with_sidecars(demo: Demonstration, path: Path) -> Demonstration:
     fpath, epath = sidecar_paths(path)
     feats = read_features(fpath, demo.names) if fpath.exists() else demo.features
     events = read_events(epath, demo.names, demo.manipulator) if epath.exists() else demo.events
-    return Demonstration(demo.names, demo.manipulator, demo.t, demo.poses, demo.visible,
-                         feats, events, demo.source)
+    return Demonstration(demo.names, demo.manipulator, demo.t, demo.poses, demo.visible, feats, events, demo.source)
 
 
 def read_features(path, names) -> np.ndarray:
@@ -414,8 +449,9 @@ def read_features(path, names) -> np.ndarray:
             raise DemoFormatError(path, ln, None, f"expected {len(header)} fields, got {len(r)}")
         name = r[0].strip()
         if name not in index:
-            raise DemoFormatError(path, ln, "object", f"unknown object {brief(name)}; the demonstration has "
-                                  f"{', '.join(names)}")
+            raise DemoFormatError(
+                path, ln, "object", f"unknown object {brief(name)}; the demonstration has {', '.join(names)}"
+            )
         if name in seen:
             raise DemoFormatError(path, ln, "object", f"a second row for object {brief(name)}")
         seen.add(name)
@@ -443,10 +479,12 @@ def read_events(path, names, manipulator) -> tuple[Event, ...]:
         raise DemoFormatError(path, 1, None, "expected a mapping with an 'events' list")
     seq = root.get("events")
     if not isinstance(seq, list):
-        raise DemoFormatError(path, getattr(root, "lines", {}).get("events", 1), "events",
-                              "expected a list under 'events'")
+        raise DemoFormatError(
+            path, getattr(root, "lines", {}).get("events", 1), "events", "expected a list under 'events'"
+        )
     events = []
-    for item, line in zip(seq, seq.item_lines):
+    # a List from load_yaml; a !!pairs or !!omap value is a plain list without item_lines
+    for item, line in zip(seq, seq.item_lines):  # type: ignore[attr-defined]
         if not isinstance(item, dict):
             raise DemoFormatError(path, line, None, "expected a mapping such as {type: add, objects: [x], to: hand}")
         kind = item.get("type")
@@ -456,14 +494,20 @@ def read_events(path, names, manipulator) -> tuple[Event, ...]:
             if fld in item and not (isinstance(item[fld], list) and all(isinstance(x, str) for x in item[fld])):
                 raise DemoFormatError(path, line, fld, "expected a list of object names")
         tval = item.get("t")
-        if tval is not None and not (isinstance(tval, (int, float)) and not isinstance(tval, bool)
-                                     and np.isfinite(tval) and tval >= 0):
+        if tval is not None and not (
+            isinstance(tval, (int, float)) and not isinstance(tval, bool) and np.isfinite(tval) and tval >= 0
+        ):
             raise DemoFormatError(path, line, "t", f"expected a time in seconds >= 0, got {brief(tval)}")
         if "to" in item and not isinstance(item["to"], str):
             raise DemoFormatError(path, line, "to", f"expected an object name or 'world', got {brief(item['to'])}")
         try:
-            ev = Event(kind, frozenset(item.get("objects", ())), item.get("to"),
-                       frozenset(item.get("manipulators", ())), None if tval is None else float(tval))
+            ev = Event(
+                kind,
+                frozenset(item.get("objects", ())),
+                item.get("to"),
+                frozenset(item.get("manipulators", ())),
+                None if tval is None else float(tval),
+            )
             _check_event_objects(ev, names, np.asarray(manipulator, bool))
         except ValueError as exc:
             raise DemoFormatError(path, line, None, str(exc)) from None
@@ -498,8 +542,9 @@ def csv_text(demo: Demonstration, decimals: int | None = None) -> str:
     return buf.getvalue()
 
 
-def write_csv(demo: Demonstration, path, sidecars: bool = True, decimals: int | None = None,
-              features: bool = True) -> None:
+def write_csv(
+    demo: Demonstration, path, sidecars: bool = True, decimals: int | None = None, features: bool = True
+) -> None:
     """Write ``demo`` as CSV; with ``sidecars``, also its features (unless ``features=False``,
     for features that come from names anyway) and, if any, its labels."""
     path = Path(path)
@@ -513,6 +558,7 @@ def write_csv(demo: Demonstration, path, sidecars: bool = True, decimals: int | 
 
 
 def write_features(demo: Demonstration, path) -> None:
+    """Write the features sidecar: one row per object, ``object,f0,f1,...``."""
     F = demo.features.shape[1]
     lines = ["object," + ",".join(f"f{i}" for i in range(F))]
     lines += [n + "," + ",".join(repr(float(v)) for v in row) for n, row in zip(demo.names, demo.features)]
@@ -520,6 +566,7 @@ def write_features(demo: Demonstration, path) -> None:
 
 
 def write_events(events, path) -> None:
+    """Write the labels sidecar (``events.yaml``): one flow mapping per event."""
     lines = ["events:"] + [f"  - {json.dumps(e.to_dict())}" for e in events]
     atomic_write(Path(path), lambda fh: fh.write(("\n".join(lines) + "\n").encode()))
 
@@ -532,10 +579,13 @@ _NPZ_KEYS = ("format_version", "names", "manipulator", "t", "poses", "visible", 
 
 def write_npz(demo: Demonstration, path) -> None:
     """The native form: all arrays plus labels as JSON, in one compressed ``.npz``."""
-    arrays = dict(
+    arrays: dict[str, Any] = dict(
         format_version=np.array(NPZ_FORMAT_VERSION),
         names=np.array(demo.names, dtype=str),
-        manipulator=demo.manipulator, t=demo.t, poses=demo.poses, visible=demo.visible,
+        manipulator=demo.manipulator,
+        t=demo.t,
+        poses=demo.poses,
+        visible=demo.visible,
         features=demo.features,
         events=np.array(json.dumps([e.to_dict() for e in demo.events])),
     )
@@ -549,7 +599,9 @@ def read_npz(path, max_position: float = POSITION_BOUND) -> Demonstration:
         with np.load(path, allow_pickle=False) as z:
             missing = [k for k in _NPZ_KEYS if k not in z.files]
             if missing:
-                raise DemoFormatError(path, None, missing[0], f"missing array; a demonstration NPZ holds {', '.join(_NPZ_KEYS)}")
+                raise DemoFormatError(
+                    path, None, missing[0], f"missing array; a demonstration NPZ holds {', '.join(_NPZ_KEYS)}"
+                )
             a = {k: z[k] for k in _NPZ_KEYS}
     except DemoFormatError:
         raise
@@ -557,24 +609,52 @@ def read_npz(path, max_position: float = POSITION_BOUND) -> Demonstration:
         raise DemoFormatError(path, None, None, "no such file") from None
     except Exception as exc:
         raise DemoFormatError(path, None, None, f"not a readable NPZ archive ({brief(str(exc))})") from None
-    for k, kinds in (("names", "U"), ("manipulator", "b"), ("visible", "b"), ("t", "fiu"), ("poses", "fiu"),
-                     ("features", "fiu"), ("format_version", "iu"), ("events", "U")):
+    for k, kinds in (
+        ("names", "U"),
+        ("manipulator", "b"),
+        ("visible", "b"),
+        ("t", "fiu"),
+        ("poses", "fiu"),
+        ("features", "fiu"),
+        ("format_version", "iu"),
+        ("events", "U"),
+    ):
         if a[k].dtype.kind not in kinds:
             raise DemoFormatError(path, None, k, f"unexpected array type {a[k].dtype}")
     for k in ("format_version", "events"):
         if a[k].shape != ():
             raise DemoFormatError(path, None, k, f"expected a single value, got an array of shape {a[k].shape}")
     if int(a["format_version"]) > NPZ_FORMAT_VERSION:
-        raise DemoFormatError(path, None, "format_version",
-                              f"version {int(a['format_version'])} is newer than this sparta-bt reads ({NPZ_FORMAT_VERSION})")
+        raise DemoFormatError(
+            path,
+            None,
+            "format_version",
+            f"version {int(a['format_version'])} is newer than this sparta-bt reads ({NPZ_FORMAT_VERSION})",
+        )
     try:
         labels = json.loads(str(a["events"]))
         if not isinstance(labels, list) or not all(isinstance(d, dict) for d in labels):
             raise ValueError("events: expected a JSON list of event mappings")
-        events = tuple(Event(d["type"], frozenset(d.get("objects", ())), d.get("to"),
-                             frozenset(d.get("manipulators", ())), d.get("t")) for d in labels)
-        demo = Demonstration(tuple(a["names"].tolist()), a["manipulator"], a["t"], a["poses"],
-                             a["visible"], a["features"], events, str(path))
+        events = tuple(
+            Event(
+                d["type"],
+                frozenset(d.get("objects", ())),
+                d.get("to"),
+                frozenset(d.get("manipulators", ())),
+                d.get("t"),
+            )
+            for d in labels
+        )
+        demo = Demonstration(
+            tuple(a["names"].tolist()),
+            a["manipulator"],
+            a["t"],
+            a["poses"],
+            a["visible"],
+            a["features"],
+            events,
+            str(path),
+        )
     except (ValueError, KeyError, TypeError, RecursionError) as exc:
         raise DemoFormatError(path, None, None, f"inconsistent arrays: {brief(str(exc))}") from None
     _check_rigid(demo, path, max_position)
@@ -588,15 +668,17 @@ def _check_rigid(demo: Demonstration, path, max_position: float) -> None:
         return
     R = P[:, :3, :3]
     err = np.abs(np.einsum("nji,njk->nik", R, R) - np.eye(3)).max(axis=(1, 2))
-    bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0) \
-        | (np.abs(P[:, 3] - [0, 0, 0, 1]).max(axis=1) > 1e-9)
+    bad = (err > ROTATION_TOLERANCE) | (np.linalg.det(R) < 0) | (np.abs(P[:, 3] - [0, 0, 0, 1]).max(axis=1) > 1e-9)
     far = np.abs(P[:, :3, 3]).max(axis=1) > max_position
-    for mask, what in ((bad, "is not a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)"),
-                       (far, f"has a position beyond the plausible bound of {max_position:g} m")):
+    for mask, what in (
+        (bad, "is not a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1)"),
+        (far, f"has a position beyond the plausible bound of {max_position:g} m"),
+    ):
         if mask.any():
             f, o = np.argwhere(demo.visible)[int(np.argmax(mask))]
-            raise DemoFormatError(path, None, "poses", f"the pose of {brief(demo.names[o])} at frame {f} "
-                                  f"(t={demo.t[f]:g} s) {what}")
+            raise DemoFormatError(
+                path, None, "poses", f"the pose of {brief(demo.names[o])} at frame {f} (t={demo.t[f]:g} s) {what}"
+            )
 
 
 # --------------------------------------------------------------------------------------
@@ -614,6 +696,7 @@ def load(path, max_position: float = POSITION_BOUND) -> Demonstration:
 
 
 def save(demo: Demonstration, path) -> None:
+    """Write ``demo`` as ``.npz`` or as ``.csv`` with sidecars, by the suffix of ``path``."""
     path = Path(path)
     if path.suffix == ".npz":
         write_npz(demo, path)
@@ -626,8 +709,9 @@ def save(demo: Demonstration, path) -> None:
 def demo_files(folder) -> list[Path]:
     """The demonstration files of a folder, sorted by name (sidecars excluded)."""
     folder = Path(folder)
-    files = [p for p in sorted(folder.iterdir())
-             if p.suffix in (".csv", ".npz") and not p.name.endswith(".features.csv")]
+    files = [
+        p for p in sorted(folder.iterdir()) if p.suffix in (".csv", ".npz") and not p.name.endswith(".features.csv")
+    ]
     return files
 
 

@@ -12,6 +12,7 @@ A learner may fill the optional fields: ``t`` (seconds), ``frame`` (index into t
 demonstration's time grid) and ``graph`` (every member of the receiving graph after the
 event, which skeleton extraction needs). Labels say nothing about ``graph``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -22,6 +23,13 @@ WORLD = "world"
 
 @dataclass(frozen=True)
 class Event:
+    """A labelled or detected event: an Add, a Merge or a Split (see the module docstring).
+
+    An Add moves ``objects`` into graph ``to`` (a manipulator, or ``"world"``); a Merge or
+    Split joins or separates the graphs of two ``manipulators``. ``t`` (s) and ``frame`` say
+    when, where known; ``graph`` is the receiving graph's members (not compared).
+    """
+
     type: str
     objects: frozenset[str] = frozenset()
     to: str | None = None
@@ -49,6 +57,7 @@ class Event:
         return (self.type, self.manipulators)
 
     def to_dict(self) -> dict:
+        """The event's YAML / JSON form: type, objects and ``to`` or manipulators, and ``t`` if known."""
         d: dict = {"type": self.type}
         if self.type == "add":
             d["objects"] = sorted(self.objects)

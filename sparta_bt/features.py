@@ -13,6 +13,7 @@ component, so that equal classes have similarity 1, different classes a similari
 small but positive (the match score takes its logarithm), and it is deterministic across
 runs and machines (it uses SHA-1, not Python's salted ``hash``).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -42,16 +43,18 @@ class NameFeatures:
         self.floor = floor
 
     def vector(self, name: str) -> np.ndarray:
+        """The unit feature vector ``(dim,)`` of ``name``'s class name."""
         cls = f"^{class_name(name)}$"
         v = np.zeros(self.dim)
         for i in range(len(cls) - 2):
             h = hashlib.sha1(cls[i : i + 3].encode()).digest()
             v[1 + int.from_bytes(h[:4], "little") % (self.dim - 1)] += 1.0
-        v /= max(np.linalg.norm(v), 1e-12)
+        v /= max(float(np.linalg.norm(v)), 1e-12)
         v[0] = self.floor / np.sqrt(1 - self.floor**2)  # a shared positive component
         return v / np.linalg.norm(v)
 
     def __call__(self, names) -> np.ndarray:
+        """Feature vectors ``(O, dim)`` of the object ``names``, one row each."""
         return np.stack([self.vector(n) for n in names]) if len(names) else np.zeros((0, self.dim))
 
 

@@ -15,6 +15,7 @@ sidecars) is read through this module, and every file it writes is written throu
   :func:`atomic_write` replaces a file only when the new one is complete, and leaves no
   temporary file behind whatever happens.
 """
+
 from __future__ import annotations
 
 import codecs
@@ -25,20 +26,29 @@ import reprlib
 import stat
 import tempfile
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 import yaml
 
-MAX_DEPTH = 64                 # nesting of YAML collections
-MAX_BYTES = 256 << 20          # a text file larger than this is refused
+MAX_DEPTH = 64  # nesting of YAML collections
+MAX_BYTES = 256 << 20  # a text file larger than this is refused
 
 
 class LocatedError(ValueError):
-    """A user file (or path) that cannot be used: ``file:line: reason``."""
+    """What a user gave that cannot be used, and where: ``file:line:column: reason``.
 
-    def __init__(self, path, line: int | None, reason: str):
-        self.path, self.line, self.reason = str(path), line, reason
-        super().__init__(f"{path}:{line}: {reason}" if line else f"{path}: {reason}")
+    Every error a user can act on derives from it (a bad file, an unknown plugin, a robot
+    description that does not fit its URDF, a bridge address or a robot side that refuses),
+    so the command line prints it as one line and exits with status 2. ``path`` is the file
+    (or the address, or ``None`` when the reason says it all); ``line`` and ``column`` count
+    from 1 and are ``None`` when unknown.
+    """
+
+    def __init__(self, path, line: int | None, reason: str, column: int | None = None):
+        self.path = None if path is None else str(path)
+        self.line, self.column, self.reason = line, column, reason
+        where = ":".join(str(x) for x in (path, line, column if line else None) if x is not None and x != "")
+        super().__init__(f"{where}: {reason}" if where else reason)
 
 
 # ---- values in messages ------------------------------------------------------------------
@@ -63,12 +73,19 @@ def finite(x) -> bool:
 
 # ---- reading text ------------------------------------------------------------------------
 
-_BOMS = ((codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"), (codecs.BOM_UTF8, "utf-8-sig"),
-         (codecs.BOM_UTF16_LE, "utf-16"), (codecs.BOM_UTF16_BE, "utf-16"))
+_BOMS = (
+    (codecs.BOM_UTF32_LE, "utf-32"),
+    (codecs.BOM_UTF32_BE, "utf-32"),
+    (codecs.BOM_UTF8, "utf-8-sig"),
+    (codecs.BOM_UTF16_LE, "utf-16"),
+    (codecs.BOM_UTF16_BE, "utf-16"),
+)
 _XML_DECL = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
 
 
-def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError, xml: bool = False) -> str:
+def read_text(
+    path, what: str = "file", error: Callable[[Any, int | None, str], Exception] = LocatedError, xml: bool = False
+) -> str:
     """The text of ``path``: decoded by its byte-order mark, its XML declaration (``xml``) or as UTF-8.
 
     Anything else (a missing file, a folder, bytes that are not in the encoding) is one
@@ -78,7 +95,7 @@ def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError
     try:
         if path.is_dir():
             raise error(path, None, f"is a folder; expected a {what}")
-        if not stat.S_ISREG(path.stat().st_mode):      # a FIFO or a device would block or never end
+        if not stat.S_ISREG(path.stat().st_mode):  # a FIFO or a device would block or never end
             raise error(path, None, f"is not a regular file; expected a {what}")
         with open(path, "rb") as fh:
             data = fh.read(MAX_BYTES + 1)
@@ -98,8 +115,9 @@ def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError
             except LookupError:
                 known = False
             if not known:
-                raise error(path, 1, f"declares encoding {brief(encoding)}, which is not a text encoding "
-                                     "Python knows") from None
+                raise error(
+                    path, 1, f"declares encoding {brief(encoding)}, which is not a text encoding Python knows"
+                ) from None
     encoding = encoding or "utf-8"
     try:
         text = data.decode(encoding)
@@ -112,6 +130,7 @@ def read_text(path, what: str = "file", error: type[LocatedError] = LocatedError
 
 
 # ---- YAML with lines, without aliases ------------------------------------------------------
+
 
 class Map(dict):
     """A YAML mapping that remembers its own line (``line``) and each key's (``lines``)."""
@@ -141,32 +160,39 @@ class _Loader(yaml.SafeLoader):
         except (ValueError, OverflowError, TypeError, AttributeError, IndexError, KeyError) as exc:
             # PyYAML's constructors fail with these on values they cannot build: a date like 2001-13-45 or
             # !!timestamp 2001-02-30, !!int abc, a 5,000-digit integer
-            raise yaml.constructor.ConstructorError(None, None, f"cannot read this value ({brief(str(exc))})",
-                                                    node.start_mark) from None
+            raise yaml.constructor.ConstructorError(
+                None, None, f"cannot read this value ({brief(str(exc))})", node.start_mark
+            ) from None
 
     def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
-            raise yaml.composer.ComposerError(None, None, "anchors and aliases (*name) are not allowed here; "
-                                              "write the value out", event.start_mark)
+            raise yaml.composer.ComposerError(
+                None, None, "anchors and aliases (*name) are not allowed here; write the value out", event.start_mark
+            )
         event = self.peek_event()
         if getattr(event, "anchor", None) is not None:
-            raise yaml.composer.ComposerError(None, None, "anchors (&name) are not allowed here; write the value out",
-                                              event.start_mark)
+            raise yaml.composer.ComposerError(
+                None, None, "anchors (&name) are not allowed here; write the value out", event.start_mark
+            )
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:
-                raise yaml.composer.ComposerError(None, None, f"nested deeper than {MAX_DEPTH} levels",
-                                                  event.start_mark)
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested deeper than {MAX_DEPTH} levels", event.start_mark
+                )
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
 
 
-_Loader.yaml_implicit_resolvers = {k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-                                   for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_Loader.add_implicit_resolver("tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"),
-                              list("tTfF"))
+_Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF")
+)
 
 
 def _map(loader, node):
@@ -178,8 +204,9 @@ def _map(loader, node):
         try:
             hash(key)
         except TypeError:
-            raise yaml.constructor.ConstructorError(None, None, "a mapping key must be a plain value",
-                                                    k.start_mark) from None
+            raise yaml.constructor.ConstructorError(
+                None, None, "a mapping key must be a plain value", k.start_mark
+            ) from None
         m[key] = loader.construct_object(v, deep=True)
         m.lines[key] = k.start_mark.line + 1
     return m
@@ -196,7 +223,9 @@ _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _map)
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _seq)
 
 
-def load_yaml(path, what: str = "file", error: type[LocatedError] = LocatedError, text: str | None = None):
+def load_yaml(
+    path, what: str = "file", error: Callable[[Any, int | None, str], Exception] = LocatedError, text: str | None = None
+):
     """The YAML document of ``path`` (its :class:`Map` / :class:`List` carry line numbers)."""
     if text is None:
         text = read_text(path, what, error)
@@ -223,6 +252,7 @@ def line_of(node, key=None) -> int | None:
 
 
 # ---- writing -----------------------------------------------------------------------------
+
 
 class OutputError(LocatedError):
     """A path sparta-bt was asked to write that it cannot write."""
@@ -251,7 +281,7 @@ def check_output(path, folder: bool = False, overwrite: bool = True) -> Path:
         raise OutputError(path, None, f"cannot be made: {probe} is a file")
     if not os.access(probe, os.W_OK | os.X_OK):
         raise OutputError(path, None, f"cannot write here: {probe} is read-only")
-    try:                       # what access() cannot see: read-only mounts, special file systems
+    try:  # what access() cannot see: read-only mounts, special file systems
         fd, tmp = tempfile.mkstemp(prefix=".sparta-bt-probe.", dir=probe)
         os.close(fd)
         os.unlink(tmp)
@@ -262,7 +292,7 @@ def check_output(path, folder: bool = False, overwrite: bool = True) -> Path:
     return path
 
 
-_UMASK = os.umask(0o022)       # read once: setting it later would race with other threads
+_UMASK = os.umask(0o022)  # read once: setting it later would race with other threads
 os.umask(_UMASK)
 
 
@@ -292,7 +322,7 @@ def atomic_write(path, data: bytes | str | Callable) -> Path:
                 fh.write(data.encode("utf-8") if isinstance(data, str) else data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.chmod(tmp, mode)                    # as open() would have made it, or as it was
+        os.chmod(tmp, mode)  # as open() would have made it, or as it was
         os.replace(tmp, path)
     except BaseException as exc:
         try:

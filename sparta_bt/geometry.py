@@ -7,6 +7,7 @@ Every function accepts any number of leading batch dimensions (``(..., 4, 4)``,
 Rotations go through :class:`scipy.spatial.transform.Rotation`, which handles rotations
 close to pi (where the rotation vector's direction flips) without special cases here.
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -10,24 +10,30 @@
   may hold ``{unordered: [[steps], [steps]]}``: those chains may come in any order or
   interleave; an unordered group the skeleton learned must be one of the reference's.
 """
+
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 
 
 def eds(labelled: Sequence, generated: Sequence) -> int:
+    """Event Detection Success: 1 if the labelled events occur, in order, among the generated ones; else 0."""
     it = iter([e.key() for e in generated])
     return int(all(any(g == want for g in it) for want in (e.key() for e in labelled)))
 
 
 def sd(labelled: Sequence, generated: Sequence) -> float:
+    """Segmentation Divergence ``(generated - labelled) / labelled`` in event counts; 0 is ideal."""
     if not labelled:
         raise ValueError("segmentation divergence needs at least one labelled event")
     return (len(generated) - len(labelled)) / len(labelled)
 
 
 def step_matches(step, ref: dict, strict: bool = False) -> bool:
+    """Whether a skeleton step matches reference step ``ref``: same objects and graph, and its references.
+
+    The reference's ``reference`` objects must be among the step's (``strict``: exactly the step's).
+    """
     if set(step.objects) != set(ref["objects"]) or step.to != ref["to"]:
         return False
     want = set(ref.get("reference", ()) or ())
@@ -42,7 +48,7 @@ def _interleavings(chains: list[list]):
         yield []
         return
     for k, c in enumerate(chains):
-        rest = chains[:k] + [c[1:]] + chains[k + 1:]
+        rest = chains[:k] + [c[1:]] + chains[k + 1 :]
         for tail in _interleavings(rest):
             yield [c[0]] + tail
 
@@ -54,8 +60,9 @@ def orderings(reference: Sequence[dict]):
         yield []
         return
     head, rest = reference[0], reference[1:]
-    heads = (list(_interleavings([list(next(orderings(g))) for g in head["unordered"]]))
-             if "unordered" in head else [[head]])
+    heads = (
+        list(_interleavings([list(next(orderings(g))) for g in head["unordered"]])) if "unordered" in head else [[head]]
+    )
     for h in heads:
         for tail in orderings(rest):
             yield h + tail
@@ -67,16 +74,20 @@ def _precedence(elements) -> tuple[list, set]:
     ``elements`` is a list of steps and ``{"unordered": [chain, ...]}`` groups. Steps of
     different elements keep the elements' order; within a group, each chain keeps its own.
     """
-    items, prec, placed = [], set(), []
+    items: list = []
+    prec: set = set()
+    placed: list = []
     for el in elements:
         if isinstance(el, dict) and "unordered" in el:
-            chains = [list(next(orderings(c))) if any(isinstance(x, dict) and "unordered" in x for x in c) else list(c)
-                      for c in el["unordered"]]
+            chains = [
+                list(next(orderings(c))) if any(isinstance(x, dict) and "unordered" in x for x in c) else list(c)
+                for c in el["unordered"]
+            ]
             idx = []
             for c in chains:
                 ids = list(range(len(items), len(items) + len(c)))
                 items += c
-                prec |= {(a, b) for k, a in enumerate(ids) for b in ids[k + 1:]}
+                prec |= {(a, b) for k, a in enumerate(ids) for b in ids[k + 1 :]}
                 idx += ids
         else:
             idx = [len(items)]
@@ -144,6 +155,8 @@ def structural_accuracy(skeleton, reference: Sequence[dict], strict: bool = Fals
     return int(_compare(skeleton, reference, strict, names)[0])
 
 
-def partial_order_recovered(skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None) -> int:
+def partial_order_recovered(
+    skeleton, reference: Sequence[dict], strict: bool = False, names: dict | None = None
+) -> int:
     """1 if the skeleton is right (:func:`structural_accuracy`) and admits every order the reference admits."""
     return int(all(_compare(skeleton, reference, strict, names)))

@@ -8,12 +8,14 @@
 - ``upright(a)``: a's z axis within 15 degrees of vertical.
 Object origins are at the bottom centre of each object (see ``docs/tasks.md``).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 
 def holds(pred, task, poses: dict) -> bool:
+    """Whether predicate ``pred`` holds for the task's objects at ``poses`` (name -> 4x4 world pose)."""
     objs = {o.name: o for o in task.objects}
     a = pred.args[0]
     Ta = poses[a]
@@ -25,7 +27,7 @@ def holds(pred, task, poses: dict) -> bool:
     if pred.name == "near":
         return horiz <= float(pred.args[2])
     top_b = Tb[2, 3] + objs[b].height
-    if pred.name == "on":   # resting on b: over it, bottom between b's base (a tray's floor) and 3 cm above its top
+    if pred.name == "on":  # resting on b: over it, bottom between b's base (a tray's floor) and 3 cm above its top
         return bool(horiz <= objs[b].footprint and Tb[2, 3] + 0.002 <= Ta[2, 3] <= top_b + 0.03)
     if pred.name == "inside":
         return bool(horiz <= objs[b].footprint and Ta[2, 3] < top_b)
@@ -33,4 +35,5 @@ def holds(pred, task, poses: dict) -> bool:
 
 
 def evaluate(task, poses: dict) -> dict[str, bool]:
+    """Each of the task's success predicates (as text) and whether it holds at ``poses``."""
     return {str(p): holds(p, task, poses) for p in task.success}

@@ -13,6 +13,7 @@ residual is ``r = (p_X - p_M, log(R_M^T R_X))`` (position in the reference frame
 vector of the rotation error in the mean's frame), and ``r ~ N(0, cov)``. The mean is stored
 in 6D form (xyz, rotation vector). Skeletons are written as YAML with a ``format_version``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -29,8 +30,8 @@ FORMAT_VERSION = 1
 LOG_2PI = float(np.log(2 * np.pi))
 
 
-COV_RANGE = (1e-12, 1e4)       # eigenvalues of a goal covariance (m^2, rad^2) a controller can use
-MEAN_BOUND = 100.0             # metres, of a goal's mean position
+COV_RANGE = (1e-12, 1e4)  # eigenvalues of a goal covariance (m^2, rad^2) a controller can use
+MEAN_BOUND = 100.0  # metres, of a goal's mean position
 
 
 class SkeletonFormatError(LocatedError):
@@ -95,21 +96,28 @@ class RelativePoseGoal:
         imean, icov = fit_gaussian(geometry.inverse(rel_poses), floor)
         return cls(obj, ref, mean, cov, imean, icov, 0.5 * (entropy(cov) + entropy(icov)))
 
-    def nll(self, rel_pose) -> np.ndarray:
-        """Negative log-likelihood of l_T_o ``(..., 4, 4)`` under both Gaussians (product)."""
+    def nll(self, rel_pose) -> np.ndarray | float:
+        """Negative log-likelihood of l_T_o ``(..., 4, 4)`` under both Gaussians (product); ``(...)``."""
         rel_pose = np.asarray(rel_pose, float)
-        total = 0.0
-        for mean, cov, X in ((self.mean, self.cov, rel_pose), (self.inv_mean, self.inv_cov, geometry.inverse(rel_pose))):
+        total: np.ndarray | float = 0.0
+        for mean, cov, X in (
+            (self.mean, self.cov, rel_pose),
+            (self.inv_mean, self.inv_cov, geometry.inverse(rel_pose)),
+        ):
             r = residuals(X, mean)
             sol = np.linalg.solve(cov, r[..., None])[..., 0]
             total = total + 0.5 * (np.sum(r * sol, axis=-1) + np.linalg.slogdet(cov)[1] + 6 * LOG_2PI)
         return total
 
     def to_dict(self) -> dict:
+        """The goal's YAML form: names, means as 6D lists, covariances as nested lists, entropy (nats)."""
         return {
-            "object": self.object, "reference": self.reference,
-            "mean": [float(v) for v in self.mean], "cov": np.asarray(self.cov).tolist(),
-            "inv_mean": [float(v) for v in self.inv_mean], "inv_cov": np.asarray(self.inv_cov).tolist(),
+            "object": self.object,
+            "reference": self.reference,
+            "mean": [float(v) for v in self.mean],
+            "cov": np.asarray(self.cov).tolist(),
+            "inv_mean": [float(v) for v in self.inv_mean],
+            "inv_cov": np.asarray(self.inv_cov).tolist(),
             "entropy": float(self.entropy),
         }
 
@@ -121,18 +129,26 @@ class Step:
     objects: tuple[str, ...]
     to: str
     goals: tuple[RelativePoseGoal, ...] = ()
-    support: int = 0          # how many demonstrations showed this step
+    support: int = 0  # how many demonstrations showed this step
     type: str = "add"
 
     @property
     def references(self) -> tuple[str, ...]:
+        """The step's reference objects, once each, in the order of its goals."""
         return tuple(dict.fromkeys(g.reference for g in self.goals))
 
     def to_dict(self) -> dict:
-        return {"type": self.type, "objects": list(self.objects), "to": self.to, "support": self.support,
-                "goals": [g.to_dict() for g in self.goals]}
+        """The step's YAML form (goals included)."""
+        return {
+            "type": self.type,
+            "objects": list(self.objects),
+            "to": self.to,
+            "support": self.support,
+            "goals": [g.to_dict() for g in self.goals],
+        }
 
     def describe(self) -> str:
+        """One line for people, e.g. ``grasp cup with right_hand relative to plate``."""
         what = ", ".join(self.objects)
         verb = f"place {what}" if self.to == "world" else f"grasp {what} with {self.to}"
         refs = f" relative to {', '.join(self.references)}" if self.references else ""
@@ -166,20 +182,29 @@ def group_problem(groups, n_steps: int, first: int = 0) -> str | None:
 
 @dataclass(frozen=True)
 class SkeletonObject:
+    """An object of the skeleton: its name, its role (``"manipulator"`` or ``"object"``), its mean features."""
+
     name: str
-    role: str                     # "manipulator" or "object"
+    role: str  # "manipulator" or "object"
     features: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
 class TaskSkeleton:
+    """What a learner learned: the task's objects, its steps in one order shown, and which may reorder.
+
+    ``learner`` and ``hyperparameters`` say how it was learned and ``n_demos`` from how
+    many demonstrations; ``unordered`` holds the groups of chains (0-based step indices,
+    see the module docstring) and ``report`` which demonstrations were used or set aside.
+    """
+
     objects: tuple[SkeletonObject, ...]
     steps: tuple[Step, ...]
     learner: str = ""
     hyperparameters: dict = field(default_factory=dict)
     n_demos: int = 0
-    unordered: tuple = ()          # ((chain, chain, ...), ...) of 0-based step indices
-    report: dict = field(default_factory=dict, compare=False)   # demonstrations used / set aside
+    unordered: tuple = ()  # ((chain, chain, ...), ...) of 0-based step indices
+    report: dict = field(default_factory=dict, compare=False)  # demonstrations used / set aside
 
     def __post_init__(self):
         reason = group_problem(self.unordered, len(self.steps), first=0)
@@ -187,16 +212,22 @@ class TaskSkeleton:
             raise ValueError(f"unordered {reason}")
 
     def object(self, name: str) -> SkeletonObject:
+        """The skeleton object called ``name``; a KeyError if there is none."""
         for o in self.objects:
             if o.name == name:
                 return o
         raise KeyError(f"no object {name!r} in this skeleton")
 
     def to_dict(self) -> dict:
+        """The skeleton's YAML form, with ``format_version``; unordered groups use 1-based step numbers."""
         return {
-            "format_version": FORMAT_VERSION, "learner": self.learner,
-            "hyperparameters": dict(self.hyperparameters), "n_demos": self.n_demos,
-            "objects": [{"name": o.name, "role": o.role, "features": [float(v) for v in o.features]} for o in self.objects],
+            "format_version": FORMAT_VERSION,
+            "learner": self.learner,
+            "hyperparameters": dict(self.hyperparameters),
+            "n_demos": self.n_demos,
+            "objects": [
+                {"name": o.name, "role": o.role, "features": [float(v) for v in o.features]} for o in self.objects
+            ],
             "steps": [s.to_dict() for s in self.steps],
             **({"unordered": [[[i + 1 for i in c] for c in g] for g in self.unordered]} if self.unordered else {}),
             **({"report": self.report} if self.report else {}),
@@ -204,14 +235,27 @@ class TaskSkeleton:
 
     def renamed(self, mapping: dict) -> "TaskSkeleton":
         """The same skeleton with objects renamed by ``mapping`` (names it lacks are kept)."""
-        m = lambda n: mapping.get(n, n)  # noqa: E731
+
+        def m(n: str) -> str:
+            return mapping.get(n, n)
+
         objects = tuple(SkeletonObject(m(o.name), o.role, o.features) for o in self.objects)
-        steps = tuple(Step(tuple(m(o) for o in s.objects), s.to if s.to == "world" else m(s.to),
-                           tuple(RelativePoseGoal(m(g.object), m(g.reference), g.mean, g.cov, g.inv_mean, g.inv_cov,
-                                                  g.entropy) for g in s.goals), s.support, s.type)
-                      for s in self.steps)
-        return TaskSkeleton(objects, steps, self.learner, dict(self.hyperparameters), self.n_demos, self.unordered,
-                            dict(self.report))
+        steps = tuple(
+            Step(
+                tuple(m(o) for o in s.objects),
+                s.to if s.to == "world" else m(s.to),
+                tuple(
+                    RelativePoseGoal(m(g.object), m(g.reference), g.mean, g.cov, g.inv_mean, g.inv_cov, g.entropy)
+                    for g in s.goals
+                ),
+                s.support,
+                s.type,
+            )
+            for s in self.steps
+        )
+        return TaskSkeleton(
+            objects, steps, self.learner, dict(self.hyperparameters), self.n_demos, self.unordered, dict(self.report)
+        )
 
     def bind(self, names, features) -> dict:
         """Skeleton object name -> scene object name, matched by features (Hungarian).
@@ -236,23 +280,33 @@ class TaskSkeleton:
             out = {objs[r].name: names[c] for r, c in zip(rows, cols)}
             from .learn.matching import MATCH_FLOOR
 
-            weak = [f"{objs[r].name} -> {names[c]}" for r, c in zip(rows, cols) if cost[r, c] > -np.log(MATCH_FLOOR) + 1e-9]
+            weak = [
+                f"{objs[r].name} -> {names[c]}" for r, c in zip(rows, cols) if cost[r, c] > -np.log(MATCH_FLOOR) + 1e-9
+            ]
             if weak:
-                raise SkeletonFormatError("<skeleton>", "objects", f"no scene object is like {', '.join(weak)} "
-                                          f"(feature similarity below {MATCH_FLOOR}); give the task's objects features "
-                                          "like the demonstrations'")
+                raise SkeletonFormatError(
+                    "<skeleton>",
+                    "objects",
+                    f"no scene object is like {', '.join(weak)} "
+                    f"(feature similarity below {MATCH_FLOOR}); give the task's objects features "
+                    "like the demonstrations'",
+                )
         else:
             out = {o.name: o.name for o in objs if o.name in names}
         missing = [o.name for o in objs if o.name not in out]
         if missing:
-            raise SkeletonFormatError("<skeleton>", "objects", f"no scene object for {', '.join(missing)} "
-                                      f"(the scene has {len(names)} objects: {', '.join(names)})")
+            raise SkeletonFormatError(
+                "<skeleton>",
+                "objects",
+                f"no scene object for {', '.join(missing)} (the scene has {len(names)} objects: {', '.join(names)})",
+            )
         return out
 
     def structure(self) -> list:
         """Steps and unordered groups in order: a step, or ``{"unordered": [[step, ...], ...]}``."""
         starts = {min(i for c in g for i in c): g for g in self.unordered}
-        out, i = [], 0
+        out: list = []
+        i = 0
         while i < len(self.steps):
             if i in starts:
                 g = starts[i]
@@ -264,14 +318,17 @@ class TaskSkeleton:
         return out
 
     def to_yaml(self) -> str:
+        """The skeleton as YAML text (no anchors or aliases), as :meth:`save` writes it."""
         return yaml.dump(self.to_dict(), Dumper=_NoAliases, sort_keys=False, default_flow_style=None, width=120)
 
     def save(self, path) -> Path:
+        """Write the skeleton's YAML to ``path`` atomically; returns the path written (links resolved)."""
         return atomic_write(path, self.to_yaml())
 
     @classmethod
     def from_dict(cls, d: dict, path="<skeleton>") -> "TaskSkeleton":
         """A skeleton from its YAML form, every field checked (with its line when ``d`` came from a file)."""
+
         def fail(node, where, reason, key=None):
             raise SkeletonFormatError(path, where, reason, line_of(node, key))
 
@@ -281,8 +338,12 @@ class TaskSkeleton:
         if v is None:
             fail(d, "format_version", "missing")
         if not isinstance(v, int) or isinstance(v, bool) or not 1 <= v <= FORMAT_VERSION:
-            fail(d, "format_version", f"{brief(v)} is not a version this sparta-bt reads (1..{FORMAT_VERSION})",
-                 "format_version")
+            fail(
+                d,
+                "format_version",
+                f"{brief(v)} is not a version this sparta-bt reads (1..{FORMAT_VERSION})",
+                "format_version",
+            )
         raw_objects = d.get("objects", []) or []
         if not isinstance(raw_objects, list):
             fail(d, "objects", "expected a list of {name, role, features}", "objects")
@@ -309,18 +370,29 @@ class TaskSkeleton:
         if reason:
             fail(d, "unordered", reason, "unordered")
         groups = [tuple(tuple(k - 1 for k in c) for c in g) for g in raw_groups]
-        for key, kind, what in (("report", dict, "a mapping"), ("hyperparameters", dict, "a mapping"),
-                                ("learner", str, "a learner's name")):
+        for key, kind, what in (
+            ("report", dict, "a mapping"),
+            ("hyperparameters", dict, "a mapping"),
+            ("learner", str, "a learner's name"),
+        ):
             if d.get(key) is not None and not isinstance(d[key], kind):
                 fail(d, key, f"expected {what}, got {brief(d[key])}", key)
         n = d.get("n_demos", 0)
         if not isinstance(n, int) or isinstance(n, bool) or n < 0:
             fail(d, "n_demos", f"expected a whole number >= 0, got {brief(n)}", "n_demos")
-        return cls(tuple(objects), tuple(steps), str(d.get("learner") or ""), dict(d.get("hyperparameters") or {}),
-                   n, tuple(groups), dict(d.get("report") or {}))
+        return cls(
+            tuple(objects),
+            tuple(steps),
+            str(d.get("learner") or ""),
+            dict(d.get("hyperparameters") or {}),
+            n,
+            tuple(groups),
+            dict(d.get("report") or {}),
+        )
 
     @classmethod
     def load(cls, path) -> "TaskSkeleton":
+        """A skeleton from a YAML file; a :class:`SkeletonFormatError` says where it is wrong."""
         path = Path(path)
         return cls.from_dict(load_yaml(path, "skeleton file", _FileError), path)
 
@@ -332,7 +404,7 @@ class _NoAliases(yaml.SafeDumper):
         return True
 
 
-_NoAliases.add_multi_representer(dict, yaml.representer.SafeRepresenter.represent_dict)    # as read, with lines
+_NoAliases.add_multi_representer(dict, yaml.representer.SafeRepresenter.represent_dict)  # as read, with lines
 _NoAliases.add_multi_representer(list, yaml.representer.SafeRepresenter.represent_list)
 
 
@@ -373,28 +445,46 @@ def _step(s, where, names, fail) -> Step:
         arr = {}
         for k, n in (("mean", 6), ("cov", 6), ("inv_mean", 6), ("inv_cov", 6)):
             v = g.get(k)
-            ok = isinstance(v, list) and len(v) == n and (
-                all(finite(x) for x in v) if k.endswith("mean")
-                else all(isinstance(r, list) and len(r) == 6 and all(finite(x) for x in r) for r in v))
+            ok = (
+                isinstance(v, list)
+                and len(v) == n
+                and (
+                    all(finite(x) for x in v)
+                    if k.endswith("mean")
+                    else all(isinstance(r, list) and len(r) == 6 and all(finite(x) for x in r) for r in v)
+                )
+            )
             if not ok:
                 shape = "6 finite numbers" if k.endswith("mean") else "6 rows of 6 finite numbers"
                 fail(g, f"{gw}.{k}", f"expected {shape}", k)
             arr[k] = np.array(v, float)
         for k in ("mean", "inv_mean"):
             if np.abs(arr[k][:3]).max() > MEAN_BOUND or np.linalg.norm(arr[k][3:]) > np.pi + 1e-6:
-                fail(g, f"{gw}.{k}", f"expected a position within {MEAN_BOUND:g} m and a rotation vector of "
-                     "norm <= pi", k)
+                fail(
+                    g,
+                    f"{gw}.{k}",
+                    f"expected a position within {MEAN_BOUND:g} m and a rotation vector of norm <= pi",
+                    k,
+                )
         for k in ("cov", "inv_cov"):
             c = arr[k]
             if np.abs(c - c.T).max() > 1e-9 * max(1.0, np.abs(c).max()):
                 fail(g, f"{gw}.{k}", "expected a symmetric covariance", k)
             eig = np.linalg.eigvalsh(c)
             if eig.min() < COV_RANGE[0] or eig.max() > COV_RANGE[1]:
-                fail(g, f"{gw}.{k}", f"expected a positive definite covariance with eigenvalues in "
-                     f"{COV_RANGE[0]:g}..{COV_RANGE[1]:g} (got {eig.min():.3g}..{eig.max():.3g})", k)
+                fail(
+                    g,
+                    f"{gw}.{k}",
+                    f"expected a positive definite covariance with eigenvalues in "
+                    f"{COV_RANGE[0]:g}..{COV_RANGE[1]:g} (got {eig.min():.3g}..{eig.max():.3g})",
+                    k,
+                )
         ent = g.get("entropy", 0.0)
         if not finite(ent):
             fail(g, f"{gw}.entropy", f"expected a finite number, got {brief(ent)}", "entropy")
-        goals.append(RelativePoseGoal(g["object"], g["reference"], arr["mean"], arr["cov"], arr["inv_mean"],
-                                      arr["inv_cov"], float(ent)))
+        goals.append(
+            RelativePoseGoal(
+                g["object"], g["reference"], arr["mean"], arr["cov"], arr["inv_mean"], arr["inv_cov"], float(ent)
+            )
+        )
     return Step(tuple(objs), to, tuple(goals), support, kind)
