@@ -1,8 +1,11 @@
-"""The Backend protocol: everything a behaviour-tree node may ask of a robot and its scene.
+"""The Backend protocol: everything the run and its tree may ask of a robot and its scene.
 
-The same tree runs on :class:`sparta_bt.sim.backend.SimBackend` (PyBullet) and on a bridge
-to a physical robot; nodes never import a simulator.
+The same tree runs on :class:`sparta_bt.sim.backend.SimBackend` (PyBullet) and on
+:class:`sparta_bt.bridge.client.BridgeBackend` (a robot-side server: simulated, or the PR2
+through ROS). Nodes and the run are typed against :class:`Backend` and never import a
+simulator or a socket; a backend that can no longer be driven raises :class:`BackendLost`.
 """
+
 from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
@@ -10,13 +13,32 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 
+class BackendLost(RuntimeError):
+    """The backend can no longer be driven, so the run halts at once (no more commands).
+
+    ``recoverable`` says whether waiting may bring it back (a robot side that stopped
+    answering may return; one that another client took over will not): the run then calls
+    :meth:`Backend.reconnect` and goes on where it stopped.
+    """
+
+    recoverable = False
+
+
 @runtime_checkable
 class Backend(Protocol):
+    """A robot and its scene, advanced one control period at a time by :meth:`step`."""
+
+    control_dt: float
+    """The control period in seconds: the tree is ticked once per period."""
+
     def joint_state(self) -> dict[str, float]:
-        """Joint positions by name."""
+        """Joint positions by name (rad, or m for prismatic joints)."""
+
+    def joint_velocities(self) -> dict[str, float]:
+        """Joint velocities by name (rad/s or m/s)."""
 
     def object_poses(self) -> dict[str, np.ndarray]:
-        """World poses (4x4) of the tracked objects by name."""
+        """World poses (4x4) of the tracked objects by name; an object out of sight is absent."""
 
     def base_pose(self) -> np.ndarray:
         """The robot base's world pose (4x4)."""
@@ -25,13 +47,19 @@ class Backend(Protocol):
         """Joint position (or velocity) targets for the named joints, for this control period."""
 
     def gripper(self, side: str, action: str) -> str | None:
-        """``"open"`` or ``"close"`` the gripper of arm ``side``; returns the object now held (or released)."""
+        """``"open"`` or ``"close"`` the gripper of arm ``side``; returns the object released, if known."""
 
     def holding(self, side: str) -> str | None:
-        """The object held by arm ``side``, if any."""
+        """The object held by arm ``side``, if any (``None`` also when the robot cannot tell)."""
 
     def time(self) -> float:
         """Seconds since the start of the run (simulated or wall-clock)."""
 
     def step(self) -> None:
-        """Advance one control period."""
+        """Advance one control period; a :class:`BackendLost` when the backend is gone."""
+
+    def reconnect(self, wait: float) -> bool:
+        """Try for up to ``wait`` seconds to reach a lost backend again; whether it is back."""
+
+    def close(self) -> None:
+        """Release what the backend holds (a simulator, sockets); the backend is unusable after."""

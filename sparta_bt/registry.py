@@ -5,14 +5,19 @@ sparta-bt ships its own plugins the same way, so nothing here knows their names.
 """
 from __future__ import annotations
 
-from importlib.metadata import entry_points
+from importlib.metadata import EntryPoint, entry_points
+
+from .files import LocatedError
 
 
-class PluginError(LookupError):
-    """A plugin that is not installed or does not load."""
+class PluginError(LocatedError):
+    """A plugin that is not installed or does not load, or a hyperparameter it does not have."""
+
+    def __init__(self, reason: str):
+        super().__init__(None, None, reason)
 
 
-def available(group: str) -> dict[str, object]:
+def available(group: str) -> dict[str, EntryPoint]:
     """Entry points of ``group`` by name (not yet loaded)."""
     return {ep.name: ep for ep in entry_points(group=group)}
 

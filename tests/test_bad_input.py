@@ -417,17 +417,41 @@ def test_atomic_write_follows_links_and_keeps_modes(tmp_path):
     assert link.is_symlink() and target.read_text() == "new" and (target.stat().st_mode & 0o777) == 0o600
 
 
-def test_a_run_stopped_by_an_error_says_so_in_its_report(tmp_path):
-    from sparta_bt.executive import _report_on_exit
+class _FailingBackend:
+    """A simulated backend whose step raises ``error`` once simulated time passes ``after`` seconds."""
 
-    class Gone:
-        def time(self):
-            raise RuntimeError("no state")
+    def __init__(self, inner, error, after=0.5):
+        self.inner, self.error, self.after = inner, error, after
+        self.control_dt = inner.control_dt
 
-    report = {"task": "t", "success": False, "reason": "interrupted before the run ended"}
-    assert _report_on_exit(tmp_path, dict(report), Gone(), time.perf_counter(), None) is False
-    assert not (tmp_path / "report.json").exists()          # a run that ended normally wrote its own
-    _report_on_exit(tmp_path, dict(report), None, time.perf_counter(), ValueError("bad goal"))
-    written = json.loads((tmp_path / "report.json").read_text())
-    assert written["reason"] == "stopped by an error: ValueError: bad goal" and written["nodes"] == {}
-    _report_on_exit(tmp_path, dict(report), Gone(), time.perf_counter(), KeyboardInterrupt())   # no second error
+    def __getattr__(self, name):
+        return getattr(self.inner, name)
+
+    def step(self):
+        if self.inner.time() > self.after:
+            raise self.error
+        self.inner.step()
+
+
+@pytest.mark.parametrize("error, reason", [
+    (ValueError("bad goal"), "stopped by an error: ValueError: bad goal"),
+    (KeyboardInterrupt(), "interrupted before the run ended"),
+])
+def test_a_run_stopped_by_an_error_says_so_in_its_report(tmp_path, error, reason):
+    from sparta_bt.robot import load_robot
+    from sparta_bt.run import run_task
+    from sparta_bt.sim.backend import make_sim
+    from sparta_bt.task import load_task
+
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    sim = make_sim(task, load_robot(task.robot_config), seed=3)
+    try:
+        with pytest.raises(type(error)):
+            run_task(task, backend=_FailingBackend(sim, error), out_dir=tmp_path / "run")
+    finally:
+        sim.close()
+    written = json.loads((tmp_path / "run" / "report.json").read_text())
+    assert written["reason"] == reason and written["success"] is False
+    assert written["sim_time_s"] > 0.5 and written["nodes"] == {}
+    trace = [json.loads(line) for line in (tmp_path / "run" / "trace.jsonl").read_text().splitlines()]
+    assert trace and trace[0]["status"] == "RUNNING"

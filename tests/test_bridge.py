@@ -553,10 +553,10 @@ def wait_for(proc):
 
 
 def test_toast_through_the_bridge(tmp_path):
-    from sparta_bt.executive import run_task
+    from sparta_bt.run import run_task
     from sparta_bt.task import load_task
 
-    from sparta_bt.executive import learn_task
+    from sparta_bt.run import learn_task
 
     task = load_task(ROOT / "tasks" / "toast.yaml")
     skeleton = learn_task(task)            # as `run --bridge` does: learn, then take the robot
@@ -568,7 +568,7 @@ def test_toast_through_the_bridge(tmp_path):
         backend = BridgeBackend(f"tcp://127.0.0.1:{port}")
         # resume_wait: a loaded machine may stall the server process for a moment; the run goes on after it
         report = run_task(task, skeleton=skeleton, backend=backend, out_dir=tmp_path / "run", resume_wait=5.0)
-        assert report["success"], report
+        assert report.success, report
     finally:
         if backend is not None:
             backend.close()                # a context left to the garbage collector can block in term()
@@ -579,7 +579,7 @@ def test_toast_through_the_bridge(tmp_path):
 def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_it_for_good(tmp_path):
     """The server is killed 3 s into the run and restarted; later a second client is refused, and then
     ``sparta-bt run --takeover`` takes the robot (hole 4: both used to run): the first run halts for good."""
-    from sparta_bt.executive import run_task
+    from sparta_bt.run import run_task
     from sparta_bt.task import load_task
 
     stack = ROOT / "tasks" / "stack.yaml"
@@ -639,7 +639,7 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
         assert after, "nothing ran after the server came back"
         assert "the robot is held by another client" in events["refused"] and "--takeover" in events["refused"]
         assert "another client took over the robot" in halted[1]["message"]
-        assert report["reason"] == f"halted: {halted[1]['message']}"
+        assert report.reason == f"halted: {halted[1]['message']}"
         assert reconnects == [20.0]                   # after the kill only: a takeover is not waited out
     finally:
         for p in procs:

@@ -69,7 +69,7 @@ def test_run_without_sim_or_bridge_says_what_is_missing():
     r = run("run", str(ROOT / "tasks" / "stack.yaml"))
     assert r.returncode == 2 and "--sim" in r.stderr and "--bridge" in r.stderr
     r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--bridge", "tcp://127.0.0.1:1")
-    assert r.returncode == 2 and "no reply from tcp://127.0.0.1:1" in r.stderr
+    assert r.returncode == 2 and "tcp://127.0.0.1:1: no reply" in r.stderr
 
 
 def test_bad_file_is_one_located_error_line(tmp_path):

@@ -226,7 +226,7 @@ def test_merge_event_api_unchanged():
 
 def test_a_skeleton_from_renamed_recordings_runs_on_the_scene_by_features():
     """The executive binds skeleton objects to the task's scene objects by their features."""
-    from sparta_bt.executive import bind_to_scene
+    from sparta_bt.run import bind_to_scene
     from sparta_bt.task import load_task
 
     task = load_task(ROOT / "tasks" / "stack.yaml")

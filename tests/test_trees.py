@@ -7,7 +7,7 @@ import pytest
 
 from conftest import ROOT
 from sparta_bt import learn
-from sparta_bt.executive import run_task
+from sparta_bt.run import run_task
 from sparta_bt.robot import load_robot
 from sparta_bt.task import load_task
 from sparta_bt.tree import xml as tx
@@ -97,11 +97,11 @@ def baseline(tmp_path_factory, tree_text, skeleton):
 
 def test_the_compiled_tree_stacks_the_blocks(baseline):
     _, (report, trace) = baseline
-    assert report["success"], report
-    assert all(report["predicates"].values())
+    assert report.success, report
+    assert all(report.predicates.values())
     assert grasp_order(trace) == ["Grasp green_block with right arm", "Grasp blue_block with right arm"]
-    assert [s["status"] for s in report["steps"]] == ["success", "success"]
-    assert set(report) >= {"task", "seed", "success", "predicates", "steps", "sim_time_s", "wall_time_s"}
+    assert [s["status"] for s in report.steps] == ["success", "success"]
+    assert set(report.to_dict()) >= {"task", "seed", "success", "predicates", "steps", "sim_time_s", "wall_time_s"}
 
 
 def _blocks(text):
@@ -126,8 +126,8 @@ def test_changing_a_goal_mean_moves_the_placement(baseline, tree_text, skeleton)
     mean[1] += 0.15                                  # 15 cm to the side of the red block
     edited = tree_text.replace(m.group(0), m.group(1) + " ".join(f"{v:.6g}" for v in mean) + '"')
     report, _ = run(d, "moved", edited, skeleton)
-    assert base_report["predicates"]["on(green_block, red_block)"]
-    assert not report["predicates"]["on(green_block, red_block)"]
+    assert base_report.predicates["on(green_block, red_block)"]
+    assert not report.predicates["on(green_block, red_block)"]
 
 
 def test_deleting_a_node_removes_its_step(baseline, tree_text, skeleton):
@@ -135,8 +135,8 @@ def test_deleting_a_node_removes_its_step(baseline, tree_text, skeleton):
     head, (a, b), tail = _blocks(tree_text)
     report, trace = run(d, "deleted", head + a + tail, skeleton)
     assert grasp_order(trace) == ["Grasp green_block with right arm"]
-    assert not report["predicates"]["on(blue_block, green_block)"]
-    assert len(report["steps"]) == 1
+    assert not report.predicates["on(blue_block, green_block)"]
+    assert len(report.steps) == 1
 
 
 def test_two_arms_run_an_unordered_group_at_once(tmp_path):
@@ -145,7 +145,7 @@ def test_two_arms_run_an_unordered_group_at_once(tmp_path):
 
     task = load_task(ROOT / "tasks" / "two_arms.yaml")
     result = run_task(task, seed=11, out_dir=tmp_path)
-    assert result["success"], result
+    assert result.success, result
     text = (tmp_path / "tree.xml").read_text()
     assert "<Parallel" in text
     rows = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]

@@ -18,29 +18,38 @@ import time
 import numpy as np
 import zmq
 
+from ..backend import BackendLost
+from ..files import LocatedError
 from . import protocol as P
 
 
-class BridgeError(RuntimeError):
-    """The bridge cannot go on (refused, another protocol, another client holds the robot)."""
+class BridgeError(BackendLost, LocatedError):
+    """The bridge cannot go on (refused, another protocol, another client holds the robot): ``ENDPOINT: reason``."""
+
+    def __init__(self, endpoint: str, reason: str):
+        LocatedError.__init__(self, endpoint, None, reason)
 
 
 class BridgeLost(BridgeError):
     """No state or no reply from the robot side: it may come back, and reconnecting may help."""
+
+    recoverable = True
 
 
 def parse_endpoint(endpoint: str) -> tuple[str, int]:
     """(host, port) of ``tcp://HOST:PORT``, or a :class:`BridgeError` saying what is wrong with it."""
     host, _, port = endpoint.removeprefix("tcp://").rpartition(":")
     if not endpoint.startswith("tcp://") or not host:
-        raise BridgeError(f"bridge address {endpoint!r}: expected tcp://HOST:PORT")
+        raise BridgeError(f"bridge address {endpoint!r}", "expected tcp://HOST:PORT")
     try:
-        return host, P.check_port(port, field=f"bridge address {endpoint!r}: port")
+        return host, P.check_port(port)
     except ValueError as exc:
-        raise BridgeError(str(exc)) from None
+        raise BridgeError(f"bridge address {endpoint!r}", str(exc)) from None
 
 
 class BridgeBackend:
+    """The :class:`~sparta_bt.backend.Backend` of a robot-side server at ``endpoint`` (``tcp://HOST:PORT``)."""
+
     def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3,
                  takeover: bool = False):
         host, self.port = parse_endpoint(endpoint)
@@ -98,13 +107,13 @@ class BridgeBackend:
             self.requests += 1
             req.send(P.encode(kind, self.requests, session=self.session, **fields))
             if not req.poll(1000):
-                raise BridgeLost(f"no reply from {self.endpoint} (not running, or it refused this client's key)")
+                raise BridgeLost(self.endpoint, "no reply (not running, or it refused this client's key)")
             try:
                 m = P.decode(req.recv(), expect={"reply", "error"})
             except P.ProtocolError as exc:
-                raise BridgeError(f"{self.endpoint}: {exc}") from None
+                raise BridgeError(self.endpoint, str(exc)) from None
             if m["type"] == "error":
-                raise BridgeError(f"{self.endpoint}: {m.get('reason')}")
+                raise BridgeError(self.endpoint, str(m.get("reason")))
             return m
         finally:
             req.close(0)
@@ -113,11 +122,11 @@ class BridgeBackend:
         """The next state into ``self.state``, or :class:`BridgeLost` once ``deadline`` (``waited`` s) passed."""
         left = deadline - time.monotonic()
         if left <= 0 or not self.sub.poll(left * 1000):
-            raise BridgeLost(f"no state from {self.endpoint} for {waited:.1f} s: the robot side is gone")
+            raise BridgeLost(self.endpoint, f"no state for {waited:.1f} s: the robot side is gone")
         try:
             self.state = P.decode(self.sub.recv(), expect={"state"})
         except P.ProtocolError as exc:
-            raise BridgeError(f"{self.endpoint}: {exc}") from None
+            raise BridgeError(self.endpoint, str(exc)) from None
 
     def reconnect(self, wait: float) -> bool:
         """Try to reach the robot side again, in the same session if it still holds, for up to ``wait`` seconds.
@@ -139,12 +148,19 @@ class BridgeBackend:
 
     # ---- Backend protocol --------------------------------------------------------------------
     def joint_state(self):
+        """Joint positions by name, from the latest state."""
         return dict(self.state["q"])
 
+    def joint_velocities(self):
+        """Joint velocities by name, from the latest state."""
+        return dict(self.state.get("qd", {}))
+
     def object_poses(self):
+        """World poses (4x4) of the objects the robot side sees now."""
         return {n: np.array(o["pose"], float).reshape(4, 4) for n, o in self.state["objects"].items() if o["valid"]}
 
     def base_pose(self):
+        """The robot base's world pose (4x4), as the robot side described it."""
         return self.base
 
     def _send(self, kind, **fields):
@@ -153,21 +169,26 @@ class BridgeBackend:
         self.push.send(P.encode(kind, self.seq, session=self.session, **fields), zmq.NOBLOCK)
 
     def command(self, joint_names, positions=None, velocities=None):
+        """Send position (or velocity) targets for the named joints."""
         if positions is not None:
             self._send("command", mode="position", names=list(joint_names), values=[float(v) for v in positions])
         else:
             self._send("command", mode="velocity", names=list(joint_names), values=[float(v) for v in velocities])
 
     def gripper(self, side, action):
+        """Send ``open`` or ``close`` for the gripper of arm ``side`` (what it releases is not known here)."""
         self._send("gripper", side=side, action=action, effort=50.0)
 
     def holding(self, side):
+        """The object the robot side says arm ``side`` holds (``None`` when it cannot tell)."""
         return self.state["held"].get(side)
 
     def time(self):
+        """The robot side's clock (simulated seconds for a simulated robot)."""
         return float(self.state.get("sim_time", self.state["t"]))
 
     def step(self):
+        """Wait for the next state (one control period); :class:`BridgeLost` or :class:`BridgeError` otherwise."""
         quiet = time.monotonic() - self.stepped
         if not getattr(self, "sent", False):
             self._send("heartbeat")          # a waiting tree is still here: keep the watchdog fed
@@ -179,15 +200,17 @@ class BridgeBackend:
         owner = self.state["owner"]
         if owner is not None and owner != self.owner:
             why = f" while this client was silent for {quiet:.1f} s, longer than the lease ({self.lease:g} s)"
-            raise BridgeError(f"another client took over the robot (session {owner}){why if quiet > self.lease else ''}")
+            raise BridgeError(self.endpoint, f"another client took over the robot (session {owner}){why if quiet > self.lease else ''}")
         if owner is None:             # this side was silent for a lease (learning, a stall): take the robot back
             self._hello()
         self.stepped = time.monotonic()
 
     def estop(self):
+        """Latch the robot side's emergency stop."""
         self._send("estop")
 
     def close(self):
+        """Close the sockets (the robot side's watchdog then stops the arms)."""
         for s in (self.sub, self.push):
             s.close(0)
         self.ctx.term()

@@ -44,7 +44,8 @@ class SimAdapter:
     def __init__(self, backend, robot):
         self.backend = backend
         self.robot = robot
-        names = [n for n in robot.movable_joints if n in backend.world.joint_index]
+        simulated = backend.joint_state()
+        names = [n for n in robot.movable_joints if n in simulated]
         self.names = names
         self.lower, self.upper = robot.limits(names, soft=False)
         self.velocity = robot.velocity_limits(names)
@@ -59,7 +60,7 @@ class SimAdapter:
         return [float(x) for x in self.backend.base_pose().reshape(-1)]
 
     def state(self) -> dict:
-        q, qd = self.backend.world.joint_state()
+        q, qd = self.backend.joint_state(), self.backend.joint_velocities()
         objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": self.backend.time(), "valid": True}
                    for n, T in self.backend.object_poses().items()}
         held = {side: self.backend.holding(side) for side in self.robot.arms}
@@ -75,7 +76,7 @@ class SimAdapter:
 
     def stop(self):
         """Hold every arm joint where it is now."""
-        q, _ = self.backend.world.joint_state()
+        q = self.backend.joint_state()
         self.backend.command(self.names, positions=[q[n] for n in self.names])
         self.stopped = True
 
@@ -154,7 +155,7 @@ class RobotServer:
         self.realtime = realtime
         self.ctx = zmq.Context()
         self.auth = None
-        self.sockets = []
+        self.sockets: list[zmq.Socket] = []
         secure = {}
         if keys is not None:
             from .keys import server_options

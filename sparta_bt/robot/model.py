@@ -13,10 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..files import LocatedError
+
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 
 
-class RobotConfigError(ValueError):
+class RobotConfigError(LocatedError):
     """A robot description that cannot be used; names the file and the field."""
 
 
@@ -82,7 +84,7 @@ class RobotModel:
             urdf = yourdfpy.URDF.load(str(self.urdf_path), load_meshes=False, build_scene_graph=False,
                                       build_collision_scene_graph=False, load_collision_meshes=False)
         except Exception as exc:
-            raise RobotConfigError(f"{self.urdf_path}: not a URDF yourdfpy can read ({exc})") from None
+            raise RobotConfigError(self.urdf_path, None, f"not a URDF yourdfpy can read ({exc})") from None
         self.base_link = config.get("base_link", urdf.base_link)
         self.joints: dict[str, Joint] = {}
         margin = float(config.get("soft_limit_margin", 0.0))
@@ -108,34 +110,34 @@ class RobotModel:
         for g, names in (config.get("groups") or {}).items():
             for n in names:
                 if n not in self.joints:
-                    raise RobotConfigError(f"{config_path}: groups.{g}: unknown joint {n!r}")
+                    raise RobotConfigError(config_path, None, f"groups.{g}: unknown joint {n!r}")
             self.groups[g] = tuple(names)
         self.grippers = {}
         for g, c in (config.get("grippers") or {}).items():
             for n in [c.get("joint"), *c.get("mimics", [])]:
                 if n not in self.joints:
-                    raise RobotConfigError(f"{config_path}: grippers.{g}: unknown joint {n!r}")
+                    raise RobotConfigError(config_path, None, f"grippers.{g}: unknown joint {n!r}")
             self.grippers[g] = Gripper(g, c["joint"], tuple(c.get("mimics", [])), float(c["open"]), float(c["closed"]),
                                        tuple(c.get("fingers", [])))
         self.arms = {}
         for a, c in (config.get("arms") or {}).items():
             if c.get("group") not in self.groups:
-                raise RobotConfigError(f"{config_path}: arms.{a}.group: unknown group {c.get('group')!r}")
+                raise RobotConfigError(config_path, None, f"arms.{a}.group: unknown group {c.get('group')!r}")
             if c.get("tool_frame") not in self.links:
-                raise RobotConfigError(f"{config_path}: arms.{a}.tool_frame: unknown link {c.get('tool_frame')!r}")
+                raise RobotConfigError(config_path, None, f"arms.{a}.tool_frame: unknown link {c.get('tool_frame')!r}")
             if c.get("gripper") not in self.grippers:
-                raise RobotConfigError(f"{config_path}: arms.{a}.gripper: unknown gripper {c.get('gripper')!r}")
+                raise RobotConfigError(config_path, None, f"arms.{a}.gripper: unknown gripper {c.get('gripper')!r}")
             self.arms[a] = Arm(a, c["group"], c["tool_frame"], c["gripper"])
         self.home = {}
         for n, v in (config.get("home") or {}).items():
             if n not in self.joints:
-                raise RobotConfigError(f"{config_path}: home: unknown joint {n!r}")
+                raise RobotConfigError(config_path, None, f"home: unknown joint {n!r}")
             self.home[n] = float(v)
         self.sim_velocity_scale = {k: float(v) for k, v in (config.get("sim_velocity_scale") or {}).items()}
         self.demo_hands = dict(config.get("demo_hands") or {})
         for hand, arm in self.demo_hands.items():
             if arm not in self.arms:
-                raise RobotConfigError(f"{config_path}: demo_hands.{hand}: unknown arm {arm!r}")
+                raise RobotConfigError(config_path, None, f"demo_hands.{hand}: unknown arm {arm!r}")
         h = config.get("demo_hand_in_tool") or {}
         from scipy.spatial.transform import Rotation
 
@@ -193,8 +195,7 @@ def load_robot(path="pr2") -> RobotModel:
         path = ROBOTS_DIR / str(path) / f"{path.name}.yaml"
     from ..files import load_yaml
 
-    cfg = load_yaml(path, "robot description", lambda p, line, reason: RobotConfigError(
-        f"{p}:{line}: {reason}" if line else f"{p}: {reason}"))
+    cfg = load_yaml(path, "robot description", RobotConfigError)
     if not isinstance(cfg, dict) or "urdf" not in cfg:
-        raise RobotConfigError(f"{path}: expected a mapping with a 'urdf' field")
+        raise RobotConfigError(path, None, "expected a mapping with a 'urdf' field")
     return RobotModel(path.parent / cfg["urdf"], cfg, path)

@@ -1,12 +1,38 @@
-"""SimBackend: the Backend protocol on the PyBullet world of a task."""
+"""SimBackend: the :class:`~sparta_bt.backend.Backend` protocol on the PyBullet world of a task.
+
+:func:`make_sim` is the one way a simulated robot is built, for the executive and for a
+simulated robot side of the bridge (``sparta-bt bridge serve --sim``) alike::
+
+    backend = make_sim(task, robot, seed=7)      # the scene of seed 7, settled
+    backend.command(names, positions=q); backend.step()
+"""
+
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
+from ..task import Task, sample_layout
 from .world import World
+
+SETTLE_S = 0.3  # simulated seconds the scene settles before the run starts
+
+
+def make_sim(task: Task, robot, seed: int = 0, gui: bool = False, control_dt: float = 1.0 / 60.0) -> SimBackend:
+    """A settled simulation of ``task`` with ``robot``, its objects where seed ``seed`` puts them."""
+    world = World(task, gui=gui, robot=robot, initial_poses=sample_layout(task, np.random.default_rng(seed)))
+    try:
+        world.settle(SETTLE_S)
+    except BaseException:
+        world.close()
+        raise
+    return SimBackend(world, control_dt)
 
 
 class SimBackend:
+    """A PyBullet :class:`~sparta_bt.sim.world.World` advanced in control periods of ``control_dt`` seconds."""
+
     def __init__(self, world: World, control_dt: float = 1.0 / 60.0):
         self.world = world
         self.control_dt = control_dt
@@ -15,15 +41,23 @@ class SimBackend:
         self.closing: set[str] = set()
 
     def joint_state(self) -> dict[str, float]:
+        """Joint positions of the simulated robot by name."""
         return self.world.joint_state()[0]
 
+    def joint_velocities(self) -> dict[str, float]:
+        """Joint velocities of the simulated robot by name."""
+        return self.world.joint_state()[1]
+
     def object_poses(self) -> dict[str, np.ndarray]:
+        """World poses (4x4) of every task object (the simulation sees them all)."""
         return self.world.object_poses()
 
     def base_pose(self) -> np.ndarray:
+        """The robot base's world pose (4x4)."""
         return self.world.base_pose
 
     def command(self, joint_names, positions=None, velocities=None) -> None:
+        """Position targets for the named joints (velocities are integrated over one period)."""
         if positions is None:
             q = self.joint_state()
             positions = [q[n] + v * self.control_dt for n, v in zip(joint_names, velocities)]
@@ -47,13 +81,16 @@ class SimBackend:
         return None
 
     def holding(self, side: str) -> str | None:
+        """The object attached to ``side``'s fingers, if any."""
         held = self.world.attached.get(side)
         return held[1] if held else None
 
     def time(self) -> float:
+        """Simulated seconds since the backend was made."""
         return self._t
 
     def step(self) -> None:
+        """Advance the physics one control period, and attach what closing fingers now hold."""
         self.world.step(self.substeps)
         self._t += self.control_dt
         for side in list(self.closing):
@@ -62,3 +99,15 @@ class SimBackend:
                 if obj is not None:
                     arm, _ = self.world.gripper_of(side)
                     self.world.attach(side, arm.tool_frame, obj)
+
+    def reconnect(self, wait: float) -> bool:
+        """A simulation is never lost, so there is nothing to reconnect to."""
+        return False
+
+    def save_image(self, path, width: int = 320, height: int = 240) -> Path:
+        """Write the scene as it is now to the PNG ``path`` (PyBullet's software renderer)."""
+        return self.world.save_image(path, width=width, height=height, shadow=False)
+
+    def close(self) -> None:
+        """Disconnect the simulation."""
+        self.world.close()

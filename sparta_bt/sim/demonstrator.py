@@ -31,7 +31,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from .. import geometry
 from ..demo import Demonstration, write_csv
 from ..events import WORLD, Event
-from ..task import Part, SceneObject, Task
+from ..task import Part, SceneObject, Task, sample_layout
 from .world import World
 
 HOVER = 0.12       # m above the grasp point before descending
@@ -51,35 +51,11 @@ def _pose(xyz, yaw=0.0, rpy=None) -> np.ndarray:
     return T
 
 
-def sample_layout(task: Task, rng) -> dict[str, np.ndarray]:
-    """Initial poses within the task's ranges, with no two footprints overlapping."""
-    for _ in range(500):
-        poses, ok = {}, True
-        for o in task.objects:
-            T = o.pose.copy()
-            T[0, 3] += rng.uniform(-1, 1) * o.random.get("x", 0.0)
-            T[1, 3] += rng.uniform(-1, 1) * o.random.get("y", 0.0)
-            yaw = rng.uniform(-1, 1) * o.random.get("yaw", 0.0)
-            T[:3, :3] = Rotation.from_euler("z", yaw).as_matrix() @ T[:3, :3]
-            poses[o.name] = T
-        placed = [(o, poses[o.name]) for o in task.objects]
-        for a in range(len(placed)):
-            for b in range(a + 1, len(placed)):
-                oa, Ta = placed[a]
-                ob, Tb = placed[b]
-                stacked = abs(Ta[2, 3] - Tb[2, 3]) > 0.005   # one starts on the other (a cup on a tray)
-                if not stacked and np.linalg.norm(Ta[:2, 3] - Tb[:2, 3]) < oa.footprint + ob.footprint + 0.01:
-                    ok = False
-        if ok:
-            return poses
-    raise RuntimeError(f"{task.path}: no non-overlapping layout found in 500 tries; reduce the random ranges")
-
-
 def add_clutter(task: Task, poses: dict, rng, count: int) -> list[SceneObject]:
     """``count`` static distractor blocks at free spots of the table."""
     cx, cy = task.table["center"]
     sx, sy, h = task.table["size"]
-    out = []
+    out: list[SceneObject] = []
     for k in range(count):
         for _ in range(200):
             xy = np.array([cx + rng.uniform(-0.4, 0.4) * sx, cy + rng.uniform(-0.4, 0.4) * sy])

@@ -99,7 +99,7 @@ class World:
 
     def _object(self, o, pose) -> int:
         p = self.p
-        shapes, vshapes = [], []
+        shapes: list[tuple] = []  # (geometry type, size keywords, offset xyz, offset quaternion)
         for part in o.parts:
             xyz, q = geometry.to_xyz_quat(part.offset)
             if part.shape == "box":

@@ -9,11 +9,12 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
-from .files import LocatedError, brief, finite, line_of, load_yaml
-from .demo import POSITION_BOUND
+from ..demo import POSITION_BOUND
+from ..files import LocatedError, brief, finite, line_of, load_yaml
 
 SHAPES = ("box", "cylinder", "sphere", "compound")
 PREDICATES = {"on": 2, "inside": 2, "near": 3, "upright": 1}
@@ -111,7 +112,7 @@ class Task:
         return (self.path.parent / cfg) if cfg else "pr2"
 
     def load_demos(self):
-        from .demo import load_dir
+        from ..demo import load_dir
 
         return load_dir(self.demo_dir, max_position=self.demos["max_position"])
 
@@ -134,7 +135,7 @@ class _Reader:
     def __init__(self, path: Path):
         self.path = path
 
-    def fail(self, where, reason):
+    def fail(self, where, reason) -> NoReturn:
         line = where if isinstance(where, int) or where is None else line_of(where)
         raise TaskError(self.path, line, reason)
 
@@ -329,8 +330,8 @@ def _learner(r: _Reader, raw) -> tuple[str, dict]:
     r.only(learner, ("name", "params"), "'learner'")
     name = r.text(learner, "name", "a learner plugin's name (sparta-bt learners)", "sparta")
     params = dict(r.mapping(learner, "params", "a mapping of hyperparameter -> value"))
-    from . import learn
-    from .registry import PluginError
+    from .. import learn
+    from ..registry import PluginError
 
     try:
         learn.check_params(name, params)
@@ -511,7 +512,7 @@ class DemoSetFile:
         return (self.path.parent / self.demos["dir"]).resolve()
 
     def load_demos(self):
-        from .demo import load_dir
+        from ..demo import load_dir
 
         return load_dir(self.demo_dir, max_position=self.demos["max_position"])
 

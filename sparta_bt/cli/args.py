@@ -1,0 +1,108 @@
+"""Argument types and output helpers shared by the commands: checked numbers, seeds, output paths, tables."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..files import LocatedError, check_output
+from ..registry import PluginError
+
+
+def progress():
+    """A progress bar on the console for loops over demonstrations, subsets or episodes."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                    console=console(), transient=False)
+
+
+def settings(pairs) -> dict:
+    """``--set key=value`` pairs, values parsed as YAML scalars (``0.2``, ``true``, ``A``)."""
+    import yaml
+
+    out = {}
+    for item in pairs or []:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise PluginError(f"--set {item!r}: expected KEY=VALUE, e.g. --set alpha_MI=0.2")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
+
+
+def console():
+    """The rich console: the terminal's width, or 160 columns when output goes to a file or pipe."""
+    from rich.console import Console
+
+    console = Console()
+    return console if console.is_terminal else Console(width=160)
+
+
+def int_arg(lo: int, hi: int):
+    """An argparse type: a whole number in ``lo..hi``."""
+    def parse(text: str) -> int:
+        import re
+
+        if not re.fullmatch(r"[+-]?[0-9]{1,20}", text):
+            raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:40]!r}")
+        v = int(text)
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"expected a whole number in {lo}..{hi}, got {v}")
+        return v
+    return parse
+
+
+def float_arg(lo: float, hi: float, low_open: bool = False):
+    """An argparse type: a finite number in ``lo..hi`` (above ``lo`` with ``low_open``)."""
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}") from None
+        if not (lo < v <= hi if low_open else lo <= v <= hi):      # also refuses NaN
+            raise argparse.ArgumentTypeError(f"expected a number {'>' if low_open else '>='} {lo:g} and <= {hi:g}, "
+                                             f"got {text[:40]}")
+        return v
+    return parse
+
+
+def out_path(*suffixes: str, folder: bool = False):
+    """An argparse type: a path to write (a file with one of ``suffixes``, or a folder), checked now."""
+    def parse(text: str) -> str:
+        if not text:
+            raise argparse.ArgumentTypeError("expected a path")
+        if suffixes and Path(text).suffix.lower() not in suffixes:
+            raise argparse.ArgumentTypeError(f"{text[:80]}: expected a file name ending {' or '.join(suffixes)}")
+        try:
+            check_output(text, folder=folder)
+        except LocatedError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+        return text
+    return parse
+
+
+SEED = int_arg(0, 2**32 - 1)
+
+
+IMAGE = (".png", ".svg", ".pdf", ".jpg")
+
+
+def group(sub, name: str, help: str):
+    """A command whose subcommands are required (``sparta-bt demos info``, ``sparta-bt tree show``...)."""
+    group = sub.add_parser(name, help=help).add_subparsers(dest=f"{name}_command", metavar="SUBCOMMAND")
+    group.required = True
+    return group
+
+
+def bridge_port(text: str) -> int:
+    """``--port``: the first of the bridge's three ports."""
+    import re
+
+    from ..bridge.protocol import check_port
+
+    if not re.fullmatch(r"[0-9]{1,5}", text):
+        raise argparse.ArgumentTypeError(f"expected a port number (digits), got {text[:40]!r}")
+    try:
+        return check_port(int(text))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("port: ")) from None

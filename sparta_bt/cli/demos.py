@@ -1,0 +1,128 @@
+"""``sparta-bt demos``: inspect, plot, import, generate and stress demonstrations."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..files import LocatedError, check_output
+from ..registry import PluginError
+from .args import IMAGE, SEED, console, float_arg, group, int_arg, out_path, progress
+
+
+def cmd_demos_info(args) -> int:
+    """A table per demonstration: objects, manipulators, frames, rate, duration, visibility, labels."""
+    from rich.table import Table
+
+    from ..demo import demo_files, load
+
+    files: list[Path] = []
+    for p in map(Path, args.paths):
+        if p.is_dir():
+            found = demo_files(p)
+            if not found:
+                raise LocatedError(p, None, "no demonstrations (*.csv or *.npz) in this folder")
+            files += found
+        else:
+            files.append(p)
+    table = Table(title="demonstrations")
+    for col in ("file", "objects", "manipulators", "frames", "rate Hz", "duration s", "visible", "labels"):
+        table.add_column(col, justify="left" if col in ("file", "manipulators") else "right")
+    for f in files:
+        d = load(f)
+        table.add_row(f.name, str(d.n_objects), ", ".join(d.manipulators) or "-", str(d.n_frames),
+                      f"{d.rate:.1f}", f"{d.duration:.1f}", f"{d.visible.mean():.0%}", str(len(d.events)))
+    console().print(table)
+    return 0
+
+
+def cmd_demos_plot(args) -> int:
+    """Draw one demonstration: per-object speed over time, visibility and labelled events."""
+    from ..demo import load
+    from ..plots import plot_demo
+
+    out = plot_demo(load(args.file), args.output)
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_demos_import(args) -> int:
+    """Convert recordings of another format (BoxED) into demonstrations."""
+    from ..importers import boxed
+
+    if args.source != "boxed":
+        raise PluginError(f"unknown demonstration source {args.source!r}; known: boxed")
+    written = boxed.import_scenes(args.scenes, args.output, rate=args.rate,
+                                  progress=lambda p: print(f"wrote {p}"))
+    print(f"{len(written)} scene(s) converted into {args.output}")
+    return 0
+
+
+def cmd_demos_stress(args) -> int:
+    """Write the stress demonstration sets (``--only`` some of them)."""
+    from .. import stress
+
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise PluginError(f"{out}: expected a folder for the stress sets, found a file")
+    unknown = [n for n in (args.only or ()) if n not in stress.SCENARIOS]
+    if unknown:
+        raise PluginError(f"--only {unknown[0]!r}: no such stress scenario (known: {', '.join(stress.SCENARIOS)})")
+    for path in stress.write_all(out, args.seed, args.n, args.only):
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_demos_generate(args) -> int:
+    """Record demonstrations of a task with the scripted physics demonstrator."""
+    from ..sim.demonstrator import generate
+    from ..task import load_task
+
+    task = load_task(args.task)
+    n = args.n if args.n is not None else task.demos["count"]
+    seed = args.seed if args.seed is not None else task.demos["seed"]
+    out = check_output(Path(args.output) if args.output else task.demo_dir, folder=True)
+    with progress() as bar:
+        job = bar.add_task(f"{task.name}: demonstrating", total=n)
+        files = generate(task, n, seed, out, progress=lambda p: bar.advance(job, 1), force=args.force)
+    print(f"wrote {len(files)} demonstrations (seeds {seed}..{seed + n - 1}) into {out}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
+    dsub = group(sub, "demos", "inspect, plot and import demonstrations")
+    info = dsub.add_parser("info", help="a table of demonstrations: objects, frames, rate, visibility")
+    info.add_argument("paths", nargs="+", metavar="FILE|DIR")
+    info.set_defaults(func=cmd_demos_info)
+    plot = dsub.add_parser("plot", help="per-object speed over time, visibility and labels, as an image")
+    plot.add_argument("file", metavar="FILE")
+    plot.add_argument("-o", "--output", required=True, metavar="OUT.png", type=out_path(*IMAGE))
+    plot.set_defaults(func=cmd_demos_plot)
+    imp = dsub.add_parser("import", help="convert recordings of another format into demonstrations")
+    imp.add_argument("source", choices=["boxed"], help="the recording format")
+    imp.add_argument("scenes", nargs="+", metavar="SCENE_DIR")
+    imp.add_argument("-o", "--output", required=True, metavar="OUT_DIR", type=out_path(folder=True))
+    imp.add_argument("--rate", type=float_arg(0.0, 10000.0, low_open=True), default=20.0,
+                     help="frame rate of the output grid in Hz (default 20)")
+    imp.set_defaults(func=cmd_demos_import)
+
+    gen = dsub.add_parser("generate", help="record demonstrations of a task with the scripted demonstrator")
+    gen.add_argument("task", metavar="TASK.yaml")
+    gen.add_argument("-n", type=int_arg(1, 10000), default=None, help="how many (default: the task's demos.count)")
+    gen.add_argument("--seed", type=SEED, default=None, help="first seed (default: the task's demos.seed)")
+    gen.add_argument("-o", "--output", default=None, metavar="DIR", type=out_path(folder=True),
+                     help="default: the task's demos.dir")
+    gen.add_argument("--force", action="store_true",
+                     help="replace the demonstrations already in the folder (default: refuse to mix them)")
+    gen.set_defaults(func=cmd_demos_generate)
+
+    st = dsub.add_parser("stress", help="write the stress demonstration sets (two hands at once, glitches, "
+                                        "handovers, interleaved steps, renamed objects, a failed recording)")
+    st.add_argument("-o", "--output", default="tasks/stress", metavar="DIR", type=out_path(folder=True),
+                    help="default: tasks/stress")
+    st.add_argument("--seed", type=int_arg(0, 2**32 - 1000), default=7000, help="base seed; scenario i uses seed + 100 i (default 7000)")
+    st.add_argument("-n", type=int_arg(1, 1000), default=8, help="demonstrations per scenario (default 8)")
+    st.add_argument("--only", action="append", default=None, metavar="NAME",
+                    help="only this scenario (repeatable): two_hands, glitchy, handover, interleaved, renamed, one_failed")
+    st.set_defaults(func=cmd_demos_stress)
+

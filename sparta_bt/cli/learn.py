@@ -1,0 +1,231 @@
+"""``sparta-bt learners``, ``learn``, ``segment``, ``skeleton show`` and ``eval``: the learner side."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..files import atomic_write
+from ..registry import PluginError
+from .args import IMAGE, console, group, int_arg, out_path, progress, settings
+
+
+def demo_sets(paths):
+    """DemoSets from task files (with their reference skeletons), demonstration folders or files."""
+    from ..demo import load_any
+    from ..evaluate import DemoSet
+
+    sets = []
+    for p in map(Path, paths):
+        if p.suffix in (".yaml", ".yml"):
+            from ..task import load_any_task
+
+            task = load_any_task(p)
+            sets.append(DemoSet(task.name, task.load_demos(), task.reference, dict(task.learner_params),
+                                dict(getattr(task, "features", {}) or {}), task.learner,
+                                list(getattr(task, "corrupted", []) or [])))
+        else:
+            sets.append(DemoSet(p.stem if p.is_file() else p.name, load_any(p)))
+    return sets
+
+
+def cmd_learners(args) -> int:
+    """List the installed learner plugins with their hyperparameters and defaults."""
+    from rich.table import Table
+
+    from .. import learn
+
+    table = Table(title="installed learners")
+    for col in ("learner", "hyperparameter", "default"):
+        table.add_column(col)
+    for name in learn.available():
+        for k, (hp, default) in enumerate(learn.hyperparameters(name).items()):
+            table.add_row(name if k == 0 else "", hp, repr(default))
+    console().print(table)
+    return 0
+
+
+def cmd_learn(args) -> int:
+    """Learn a task skeleton and write it; say which demonstrations were set aside and why."""
+    from .. import learn
+
+    default, defaults = "sparta", {}
+    if Path(args.source).suffix in (".yaml", ".yml"):
+        from ..task import load_any_task
+
+        t = load_any_task(args.source)
+        default, defaults = t.learner, t.learner_params
+    name = args.learner or default
+    params = {**(defaults if name == default else {}), **settings(args.set)}
+    learner = learn.create(name, **params)            # refused before any demonstration is read
+    (dset,) = demo_sets([args.source])
+    with progress() as bar:
+        task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
+        skeleton = learner.fit(dset.demos, progress=lambda k: bar.advance(task, k))
+    skeleton.save(args.output)
+    grouped = {k: gi for gi, g in enumerate(skeleton.unordered) for c in g for k in c}
+    for i, step in enumerate(skeleton.steps, 1):
+        mark = f"  [any order, group {grouped[i - 1] + 1}]" if i - 1 in grouped else ""
+        print(f"  {i}. {step.describe()}  (seen in {step.support}/{skeleton.n_demos}){mark}")
+    for a in skeleton.report.get("set_aside", ()):
+        print(f"  set aside {a['demo']}: {a['reason']}")
+    print(f"wrote {args.output}: {len(skeleton.steps)} steps from {skeleton.n_demos} demonstrations")
+    return 0
+
+
+def cmd_segment(args) -> int:
+    """Segment one demonstration and draw its MI, edges, resting spans and events."""
+    from .. import learn
+    from ..demo import load
+    from ..plots import plot_segmentation
+
+    learner = learn.create(args.learner, **settings(args.set))
+    if not hasattr(learner, "segmentation"):
+        raise PluginError(f"learner {args.learner!r} does not expose its segmentation for plotting")
+    demo = load(args.file)
+    seg = learner.segmentation(demo)
+    for e in seg.events:
+        print(f"  {e}")
+    out = plot_segmentation(seg, args.output)
+    print(f"wrote {out}: {len(seg.events)} events, {len(seg.edges)} edges")
+    return 0
+
+
+def cmd_skeleton_show(args) -> int:
+    """A skeleton's steps, reference objects, goal means and spreads, as a table."""
+    import numpy as np
+    from rich.table import Table
+    from scipy.spatial.transform import Rotation
+
+    from ..skeleton import TaskSkeleton
+
+    sk = TaskSkeleton.load(args.file)
+    con = console()
+    con.print(f"[bold]{args.file}[/bold]: learner {sk.learner or '?'}, {sk.n_demos} demonstrations, "
+              f"{len(sk.steps)} steps; objects: " + ", ".join(f"{o.name} ({o.role})" for o in sk.objects))
+    table = Table()
+    for col in ("step", "what", "seen", "reference", "mean xyz [m]", "mean rpy [deg]", "spread xyz [mm]", "spread rot [deg]"):
+        table.add_column(col)
+    for i, s in enumerate(sk.steps, 1):
+        first = True
+        for g in s.goals or [None]:
+            row = [str(i), s.describe().split(" relative")[0], f"{s.support}/{sk.n_demos}"] if first else ["", "", ""]
+            first = False
+            if g is None:
+                table.add_row(*row, "-", "", "", "", "")
+                continue
+            rpy = Rotation.from_rotvec(g.mean[3:]).as_euler("xyz", degrees=True)
+            sd = np.sqrt(np.diag(g.cov))
+            table.add_row(*row, g.reference, " ".join(f"{v:+.3f}" for v in g.mean[:3]),
+                          " ".join(f"{v:+.0f}" for v in rpy), " ".join(f"{v * 1e3:.1f}" for v in sd[:3]),
+                          " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]))
+    con.print(table)
+    for gi, g in enumerate(sk.unordered, 1):
+        chains = " | ".join(", ".join(str(k + 1) for k in c) for c in g)
+        con.print(f"unordered group {gi}: chains of steps {chains} may run in any order")
+    for a in sk.report.get("set_aside", ()):
+        con.print(f"set aside when learning: {a['demo']}: {a['reason']}")
+    return 0
+
+
+def cmd_eval(args) -> int:
+    """EDS / SD per demonstration; structural accuracy, partial order and held-out likelihood per set."""
+    import json
+
+    from rich.table import Table
+
+    from .. import learn
+    from ..evaluate import model_rows, plot, segmentation_rows, summary
+
+    sets = demo_sets(args.sources)
+    names = [n.strip() for n in args.learner.split(",") if n.strip()]
+    rows, models = [], []
+    for dset in sets:
+        for name in names:
+            params = {**dset.learner_params, **settings(args.set)} if name == dset.learner else settings(args.set)
+            rows += segmentation_rows(dset, name, learn.create(name, **params))
+            if dset.reference is not None or args.models:
+                with progress() as bar:
+                    sizes = [n for n in range(2, 9) if n <= len(dset.demos)]
+                    task = bar.add_task(f"{dset.name} / {name}: fitting subsets", total=len(sizes) * args.repeats)
+                    models.append(model_rows(dset, name, params, sizes=sizes, repeats=args.repeats,
+                                             progress=lambda k, job=task: bar.advance(job, k)))
+    summ = summary(rows)
+    sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
+    po = {(m["task"], m["learner"]): m.get("partial_order_by_n", {}) for m in models}
+    aside = {(m["task"], m["learner"]): m.get("set_aside_by_n", {}) for m in models}
+    table = Table(title="EDS: labelled events found in order; SD: (generated - labelled) / labelled; "
+                        "SA: structural accuracy by number of training demonstrations")
+    for col in ("set", "learner", "demos", "EDS", "SD", "SA (n: value)"):
+        table.add_column(col)
+    for r in summ:
+        by_n = sa.get((r["set"], r["learner"]), {})
+        table.add_row(r["set"], r["learner"], str(r["demos"]), f"{r['eds']:.2f}", f"{r['sd']:+.2f}",
+                      "  ".join(f"{n}: {v:.2f}" for n, v in by_n.items()) or "-")
+    con = console()
+    con.print(table)
+    extra = [(k, po[k], aside[k]) for k in po if po[k] or any(aside[k].values())]
+    if extra:
+        xt = Table(title="partial order recovered (every order the reference admits) and demonstrations set aside, "
+                         "by number of training demonstrations")
+        for col in ("set", "learner", "partial order (n: value)", "set aside per fit (n: mean)"):
+            xt.add_column(col)
+        for (sname, lname), p_, a_ in extra:
+            xt.add_row(sname, lname, "  ".join(f"{n}: {v:.2f}" for n, v in p_.items()) or "-",
+                       "  ".join(f"{n}: {v:.1f}" for n, v in a_.items()))
+        con.print(xt)
+    marked = [r for r in rows if r.get("corrupted")]
+    for r in marked:
+        con.print(f"left out of the means (marked corrupted in its set file): {r['file']} "
+                  f"({r['learner']}: EDS {r['eds']}, {r['events_generated']} events for {r['events_labelled']} labels)")
+    if models and any(m["heldout_loglik_by_n"] for m in models):
+        mt = Table(title="held-out log-likelihood by number of training demonstrations")
+        for col in ("task", "learner", "n: mean log-likelihood of the held-out demonstrations"):
+            mt.add_column(col)
+        for m in models:
+            mt.add_row(m["task"], m["learner"],
+                       "  ".join(f"{n}: {v:.1f}" for n, v in m["heldout_loglik_by_n"].items()) or "-")
+        con.print(mt)
+    if args.json:
+        atomic_write(args.json, json.dumps({"demos": rows, "summary": summ, "tasks": models}, indent=2))
+        print(f"wrote {args.json}")
+    if args.plot:
+        print(f"wrote {plot(summ, models, args.plot)}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
+    lp = sub.add_parser("learners", help="the installed learner plugins and their hyperparameters")
+    lp.set_defaults(func=cmd_learners)
+
+    learn = sub.add_parser("learn", help="learn a task skeleton from demonstrations")
+    learn.add_argument("source", metavar="TASK.yaml|DEMO_DIR")
+    learn.add_argument("-o", "--output", required=True, metavar="skeleton.yaml", type=out_path(".yaml", ".yml"))
+    learn.add_argument("--learner", default=None, help="learner plugin (default: the task's, else sparta)")
+    learn.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
+    learn.set_defaults(func=cmd_learn)
+
+    seg = sub.add_parser("segment", help="segment one demonstration and draw MI, edges, rest and events")
+    seg.add_argument("file", metavar="DEMO")
+    seg.add_argument("-o", "--output", required=True, metavar="seg.png", type=out_path(*IMAGE))
+    seg.add_argument("--learner", default="sparta")
+    seg.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
+    seg.set_defaults(func=cmd_segment)
+
+    ssub = group(sub, "skeleton", "inspect task skeletons")
+    show = ssub.add_parser("show", help="steps, reference objects, goal means and spreads")
+    show.add_argument("file", metavar="skeleton.yaml")
+    show.set_defaults(func=cmd_skeleton_show)
+
+    ev = sub.add_parser("eval", help="EDS / SD on labelled demonstrations; structural accuracy on tasks")
+    ev.add_argument("sources", nargs="+", metavar="DIR_OR_TASK")
+    ev.add_argument("--learner", default="sparta", help="comma-separated learner plugins (default: sparta)")
+    ev.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
+    ev.add_argument("--json", metavar="FILE", type=out_path(".json"), help="also write machine-readable results")
+    ev.add_argument("--plot", metavar="FILE.png", type=out_path(*IMAGE), help="also draw the results")
+    ev.add_argument("--models", action="store_true",
+                    help="also fit models on training subsets for sets without a reference (held-out likelihood)")
+    ev.add_argument("--repeats", type=int_arg(1, 100000), default=10,
+                    help="random training subsets per size (default 10)")
+    ev.set_defaults(func=cmd_eval)
+

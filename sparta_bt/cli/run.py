@@ -1,0 +1,109 @@
+"""``sparta-bt run`` and ``eval-run``: execute a task once, or on many seeds, and say what was achieved."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..files import atomic_write
+from .args import SEED, console, float_arg, int_arg, out_path, progress
+
+
+def cmd_run(args) -> int:
+    """Run a task once, in simulation or through a bridge; say predicate by predicate what was achieved."""
+    from ..run import run_task
+    from ..skeleton import TaskSkeleton
+    from ..task import load_task
+
+    if not args.sim and not args.bridge:
+        print("error: say where to run: --sim (PyBullet) or --bridge tcp://HOST:PORT (a robot-side server)",
+              file=sys.stderr)
+        return 2
+    task = load_task(args.task)
+    skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
+    backend = None
+    if args.bridge:
+        from ..bridge.client import BridgeBackend, parse_endpoint
+        from ..run import learn_task
+
+        parse_endpoint(args.bridge)                        # a malformed address is refused before learning
+        if skeleton is None and args.tree is None:      # learn first: a session idle while learning would lapse
+            con = console()
+            con.print(f"learning {task.name} from {task.demo_dir} ...")
+            skeleton = learn_task(task)
+        backend = BridgeBackend(args.bridge, keys=args.keys, takeover=args.takeover)
+    out = Path(args.output) if args.output else Path("runs") / task.name
+    con = console()
+    state = {"last": -1.0}
+
+    def show(t, tip):
+        if t - state["last"] >= 1.0:
+            state["last"] = t
+            node = tip.name.rsplit(".", 1)[-1] if tip is not None else "-"
+            msg = tip.feedback_message if tip is not None and tip.feedback_message else ""
+            con.print(f"[dim]t={t:6.1f} s[/dim]  {node}  [dim]{msg.rsplit(': ', 1)[-1][:60]}[/dim]")
+
+    if skeleton is None and args.tree is None:
+        con.print(f"learning {task.name} from {task.demo_dir} ...")
+    report = run_task(task, seed=args.seed, skeleton=skeleton, tree_file=args.tree, out_dir=out, gui=args.gui,
+                      record_dir=args.record, on_tick=show, backend=backend, resume_wait=args.resume_wait)
+    for pred, ok in report.predicates.items():
+        con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
+    for st in report.steps:
+        con.print(f"  {st['name']}: {st['status']} in {st['duration_s']:.1f} s {st['reason']}")
+    verdict = "[green]task achieved[/green]" if report.success else f"[red]task not achieved[/red] {report.reason}"
+    con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {out}/")
+    return 0 if report.success else 1
+
+
+def cmd_eval_run(args) -> int:
+    """Run a task on ``--episodes`` seeds from ``--first-seed`` and report the success rate."""
+    import json
+
+    from ..run import learn_task, run_episodes
+    from ..task import load_task
+
+    task = load_task(args.task)
+    skeleton = learn_task(task)
+    seeds = [args.first_seed + k for k in range(args.episodes)]
+    with progress() as bar:
+        job = bar.add_task(f"{task.name}: episodes", total=len(seeds))
+        reports = run_episodes(task, seeds, args.runs, skeleton=skeleton, on_done=lambda r: bar.advance(job, 1))
+    achieved = sum(r.success for r in reports)
+    rate = achieved / len(reports)
+    print(f"{task.name}: {achieved}/{len(reports)} episodes achieved ({rate:.0%}); seeds {seeds[0]}..{seeds[-1]}")
+    if args.json:
+        episodes = [r.to_dict() for r in reports]
+        atomic_write(args.json, json.dumps({"task": task.name, "success_rate": rate, "episodes": episodes}, indent=2))
+        print(f"wrote {args.json}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
+    run = sub.add_parser("run", help="learn a task, compile its tree and execute it on the PR2")
+    run.add_argument("task", metavar="TASK.yaml")
+    run.add_argument("--sim", action="store_true", help="run in the PyBullet simulation")
+    run.add_argument("--gui", action="store_true", help="show the PyBullet window")
+    run.add_argument("--seed", type=SEED, default=0, help="randomises the initial scene (default 0)")
+    run.add_argument("--tree", metavar="FILE", help="run this (edited) tree instead of compiling one")
+    run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
+    run.add_argument("--record", metavar="DIR", type=out_path(folder=True), help="save 10 frames per simulated second here")
+    run.add_argument("-o", "--output", metavar="DIR", type=out_path(folder=True), help="default: runs/TASK")
+    run.add_argument("--bridge", metavar="tcp://HOST:PORT", help="run through a robot-side bridge server")
+    run.add_argument("--keys", metavar="DIR", help="CURVE keys (sparta-bt bridge keygen) for the bridge")
+    run.add_argument("--resume-wait", type=float_arg(0.0, 3600.0), default=0.0, metavar="S",
+                     help="when the bridge is lost, wait this long for it to come back (default: halt)")
+    run.add_argument("--takeover", action="store_true",
+                     help="take the robot from another client that holds it (the robot first stops)")
+    run.set_defaults(func=cmd_run)
+
+    er = sub.add_parser("eval-run", help="run a task on randomised scenes and report the success rate")
+    er.add_argument("task", metavar="TASK.yaml")
+    er.add_argument("--episodes", type=int_arg(1, 100000), default=20)
+    er.add_argument("--first-seed", type=int_arg(0, 2**31), default=100,
+                    help="seeds other than the demonstrations' (default 100..)")
+    er.add_argument("--runs", default="runs", type=out_path(folder=True), help="where each episode's run folder goes")
+    er.add_argument("--json", metavar="FILE", type=out_path(".json"))
+    er.set_defaults(func=cmd_eval_run)
+

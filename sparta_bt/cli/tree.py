@@ -1,0 +1,80 @@
+"""``sparta-bt tree show|render`` and ``trace show``: look at trees and at what a run did."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..files import atomic_write
+from .args import console, group, out_path
+
+
+def cmd_tree_show(args) -> int:
+    """Print a tree file as a unicode tree."""
+    import py_trees
+
+    from ..tree import xml as tree_xml
+
+    root = tree_xml.load(args.file)
+    print(py_trees.display.unicode_tree(root))
+    return 0
+
+
+def cmd_tree_render(args) -> int:
+    """Draw a tree file with Graphviz (or write its .dot file when Graphviz is absent)."""
+    import shutil
+
+    import py_trees
+
+    from ..tree import xml as tree_xml
+
+    root = tree_xml.load(args.file)
+    dot = py_trees.display.dot_tree(root)
+    out = Path(args.output)
+    dot_path = out.with_suffix(".dot")
+    atomic_write(dot_path, dot.to_string())
+    if shutil.which("dot") is None:
+        print(f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
+              f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})")
+        return 0
+    fmt = out.suffix[1:] or "svg"
+    atomic_write(out, dot.create(format=fmt))
+    print(f"wrote {out} and {dot_path}")
+    return 0
+
+
+def cmd_trace_show(args) -> int:
+    """A timeline of a run's node statuses (``trace.jsonl``), with the run's halts and resumptions."""
+    from rich.table import Table
+
+    from ..run import read_trace
+
+    table = Table(title=str(args.file))
+    for col in ("t [s]", "node", "status", "message"):
+        table.add_column(col)
+    colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
+    for r in read_trace(args.file):
+        if r["status"] == "INVALID" and not args.all:
+            continue
+        msg = r["message"].rsplit(": ", 1)[-1]
+        table.add_row(f"{r['t']:.2f}", r["node"], f"[{colours.get(r['status'], '')}]{r['status']}[/]", msg[:70])
+    console().print(table)
+    return 0
+
+
+def add_commands(sub) -> None:
+    """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
+    tsub = group(sub, "tree", "inspect behaviour-tree files")
+    tshow = tsub.add_parser("show", help="the tree as unicode")
+    tshow.add_argument("file", metavar="tree.xml")
+    tshow.set_defaults(func=cmd_tree_show)
+    trender = tsub.add_parser("render", help="draw the tree (Graphviz if installed, else the .dot file)")
+    trender.add_argument("file", metavar="tree.xml")
+    trender.add_argument("-o", "--output", required=True, metavar="tree.svg", type=out_path(".svg", ".png", ".pdf", ".dot"))
+    trender.set_defaults(func=cmd_tree_render)
+
+    trsub = group(sub, "trace", "inspect run traces")
+    trshow = trsub.add_parser("show", help="a timeline of node statuses")
+    trshow.add_argument("file", metavar="trace.jsonl")
+    trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
+    trshow.set_defaults(func=cmd_trace_show)
+

@@ -1,0 +1,115 @@
+"""The tick loop: the tree is ticked once per control period against the backend, until it ends.
+
+The run ends when the root finishes, when the task's time limit (simulated seconds) passes,
+or when the backend is lost: then no more commands go out (a robot side's watchdog stops the
+arms) and, with ``resume_wait``, the loop waits that long for the backend to come back and
+goes on where it stopped. Whatever ends it (Ctrl-C and errors included), ``report.json`` is
+written before :func:`execute` returns or raises, and the trace is on disk up to the last tick.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from pathlib import Path
+from typing import Callable
+
+import py_trees
+from py_trees.common import Status
+
+from .. import predicates
+from ..backend import BackendLost
+from ..control.qp import ControllerConfig
+from ..tree.nodes import Context
+from .prepare import Prepared
+from .report import INTERRUPTED, Report, failure_reason
+from .trace import TraceWriter
+
+FRAME_RATE = 10  # frames per simulated second that --record writes
+
+
+def controller_config(robot, dt: float) -> ControllerConfig:
+    """The QP controller's settings for ``robot`` ticked every ``dt`` seconds."""
+    return ControllerConfig(dt=dt, velocity_scale=dict(robot.sim_velocity_scale), anneal_window=30,
+                            tool_linear_speed=0.3, tool_angular_speed=1.2)
+
+
+def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float = 0.0) -> Report:
+    """Tick ``run``'s tree to its end and return the :class:`Report` (also in ``run.out/report.json``).
+
+    ``on_tick(t, tip)`` is called after every tick with the run's time and the tree's tip.
+    """
+    task, backend, root = run.task, run.backend, run.root
+    report = Report(task=task.name, seed=run.seed)
+    trace = None
+    try:
+        ctx = Context(backend, run.robot, {o.name for o in task.objects}, run.robot.demo_hand_in_tool,
+                      config=controller_config(run.robot, backend.control_dt),
+                      heights={o.name: o.height for o in task.objects})
+        tree = py_trees.trees.BehaviourTree(root)
+        tree.setup(timeout=5.0, context=ctx)
+        trace = TraceWriter(run.out / "trace.jsonl", root, backend.time)
+        tree.visitors.append(trace)
+        lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait)
+        preds = predicates.evaluate(task, backend.object_poses())
+        if lost:
+            reason = f"halted: {lost}"
+        elif root.status == Status.RUNNING:
+            reason = f"time limit of {task.time_limit:.0f} s reached"
+        elif root.status == Status.FAILURE:
+            reason = failure_reason(root)
+        else:
+            reason = ""
+        report.success = bool(root.status == Status.SUCCESS and all(preds.values()))
+        report.tree_status, report.reason, report.predicates = root.status.name.lower(), reason, preds
+        report.nodes = dict(ctx.blackboard.results)
+    except BaseException as exc:
+        if not isinstance(exc, KeyboardInterrupt):
+            report.reason = f"stopped by an error: {type(exc).__name__}: {exc}"
+        with contextlib.suppress(Exception):  # the first error matters more than a second one
+            _finish(report, run, trace)
+        raise
+    _finish(report, run, trace)
+    return report
+
+
+def _tick_until_done(run: Prepared, tree, ctx: Context, trace: TraceWriter, on_tick, resume_wait: float) -> str:
+    """Tick until the root ends or time runs out; the reason the backend was lost, or ``""``."""
+    backend, frames = run.backend, 0
+    while True:
+        ctx.publish_poses()
+        tree.tick()
+        t = backend.time()
+        if on_tick:
+            on_tick(t, tree.tip())
+        if run.record_dir is not None and hasattr(backend, "save_image") and int(t * FRAME_RATE) > frames:
+            frames += 1
+            backend.save_image(Path(run.record_dir) / f"frame_{frames:05d}.png")
+        if run.root.status != Status.RUNNING or t > run.task.time_limit:
+            return ""
+        try:
+            backend.step()
+        except BackendLost as exc:
+            trace.event({"t": round(t, 3), "event": "halted", "message": str(exc),
+                         "wall": round(time.perf_counter() - run.started, 3)})
+            if resume_wait > 0 and exc.recoverable and backend.reconnect(resume_wait):
+                trace.event({"t": round(backend.time(), 3), "event": "resumed",
+                             "wall": round(time.perf_counter() - run.started, 3)})
+                continue
+            return str(exc)
+
+
+def _finish(report: Report, run: Prepared, trace: TraceWriter | None) -> None:
+    """Close the trace, add the steps and the times to ``report`` and write ``report.json``."""
+    if trace is not None:
+        report.steps = trace.steps
+        trace.close()
+    try:
+        report.sim_time_s = round(run.backend.time(), 3)
+    except Exception:  # a lost backend may have no clock left
+        report.sim_time_s = 0.0
+    report.wall_time_s = round(time.perf_counter() - run.started, 3)
+    report.write(run.out)
+
+
+__all__ = ["INTERRUPTED", "controller_config", "execute"]

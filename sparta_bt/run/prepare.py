@@ -1,0 +1,110 @@
+"""Preparing a run: the robot, the skeleton bound to the scene, the tree, and the backend, from a task.
+
+:func:`prepare` checks everything a run needs before anything is replaced in its output
+folder (a bad ``--tree`` file leaves the last run's files alone), then writes the skeleton
+and the tree the run executes to ``runs/NAME/``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import py_trees
+
+from .. import learn
+from ..backend import Backend
+from ..files import check_output, read_text
+from ..robot import RobotModel, load_robot
+from ..skeleton import TaskSkeleton
+from ..task import Task
+from ..tree import xml as tree_xml
+from ..tree.compile import compile_skeleton
+
+
+def learn_task(task: Task, progress=None) -> TaskSkeleton:
+    """The skeleton the task's learner (with its parameters) fits to the task's demonstrations."""
+    learner = learn.create(task.learner, **task.learner_params)
+    return learner.fit(task.load_demos(), progress=progress)
+
+
+def bind_to_scene(skeleton: TaskSkeleton, task: Task) -> TaskSkeleton:
+    """The skeleton with its objects renamed to the task's scene objects, matched by features.
+
+    Scene objects' features come from the task file (``features:``) or, as for
+    demonstrations without a sidecar, from their names.
+    """
+    from ..features import NameFeatures
+
+    names = [o.name for o in task.objects]
+    given = [o.features for o in task.objects]
+    if all(given) and len({len(f) for f in given}) == 1:
+        feats = np.array(given, float)
+    else:
+        feats = NameFeatures()(names)
+    return skeleton.renamed(skeleton.bind(names, feats))
+
+
+@dataclass
+class Prepared:
+    """Everything a run needs, ready to tick; closing it closes the backend it made (not one it was given)."""
+
+    task: Task
+    seed: int
+    robot: RobotModel
+    skeleton: TaskSkeleton
+    root: py_trees.behaviour.Behaviour
+    out: Path
+    backend: Backend
+    record_dir: Path | None = None
+    started: float = field(default_factory=time.perf_counter)
+    """When the run began (``perf_counter``): its wall time includes learning and compiling."""
+    _owned: contextlib.ExitStack = field(default_factory=contextlib.ExitStack, repr=False)
+
+    def close(self) -> None:
+        """Release the backend if this preparation made it."""
+        self._owned.close()
+
+    def __enter__(self) -> Prepared:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def prepare(task: Task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
+            backend: Backend | None = None, gui: bool = False, record_dir=None) -> Prepared:
+    """A run of ``task`` made ready: learned (unless ``skeleton``), compiled (unless ``tree_file``), on a backend.
+
+    Without a ``backend`` the run is simulated: the scene of ``seed`` in PyBullet (``gui``
+    opens a window). Writes ``out_dir`` (default ``runs/TASK``) ``/skeleton.yaml`` and
+    ``/tree.xml``; every input is checked first, so an error leaves that folder as it was.
+    """
+    started = time.perf_counter()
+    out = check_output(out_dir or Path("runs") / task.name, folder=True)
+    if record_dir is not None:
+        record_dir = check_output(record_dir, folder=True)
+    robot = load_robot(task.robot_config)
+    objects = {o.name for o in task.objects}
+    if tree_file is not None:  # checked before anything in ``out`` is replaced
+        root = tree_xml.load(tree_file, objects)
+        text = read_text(tree_file, "tree file", tree_xml.TreeFileError, xml=True)
+    if skeleton is None:
+        skeleton = learn_task(task)
+    skeleton = bind_to_scene(skeleton, task)
+    if tree_file is None:
+        text = compile_skeleton(skeleton, robot, task.name)
+        root = tree_xml.loads(text, out / "tree.xml", objects)
+    out.mkdir(parents=True, exist_ok=True)
+    skeleton.save(out / "skeleton.yaml")
+    tree_xml.save(text, out / "tree.xml")
+    owned = contextlib.ExitStack()
+    if backend is None:
+        from ..sim.backend import make_sim
+
+        backend = make_sim(task, robot, seed, gui=gui)
+        owned.callback(backend.close)
+    return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned)

@@ -1,0 +1,97 @@
+"""The trace of a run: ``trace.jsonl``, one JSON line per node status change, on disk as each tick ends.
+
+:class:`TraceWriter` is a py_trees visitor: the tree visits it on every node after each tick,
+and it appends and flushes the lines of that tick, so a run that is interrupted (Ctrl-C,
+SIGTERM) or killed (SIGKILL, a crash of the simulator) keeps its trace up to its last tick.
+It also times the root's children (the task's steps) for the report. :func:`read_trace`
+reads a trace back, naming the line of anything that is not a trace record.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Callable
+
+import py_trees
+
+from ..files import LocatedError, read_text
+from ..tree.xml import short_name
+
+
+class TraceWriter(py_trees.visitors.VisitorBase):
+    """Writes ``path`` as the tree rooted at ``root`` runs; ``clock()`` gives the run's time in seconds."""
+
+    def __init__(self, path: Path, root: py_trees.behaviour.Behaviour, clock: Callable[[], float]):
+        super().__init__(full=True)
+        self.root, self.clock = root, clock
+        self.fh = open(path, "w", encoding="utf-8")  # noqa: SIM115 - held for the run, closed by close()
+        self.last: dict[str, str] = {}
+        self.starts: dict[str, float] = {}
+        self.steps: list[dict] = []
+        self.now = 0.0
+        self.lines: list[str] = []
+
+    def initialise(self) -> None:
+        """Before a tick: read the clock once, so every line of the tick carries the same time."""
+        self.now = self.clock()
+        self.lines = []
+
+    def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
+        """After a tick, for every node: a line when its status changed; a step when a root child finished."""
+        status = behaviour.status.name
+        if self.last.get(behaviour.name) == status:
+            return
+        self.last[behaviour.name] = status
+        t = self.now
+        self.lines.append(json.dumps({"t": round(t, 3), "node": short_name(behaviour.name),
+                                      "type": type(behaviour).__name__, "status": status,
+                                      "message": behaviour.feedback_message}))
+        if behaviour.parent is self.root:
+            if status == "RUNNING":
+                self.starts[behaviour.name] = t
+            elif status in ("SUCCESS", "FAILURE") and behaviour.name in self.starts:
+                from .report import failure_reason
+
+                self.steps.append({"name": short_name(behaviour.name), "status": status.lower(),
+                                   "duration_s": round(t - self.starts.pop(behaviour.name), 3),
+                                   "reason": failure_reason(behaviour) if status == "FAILURE" else ""})
+
+    def finalise(self) -> None:
+        """After a tick: the tick's lines reach the file (flushed) before the next control period."""
+        if self.lines:
+            self.fh.write("\n".join(self.lines) + "\n")
+            self.fh.flush()
+            self.lines = []
+
+    def event(self, record: dict) -> None:
+        """A line about the run itself (``halted``, ``resumed``), written at once."""
+        self.fh.write(json.dumps(record) + "\n")
+        self.fh.flush()
+
+    def close(self) -> None:
+        """Write what is pending and close the file."""
+        if not self.fh.closed:
+            self.finalise()
+            self.fh.close()
+
+
+def read_trace(path) -> list[dict]:
+    """The records of a ``trace.jsonl`` as ``{t, node, status, message}``; run events as node ``(run)``.
+
+    A line that is not such a record is a :class:`~sparta_bt.files.LocatedError` naming it.
+    """
+    path = Path(path)
+    records = []
+    for k, line in enumerate(read_text(path, "trace file").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            r = json.loads(line)
+            if "event" in r and "node" not in r:  # a halt or a resume of the run
+                r = {"t": r["t"], "node": "(run)", "status": str(r["event"]).upper(), "message": r.get("message")}
+            records.append({"t": float(r["t"]), "node": str(r["node"]), "status": str(r["status"]),
+                            "message": r.get("message") or ""})
+        except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+            raise LocatedError(path, k, "expected a JSON object with t, node, status") from None
+    return records
