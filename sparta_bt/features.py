@@ -64,6 +64,9 @@ def provider(name: str = "names"):
     return obj() if isinstance(obj, type) else obj
 
 
+MATCH_FLOOR = 0.5  # similarities below this are all "no match" alike
+
+
 def similarity(fa: np.ndarray, fb: np.ndarray, eps: float = 1e-6) -> np.ndarray:
     """Cosine similarities ``(A, B)`` between rows, clipped to ``[eps, 1]`` so their log is finite."""
     na = fa / np.maximum(np.linalg.norm(fa, axis=1, keepdims=True), 1e-12)

@@ -267,7 +267,7 @@ class TaskSkeleton:
         """
         from scipy.optimize import linear_sum_assignment
 
-        from .features import similarity
+        from .features import MATCH_FLOOR, similarity
 
         objs = [o for o in self.objects if o.role != "manipulator"]
         names = list(names)
@@ -278,8 +278,6 @@ class TaskSkeleton:
             cost = cost - 1e-6 * (np.array([o.name for o in objs])[:, None] == np.array(names)[None, :])
             rows, cols = linear_sum_assignment(cost)
             out = {objs[r].name: names[c] for r, c in zip(rows, cols)}
-            from .learn.matching import MATCH_FLOOR
-
             weak = [
                 f"{objs[r].name} -> {names[c]}" for r, c in zip(rows, cols) if cost[r, c] > -np.log(MATCH_FLOOR) + 1e-9
             ]

@@ -26,6 +26,8 @@ import itertools
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from ..features import MATCH_FLOOR
+
 
 def _cost(costs, a: int, b: int) -> np.ndarray:
     return costs[(a, b)] if (a, b) in costs else costs[(b, a)].T
@@ -141,9 +143,6 @@ def roles(demo, events) -> np.ndarray:
     for r, k in enumerate(order):
         out[k] = r / max(len(order), 1)
     return out
-
-
-MATCH_FLOOR = 0.5  # similarities below this are all "no match" alike
 
 
 def object_costs(demos, events=None, floor: float = MATCH_FLOOR) -> dict:
