@@ -3,6 +3,7 @@
 ``--small`` runs a reduced size (what CI runs, to keep the code path alive); the default is
 the full size that the figures in ``docs/performance.md`` come from.
 """
+
 from __future__ import annotations
 
 import json
@@ -26,6 +27,7 @@ def _median_time(fn, repeats: int) -> float:
 
 
 def bench_demo_io(small: bool) -> dict:
+    """Reading and writing a demonstration as CSV, and reading it as NPZ: median seconds and their ratio."""
     from .demo import read_csv, read_npz, write_csv, write_npz
 
     n_objects, n_frames = (6, 300) if small else (26, 2000)
@@ -36,7 +38,9 @@ def bench_demo_io(small: bool) -> dict:
         write_npz(demo, npz_path)
         reps = 5
         r = {
-            "objects": n_objects, "frames": n_frames, "rows": n_objects * n_frames,
+            "objects": n_objects,
+            "frames": n_frames,
+            "rows": n_objects * n_frames,
             "csv_bytes": csv_path.stat().st_size,
             "read_csv_s": _median_time(lambda: read_csv(csv_path, sidecars=False), reps),
             "write_csv_s": _median_time(lambda: write_csv(demo, csv_path, sidecars=False), reps),
@@ -44,8 +48,12 @@ def bench_demo_io(small: bool) -> dict:
         }
     r["csv_over_npz_read"] = r["read_csv_s"] / r["read_npz_s"]
     r["target_read_csv_s"] = 1.0
-    print(f"demo-io: {n_objects} objects x {n_frames} frames ({r['rows']} rows, {r['csv_bytes'] / 1e6:.1f} MB CSV), median of {reps}")
-    print(f"  read CSV   {r['read_csv_s'] * 1e3:8.1f} ms   (target <= {r['target_read_csv_s'] * 1e3:.0f} ms at 26 x 2000)")
+    print(
+        f"demo-io: {n_objects} objects x {n_frames} frames ({r['rows']} rows, {r['csv_bytes'] / 1e6:.1f} MB CSV), median of {reps}"
+    )
+    print(
+        f"  read CSV   {r['read_csv_s'] * 1e3:8.1f} ms   (target <= {r['target_read_csv_s'] * 1e3:.0f} ms at 26 x 2000)"
+    )
     print(f"  write CSV  {r['write_csv_s'] * 1e3:8.1f} ms")
     print(f"  read NPZ   {r['read_npz_s'] * 1e3:8.1f} ms   (CSV/NPZ read ratio {r['csv_over_npz_read']:.1f}x)")
     return r
@@ -74,11 +82,18 @@ def pick_place_demo(n_objects: int, n_frames: int, seed: int = 0, rate: float = 
     d = s.demonstration()
     from .demo import Demonstration
 
-    return Demonstration(d.names, d.manipulator, d.t[:n_frames], d.poses[:n_frames], d.visible[:n_frames],
-                         events=tuple(e for e in d.events if e.t < d.t[n_frames - 1] - 1.0))
+    return Demonstration(
+        d.names,
+        d.manipulator,
+        d.t[:n_frames],
+        d.poses[:n_frames],
+        d.visible[:n_frames],
+        events=tuple(e for e in d.events if e.t < d.t[n_frames - 1] - 1.0),
+    )
 
 
 def bench_learn(small: bool) -> dict:
+    """A sparta fit (parallel and serial, seconds), its EDS, and windowed MI per window (us): naive, vectorised, pruned."""
     from . import learn
     from .metrics import eds
 
@@ -103,18 +118,35 @@ def bench_learn(small: bool) -> dict:
     naive_s = _median_time(lambda: mi.windowed_mi_naive(x, mask, floor, 8, pairs), 1)
     exact_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs), 3)
     pruned_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18), 3)
-    r = {"demos": n_demos, "objects": n_objects, "frames": n_frames, "fit_s": fit_s, "fit_serial_s": serial_s,
-         "cores": os.cpu_count(), "target_fit_s": 2.0,
-         "eds": float(found), "mi_windows": windows, "mi_naive_us_per_window": naive_s / windows * 1e6,
-         "mi_vectorised_us_per_window": exact_s / windows * 1e6, "mi_pruned_us_per_window": pruned_s / windows * 1e6,
-         "vectorised_over_naive": naive_s / exact_s, "pruned_over_naive": naive_s / pruned_s}
-    print(f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
-          f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 2 s at 8 x 20 x 3000),"
-          f" {serial_s:.2f} s serial (n_jobs=1); EDS on them {found:.2f}")
+    r = {
+        "demos": n_demos,
+        "objects": n_objects,
+        "frames": n_frames,
+        "fit_s": fit_s,
+        "fit_serial_s": serial_s,
+        "cores": os.cpu_count(),
+        "target_fit_s": 2.0,
+        "eds": float(found),
+        "mi_windows": windows,
+        "mi_naive_us_per_window": naive_s / windows * 1e6,
+        "mi_vectorised_us_per_window": exact_s / windows * 1e6,
+        "mi_pruned_us_per_window": pruned_s / windows * 1e6,
+        "vectorised_over_naive": naive_s / exact_s,
+        "pruned_over_naive": naive_s / pruned_s,
+    }
+    print(
+        f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
+        f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 2 s at 8 x 20 x 3000),"
+        f" {serial_s:.2f} s serial (n_jobs=1); EDS on them {found:.2f}"
+    )
     print(f"  windowed MI on {windows} windows ({len(pairs)} pairs x {cut - 7} windows):")
     print(f"    per-window np.cov + det  {r['mi_naive_us_per_window']:7.2f} us/window")
-    print(f"    vectorised, every window {r['mi_vectorised_us_per_window']:7.2f} us/window  ({r['vectorised_over_naive']:.0f}x faster)")
-    print(f"    vectorised + exact bound {r['mi_pruned_us_per_window']:7.2f} us/window  ({r['pruned_over_naive']:.0f}x faster)")
+    print(
+        f"    vectorised, every window {r['mi_vectorised_us_per_window']:7.2f} us/window  ({r['vectorised_over_naive']:.0f}x faster)"
+    )
+    print(
+        f"    vectorised + exact bound {r['mi_pruned_us_per_window']:7.2f} us/window  ({r['pruned_over_naive']:.0f}x faster)"
+    )
     return r
 
 
@@ -133,6 +165,7 @@ def _timed(fn, n):
 
 
 def bench_robot(small: bool) -> dict:
+    """FK plus Jacobian of the PR2 right arm and torso: median and p99 microseconds per call."""
     from .robot import load_robot
 
     robot = load_robot("pr2")
@@ -144,12 +177,15 @@ def bench_robot(small: bool) -> dict:
     k = iter(range(10**9))
     r = _stats(_timed(lambda: chain.fk_jacobian(Q[next(k) % 64]), n))
     r["target_median_us"] = 100.0
-    print(f"robot: FK + 6x8 Jacobian, PR2 right arm + torso, {n} calls: median {r['median_us']:.1f} us "
-          f"(target <= 100 us), p99 {r['p99_us']:.1f} us")
+    print(
+        f"robot: FK + 6x8 Jacobian, PR2 right arm + torso, {n} calls: median {r['median_us']:.1f} us "
+        f"(target <= 100 us), p99 {r['p99_us']:.1f} us"
+    )
     return r
 
 
 def bench_control(small: bool) -> dict:
+    """One likelihood-QP tick per installed solver (median and p99 us), a toppra retiming (ms), a ruckig update (us)."""
     from . import geometry
     from .control.likelihood import AttachedObject, Goal, Term
     from .control.qp import ControllerConfig, LikelihoodQP, solvers
@@ -164,7 +200,7 @@ def bench_control(small: bool) -> dict:
     goal = Goal([Term("base", geometry.to_6d(T), np.diag([1e-4] * 3 + [1e-3] * 3))])
     obj, refs = AttachedObject(chain), {"base": np.eye(4)}
     n = 300 if small else 3000
-    out = {"ticks": {}}
+    out: dict = {"ticks": {}}
     print(f"control: one tick (FK, Jacobian, residuals, QP build and solve), 8 DOF, {n} ticks along a run")
     for solver in solvers():
         ctl = LikelihoodQP(chain, ControllerConfig(solver=solver))
@@ -176,7 +212,9 @@ def bench_control(small: bool) -> dict:
             times.append(time.perf_counter() - t0)
             q = q + qdot * ctl.cfg.dt
         out["ticks"][solver] = _stats(times)
-        print(f"  {solver:12s} median {out['ticks'][solver]['median_us']:7.1f} us   p99 {out['ticks'][solver]['p99_us']:7.1f} us")
+        print(
+            f"  {solver:12s} median {out['ticks'][solver]['median_us']:7.1f} us   p99 {out['ticks'][solver]['p99_us']:7.1f} us"
+        )
     out["target_median_us"] = 150.0
     ctl = LikelihoodQP(chain, ControllerConfig(velocity_scale={"torso_lift_joint": 5.0}))
     path = ctl.run(home, goal, obj, refs).path
@@ -188,7 +226,9 @@ def bench_control(small: bool) -> dict:
     target = path[-1]
     out["ruckig_update"] = _stats(_timed(lambda: tr.update(target), 200 if small else 2000))
     print(f"  toppra retiming of a {len(path)}-tick QP path: {out['toppra_ms_per_path']:.1f} ms per path")
-    print(f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us")
+    print(
+        f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us"
+    )
     return out
 
 
@@ -197,12 +237,15 @@ def null_server(port: int, rate: float, duration: float):
     import subprocess
     import sys
 
-    code = ("from sparta_bt.bridge.server import RobotServer, NullAdapter; "
-            f"RobotServer(NullAdapter(dt={1.0 / rate}), port={port}, rate={rate}, watchdog=1.0).serve(duration={duration})")
+    code = (
+        "from sparta_bt.bridge.server import RobotServer, NullAdapter; "
+        f"RobotServer(NullAdapter(dt={1.0 / rate}), port={port}, rate={rate}, watchdog=1.0).serve(duration={duration})"
+    )
     return subprocess.Popen([sys.executable, "-c", code])
 
 
 def bench_bridge(small: bool) -> dict:
+    """Command-to-state round trips through a bridge server on loopback at 500 and 1000 Hz (us), and states lost."""
     import zmq
 
     from .bridge import protocol as P
@@ -222,7 +265,7 @@ def bench_bridge(small: bool) -> dict:
         req.connect(f"tcp://127.0.0.1:{port + 2}")
         try:
             sub.poll(5000)
-            req.send(P.encode("hello", 0))                 # the robot obeys only the session that holds it
+            req.send(P.encode("hello", 0))  # the robot obeys only the session that holds it
             if not req.poll(5000):
                 raise RuntimeError(f"the bridge server on port {port} did not answer hello")
             session = P.decode(req.recv(), expect={"reply"})["session"]
@@ -235,8 +278,11 @@ def bench_bridge(small: bool) -> dict:
                 if now >= nxt:
                     k += 1
                     sent[k] = now
-                    push.send(P.encode("command", k, session=session, mode="position", names=["j0"],
-                                       values=[0.001 * (k % 100)]))
+                    push.send(
+                        P.encode(
+                            "command", k, session=session, mode="position", names=["j0"], values=[0.001 * (k % 100)]
+                        )
+                    )
                     nxt += period
                 while sub.poll(0):
                     m = P.decode(sub.recv(), expect={"state"})
@@ -244,12 +290,14 @@ def bench_bridge(small: bool) -> dict:
                     c = m["last_cmd"]
                     if c in sent:
                         rtt.append(time.perf_counter() - sent.pop(c))
-            seqs = np.array(seqs)
-            lost = int(np.sum(np.diff(seqs) - 1)) if len(seqs) > 1 else 0
-            r = {**_stats(rtt), "commands": k, "states": int(len(seqs)), "states_lost": lost}
+            received = np.array(seqs)
+            lost = int(np.sum(np.diff(received) - 1)) if len(received) > 1 else 0
+            r = {**_stats(rtt), "commands": k, "states": int(len(received)), "states_lost": lost}
             out[f"{rate:.0f}Hz"] = r
-            print(f"  {rate:5.0f} Hz: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
-                  f"{r['states']} states received, {lost} lost")
+            print(
+                f"  {rate:5.0f} Hz: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
+                f"{r['states']} states received, {lost} lost"
+            )
         finally:
             for s in (push, sub, req):
                 s.close(0)
@@ -258,11 +306,17 @@ def bench_bridge(small: bool) -> dict:
     return out
 
 
-BENCHES = {"demo-io": bench_demo_io, "learn": bench_learn, "robot": bench_robot, "control": bench_control,
-           "bridge": bench_bridge}
+BENCHES = {
+    "demo-io": bench_demo_io,
+    "learn": bench_learn,
+    "robot": bench_robot,
+    "control": bench_control,
+    "bridge": bench_bridge,
+}
 
 
 def main(args) -> int:
+    """Run benchmark ``args.name`` (reduced with ``args.small``), write its figures as JSON to ``args.json`` if given."""
     result = BENCHES[args.name](args.small)
     if args.json:
         Path(args.json).write_text(json.dumps({args.name: result}, indent=2))

@@ -7,6 +7,7 @@ demonstrations, and the held-out log-likelihood of the remaining demonstrations 
 (the protocol of the SparTa paper's Figs. 3-4). Results are plain dicts, written as JSON by
 the CLI (documented in ``docs/formats.md``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -28,9 +29,9 @@ class DemoSet:
     demos: list
     reference: list | None = None
     learner_params: dict = field(default_factory=dict)
-    features: dict = field(default_factory=dict)     # reference name -> feature vector (names by features)
+    features: dict = field(default_factory=dict)  # reference name -> feature vector (names by features)
     learner: str = "sparta"
-    corrupted: list = field(default_factory=list)    # file names of recordings known to be broken
+    corrupted: list = field(default_factory=list)  # file names of recordings known to be broken
 
 
 def reference_names(skeleton, features: dict) -> dict:
@@ -48,17 +49,27 @@ def reference_names(skeleton, features: dict) -> dict:
 
 
 def segmentation_rows(demo_set: DemoSet, learner_name: str, learner) -> list[dict]:
+    """One row per labelled demonstration of the set: EDS, SD and event counts of ``learner``'s segmentation.
+
+    Rows of recordings the set lists as corrupted are marked ``corrupted``.
+    """
     rows = []
     bad = set(demo_set.corrupted)
     for d in demo_set.demos:
         if not d.events:
             continue
         gen = learner.segment(d)
-        row = {"set": demo_set.name, "file": str(d.source), "learner": learner_name,
-               "eds": metrics.eds(d.events, gen), "sd": metrics.sd(d.events, gen),
-               "events_generated": len(gen), "events_labelled": len(d.events)}
+        row = {
+            "set": demo_set.name,
+            "file": str(d.source),
+            "learner": learner_name,
+            "eds": metrics.eds(d.events, gen),
+            "sd": metrics.sd(d.events, gen),
+            "events_generated": len(gen),
+            "events_labelled": len(d.events),
+        }
         if Path(str(d.source)).name in bad:
-            row["corrupted"] = True        # its labels say what was done, not what the data shows
+            row["corrupted"] = True  # its labels say what was done, not what the data shows
         rows.append(row)
     return rows
 
@@ -110,8 +121,15 @@ def heldout_loglik(skeleton, demo, learner) -> float | None:
     return float(np.mean(logs)) if logs else None
 
 
-def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2, 9),
-               repeats: int = 10, seed: int = 0, progress=None) -> dict:
+def model_rows(
+    demo_set: DemoSet,
+    learner_name: str,
+    params: dict,
+    sizes=range(2, 9),
+    repeats: int = 10,
+    seed: int = 0,
+    progress=None,
+) -> dict:
     """Structural accuracy and held-out log-likelihood by training-set size."""
     rng = np.random.default_rng(seed)
     N = len(demo_set.demos)
@@ -127,12 +145,14 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
             sk = learner.fit([demo_set.demos[i] for i in idx])
             asides.append(len(sk.report.get("set_aside", ())))
             if demo_set.reference is not None:
-                acc = metrics.structural_accuracy(sk, demo_set.reference,
-                                                  names=reference_names(sk, demo_set.features))
+                acc = metrics.structural_accuracy(sk, demo_set.reference, names=reference_names(sk, demo_set.features))
                 accs.append(acc)
                 if groups:
-                    orders.append(metrics.partial_order_recovered(sk, demo_set.reference,
-                                                                  names=reference_names(sk, demo_set.features)))
+                    orders.append(
+                        metrics.partial_order_recovered(
+                            sk, demo_set.reference, names=reference_names(sk, demo_set.features)
+                        )
+                    )
             held = [demo_set.demos[i] for i in range(N) if i not in set(idx)]
             vals = [v for v in (heldout_loglik(sk, d, learner) for d in held) if v is not None]
             if vals:
@@ -146,8 +166,13 @@ def model_rows(demo_set: DemoSet, learner_name: str, params: dict, sizes=range(2
         if lls:
             ll[n] = float(np.mean(lls))
         aside[n] = float(np.mean(asides))
-    out = {"task": demo_set.name, "learner": learner_name, "structural_accuracy_by_n": sa,
-           "heldout_loglik_by_n": ll, "set_aside_by_n": aside}
+    out = {
+        "task": demo_set.name,
+        "learner": learner_name,
+        "structural_accuracy_by_n": sa,
+        "heldout_loglik_by_n": ll,
+        "set_aside_by_n": aside,
+    }
     if po:
         out["partial_order_by_n"] = po
     return out
@@ -160,11 +185,21 @@ def summary(rows: list[dict]) -> list[dict]:
         if r.get("corrupted"):
             continue
         out.setdefault((r["set"], r["learner"]), []).append(r)
-    return [{"set": s, "learner": l, "demos": len(rs), "eds": float(np.mean([r["eds"] for r in rs])),
-             "sd": float(np.mean([r["sd"] for r in rs]))} for (s, l), rs in out.items()]
+    return [
+        {
+            "set": s,
+            "learner": l,
+            "demos": len(rs),
+            "eds": float(np.mean([r["eds"] for r in rs])),
+            "sd": float(np.mean([r["sd"] for r in rs])),
+        }
+        for (s, l), rs in out.items()
+    ]
 
 
 def plot(summ: list[dict], models: list[dict], out) -> Path:
+    """Bar charts of EDS and SD per set and learner (from the summary rows ``summ``) and, with ``models``,
+    structural accuracy by the number of training demonstrations; written to ``out``, which is returned."""
     from .plots import pyplot
 
     plt = pyplot()

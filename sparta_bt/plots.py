@@ -1,4 +1,5 @@
 """Figures a person would rather look at than read: demonstrations over time."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,6 +8,7 @@ import numpy as np
 
 
 def pyplot():
+    """matplotlib's ``pyplot`` on the non-interactive Agg backend (imported only when a figure is made)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -38,12 +40,14 @@ def plot_demo(demo, out) -> Path:
     plt = pyplot()
     out = Path(out)
     O = demo.n_objects
-    fig, (ax, axv) = plt.subplots(2, 1, figsize=(11, 4 + 0.22 * O), sharex=True,
-                                  gridspec_kw={"height_ratios": [2, max(1, O * 0.12)]})
+    fig, (ax, axv) = plt.subplots(
+        2, 1, figsize=(11, 4 + 0.22 * O), sharex=True, gridspec_kw={"height_ratios": [2, max(1, O * 0.12)]}
+    )
     v = speeds(demo)
     for i, name in enumerate(demo.names):
-        ax.plot(demo.t, v[:, i], lw=1.6 if demo.manipulator[i] else 0.9,
-                ls="--" if demo.manipulator[i] else "-", label=name)
+        ax.plot(
+            demo.t, v[:, i], lw=1.6 if demo.manipulator[i] else 0.9, ls="--" if demo.manipulator[i] else "-", label=name
+        )
     ax.set_ylabel("speed [m/s]")
     ax.set_title(Path(demo.source).name if demo.source else "demonstration")
     if O <= 14:
@@ -55,8 +59,11 @@ def plot_demo(demo, out) -> Path:
             axv.broken_barh([(t0, max(t1 - t0, 1e-3))], (i - 0.4, 0.8), color="0.8")
         for a, b in _spans(demo.visible[:, i]):
             t1 = demo.t[b - 1]
-            axv.broken_barh([(demo.t[a], max(t1 - demo.t[a], 1e-3))], (i - 0.4, 0.8),
-                            color="tab:blue" if demo.manipulator[i] else "tab:green")
+            axv.broken_barh(
+                [(demo.t[a], max(t1 - demo.t[a], 1e-3))],
+                (i - 0.4, 0.8),
+                color="tab:blue" if demo.manipulator[i] else "tab:green",
+            )
     axv.set_yticks(range(O))
     axv.set_yticklabels(demo.names, fontsize=7)
     axv.set_ylim(-0.6, O - 0.4)
@@ -67,8 +74,16 @@ def plot_demo(demo, out) -> Path:
             continue
         for a in (ax, axv):
             a.axvline(ev.t, color="tab:red", lw=0.8, alpha=0.7)
-        ax.annotate(str(ev).split(" @")[0], (ev.t, 1.0), xycoords=("data", "axes fraction"),
-                    rotation=90, fontsize=6, va="top", ha="right", color="tab:red")
+        ax.annotate(
+            str(ev).split(" @")[0],
+            (ev.t, 1.0),
+            xycoords=("data", "axes fraction"),
+            rotation=90,
+            fontsize=6,
+            va="top",
+            ha="right",
+            color="tab:red",
+        )
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
@@ -88,7 +103,7 @@ def plot_segmentation(seg, out, max_pairs: int = 8) -> Path:
     out = Path(out)
     demo = seg.demo
     t = demo.t
-    by_pair: dict[tuple[int, int], list] = {}
+    by_pair: dict[tuple[int, ...], list] = {}
     for e in seg.edges:
         by_pair.setdefault((e.i, e.j), []).append(e)
     order = list(by_pair)
@@ -127,8 +142,16 @@ def plot_segmentation(seg, out, max_pairs: int = 8) -> Path:
         for a in axes:
             a.axvline(ev.t, color="tab:red", lw=0.7, alpha=0.6)
         if len(seg.events) <= 16:
-                axes[0].annotate(str(ev).split(" @")[0], (ev.t, 1.0), xycoords=("data", "axes fraction"),
-                             rotation=90, fontsize=6, va="top", ha="right", color="tab:red")
+            axes[0].annotate(
+                str(ev).split(" @")[0],
+                (ev.t, 1.0),
+                xycoords=("data", "axes fraction"),
+                rotation=90,
+                fontsize=6,
+                va="top",
+                ha="right",
+                color="tab:red",
+            )
     axes[0].set_title(f"{Path(demo.source).name if demo.source else 'demonstration'}: mutual information per pair")
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)

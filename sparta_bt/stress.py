@@ -31,6 +31,7 @@ Demonstration ``k`` of a scenario depends only on ``(seed, k)`` and the switches
 demonstrations are a prefix of more (except the choice of the corrupted one in
 ``one_failed``, which is drawn among ``n``).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -38,6 +39,7 @@ import itertools
 import json
 import sys
 from pathlib import Path
+from typing import Callable, cast
 
 import numpy as np
 import yaml
@@ -47,18 +49,31 @@ from .demo import Demonstration, write_csv
 from .events import Event
 from .synthetic import Script
 
-__all__ = ["SCENARIOS", "StressDemos", "two_hands", "glitchy", "handover", "interleaved", "renamed",
-           "one_failed", "write_set", "write_all", "regenerate", "BASE_SEED", "DECIMALS"]
+__all__ = [
+    "SCENARIOS",
+    "StressDemos",
+    "two_hands",
+    "glitchy",
+    "handover",
+    "interleaved",
+    "renamed",
+    "one_failed",
+    "write_set",
+    "write_all",
+    "regenerate",
+    "BASE_SEED",
+    "DECIMALS",
+]
 
 HANDS = ("left_hand", "right_hand")
 TABLE_Z = 0.75
-RATE_CYCLE = (20.0, 20.0, 20.0, 30.0, 30.0, 30.0, 60.0, 60.0)   # every 8 demonstrations, shuffled
+RATE_CYCLE = (20.0, 20.0, 20.0, 30.0, 30.0, 30.0, 60.0, 60.0)  # every 8 demonstrations, shuffled
 DISTRACTORS = ("book", "phone", "sponge", "jar", "remote", "apple", "bottle", "keys")
 HOME = {"left_hand": np.array([0.30, 0.38, 1.00]), "right_hand": np.array([0.30, -0.38, 1.00])}
 HAND_YAW = {"left_hand": -0.5, "right_hand": 0.5}
 BASE_SEED = 7000
 DECIMALS = 5
-DRIFT = 0.03          # m/s, the default idle-hand drift where a scenario switches it on
+DRIFT = 0.03  # m/s, the default idle-hand drift where a scenario switches it on
 
 
 class StressDemos(list):
@@ -88,9 +103,15 @@ class _Take:
         self.speed = {h: float(r.uniform(0.8, 1.2)) for h in HANDS}
 
     def script(self, noise=True, drift=0.0, glitches=0.0, dropouts=0.0) -> Script:
-        return Script(rate=self.rate, noise_pos=self.noise_pos if noise else 0.0,
-                      noise_rot=self.noise_rot if noise else 0.0, seed=self.seed,
-                      drift=drift, glitches=glitches, dropouts=dropouts)
+        return Script(
+            rate=self.rate,
+            noise_pos=self.noise_pos if noise else 0.0,
+            noise_rot=self.noise_rot if noise else 0.0,
+            seed=self.seed,
+            drift=drift,
+            glitches=glitches,
+            dropouts=dropouts,
+        )
 
     def d(self, hand: str, nominal: float) -> float:
         """A motion's duration: nominal, scaled by the hand's speed and a little per motion (<= +-30 %)."""
@@ -138,14 +159,23 @@ def _add_hands(s: Script, take: _Take) -> dict:
     homes = {}
     for h in HANDS:
         xyz = HOME[h] + take.jitter(0.03, take.rng.uniform(-0.02, 0.02))
-        rv = Rotation.from_euler("xyz", [*take.rng.uniform(-0.1, 0.1, 2), HAND_YAW[h] + take.rng.uniform(-0.2, 0.2)]).as_rotvec()
+        rv = Rotation.from_euler(
+            "xyz", [*take.rng.uniform(-0.1, 0.1, 2), HAND_YAW[h] + take.rng.uniform(-0.2, 0.2)]
+        ).as_rotvec()
         s.add_hand(h, xyz, rv)
         homes[h] = (xyz, rv)
     return homes
 
 
-def _add_distractors(s: Script, take: _Take, avoid, k: int | None = None, names=DISTRACTORS,
-                     region=((0.35, 0.95), (-0.5, 0.5)), gap: float = 0.12) -> list[str]:
+def _add_distractors(
+    s: Script,
+    take: _Take,
+    avoid,
+    k: int | None = None,
+    names=DISTRACTORS,
+    region=((0.35, 0.95), (-0.5, 0.5)),
+    gap: float = 0.12,
+) -> list[str]:
     """1-3 (or ``k``) static distractors from ``names``, at least ``gap`` from ``avoid`` and each other."""
     r = take.rng
     k = int(r.integers(1, 4)) if k is None else k
@@ -193,9 +223,20 @@ def _place(hand: str, obj: str, goal_xyz, up: float = 0.0, yaw: float | None = N
     return target
 
 
-def _pick_place(take: _Take, hand: str, obj: str, goal_xyz, yaw=None, home=None, lift: float = 0.10,
-                approach: float = 1.0, carry: float = 1.2, hover: int = 0, grasp_above: float = 0.05,
-                place=None) -> list:
+def _pick_place(
+    take: _Take,
+    hand: str,
+    obj: str,
+    goal_xyz,
+    yaw=None,
+    home=None,
+    lift: float = 0.10,
+    approach: float = 1.0,
+    carry: float = 1.2,
+    hover: int = 0,
+    grasp_above: float = 0.05,
+    place=None,
+) -> list:
     """The actions of one pick-and-place by ``hand`` (see :meth:`Script.parallel`): reach,
     pause, grasp, lift, carry to above the goal, lower, pause, release, and with ``home``
     a retreat up and home. ``place(up)`` may give the placement targets instead of
@@ -203,14 +244,22 @@ def _pick_place(take: _Take, hand: str, obj: str, goal_xyz, yaw=None, home=None,
     d = lambda x: take.d(hand, x)  # noqa: E731
     place = place or (lambda up: _place(hand, obj, goal_xyz, up, yaw))
     lift = lift * take.rng.uniform(0.8, 1.2)
-    acts = [("move", _grasp_at(take, hand, obj, grasp_above), d(approach)),
-            ("wait", take.pause(0.15, 0.45)), ("grasp", obj), ("wait", take.pause(0.08, 0.2)),
-            ("move", _up(hand, lift), d(0.5)),
-            ("move", place(lift), d(carry))]
+    acts = [
+        ("move", _grasp_at(take, hand, obj, grasp_above), d(approach)),
+        ("wait", take.pause(0.15, 0.45)),
+        ("grasp", obj),
+        ("wait", take.pause(0.08, 0.2)),
+        ("move", _up(hand, lift), d(0.5)),
+        ("move", place(lift), d(carry)),
+    ]
     if hover:
         acts.append(("wait", hover / take.rate))
-    acts += [("move", place(0.0), d(0.55)), ("wait", take.pause(0.1, 0.35)),
-             ("release",), ("wait", take.pause(0.08, 0.25))]
+    acts += [
+        ("move", place(0.0), d(0.55)),
+        ("wait", take.pause(0.1, 0.35)),
+        ("release",),
+        ("wait", take.pause(0.08, 0.25)),
+    ]
     if home is not None:
         acts += [("move", _up(hand, 0.08), d(0.45)), ("move", home, d(1.0))]
     return acts
@@ -300,12 +349,15 @@ def two_hands(seed: int, n: int = 8, parallel: bool = True, drift=True, noise: b
             second = HANDS[1 - HANDS.index(first)]
             reach = {h: take.frames(take.d(h, 1.1)) for h in HANDS}
             arrive = max(reach.values()) + take.frames(take.pause(0.2, 0.4))
-            dgrasp = max(1, take.frames(take.pause(0.0, 0.2)))   # never on one frame: no order to label
+            dgrasp = max(1, take.frames(take.pause(0.0, 0.2)))  # never on one frame: no order to label
             tracks = {}
             for h in HANDS:
                 hold = arrive - reach[h] + (dgrasp if h == second else 0)
-                tracks[h] = [("move", _grasp_at(take, h, objs[h]), reach[h] / take.rate), ("wait", hold / take.rate),
-                             ("grasp", objs[h])]
+                tracks[h] = [
+                    ("move", _grasp_at(take, h, objs[h]), reach[h] / take.rate),
+                    ("wait", hold / take.rate),
+                    ("grasp", objs[h]),
+                ]
             s.parallel({h: tracks[h] for h in (first, second)})
             s.wait(take.pause(0.1, 0.25))
             lift = np.array([0, 0, 0.1 * r.uniform(0.8, 1.2)])
@@ -319,8 +371,11 @@ def two_hands(seed: int, n: int = 8, parallel: bool = True, drift=True, noise: b
             tracks = {}
             for h in (first, second):
                 tracks[h] = ([("wait", drel / take.rate)] if h == second else []) + [
-                    ("release",), ("wait", take.pause(0.1, 0.3)), ("move", _up(h, 0.08), take.d(h, 0.45)),
-                    ("move", homes[h], take.d(h, 1.0))]
+                    ("release",),
+                    ("wait", take.pause(0.1, 0.3)),
+                    ("move", _up(h, 0.08), take.d(h, 0.45)),
+                    ("move", homes[h], take.d(h, 1.0)),
+                ]
             s.parallel(tracks)
         else:
             first = HANDS[int(r.integers(2))]
@@ -328,22 +383,24 @@ def two_hands(seed: int, n: int = 8, parallel: bool = True, drift=True, noise: b
             acts = {h: _pick_place(take, h, objs[h], goals[h], home=homes[h]) for h in HANDS}
             g1, r1 = _event_frames(acts[first], take.rate)
             g2, r2 = _event_frames(acts[second], take.rate)
-            lo, hi = take.frames(0.3), r1 - g2 - take.frames(0.3)   # second grasp before first release
+            lo, hi = take.frames(0.3), r1 - g2 - take.frames(0.3)  # second grasp before first release
             if hi < lo:
                 acts[first] = _with_hover(acts[first], lo - hi, take.rate)
                 r1 += lo - hi
                 hi = lo
             offset = int(r.integers(lo, max(lo, min(hi, take.frames(2.0))) + 1))
-            if abs(g2 + offset - g1) < take.frames(0.1):                  # grasps apart, too
+            if abs(g2 + offset - g1) < take.frames(0.1):  # grasps apart, too
                 offset += take.frames(0.2)
-            if abs((r2 + offset) - r1) < take.frames(0.15):          # releases apart, never one frame
+            if abs((r2 + offset) - r1) < take.frames(0.15):  # releases apart, never one frame
                 acts[second] = _with_hover(acts[second], take.frames(0.3), take.rate)
             acts[second] = [("idle", offset / take.rate)] + acts[second]
             s.parallel({first: acts[first], second: acts[second]})
         demo = _finish(s, take)
         keys = [(e.type, next(iter(e.objects)), e.to) for e in demo.events]
         assert all(x[0] == "add" for x in keys) and len(keys) == 4, keys
-        assert max(keys.index(("add", o, h)) for h, o in objs.items()) < min(keys.index(("add", o, "world")) for o in objs.values()), keys
+        assert max(keys.index(("add", o, h)) for h, o in objs.items()) < min(
+            keys.index(("add", o, "world")) for o in objs.values()
+        ), keys
         demos.append(demo)
         takes.append({"rate": take.rate, "mode": "parallel" if modes[k] else "offset", "distractors": distractors})
     return StressDemos(demos, {"takes": takes})
@@ -353,8 +410,9 @@ def two_hands(seed: int, n: int = 8, parallel: bool = True, drift=True, noise: b
 # b. glitches, dropouts, a brush
 
 
-def glitchy(seed: int, n: int = 8, glitches=True, dropouts=True, brush: bool = True, drift=False,
-            noise: bool = True) -> StressDemos:
+def glitchy(
+    seed: int, n: int = 8, glitches=True, dropouts=True, brush: bool = True, drift=False, noise: bool = True
+) -> StressDemos:
     """The right hand puts a block on the plate; before, a hand brushes past a distractor.
 
     ``glitches`` and ``dropouts``: rates per second (True: 1/s) of tracking jumps of 3-10 cm
@@ -379,15 +437,28 @@ def glitchy(seed: int, n: int = 8, glitches=True, dropouts=True, brush: bool = T
         brushed = np.array([0.55, side * 0.3, TABLE_Z + 0.03]) + take.jitter(0.03)
         s.add(brushed_name, brushed, [0, 0, r.uniform(-np.pi, np.pi)])
         pool = tuple(x for x in DISTRACTORS if x != brushed_name)
-        others = _add_distractors(s, take, [block0, plate, brushed, HOME["left_hand"], HOME["right_hand"]],
-                                  k=int(r.integers(0, 3)), names=pool)
+        others = _add_distractors(
+            s,
+            take,
+            [block0, plate, brushed, HOME["left_hand"], HOME["right_hand"]],
+            k=int(r.integers(0, 3)),
+            names=pool,
+        )
         homes = _add_hands(s, take)
         s.wait(take.pause(0.3, 0.8))
         if brush:
             direction = np.array([1.0, -side * r.uniform(0.0, 0.5), 0.0])
-            s.brush(brusher, brushed_name, take.d(brusher, 0.9), push=r.uniform(0.003, 0.008),
-                    clearance=r.uniform(0.04, 0.05), length=0.22, height=r.uniform(0.0, 0.03),
-                    direction=direction, approach=take.d(brusher, 1.0))
+            s.brush(
+                brusher,
+                brushed_name,
+                take.d(brusher, 0.9),
+                push=r.uniform(0.003, 0.008),
+                clearance=r.uniform(0.04, 0.05),
+                length=0.22,
+                height=r.uniform(0.0, 0.03),
+                direction=direction,
+                approach=take.d(brusher, 1.0),
+            )
             s.wait(take.pause(0.1, 0.3))
         acts = {"right_hand": _pick_place(take, "right_hand", "block", goal, home=homes["right_hand"])}
         if brush and brusher == "left_hand":
@@ -395,9 +466,16 @@ def glitchy(seed: int, n: int = 8, glitches=True, dropouts=True, brush: bool = T
         s.parallel(acts)
         demo = _finish(s, take)
         demos.append(demo)
-        takes.append({"rate": take.rate, "brush": brusher if brush else None, "brushed": brushed_name if brush else None,
-                      "glitches": len(s.defects["glitches"]), "dropouts": len(s.defects["dropouts"]),
-                      "distractors": [brushed_name] + others})
+        takes.append(
+            {
+                "rate": take.rate,
+                "brush": brusher if brush else None,
+                "brushed": brushed_name if brush else None,
+                "glitches": len(s.defects["glitches"]),
+                "dropouts": len(s.defects["dropouts"]),
+                "distractors": [brushed_name] + others,
+            }
+        )
     return StressDemos(demos, {"takes": takes})
 
 
@@ -416,36 +494,62 @@ def handover(seed: int, n: int = 8, drift=True, noise: bool = True) -> StressDem
         s = take.script(noise, drift)
         box0 = np.array([0.55, -0.28, TABLE_Z + 0.04]) + take.jitter(0.03)
         tray = np.array([0.62, 0.3, TABLE_Z + 0.01]) + take.jitter(0.03)
-        box_h = np.array([0.52, 0.0, 0.95]) + take.jitter(0.04, r.uniform(-0.04, 0.04))   # where the box is handed over
+        box_h = np.array([0.52, 0.0, 0.95]) + take.jitter(0.04, r.uniform(-0.04, 0.04))  # where the box is handed over
         goal = tray + [0, 0, 0.04 + 0.01] + take.jitter(0.02)
         yaw0 = r.uniform(-0.3, 0.3)
         s.add("box", box0, [0, 0, yaw0]).add("tray", tray, [0, 0, r.uniform(-0.2, 0.2)])
         distractors = _add_distractors(s, take, [box0, tray, box_h, HOME["left_hand"], HOME["right_hand"]])
         homes = _add_hands(s, take)
         s.wait(take.pause(0.3, 0.8))
-        right = [("move", _grasp_at(take, "right_hand", "box", 0.06), take.d("right_hand", 1.0)),
-                 ("wait", take.pause(0.15, 0.45)), ("grasp", "box"), ("wait", take.pause(0.08, 0.2)),
-                 ("move", _up("right_hand", 0.08 * r.uniform(0.8, 1.2)), take.d("right_hand", 0.45)),
-                 ("move", _place("right_hand", "box", box_h, 0.0, yaw0 + r.uniform(-0.3, 0.3)), take.d("right_hand", 1.2))]
-        fr = _track_frames(right, take.rate)                                   # holding it out
+        right = [
+            ("move", _grasp_at(take, "right_hand", "box", 0.06), take.d("right_hand", 1.0)),
+            ("wait", take.pause(0.15, 0.45)),
+            ("grasp", "box"),
+            ("wait", take.pause(0.08, 0.2)),
+            ("move", _up("right_hand", 0.08 * r.uniform(0.8, 1.2)), take.d("right_hand", 0.45)),
+            ("move", _place("right_hand", "box", box_h, 0.0, yaw0 + r.uniform(-0.3, 0.3)), take.d("right_hand", 1.2)),
+        ]
+        fr = _track_frames(right, take.rate)  # holding it out
         # the left hand reaches for the side of the box, arriving 0.1-0.5 s after it stops
         reach = take.frames(take.d("left_hand", 1.2))
         idle = max(0, fr - reach + take.frames(take.pause(0.1, 0.5)))
         side = Rotation.from_euler("xyz", [r.uniform(-1.3, -1.1), 0, HAND_YAW["left_hand"] + r.uniform(-0.2, 0.2)])
         left_at = box_h + [0.0, 0.075, 0.0] + take.jitter(0.01, r.uniform(-0.01, 0.01))
-        s.parallel({"right_hand": right,
-                    "left_hand": [("idle", idle / take.rate), ("move", (left_at + [0, 0.06, 0.03], side.as_rotvec()), reach / take.rate * 0.75),
-                                  ("move", (left_at, side.as_rotvec()), reach / take.rate * 0.25)]})
-        s.wait(take.pause(0.1, 0.3)).grasp("left_hand", "box")                  # merge
-        s.wait(take.pause(0.25, 0.6)).release("right_hand")                    # split
-        s.parallel({"right_hand": [("wait", take.pause(0.08, 0.2)), ("move", _up("right_hand", 0.06), take.d("right_hand", 0.4)),
-                                   ("move", homes["right_hand"], take.d("right_hand", 1.0))],
-                    "left_hand": [("wait", take.pause(0.2, 0.4)),
-                                  ("move", _place("left_hand", "box", goal, 0.08, yaw0 + r.uniform(-0.2, 0.2)), take.d("left_hand", 1.2)),
-                                  ("move", _place("left_hand", "box", goal, 0.0), take.d("left_hand", 0.55)),
-                                  ("wait", take.pause(0.1, 0.3)), ("release",), ("wait", take.pause(0.08, 0.2)),
-                                  ("move", _up("left_hand", 0.08), take.d("left_hand", 0.45)),
-                                  ("move", homes["left_hand"], take.d("left_hand", 1.0))]})
+        s.parallel(
+            {
+                "right_hand": right,
+                "left_hand": [
+                    ("idle", idle / take.rate),
+                    ("move", (left_at + [0, 0.06, 0.03], side.as_rotvec()), reach / take.rate * 0.75),
+                    ("move", (left_at, side.as_rotvec()), reach / take.rate * 0.25),
+                ],
+            }
+        )
+        s.wait(take.pause(0.1, 0.3)).grasp("left_hand", "box")  # merge
+        s.wait(take.pause(0.25, 0.6)).release("right_hand")  # split
+        s.parallel(
+            {
+                "right_hand": [
+                    ("wait", take.pause(0.08, 0.2)),
+                    ("move", _up("right_hand", 0.06), take.d("right_hand", 0.4)),
+                    ("move", homes["right_hand"], take.d("right_hand", 1.0)),
+                ],
+                "left_hand": [
+                    ("wait", take.pause(0.2, 0.4)),
+                    (
+                        "move",
+                        _place("left_hand", "box", goal, 0.08, yaw0 + r.uniform(-0.2, 0.2)),
+                        take.d("left_hand", 1.2),
+                    ),
+                    ("move", _place("left_hand", "box", goal, 0.0), take.d("left_hand", 0.55)),
+                    ("wait", take.pause(0.1, 0.3)),
+                    ("release",),
+                    ("wait", take.pause(0.08, 0.2)),
+                    ("move", _up("left_hand", 0.08), take.d("left_hand", 0.45)),
+                    ("move", homes["left_hand"], take.d("left_hand", 1.0)),
+                ],
+            }
+        )
         demo = _finish(s, take)
         assert [e.type for e in demo.events] == ["add", "merge", "split", "add"], demo.events
         demos.append(demo)
@@ -456,8 +560,11 @@ def handover(seed: int, n: int = 8, drift=True, noise: bool = True) -> StressDem
 # --------------------------------------------------------------------------------------
 # d. interleaved grasps and releases
 
-ORDERS = tuple(o for o in itertools.permutations(("Gf", "Rf", "Gk", "Rk"))
-               if o.index("Gf") < o.index("Rf") and o.index("Gk") < o.index("Rk"))
+ORDERS = tuple(
+    o
+    for o in itertools.permutations(("Gf", "Rf", "Gk", "Rk"))
+    if o.index("Gf") < o.index("Rf") and o.index("Gk") < o.index("Rk")
+)
 
 
 def interleaved(seed: int, n: int = 8, interleave: bool = True, drift=False, noise: bool = True) -> StressDemos:
@@ -482,26 +589,44 @@ def interleaved(seed: int, n: int = 8, interleave: bool = True, drift=False, noi
         knife0 = np.array([0.48, -0.3, TABLE_Z + 0.005]) + take.jitter(0.03)
         fork1 = plate + [0.0, 0.14, -0.004] + take.jitter(0.015)
         knife1 = plate + [0.0, -0.14, -0.005] + take.jitter(0.015)
-        s.add("plate", plate).add("fork", fork0, [0, 0, r.uniform(-0.5, 0.5)]).add("knife", knife0, [0, 0, r.uniform(-0.5, 0.5)])
-        distractors = _add_distractors(s, take, [plate, fork0, knife0, fork1, knife1, HOME["left_hand"], HOME["right_hand"]],
-                                       region=((0.35, 1.0), (-0.55, 0.55)))
+        s.add("plate", plate).add("fork", fork0, [0, 0, r.uniform(-0.5, 0.5)]).add(
+            "knife", knife0, [0, 0, r.uniform(-0.5, 0.5)]
+        )
+        distractors = _add_distractors(
+            s,
+            take,
+            [plate, fork0, knife0, fork1, knife1, HOME["left_hand"], HOME["right_hand"]],
+            region=((0.35, 1.0), (-0.55, 0.55)),
+        )
         homes = _add_hands(s, take)
         s.wait(take.pause(0.3, 0.8))
         hand = {"f": "left_hand", "k": "right_hand"}
-        acts = {"f": _pick_place(take, "left_hand", "fork", fork1, yaw=r.uniform(-0.08, 0.08), home=homes["left_hand"], grasp_above=0.03),
-                "k": _pick_place(take, "right_hand", "knife", knife1, yaw=r.uniform(-0.08, 0.08), home=homes["right_hand"], grasp_above=0.03)}
-        nat = {x: _event_frames(a, take.rate) for x, a in acts.items()}       # (grasp, release) frames in the track
+        acts = {
+            "f": _pick_place(
+                take, "left_hand", "fork", fork1, yaw=r.uniform(-0.08, 0.08), home=homes["left_hand"], grasp_above=0.03
+            ),
+            "k": _pick_place(
+                take,
+                "right_hand",
+                "knife",
+                knife1,
+                yaw=r.uniform(-0.08, 0.08),
+                home=homes["right_hand"],
+                grasp_above=0.03,
+            ),
+        }
+        nat = {x: _event_frames(a, take.rate) for x, a in acts.items()}  # (grasp, release) frames in the track
         order = orders[k]
         times, t = {}, 0
         for i, ev in enumerate(order):
             if i:
                 t += take.frames(r.uniform(0.35, 1.5))
             times[ev] = t
-        for x in sorted("fk", key=lambda x: order.index("R" + x)):          # each carry at least its natural length
+        for x in sorted("fk", key=lambda x: order.index("R" + x)):  # each carry at least its natural length
             short = (nat[x][1] - nat[x][0]) - (times["R" + x] - times["G" + x])
             if short > 0:
                 short += take.frames(r.uniform(0.0, 0.4))
-                for ev in order[order.index("R" + x):]:
+                for ev in order[order.index("R" + x) :]:
                     times[ev] += short
         start = {x: times["G" + x] - nat[x][0] for x in "fk"}
         shift = -min(start.values())
@@ -511,7 +636,12 @@ def interleaved(seed: int, n: int = 8, interleave: bool = True, drift=False, noi
             tracks[hand[x]] = [("idle", (start[x] + shift) / take.rate)] + _with_hover(acts[x], hover, take.rate)
         s.parallel(tracks)
         demo = _finish(s, take)
-        names = {("fork", "left_hand"): "Gf", ("fork", "world"): "Rf", ("knife", "right_hand"): "Gk", ("knife", "world"): "Rk"}
+        names: dict[tuple[str, str | None], str] = {
+            ("fork", "left_hand"): "Gf",
+            ("fork", "world"): "Rf",
+            ("knife", "right_hand"): "Gk",
+            ("knife", "world"): "Rk",
+        }
         got = tuple(names[(next(iter(e.objects)), e.to)] for e in demo.events)
         assert got == order, (got, order)
         demos.append(demo)
@@ -545,8 +675,9 @@ def identity_features() -> dict[str, np.ndarray]:
     return out
 
 
-def renamed(seed: int, n: int = 8, rename: bool = True, features: bool = True, drift=False,
-            noise: bool = True) -> StressDemos:
+def renamed(
+    seed: int, n: int = 8, rename: bool = True, features: bool = True, drift=False, noise: bool = True
+) -> StressDemos:
     """The right hand puts the blue cup on the saucer, then the spoon into the cup; a red and a
     green cup (and sometimes a book) stand by.
 
@@ -567,11 +698,17 @@ def renamed(seed: int, n: int = 8, rename: bool = True, features: bool = True, d
         saucer = np.array([0.75, -0.05, TABLE_Z + 0.006]) + take.jitter(0.03)
         spoon0 = np.array([0.45, -0.38, TABLE_Z + 0.008]) + take.jitter(0.03)
         cup1 = saucer + [0, 0, 0.045 + 0.006] + take.jitter(0.01)
-        s.add("cup_blue", cup0, [0, 0, r.uniform(-np.pi, np.pi)]).add("saucer", saucer).add("spoon", spoon0, [0, 0, r.uniform(-0.5, 0.5)])
+        s.add("cup_blue", cup0, [0, 0, r.uniform(-np.pi, np.pi)]).add("saucer", saucer).add(
+            "spoon", spoon0, [0, 0, r.uniform(-0.5, 0.5)]
+        )
         # the other cups stand where a careless matcher might take them for the blue one
         avoid = [cup0, saucer, spoon0, cup1, HOME["left_hand"], HOME["right_hand"]]
-        others = _add_distractors(s, take, avoid, k=2, names=("cup_red", "cup_green"), region=((0.4, 0.9), (-0.3, 0.45)))
-        book = _add_distractors(s, take, avoid + [s.current[o][:3, 3] for o in others], k=int(r.integers(0, 2)), names=("book",))
+        others = _add_distractors(
+            s, take, avoid, k=2, names=("cup_red", "cup_green"), region=((0.4, 0.9), (-0.3, 0.45))
+        )
+        book = _add_distractors(
+            s, take, avoid + [s.current[o][:3, 3] for o in others], k=int(r.integers(0, 2)), names=("book",)
+        )
         homes = _add_hands(s, take)
         s.wait(take.pause(0.3, 0.8))
         first = _pick_place(take, "right_hand", "cup_blue", cup1)
@@ -580,15 +717,21 @@ def renamed(seed: int, n: int = 8, rename: bool = True, features: bool = True, d
         spoon_in = s.current["cup_blue"][:3, 3] + [0.01, 0.0, 0.04] + take.jitter(0.005)
         tilt = Rotation.from_euler("xyz", [0.0, -r.uniform(0.25, 0.45), r.uniform(-0.3, 0.3)]).as_matrix()
 
-        def spoon_place(up):
-            def target(s):
-                rel = s.held["right_hand"]["spoon"]
+        def spoon_place(up, tilt=tilt, spoon_in=spoon_in):
+            def target(script):
+                rel = script.held["right_hand"]["spoon"]
                 R = tilt @ np.linalg.inv(rel[:3, :3])
                 return (spoon_in + [0, 0, up] - R @ rel[:3, 3], Rotation.from_matrix(R).as_rotvec())
+
             return target
 
-        s.parallel({"right_hand": _pick_place(take, "right_hand", "spoon", None, grasp_above=0.03,
-                                              home=homes["right_hand"], place=spoon_place)})
+        s.parallel(
+            {
+                "right_hand": _pick_place(
+                    take, "right_hand", "spoon", None, grasp_above=0.03, home=homes["right_hand"], place=spoon_place
+                )
+            }
+        )
         demo = _finish(s, take)
         assert len(demo.events) == 4
         names = {o: o for o in demo.names}
@@ -602,19 +745,20 @@ def renamed(seed: int, n: int = 8, rename: bool = True, features: bool = True, d
                 elif o not in HANDS:
                     names[o] = "obj_" + "".join(r.choice(list("0123456789abcdef"), size=6))
             order = r.permutation(demo.n_objects)
-        feats = None
+        feats: np.ndarray | None = None
         if features:
-            feats = []
+            rows = []
             for o in demo.names:
                 v = ident[o] + FEATURE_NOISE * _unit(r.normal(size=FEATURE_DIM))
-                feats.append(v / np.linalg.norm(v))
-            feats = np.array(feats)[order]
+                rows.append(v / np.linalg.norm(v))
+            feats = np.array(rows)[order]
         demo = _relabel(demo, names, order, feats)
         demos.append(demo)
         maps.append({o: names[o] for o in IDENTITIES if o in names})
         takes.append({"rate": take.rate, "distractors": others + book})
-    return StressDemos(demos, {"takes": takes, "names": maps,
-                               "features": {k: v for k, v in ident.items()} if features else None})
+    return StressDemos(
+        demos, {"takes": takes, "names": maps, "features": {k: v for k, v in ident.items()} if features else None}
+    )
 
 
 def _unit(v):
@@ -624,18 +768,39 @@ def _unit(v):
 def _relabel(demo: Demonstration, names: dict, order, features) -> Demonstration:
     events = []
     for e in demo.events:
-        events.append(Event(e.type, frozenset(names[o] for o in e.objects), names.get(e.to, e.to),
-                            frozenset(names[m] for m in e.manipulators), e.t))
-    return Demonstration(tuple(names[demo.names[i]] for i in order), demo.manipulator[order], demo.t,
-                         demo.poses[:, order], demo.visible[:, order], features, tuple(events))
+        events.append(
+            Event(
+                e.type,
+                frozenset(names[o] for o in e.objects),
+                names.get(e.to, e.to),
+                frozenset(names[m] for m in e.manipulators),
+                e.t,
+            )
+        )
+    return Demonstration(
+        tuple(names[demo.names[i]] for i in order),
+        demo.manipulator[order],
+        demo.t,
+        demo.poses[:, order],
+        demo.visible[:, order],
+        features,
+        tuple(events),
+    )
 
 
 # --------------------------------------------------------------------------------------
 # f. one failed recording
 
 
-def one_failed(seed: int, n: int = 8, corrupt: bool = True, corrupted: int | None = None,
-               corruption: str | None = None, drift=False, noise: bool = True) -> StressDemos:
+def one_failed(
+    seed: int,
+    n: int = 8,
+    corrupt: bool = True,
+    corrupted: int | None = None,
+    corruption: str | None = None,
+    drift=False,
+    noise: bool = True,
+) -> StressDemos:
     """The right hand puts the block on the plate, then the lid on the block; one demonstration
     of the set is a failed recording, its labels still what the person did.
 
@@ -660,15 +825,27 @@ def one_failed(seed: int, n: int = 8, corrupt: bool = True, corrupted: int | Non
         lid0 = np.array([0.48, 0.12, TABLE_Z + 0.008]) + take.jitter(0.03)
         plate = np.array([0.76, -0.02, TABLE_Z + 0.01]) + take.jitter(0.03)
         block1 = plate + [0, 0, 0.01 + 0.025] + take.jitter(0.012)
-        s.add("block", block0, [0, 0, r.uniform(-0.6, 0.6)]).add("lid", lid0, [0, 0, r.uniform(-0.6, 0.6)]).add("plate", plate)
+        s.add("block", block0, [0, 0, r.uniform(-0.6, 0.6)]).add("lid", lid0, [0, 0, r.uniform(-0.6, 0.6)]).add(
+            "plate", plate
+        )
         distractors = _add_distractors(s, take, [block0, lid0, plate, HOME["left_hand"], HOME["right_hand"]])
         homes = _add_hands(s, take)
         s.wait(take.pause(0.3, 0.8))
         yaw = _yaw(s.current["block"][:3, :3]) + r.uniform(-0.1, 0.1)
-        s.parallel({"right_hand": _pick_place(take, "right_hand", "block", block1)
-                    + [("move", _up("right_hand", 0.08), take.d("right_hand", 0.45))]})
+        s.parallel(
+            {
+                "right_hand": _pick_place(take, "right_hand", "block", block1)
+                + [("move", _up("right_hand", 0.08), take.d("right_hand", 0.45))]
+            }
+        )
         lid1 = s.current["block"][:3, 3] + [0, 0, 0.025 + 0.008] + take.jitter(0.006)
-        s.parallel({"right_hand": _pick_place(take, "right_hand", "lid", lid1, yaw=yaw, home=homes["right_hand"], grasp_above=0.03)})
+        s.parallel(
+            {
+                "right_hand": _pick_place(
+                    take, "right_hand", "lid", lid1, yaw=yaw, home=homes["right_hand"], grasp_above=0.03
+                )
+            }
+        )
         demo = _finish(s, take)
         info = {"rate": take.rate, "distractors": distractors}
         if corrupt and k == corrupted:
@@ -676,17 +853,19 @@ def one_failed(seed: int, n: int = 8, corrupt: bool = True, corrupted: int | Non
             info["corruption"] = corruption
         demos.append(demo)
         takes.append(info)
-    return StressDemos(demos, {"takes": takes, "corrupted": [corrupted] if corrupt else [],
-                               "corruption": corruption if corrupt else None})
+    return StressDemos(
+        demos,
+        {"takes": takes, "corrupted": [corrupted] if corrupt else [], "corruption": corruption if corrupt else None},
+    )
 
 
 def _corrupt(demo: Demonstration, how: str, objects, rng) -> Demonstration:
     idx = [demo.index(o) for o in objects]
     poses, visible = demo.poses.copy(), demo.visible.copy()
     if how == "hidden":
-        first = min(e.t for e in demo.events)
+        first = min(cast(float, e.t) for e in demo.events)  # a Script's labels all have their time
         f0 = int(np.searchsorted(demo.t, first - rng.uniform(0.3, 1.0)))
-        visible[max(f0, 1):, idx] = False
+        visible[max(f0, 1) :, idx] = False
     else:
         poses[:, idx] = poses[0, idx]
         visible[:, idx] = visible[0, idx]
@@ -696,8 +875,14 @@ def _corrupt(demo: Demonstration, how: str, objects, rng) -> Demonstration:
 # --------------------------------------------------------------------------------------
 # Set files
 
-SCENARIOS = {"two_hands": two_hands, "glitchy": glitchy, "handover": handover,
-             "interleaved": interleaved, "renamed": renamed, "one_failed": one_failed}
+SCENARIOS: dict[str, Callable[..., StressDemos]] = {
+    "two_hands": two_hands,
+    "glitchy": glitchy,
+    "handover": handover,
+    "interleaved": interleaved,
+    "renamed": renamed,
+    "one_failed": one_failed,
+}
 
 DESCRIPTIONS = {
     "two_hands": "Left hand puts the cup on the coaster while the right puts the bowl on the mat, at the same time.",
@@ -723,14 +908,14 @@ REFERENCES = {
 # both objects; the releases here are always at least 0.1 s apart.
 reference:
   - unordered:
-      - [{_s('cup', 'left_hand', 'left_hand')}, {_s('cup', 'world', 'coaster')}]
-      - [{_s('bowl', 'right_hand', 'right_hand')}, {_s('bowl', 'world', 'mat')}]
+      - [{_s("cup", "left_hand", "left_hand")}, {_s("cup", "world", "coaster")}]
+      - [{_s("bowl", "right_hand", "right_hand")}, {_s("bowl", "world", "mat")}]
 """,
     "glitchy": f"""\
 # The brush is not a grasp: no step for the brushed distractor.
 reference:
-  - {_s('block', 'right_hand', 'right_hand')}
-  - {_s('block', 'world', 'plate')}
+  - {_s("block", "right_hand", "right_hand")}
+  - {_s("block", "world", "plate")}
 """,
     "handover": f"""\
 # Only Adds are steps (SparTa IV-D). The events are add(box -> right_hand), merge(left_hand,
@@ -740,33 +925,33 @@ reference:
 # the grasp by the right hand and the placement on the tray, without saying which hand
 # places it.
 reference:
-  - {_s('box', 'right_hand', 'right_hand')}
-  - {_s('box', 'world', 'tray')}
+  - {_s("box", "right_hand", "right_hand")}
+  - {_s("box", "world", "tray")}
 """,
     "interleaved": f"""\
 # The demonstrations show the four events in all six orders that put each grasp before its
 # release: each hand's carry is a chain (grasp, then release), and the chains interleave.
 reference:
   - unordered:
-      - [{_s('fork', 'left_hand', 'left_hand')}, {_s('fork', 'world', 'plate')}]
-      - [{_s('knife', 'right_hand', 'right_hand')}, {_s('knife', 'world', 'plate')}]
+      - [{_s("fork", "left_hand", "left_hand")}, {_s("fork", "world", "plate")}]
+      - [{_s("knife", "right_hand", "right_hand")}, {_s("knife", "world", "plate")}]
 """,
     "renamed": f"""\
 # Canonical identity names: map a skeleton's objects to them by feature similarity with the
 # vectors under 'features' (every demonstration names the objects differently, see 'names').
 reference:
-  - {_s('cup_blue', 'right_hand', 'right_hand')}
-  - {_s('cup_blue', 'world', 'saucer')}
-  - {_s('spoon', 'right_hand', 'right_hand')}
-  - {_s('spoon', 'world', 'cup_blue')}
+  - {_s("cup_blue", "right_hand", "right_hand")}
+  - {_s("cup_blue", "world", "saucer")}
+  - {_s("spoon", "right_hand", "right_hand")}
+  - {_s("spoon", "world", "cup_blue")}
 """,
     "one_failed": f"""\
 # What the person did in every demonstration, the corrupted one included.
 reference:
-  - {_s('block', 'right_hand', 'right_hand')}
-  - {_s('block', 'world', 'plate')}
-  - {_s('lid', 'right_hand', 'right_hand')}
-  - {_s('lid', 'world', 'block')}
+  - {_s("block", "right_hand", "right_hand")}
+  - {_s("block", "world", "plate")}
+  - {_s("lid", "right_hand", "right_hand")}
+  - {_s("lid", "world", "block")}
 """,
 }
 
@@ -799,20 +984,29 @@ def write_set(name: str, out_dir, seed: int, n: int = 8, demos: StressDemos | No
     for old in folder.glob("demo_*"):
         old.unlink()
     for k, d in enumerate(demos):
-        write_csv(d, folder / demo_name(k), decimals=DECIMALS, features=(name == "renamed" and demos.info.get("features") is not None))
+        write_csv(
+            d,
+            folder / demo_name(k),
+            decimals=DECIMALS,
+            features=(name == "renamed" and demos.info.get("features") is not None),
+        )
     info = demos.info
-    lines = [f"# Stress set '{name}', written by sparta_bt.stress (regenerate: {COMMAND}).",
-             f"name: stress_{name}",
-             f"description: {DESCRIPTIONS[name]}",
-             f"demos: {_flow({'dir': f'{name}/demos', 'count': n, 'seed': seed})}",
-             f"generator: {_flow({'module': 'sparta_bt.stress', 'scenario': name, 'switches': switches, 'decimals': DECIMALS})}",
-             REFERENCES[name].rstrip("\n")]
+    lines = [
+        f"# Stress set '{name}', written by sparta_bt.stress (regenerate: {COMMAND}).",
+        f"name: stress_{name}",
+        f"description: {DESCRIPTIONS[name]}",
+        f"demos: {_flow({'dir': f'{name}/demos', 'count': n, 'seed': seed})}",
+        f"generator: {_flow({'module': 'sparta_bt.stress', 'scenario': name, 'switches': switches, 'decimals': DECIMALS})}",
+        REFERENCES[name].rstrip("\n"),
+    ]
     if name == "one_failed":
         lines.append(f"corrupted: {_flow([demo_name(k) for k in info['corrupted']])}")
         lines.append(f"corruption: {info['corruption'] or 'none'}")
     if name == "renamed":
         if info.get("features") is not None:
-            lines.append(f"# unit vectors per identity ({FEATURE_DIM}-D, seed {FEATURE_SEED}); each demonstration adds noise of norm {FEATURE_NOISE}")
+            lines.append(
+                f"# unit vectors per identity ({FEATURE_DIM}-D, seed {FEATURE_SEED}); each demonstration adds noise of norm {FEATURE_NOISE}"
+            )
             lines.append("features:")
             lines += [f"  {k}: {json.dumps([round(float(x), 12) for x in v])}" for k, v in info["features"].items()]
         lines.append("# identity -> name, per demonstration")
@@ -845,13 +1039,17 @@ def regenerate(path) -> StressDemos:
     """The demonstrations a set file describes, made afresh from its seed and switches."""
     meta = read_set(path)
     gen = meta.get("generator", {})
-    return SCENARIOS[gen["scenario"]](int(meta["demos"]["seed"]), int(meta["demos"]["count"]), **(gen.get("switches") or {}))
+    return SCENARIOS[gen["scenario"]](
+        int(meta["demos"]["seed"]), int(meta["demos"]["count"]), **(gen.get("switches") or {})
+    )
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m sparta_bt.stress", description="Write the stress demonstration sets.")
     p.add_argument("out_dir", help="folder for NAME.yaml and NAME/demos/")
-    p.add_argument("--seed", type=int, default=BASE_SEED, help=f"base seed; scenario i uses seed + 100 * i (default {BASE_SEED})")
+    p.add_argument(
+        "--seed", type=int, default=BASE_SEED, help=f"base seed; scenario i uses seed + 100 * i (default {BASE_SEED})"
+    )
     p.add_argument("--n", type=int, default=8, help="demonstrations per scenario (default 8)")
     p.add_argument("--only", action="append", choices=list(SCENARIOS), help="write only this scenario (repeatable)")
     a = p.parse_args(argv)

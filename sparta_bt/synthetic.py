@@ -20,7 +20,10 @@ sweeps past an object and nudges it, with no grasp), and the recording defects
 :meth:`Script.demonstration`. Their random draws come from streams of their own, spawned
 from the seed, so switching one on never changes the tracking-noise draws.
 """
+
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
@@ -30,6 +33,7 @@ from .events import WORLD, Event
 
 
 def pose(xyz, rotvec=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """The 4x4 pose at position ``xyz`` (m) with rotation vector ``rotvec`` (rad)."""
     T = np.eye(4)
     T[:3, :3] = Rotation.from_rotvec(rotvec).as_matrix()
     T[:3, 3] = xyz
@@ -47,8 +51,24 @@ def _rotvec_matrix(w) -> np.ndarray:
 
 
 class Script:
-    def __init__(self, rate: float = 30.0, noise_pos: float = 0.0, noise_rot: float = 0.0, seed: int = 0,
-                 drift: float = 0.0, glitches: float = 0.0, dropouts: float = 0.0):
+    """A scripted demonstration: place objects and hands, then move, grasp and release, frame by frame.
+
+    Every action records frames at ``rate`` (Hz) and returns the script, so actions chain;
+    grasps and releases record their labels. :meth:`demonstration` returns the recording,
+    with tracking noise (``noise_pos`` in m, ``noise_rot`` in rad, standard deviations),
+    hidden spans and recording defects; ``seed`` makes it reproducible.
+    """
+
+    def __init__(
+        self,
+        rate: float = 30.0,
+        noise_pos: float = 0.0,
+        noise_rot: float = 0.0,
+        seed: int = 0,
+        drift: float = 0.0,
+        glitches: float = 0.0,
+        dropouts: float = 0.0,
+    ):
         """``drift``: about the peak speed (m/s) of the slow wander of idle, empty hands (a smooth
         sum of slow sinusoids in velocity, 0.08-0.3 Hz, easing in over 0.8 s); ``glitches`` and
         ``dropouts``: mean number per second of recording of tracking jumps and of short
@@ -71,17 +91,19 @@ class Script:
         self.current: dict[str, np.ndarray] = {}
         self.frames: list[dict[str, np.ndarray]] = []
         self.hidden: list[tuple[str, float, float]] = []
-        self.held: dict[str, dict[str, np.ndarray]] = {}   # hand -> {object: hand_T_object}
+        self.held: dict[str, dict[str, np.ndarray]] = {}  # hand -> {object: hand_T_object}
         self.labels: list[Event] = []
 
     # -- scene ------------------------------------------------------------------------------
     def add(self, name, xyz, rotvec=(0, 0, 0)):
+        """Put object ``name`` in the scene at ``xyz`` (m), turned by ``rotvec`` (rad)."""
         self.names.append(name)
         self.manip.append(False)
         self.current[name] = pose(xyz, rotvec)
         return self
 
     def add_hand(self, name, xyz, rotvec=(0, 0, 0)):
+        """Put manipulator (hand) ``name`` in the scene at ``xyz`` (m), turned by ``rotvec`` (rad)."""
         self.add(name, xyz, rotvec)
         self.manip[-1] = True
         self.held[name] = {}
@@ -91,6 +113,7 @@ class Script:
 
     @property
     def t(self) -> float:
+        """The time (s) of the next frame: frames recorded so far over the rate."""
         return len(self.frames) / self.rate
 
     def _record(self):
@@ -128,9 +151,11 @@ class Script:
             self.current[obj] = T @ rel
 
     def holder(self, obj):
+        """The hands that hold ``obj`` now (a list, empty when it rests)."""
         return [h for h, objs in self.held.items() if obj in objs]
 
     def grasp(self, hand, obj):
+        """``hand`` takes ``obj`` rigidly where it is; labelled an Add, or a Merge if another hand holds it."""
         others = self.holder(obj)
         self.held[hand][obj] = np.linalg.inv(self.current[hand]) @ self.current[obj]
         if others:
@@ -140,6 +165,7 @@ class Script:
         return self
 
     def release(self, hand, obj=None):
+        """``hand`` lets go of ``obj`` (default all it holds); labelled an Add to the world, or a Split."""
         objs = [obj] if obj else list(self.held[hand])
         for o in objs:
             del self.held[hand][o]
@@ -152,7 +178,7 @@ class Script:
 
     # -- several hands, drift, brushing ------------------------------------------------------
     @staticmethod
-    def _target(target):
+    def _target(target) -> tuple[np.ndarray, Any]:
         """``xyz`` or ``(xyz, rotvec)`` -> (xyz, rotvec or None)."""
         if len(target) == 2 and np.ndim(target[0]) == 1:
             return np.asarray(target[0], float), target[1]
@@ -164,7 +190,7 @@ class Script:
         start = self.current[hand].copy()
         goal = pose(xyz, Rotation.from_matrix(start[:3, :3]).as_rotvec() if rotvec is None else rotvec)
         slerp = Slerp([0, 1], Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]])))
-        s = np.array([10 * (k / n)**3 - 15 * (k / n)**4 + 6 * (k / n)**5 for k in range(1, n + 1)])
+        s = np.array([10 * (k / n) ** 3 - 15 * (k / n) ** 4 + 6 * (k / n) ** 5 for k in range(1, n + 1)])
         R = slerp(s).as_matrix()
         P = start[:3, 3] + s[:, None] * (goal[:3, 3] - start[:3, 3])
 
@@ -201,7 +227,7 @@ class Script:
         list has ended is idle until every list has.
         """
         queues = {h: list(actions) for h, actions in tracks.items()}
-        current: dict[str, list] = {}   # hand -> [kind, plan, k, n]
+        current: dict[str, list] = {}  # hand -> [kind, plan, k, n]
         last_kind: dict[str, str] = {}
 
         def start_next(h):
@@ -244,8 +270,18 @@ class Script:
         self._last_active = {h for h, k in last_kind.items() if k != "idle"}
         return self
 
-    def brush(self, hand, obj, duration: float, push: float = 0.005, clearance: float = 0.04,
-              length: float = 0.24, height: float = 0.02, direction=None, approach: float | None = None):
+    def brush(
+        self,
+        hand,
+        obj,
+        duration: float,
+        push: float = 0.005,
+        clearance: float = 0.04,
+        length: float = 0.24,
+        height: float = 0.02,
+        direction=None,
+        approach: float | None = None,
+    ):
         """``hand`` sweeps past ``obj`` without grasping it, nudging it by ``push`` metres.
 
         The sweep is a straight minimum-jerk pass of ``length`` metres over ``duration``
@@ -297,14 +333,19 @@ class Script:
 
     def _drift_params(self) -> dict:
         r = self.drift_rng
-        return {"f": r.uniform(0.08, 0.3, (2, 3, 3)), "phase": r.uniform(0, 2 * np.pi, (2, 3, 3)),
-                "w": r.dirichlet(np.ones(3), size=(2, 3)), "tau": r.uniform(0, 60), "idle": 0.0}
+        return {
+            "f": r.uniform(0.08, 0.3, (2, 3, 3)),
+            "phase": r.uniform(0, 2 * np.pi, (2, 3, 3)),
+            "w": r.dirichlet(np.ones(3), size=(2, 3)),
+            "tau": r.uniform(0, 60),
+            "idle": 0.0,
+        }
 
     # velocity scale per axis: the speed peaks at about ``drift`` over ten seconds (at most
     # 1.25 * drift), less vertically; excursions of a few cm (median 4 cm in 10 s at 0.03)
     DRIFT_AXES = 1.25 * np.array([1.0, 1.0, 0.4]) / np.sqrt(2.16)
-    DRIFT_TURN = 2.0                                         # rad/s of turn per m/s of drift
-    DRIFT_RAMP = 0.8                                         # s from rest to full drift
+    DRIFT_TURN = 2.0  # rad/s of turn per m/s of drift
+    DRIFT_RAMP = 0.8  # s from rest to full drift
 
     def _drift_frame(self, active):
         """One frame of wander for every empty hand not in ``active`` (no-op without ``drift``)."""
@@ -327,12 +368,14 @@ class Script:
             self.current[h] = T
 
     def hide(self, name, t0: float, t1: float):
+        """Mark ``name`` not visible from ``t0`` to before ``t1`` (s) in the recording."""
         self.hidden.append((name, t0, t1))
         return self
 
     # -- result -------------------------------------------------------------------------------
-    def demonstration(self, labels: bool = True, glitches: float | None = None,
-                      dropouts: float | None = None) -> Demonstration:
+    def demonstration(
+        self, labels: bool = True, glitches: float | None = None, dropouts: float | None = None
+    ) -> Demonstration:
         """The recording so far, with tracking noise, hidden spans and, if their rates (per second,
         default the constructor's) are positive, recording defects: *glitches*, a position jump
         of 3-10 cm in a random direction of a random object (hands included) for one frame (a
@@ -358,14 +401,15 @@ class Script:
                 n = 1 if r.random() < 0.75 else 2
                 d = r.normal(size=3)
                 size = r.uniform(0.03, 0.10)
-                poses[f:f + n, o, :3, 3] += size * d / np.linalg.norm(d)
+                poses[f : f + n, o, :3, 3] += size * d / np.linalg.norm(d)
                 self.defects["glitches"].append((self.names[o], f, min(n, T - f), float(size)))
         rate_d = self.dropouts if dropouts is None else dropouts
         if rate_d > 0 and T > 0:
             r = self.dropout_rng
             for _ in range(r.poisson(rate_d * T / self.rate)):
                 o, f, n = int(r.integers(O)), int(r.integers(T)), int(r.integers(2, 7))
-                visible[f:f + n, o] = False
+                visible[f : f + n, o] = False
                 self.defects["dropouts"].append((self.names[o], f, min(n, T - f)))
-        return Demonstration(tuple(self.names), np.array(self.manip), t, poses, visible,
-                             events=tuple(self.labels) if labels else ())
+        return Demonstration(
+            tuple(self.names), np.array(self.manip), t, poses, visible, events=tuple(self.labels) if labels else ()
+        )

@@ -2,6 +2,7 @@
 
 Kept apart from the benchmarks so that a test never imports ``bench``.
 """
+
 from __future__ import annotations
 
 import os

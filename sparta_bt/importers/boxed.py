@@ -27,6 +27,7 @@ The import makes one :class:`~sparta_bt.demo.Demonstration` per scene:
 - Labels: per packed object, in the order of the carries, one grasp
   (``add [obj] -> hand``) and one release (``add [obj] -> world``).
 """
+
 from __future__ import annotations
 
 import json
@@ -51,6 +52,7 @@ def class_of(object_id: str) -> str:
 
 
 def slug(cls: str) -> str:
+    """A class as an object name: lower case, runs of other characters as ``_`` (``004 sugar box`` -> ``004_sugar_box``)."""
     return re.sub(r"[^0-9a-z]+", "_", cls.lower()).strip("_")
 
 
@@ -94,8 +96,10 @@ def read_scene(scene: Path, rate: float = 20.0, margin: float = 1.0) -> Demonstr
     for entry in picks:  # the last pick of an object is the carry its trajectory holds
         if not isinstance(entry, dict) or "id" not in entry:
             raise DemoFormatError(picks_path, None, "id", "every pick needs an 'id'")
-        grip[entry["id"]] = (_field(picks_path, entry, "pickRotation", (3, 3)),
-                             _field(picks_path, entry, "pickTranslation", (3,)))
+        grip[entry["id"]] = (
+            _field(picks_path, entry, "pickRotation", (3, 3)),
+            _field(picks_path, entry, "pickTranslation", (3,)),
+        )
     carries = []
     for oid, (gR, gp) in grip.items():
         tpath = scene / f"{oid}_trajectory.json"
@@ -153,21 +157,30 @@ def read_scene(scene: Path, rate: float = 20.0, margin: float = 1.0) -> Demonstr
         names.append(name)
         poses.append(P)
         visible.append(np.ones(T, bool))
-        events += [Event("add", frozenset([name]), c["hand"], t=float(c["t"][0] - t0)),
-                   Event("add", frozenset([name]), WORLD, t=float(c["t"][-1] - t0))]
+        events += [
+            Event("add", frozenset([name]), c["hand"], t=float(c["t"][0] - t0)),
+            Event("add", frozenset([name]), WORLD, t=float(c["t"][-1] - t0)),
+        ]
     for cls, R, p in statics:
         P = np.eye(4)
         P[:3, :3], P[:3, 3] = R, p
         names.append(instance(cls))
         poses.append(np.broadcast_to(P, (T, 4, 4)))
         visible.append(np.ones(T, bool))
-    for h in hands:
-        names.append(h)
-        poses.append(hand_poses[h])
-        visible.append(hand_vis[h])
+    for hand in hands:
+        names.append(hand)
+        poses.append(hand_poses[hand])
+        visible.append(hand_vis[hand])
     manip = np.array([n in hands for n in names])
-    return Demonstration(tuple(names), manip, grid - t0, np.stack(poses, axis=1),
-                         np.stack(visible, axis=1), events=tuple(events), source=str(scene))
+    return Demonstration(
+        tuple(names),
+        manip,
+        grid - t0,
+        np.stack(poses, axis=1),
+        np.stack(visible, axis=1),
+        events=tuple(events),
+        source=str(scene),
+    )
 
 
 def _track(grid, ts, Rs, ps) -> np.ndarray:
