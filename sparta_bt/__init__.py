@@ -1,5 +1,6 @@
 """sparta-bt: learn what a demonstrated task achieves, and run it as a behaviour tree on a PR2."""
-from importlib.metadata import PackageNotFoundError, version as _version
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
 
 try:
     __version__ = _version("sparta-bt")

@@ -14,6 +14,10 @@ from zmq.auth.thread import ThreadAuthenticator
 
 
 def keygen(folder) -> dict:
+    """Write CURVE key pairs for a server and a client into ``folder``; the client's public key also into ``clients/``.
+
+    Returns the secret-key files by name (``server``, ``client``); existing keys are overwritten.
+    """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "clients").mkdir(exist_ok=True)
@@ -26,6 +30,10 @@ def keygen(folder) -> dict:
 
 
 def server_options(ctx, folder):
+    """Start a ZAP authenticator on ``ctx`` for the keys in ``folder/clients/``; returns it and the CURVE options.
+
+    It also allows only connections from 127.0.0.1 (``auth.allow``): with keys, clients on other hosts are refused.
+    """
     folder = Path(folder)
     auth = ThreadAuthenticator(ctx)
     auth.start()
@@ -36,6 +44,7 @@ def server_options(ctx, folder):
 
 
 def client_options(folder, secret: str = "client.key_secret"):
+    """The CURVE options of a client with the key pair ``folder/secret``, for the server with ``folder/server.key``."""
     folder = Path(folder)
     pub, sec = zmq.auth.load_certificate(str(folder / secret))
     server_pub, _ = zmq.auth.load_certificate(str(folder / "server.key"))

@@ -33,6 +33,8 @@ REQUESTS = ("hello", "describe", "mode")
 
 
 class ProtocolError(ValueError):
+    """Bytes that are not a valid message of this protocol version; the message says what is wrong."""
+
     pass
 
 
@@ -47,6 +49,10 @@ def check_port(port, field: str = "port") -> int:
 
 
 def encode(kind: str, seq: int, **fields) -> bytes:
+    """The msgpack bytes of a ``kind`` message with sequence number ``seq``, stamped with this side's wall-clock time.
+
+    Only the type is checked (ValueError for an unknown one), not the fields.
+    """
     if kind not in TYPES:
         raise ValueError(f"unknown message type {kind!r}")
     return msgpack.packb({"v": VERSION, "type": kind, "seq": int(seq), "t": time.time(), **fields}, use_bin_type=True)

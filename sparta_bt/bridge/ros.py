@@ -23,6 +23,13 @@ TOPICS = {
 
 
 class RosAdapter:
+    """The server's robot for a physical PR2 through ROS 1: the torso and both arms' joints, within their soft limits.
+
+    Subscribes to joint states and object poses, publishes arm trajectories and gripper commands (topics:
+    :data:`TOPICS`, overridden by ``topics``); ``rate`` Hz is the control rate, ``stale_s`` seconds how old an object
+    pose may be and still count as seen.
+    """
+
     def __init__(self, robot, topics: dict | None = None, rate: float = 50.0, stale_s: float = 0.5, node: str = "sparta_bt_bridge"):
         import rospy
         from geometry_msgs.msg import PoseStamped
@@ -66,19 +73,28 @@ class RosAdapter:
         self.poses[msg.header.frame_id] = (T, time.time())
 
     def describe(self) -> dict:
+        """Joint names with their soft position limits and velocity limits (``None``: unbounded), for ``describe``."""
         f = lambda a: [float(x) if np.isfinite(x) else None for x in a]  # noqa: E731
         return {"names": self.names, "lower": f(self.lower), "upper": f(self.upper), "velocity": f(self.velocity)}
 
     def base(self) -> list:
+        """The base's world pose as 16 floats, row-major: the identity (the base frame is the world frame)."""
         return [float(x) for x in np.eye(4).reshape(-1)]
 
     def state(self) -> dict:
+        """The latest joint positions and velocities, what each arm holds (not sensed: ``None``), the tracked object
+        poses and the wall-clock time as ``sim_time``.
+        """
         now = time.time()
         objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": stamp, "valid": now - stamp < self.stale_s}
                    for n, (T, stamp) in self.poses.items()}
         return {"q": dict(self.q), "qd": dict(self.qd), "held": dict(self.held), "objects": objects, "sim_time": now}
 
     def apply(self, names, positions):
+        """Send each arm with a named joint a one-point trajectory to ``positions``, reached in two control periods.
+
+        The arm's other joints keep their current positions; the torso is never commanded.
+        """
         self.stopped = False
         target = dict(zip(names, positions))
         for side, joints in self.arm_joints.items():
@@ -93,14 +109,17 @@ class RosAdapter:
             self.arm_pub[side].publish(msg)
 
     def gripper(self, side, action):
+        """Open (to 8 cm) or close the gripper of arm ``side`` (``action``: open or close), with at most 50 N."""
         msg = self.Gripper()
         msg.position = 0.08 if action == "open" else 0.0
         msg.max_effort = 50.0
         self.grip_pub[side].publish(msg)
 
     def stop(self):
+        """Hold the arms where they are now (commands their current positions)."""
         self.apply(self.names, [self.q[n] for n in self.names])
         self.stopped = True
 
     def step(self):
+        """Sleep until the next control period."""
         self.rate.sleep()

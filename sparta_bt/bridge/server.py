@@ -53,13 +53,18 @@ class SimAdapter:
         self.stopped = False
 
     def describe(self) -> dict:
+        """Joint names with their hard position limits and velocity limits (``None``: unbounded), for ``describe``."""
         f = lambda a: [float(x) if np.isfinite(x) else None for x in a]  # noqa: E731
         return {"names": self.names, "lower": f(self.lower), "upper": f(self.upper), "velocity": f(self.velocity)}
 
     def base(self) -> list:
+        """The robot base's world pose as 16 floats, row-major."""
         return [float(x) for x in self.backend.base_pose().reshape(-1)]
 
     def state(self) -> dict:
+        """Joint positions and velocities, what each arm holds, every object's pose (always valid: the simulation
+        sees them all) and the simulated time.
+        """
         q, qd = self.backend.joint_state(), self.backend.joint_velocities()
         objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": self.backend.time(), "valid": True}
                    for n, T in self.backend.object_poses().items()}
@@ -68,10 +73,12 @@ class SimAdapter:
                 "held": held, "objects": objects, "sim_time": self.backend.time()}
 
     def apply(self, names, positions):
+        """Send position targets for the named joints to the simulation."""
         self.stopped = False
         self.backend.command(names, positions=positions)
 
     def gripper(self, side, action):
+        """Open or close the gripper of arm ``side``."""
         self.backend.gripper(side, action)
 
     def stop(self):
@@ -81,6 +88,7 @@ class SimAdapter:
         self.stopped = True
 
     def step(self):
+        """Advance the simulation one control period."""
         self.backend.step()
 
 
@@ -98,17 +106,21 @@ class NullAdapter:
         self.t = 0.0
 
     def describe(self):
+        """Its joint names with limits of -pi..pi and velocity limits of 1000, for the ``describe`` reply."""
         return {"names": self.names, "lower": self.lower.tolist(), "upper": self.upper.tolist(),
                 "velocity": self.velocity.tolist()}
 
     def base(self):
+        """The identity pose as 16 floats."""
         return np.eye(4).reshape(-1).tolist()
 
     def state(self):
+        """Joint positions and velocities by name, nothing held, no objects, and its clock."""
         return {"q": dict(zip(self.names, self.q.tolist())), "qd": dict(zip(self.names, self.qd.tolist())),
                 "held": {}, "objects": {}, "sim_time": self.t}
 
     def apply(self, names, positions):
+        """Jump the named joints to ``positions``; their velocities become what that jump takes in one period."""
         self.stopped = False
         idx = [self.names.index(n) for n in names]
         new = np.array(positions, float)
@@ -116,13 +128,16 @@ class NullAdapter:
         self.q[idx] = new
 
     def gripper(self, side, action):
+        """Ignore a gripper command (it has no grippers)."""
         pass
 
     def stop(self):
+        """Zero the joint velocities (the joints stay where they are)."""
         self.qd[:] = 0.0
         self.stopped = True
 
     def step(self):
+        """Advance its clock by one period ``dt``."""
         self.t += self.dt
 
 
@@ -142,6 +157,12 @@ class Session:
 
 
 class RobotServer:
+    """Serves ``adapter`` on ``port`` (state), ``port + 1`` (commands), ``port + 2`` (requests), by the module's rules.
+
+    ``watchdog`` and ``lease`` are in seconds; the loop runs every ``1 / rate`` seconds (the adapter's ``dt`` without a
+    rate), paced in real time when ``realtime``; ``keys`` is a key folder for CURVE.
+    """
+
     BUDGET = 256          # messages read per socket per tick: a flood cannot stall the loop
 
     def __init__(self, adapter, host: str = "127.0.0.1", port: int = 5555, keys=None, watchdog: float = 0.1,
@@ -320,6 +341,11 @@ class RobotServer:
         self.adapter.apply(names, target.tolist())
 
     def tick(self):
+        """One loop iteration: read commands and requests, then step the robot and publish its state.
+
+        In between it frees the robot when the owner's lease ran out, stops the arms when the watchdog ran out, and
+        otherwise applies the pending command unless a stop is latched.
+        """
         self._commands()
         self._requests()
         now, s = time.monotonic(), self.owner
@@ -338,6 +364,7 @@ class RobotServer:
                                stopped=self.adapter.stopped, estop=self.estop, stop_latched=self.stop_latched, **st))
 
     def serve(self, duration: float | None = None):
+        """Run :meth:`tick` every period until ``running`` is cleared or ``duration`` seconds passed, then close."""
         start = time.monotonic()
         nxt = start
         try:
@@ -354,6 +381,7 @@ class RobotServer:
             self.close()
 
     def close(self):
+        """Close the sockets, stop the authenticator and terminate the ZeroMQ context."""
         for s in self.sockets:
             s.close(0)
         if self.auth is not None:

@@ -98,6 +98,11 @@ class _Recorder:
 
 
 class Demonstrator:
+    """Performs ``task``'s script once with free-floating hands, everything that varies drawn from ``seed``.
+
+    :meth:`run` returns the labelled demonstration.
+    """
+
     def __init__(self, task: Task, seed: int):
         self.task = task
         self.seed = seed
@@ -179,6 +184,10 @@ class Demonstrator:
 
     # ---- steps ------------------------------------------------------------------------------
     def grasp(self, obj: str, hands: list[str]):
+        """Bring ``hands`` to ``obj`` and grip it and what rests on it: from above with one hand, its sides with two.
+
+        Labels an ``add`` of the group to the first hand, and a ``merge`` when a second hand joins one that holds it.
+        """
         w = self.world
         T_obj = w.object_pose(obj)
         yaw_obj = Rotation.from_euler("z", _yaw(T_obj)).as_matrix()
@@ -227,6 +236,10 @@ class Demonstrator:
         return Tb @ _pose(xyz, float(at.get("yaw", 0.0)) + dyaw * 0.25)
 
     def place(self, obj: str, step: dict):
+        """Carry ``obj`` with the hands that hold it to the step's target, set it down, let go and retreat.
+
+        Labels a ``split`` for a hand that lets go while another holds on, and an ``add`` to the world for the last.
+        """
         w = self.world
         hands = [h for h, held in self.held.items() if obj in held]
         goal = self._target(obj, step)
@@ -245,7 +258,7 @@ class Demonstrator:
         self._move(down, speed=0.15)
         self._pause(0.2, 0.4)
         group = self.held[hands[0]]
-        for k, h in enumerate(sorted(hands, reverse=len(hands) > 1)):
+        for _, h in enumerate(sorted(hands, reverse=len(hands) > 1)):
             w.hand_release(self.constraints.pop(h))
             del self.held[h]
             rest = [o for o in self.held if obj in self.held[o]]
@@ -266,6 +279,10 @@ class Demonstrator:
         self._move(away)
 
     def tilt(self, obj: str, step: dict):
+        """Tilt the held ``obj`` by the step's ``angle`` (degrees, +-10 %) about the hand's z axis and back.
+
+        With ``over``, the hands first move above that object (by ``offset``); the tilt is held for 0.5-1 s.
+        """
         hands = [h for h, held in self.held.items() if obj in held]
         angle = np.radians(float(step.get("angle", 100))) * self.rng.uniform(0.9, 1.1)
         over = step.get("over")
@@ -285,6 +302,11 @@ class Demonstrator:
 
     # ---- the demonstration --------------------------------------------------------------------
     def run(self) -> Demonstration:
+        """Perform the demonstration in a new world and return it, with tracking noise and occlusion gaps added.
+
+        Samples the layout and clutter, maybe picks and puts back a distractor, performs the script's steps and brings
+        the hands back to rest.
+        """
         task, rng = self.task, self.rng
         poses = sample_layout(task, rng)
         clutter = add_clutter(task, poses, rng, int(rng.integers(1, 3)))
@@ -351,6 +373,7 @@ class Demonstrator:
 
 
 def demonstrate(task: Task, seed: int) -> Demonstration:
+    """One labelled demonstration of ``task``, everything that varies drawn from ``seed``."""
     return Demonstrator(task, seed).run()
 
 

@@ -56,6 +56,12 @@ def _pb():
 
 
 class World:
+    """The PyBullet scene of ``task`` in a private client: table, objects, the robot (``robot`` or the task's), hands.
+
+    ``initial_poses`` (4x4 by object) replaces the task file's poses; ``with_robot=False`` leaves the robot out (for
+    demonstrations); ``hands`` names the free hands to add; physics steps are ``dt`` seconds. ``seed`` is not used.
+    """
+
     def __init__(self, task, gui: bool = False, robot=None, dt: float = 1.0 / 240.0, seed: int | None = None,
                  hands: tuple[str, ...] = (), with_robot: bool = True, initial_poses: dict | None = None):
         self.p = p = _pb()
@@ -183,6 +189,7 @@ class World:
 
     # ---- robot --------------------------------------------------------------------------------
     def reset_joints(self, values: dict):
+        """Teleport the named joints to ``values`` (rad or m) at rest, as their targets; unknown names are ignored."""
         p = self.p
         for name, v in values.items():
             if name in self.joint_index:
@@ -191,10 +198,12 @@ class World:
                 self.targets[k] = float(v)
 
     def set_joint_targets(self, values: dict):
+        """Set the positions (rad or m) that the joint controllers drive the named joints towards."""
         for name, v in values.items():
             self.targets[self.movable_names.index(name)] = float(v)
 
     def joint_state(self) -> tuple[dict, dict]:
+        """Positions and velocities of the robot's movable joints, as two dicts by joint name."""
         p = self.p
         states = p.getJointStates(self.robot, self.movable, **self.kw)
         q = {n: s[0] for n, s in zip(self.movable_names, states)}
@@ -211,11 +220,13 @@ class World:
                                     velocityGains=[1.0] * len(q), **self.kw)
 
     def link_pose(self, link: str) -> np.ndarray:
+        """The world pose (4x4) of the robot's link ``link``."""
         s = self.p.getLinkState(self.robot, self.link_index[link], computeForwardKinematics=True, **self.kw)
         return geometry.from_xyz_quat(s[4], s[5])
 
     # ---- grippers ----------------------------------------------------------------------------
     def gripper_of(self, side):
+        """The arm ``side`` and its gripper, from the robot model."""
         arm = self.model.arms[side]
         return arm, self.model.grippers[arm.gripper]
 
@@ -262,15 +273,18 @@ class World:
 
     # ---- hands (demonstrations) -------------------------------------------------------------
     def move_hand(self, name: str, pose: np.ndarray):
+        """Drive the hand ``name`` towards ``pose`` (4x4) through its constraint; it gets there over the next steps."""
         xyz, q = geometry.to_xyz_quat(pose)
         self.p.changeConstraint(self.hand_constraints[name], xyz.tolist(), q.tolist(), maxForce=2000, **self.kw)
 
     def teleport_hand(self, name: str, pose: np.ndarray):
+        """Put the hand ``name`` at ``pose`` (4x4) at once, and hold it there."""
         xyz, q = geometry.to_xyz_quat(pose)
         self.p.resetBasePositionAndOrientation(self.hands[name], xyz.tolist(), q.tolist(), **self.kw)
         self.move_hand(name, pose)
 
     def hand_attach(self, hand: str, obj: str) -> int:
+        """Fix ``obj`` to ``hand`` where both are now; returns the constraint's id, for :meth:`hand_release`."""
         p = self.p
         rel = geometry.relative(self.hand_pose(hand), self.object_pose(obj))
         xyz, q = geometry.to_xyz_quat(rel)
@@ -280,19 +294,24 @@ class World:
         return c
 
     def hand_release(self, constraint: int):
+        """Remove a grip made by :meth:`hand_attach` (its constraint id)."""
         self.p.removeConstraint(constraint, **self.kw)
 
     def hand_pose(self, name) -> np.ndarray:
+        """The world pose (4x4) of the hand ``name``."""
         return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.hands[name], **self.kw))
 
     # ---- state ---------------------------------------------------------------------------------
     def object_pose(self, name: str) -> np.ndarray:
+        """The world pose (4x4) of the object ``name``."""
         return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.bodies[name], **self.kw))
 
     def object_poses(self) -> dict[str, np.ndarray]:
+        """The world poses (4x4) of all objects, by name."""
         return {n: self.object_pose(n) for n in self.bodies}
 
     def step(self, n: int = 1):
+        """Advance the physics ``n`` steps of ``dt`` seconds, driving the robot's joints before each."""
         for _ in range(n):
             if self.robot is not None:
                 self._drive_joints()
@@ -300,6 +319,7 @@ class World:
             self.t += self.dt
 
     def settle(self, seconds: float = 0.5):
+        """Run the physics for ``seconds`` simulated seconds (whole steps), e.g. to let objects come to rest."""
         self.step(int(round(seconds / self.dt)))
 
     def render(self, width=640, height=480, eye=(2.2, -1.6, 1.8), target=None, shadow=True) -> np.ndarray:
@@ -314,6 +334,7 @@ class World:
         return np.reshape(np.asarray(rgb, dtype=np.uint8), (height, width, 4))[:, :, :3]
 
     def save_image(self, path, **kw) -> Path:
+        """Write :meth:`render`'s image (``kw`` passed on) to ``path``, creating its folder; returns the path."""
         import matplotlib
 
         matplotlib.use("Agg")
@@ -325,6 +346,7 @@ class World:
         return path
 
     def close(self):
+        """Disconnect the PyBullet client (a second call does nothing)."""
         if self.cid is not None:
             self.p.disconnect(**self.kw)
             self.cid = None

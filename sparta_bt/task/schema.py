@@ -26,6 +26,8 @@ class TaskError(LocatedError):
 
 @dataclass
 class Part:
+    """One primitive shape of an object: ``shape`` of ``size`` (metres), at ``offset`` in the object frame."""
+
     shape: str
     size: tuple[float, ...]      # box: (x, y, z) full extents; cylinder: (radius, height); sphere: (radius,)
     offset: np.ndarray           # 4x4 part pose in the object frame
@@ -33,6 +35,8 @@ class Part:
 
 @dataclass
 class SceneObject:
+    """An object of a task's scene: parts, mass (kg), colour (RGBA in 0..1), initial pose, how it varies and is held."""
+
     name: str
     cls: str
     parts: list[Part]
@@ -70,6 +74,8 @@ class SceneObject:
 
 @dataclass
 class Predicate:
+    """A success condition such as ``on(toast, plate)``: name, arguments (``near``'s distance in metres) and line."""
+
     name: str
     args: tuple
     line: int
@@ -80,6 +86,8 @@ class Predicate:
 
 @dataclass
 class Task:
+    """A validated task file (see :func:`load_task`): the scene, robot, demonstrations, script, learner and success."""
+
     path: Path
     name: str
     description: str
@@ -96,6 +104,7 @@ class Task:
     raw: dict = field(repr=False, default_factory=dict)
 
     def object(self, name: str) -> SceneObject:
+        """The scene object ``name``; KeyError if the scene has none."""
         for o in self.objects:
             if o.name == name:
                 return o
@@ -103,6 +112,7 @@ class Task:
 
     @property
     def demo_dir(self) -> Path:
+        """The demonstrations' folder (``demos.dir``, relative to the task file), as an absolute path."""
         return (self.path.parent / self.demos["dir"]).resolve()
 
     @property
@@ -112,6 +122,7 @@ class Task:
         return (self.path.parent / cfg) if cfg else "pr2"
 
     def load_demos(self):
+        """The demonstrations in :attr:`demo_dir`, positions bounded by ``demos.max_position``."""
         from ..demo import load_dir
 
         return load_dir(self.demo_dir, max_position=self.demos["max_position"])
@@ -509,9 +520,11 @@ class DemoSetFile:
 
     @property
     def demo_dir(self) -> Path:
+        """The demonstrations' folder (``demos.dir``, relative to the set file), as an absolute path."""
         return (self.path.parent / self.demos["dir"]).resolve()
 
     def load_demos(self):
+        """The demonstrations in :attr:`demo_dir`, positions bounded by ``demos.max_position``."""
         from ..demo import load_dir
 
         return load_dir(self.demo_dir, max_position=self.demos["max_position"])
