@@ -53,7 +53,7 @@ class DemoFormatError(LocatedError):
 
     def __init__(self, path, line: int | None, column: str | None, reason: str):
         super().__init__(path, line, f"column {column!r}: {reason}" if column is not None else reason)
-        self.column, self.reason = column, reason
+        self.column, self.reason = column, reason  # a CSV column is named, not counted
 
 
 # --------------------------------------------------------------------------------------
@@ -483,8 +483,9 @@ def read_events(path, names, manipulator) -> tuple[Event, ...]:
             path, getattr(root, "lines", {}).get("events", 1), "events", "expected a list under 'events'"
         )
     events = []
-    # a List from load_yaml; a !!pairs or !!omap value is a plain list without item_lines
-    for item, line in zip(seq, seq.item_lines):  # type: ignore[attr-defined]
+    # a list from load_yaml carries its items' lines; a !!pairs or !!omap value is a plain list without them
+    item_lines = getattr(seq, "item_lines", None) or [getattr(root, "lines", {}).get("events", 1)] * len(seq)
+    for item, line in zip(seq, item_lines):
         if not isinstance(item, dict):
             raise DemoFormatError(path, line, None, "expected a mapping such as {type: add, objects: [x], to: hand}")
         kind = item.get("type")

@@ -41,10 +41,10 @@ class LocatedError(ValueError):
     description that does not fit its URDF, a bridge address or a robot side that refuses),
     so the command line prints it as one line and exits with status 2. ``path`` is the file
     (or the address, or ``None`` when the reason says it all); ``line`` and ``column`` count
-    from 1 and are ``None`` when unknown.
+    from 1 (a table's column may be named instead) and are ``None`` when unknown.
     """
 
-    def __init__(self, path, line: int | None, reason: str, column: int | None = None):
+    def __init__(self, path, line: int | None, reason: str, column: int | str | None = None):
         self.path = None if path is None else str(path)
         self.line, self.column, self.reason = line, column, reason
         where = ":".join(str(x) for x in (path, line, column if line else None) if x is not None and x != "")

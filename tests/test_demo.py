@@ -261,3 +261,13 @@ def test_failed_write_keeps_the_old_file(tmp_path, monkeypatch):
         dm.write_csv(d, p)
     assert p.read_text() == GOOD
     assert [f.name for f in tmp_path.iterdir()] == ["d.csv"]
+
+
+@pytest.mark.parametrize("tag", ["!!pairs", "!!omap"])
+def test_events_given_as_pairs_or_omap_are_a_located_error(tmp_path, tag):
+    from sparta_bt.demo import DemoFormatError, read_events
+
+    p = tmp_path / "events.yaml"
+    p.write_text(f"events: {tag}\n- a: 1\n")
+    with pytest.raises(DemoFormatError, match=rf"{p}:1: expected a mapping"):
+        read_events(p, ["a"], [True])

@@ -302,7 +302,7 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
             if not _near(distance(e)[lap], distance(f)[lap]):
                 drop[lap] = True
         kept += _split_edge(e, drop, evidence(e)) if drop.any() else [e]
-    bit = {m: np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
+    bit = {int(m): np.int64(1) << b for b, m in enumerate(np.flatnonzero(manip))}
     holders = np.zeros((T, O), np.int64)
     for e in kept:
         m, o = (e.i, e.j) if manip[e.i] else (e.j, e.i)
