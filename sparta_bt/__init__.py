@@ -1,4 +1,5 @@
 """sparta-bt: learn what a demonstrated task achieves, and run it as a behaviour tree on a PR2."""
+
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 

@@ -11,6 +11,7 @@ robot, :class:`BridgeError`; so a tree never drives a robot it cannot see or doe
 A session that lapsed while this side was silent (learning, a stall) is taken back if
 nobody else took the robot meanwhile.
 """
+
 from __future__ import annotations
 
 import time
@@ -50,21 +51,20 @@ def parse_endpoint(endpoint: str) -> tuple[str, int]:
 class BridgeBackend:
     """The :class:`~sparta_bt.backend.Backend` of a robot-side server at ``endpoint`` (``tcp://HOST:PORT``)."""
 
-    def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3,
-                 takeover: bool = False):
+    def __init__(self, endpoint: str = "tcp://127.0.0.1:5555", keys=None, timeout: float = 0.3, takeover: bool = False):
         host, self.port = parse_endpoint(endpoint)
         self.endpoint, self.host = endpoint, host
         self.timeout = timeout
         self.keys = keys
         self.session = self.owner = None
-        self.seq = 0                  # the session's command sequence number
+        self.seq = 0  # the session's command sequence number
         self.requests = 0
         self.state = None
         self.ctx = zmq.Context()
         try:
             self._connect(takeover)
         except BaseException:
-            self.ctx.destroy(linger=0)     # a context left to the garbage collector can hang in term()
+            self.ctx.destroy(linger=0)  # a context left to the garbage collector can hang in term()
             raise
 
     def _socket(self, kind, port):
@@ -191,7 +191,7 @@ class BridgeBackend:
         """Wait for the next state (one control period); :class:`BridgeLost` or :class:`BridgeError` otherwise."""
         quiet = time.monotonic() - self.stepped
         if not getattr(self, "sent", False):
-            self._send("heartbeat")          # a waiting tree is still here: keep the watchdog fed
+            self._send("heartbeat")  # a waiting tree is still here: keep the watchdog fed
         self.sent = False
         last = self.state["seq"]
         end = time.monotonic() + self.timeout
@@ -200,8 +200,11 @@ class BridgeBackend:
         owner = self.state["owner"]
         if owner is not None and owner != self.owner:
             why = f" while this client was silent for {quiet:.1f} s, longer than the lease ({self.lease:g} s)"
-            raise BridgeError(self.endpoint, f"another client took over the robot (session {owner}){why if quiet > self.lease else ''}")
-        if owner is None:             # this side was silent for a lease (learning, a stall): take the robot back
+            raise BridgeError(
+                self.endpoint,
+                f"another client took over the robot (session {owner}){why if quiet > self.lease else ''}",
+            )
+        if owner is None:  # this side was silent for a lease (learning, a stall): take the robot back
             self._hello()
         self.stepped = time.monotonic()
 

@@ -3,6 +3,7 @@
 ``DIR/server.key_secret`` (+ ``.key``) for the robot side, ``DIR/client.key_secret`` for
 the executive; the server accepts exactly the public keys in ``DIR/clients/``.
 """
+
 from __future__ import annotations
 
 import shutil

@@ -15,6 +15,7 @@ owner's token, except ``stop`` and ``estop``, which it obeys from anyone.
 for bytes that are not msgpack, a wrong version, an unknown type or a field of the wrong
 shape.
 """
+
 from __future__ import annotations
 
 import math
@@ -24,9 +25,9 @@ import msgpack
 
 VERSION = 2
 MAX_BYTES = 1 << 20
-MAX_SEQ = 1 << 53            # sequence numbers stay exact as doubles on every side
-MAX_JUMP = 1 << 16           # how far past the last accepted seq a command may jump
-MAX_PORT = 65533             # the bridge uses a port and the next two
+MAX_SEQ = 1 << 53  # sequence numbers stay exact as doubles on every side
+MAX_JUMP = 1 << 16  # how far past the last accepted seq a command may jump
+MAX_PORT = 65533  # the bridge uses a port and the next two
 TYPES = ("state", "command", "gripper", "stop", "estop", "heartbeat", "hello", "describe", "mode", "reply", "error")
 COMMANDS = ("command", "gripper", "stop", "estop", "heartbeat")
 REQUESTS = ("hello", "describe", "mode")
@@ -43,8 +44,9 @@ def check_port(port, field: str = "port") -> int:
     if isinstance(port, str) and port.isascii() and port.isdigit() and len(port) <= 5:
         port = int(port)
     if not isinstance(port, int) or isinstance(port, bool) or not 1 <= port <= MAX_PORT:
-        raise ValueError(f"{field}: expected a port number from 1 to {MAX_PORT} (the bridge uses it and the next two), "
-                         f"got {port!r}")
+        raise ValueError(
+            f"{field}: expected a port number from 1 to {MAX_PORT} (the bridge uses it and the next two), got {port!r}"
+        )
     return port
 
 
@@ -75,18 +77,28 @@ def _need(cond, what):
 
 def _check_state(m):
     for k in ("q", "qd"):
-        _need(isinstance(m.get(k), dict) and all(isinstance(a, str) and _num(b) for a, b in m[k].items()),
-              f"state.{k}: expected a map of joint names to numbers")
-    _need(isinstance(m.get("held"), dict) and all(isinstance(a, str) and (b is None or isinstance(b, str))
-                                                  for a, b in m["held"].items()), "state.held: expected arm -> object or nil")
+        _need(
+            isinstance(m.get(k), dict) and all(isinstance(a, str) and _num(b) for a, b in m[k].items()),
+            f"state.{k}: expected a map of joint names to numbers",
+        )
+    _need(
+        isinstance(m.get("held"), dict)
+        and all(isinstance(a, str) and (b is None or isinstance(b, str)) for a, b in m["held"].items()),
+        "state.held: expected arm -> object or nil",
+    )
     objs = m.get("objects")
     _need(isinstance(objs, dict), "state.objects: expected a map")
     for name, o in objs.items():
         _need(isinstance(name, str) and isinstance(o, dict), "state.objects: expected name -> {pose, stamp, valid}")
-        _need(isinstance(o.get("pose"), list) and len(o["pose"]) == 16 and all(_num(x) for x in o["pose"]),
-              f"state.objects.{name}.pose: expected 16 numbers")
+        _need(
+            isinstance(o.get("pose"), list) and len(o["pose"]) == 16 and all(_num(x) for x in o["pose"]),
+            f"state.objects.{name}.pose: expected 16 numbers",
+        )
         _need(_num(o.get("stamp")) and isinstance(o.get("valid"), bool), f"state.objects.{name}: stamp and valid")
-    _need(isinstance(m.get("last_cmd"), int) and not isinstance(m["last_cmd"], bool), "state.last_cmd: expected an integer")
+    _need(
+        isinstance(m.get("last_cmd"), int) and not isinstance(m["last_cmd"], bool),
+        "state.last_cmd: expected an integer",
+    )
     _need(m.get("owner") is None or isinstance(m["owner"], str), "state.owner: expected a session id or nil")
     for k in ("stopped", "estop", "stop_latched"):
         _need(isinstance(m.get(k), bool), f"state.{k}: expected true or false")
@@ -96,8 +108,10 @@ def _check_command(m):
     _need(m.get("mode") in ("position", "velocity"), "command.mode: expected position or velocity")
     names, values = m.get("names"), m.get("values")
     _need(isinstance(names, list) and all(isinstance(n, str) for n in names), "command.names: expected strings")
-    _need(isinstance(values, list) and len(values) == len(names) and all(_num(v) for v in values),
-          "command.values: expected one finite number per name")
+    _need(
+        isinstance(values, list) and len(values) == len(names) and all(_num(v) for v in values),
+        "command.values: expected one finite number per name",
+    )
 
 
 def _check_gripper(m):
@@ -106,9 +120,15 @@ def _check_gripper(m):
     _need(m.get("effort") is None or (_num(m["effort"]) and m["effort"] >= 0), "gripper.effort: expected >= 0")
 
 
-CHECKS = {"state": _check_state, "command": _check_command, "gripper": _check_gripper,
-          "hello": lambda m: _need(m.get("takeover") is None or isinstance(m["takeover"], bool), "hello.takeover: expected true or false"),
-          "mode": lambda m: _need(m.get("mode") in ("run", "idle", "resume"), "mode.mode: expected run, idle or resume")}
+CHECKS = {
+    "state": _check_state,
+    "command": _check_command,
+    "gripper": _check_gripper,
+    "hello": lambda m: _need(
+        m.get("takeover") is None or isinstance(m["takeover"], bool), "hello.takeover: expected true or false"
+    ),
+    "mode": lambda m: _need(m.get("mode") in ("run", "idle", "resume"), "mode.mode: expected run, idle or resume"),
+}
 
 
 def decode(data: bytes, expect=None) -> dict:
@@ -125,10 +145,15 @@ def decode(data: bytes, expect=None) -> dict:
     _need(kind in TYPES, f"unknown message type {_short(kind)}")
     _need(expect is None or kind in expect, f"unexpected message type {kind!r} here")
     seq = m.get("seq")
-    _need(isinstance(seq, int) and not isinstance(seq, bool) and 0 <= seq < MAX_SEQ, "seq: expected an integer in [0, 2**53)")
+    _need(
+        isinstance(seq, int) and not isinstance(seq, bool) and 0 <= seq < MAX_SEQ,
+        "seq: expected an integer in [0, 2**53)",
+    )
     _need(_num(m.get("t")), "t: expected a time in seconds")
-    _need(m.get("session") is None or (isinstance(m["session"], str) and len(m["session"]) <= 64),
-          "session: expected a session token")
+    _need(
+        m.get("session") is None or (isinstance(m["session"], str) and len(m["session"]) <= 64),
+        "session: expected a session token",
+    )
     check = CHECKS.get(kind)
     if check:
         check(m)

@@ -8,6 +8,7 @@ as ``pr2_controllers_msgs/Pr2GripperCommand``; object poses come from a marker t
 rospy (``tests/test_bridge.py``); see docs/bridge.md for what has and has not been tried on
 hardware.
 """
+
 from __future__ import annotations
 
 import time
@@ -30,14 +31,26 @@ class RosAdapter:
     pose may be and still count as seen.
     """
 
-    def __init__(self, robot, topics: dict | None = None, rate: float = 50.0, stale_s: float = 0.5, node: str = "sparta_bt_bridge"):
+    def __init__(
+        self,
+        robot,
+        topics: dict | None = None,
+        rate: float = 50.0,
+        stale_s: float = 0.5,
+        node: str = "sparta_bt_bridge",
+    ):
         import rospy
         from geometry_msgs.msg import PoseStamped
         from pr2_controllers_msgs.msg import Pr2GripperCommand
         from sensor_msgs.msg import JointState
         from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-        self.rospy, self.JointTrajectory, self.Point, self.Gripper = rospy, JointTrajectory, JointTrajectoryPoint, Pr2GripperCommand
+        self.rospy, self.JointTrajectory, self.Point, self.Gripper = (
+            rospy,
+            JointTrajectory,
+            JointTrajectoryPoint,
+            Pr2GripperCommand,
+        )
         self.robot = robot
         self.topics = {**TOPICS, **(topics or {})}
         self.dt = 1.0 / rate
@@ -55,7 +68,9 @@ class RosAdapter:
         rospy.Subscriber(self.topics["joint_states"], JointState, self._joints)
         rospy.Subscriber(self.topics["objects"], PoseStamped, self._object)
         self.arm_pub = {s: rospy.Publisher(t, JointTrajectory, queue_size=1) for s, t in self.topics["arms"].items()}
-        self.grip_pub = {s: rospy.Publisher(t, Pr2GripperCommand, queue_size=1) for s, t in self.topics["grippers"].items()}
+        self.grip_pub = {
+            s: rospy.Publisher(t, Pr2GripperCommand, queue_size=1) for s, t in self.topics["grippers"].items()
+        }
         self.rate = rospy.Rate(rate)
 
     def _joints(self, msg):
@@ -86,8 +101,10 @@ class RosAdapter:
         poses and the wall-clock time as ``sim_time``.
         """
         now = time.time()
-        objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": stamp, "valid": now - stamp < self.stale_s}
-                   for n, (T, stamp) in self.poses.items()}
+        objects = {
+            n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": stamp, "valid": now - stamp < self.stale_s}
+            for n, (T, stamp) in self.poses.items()
+        }
         return {"q": dict(self.q), "qd": dict(self.qd), "held": dict(self.held), "objects": objects, "sim_time": now}
 
     def apply(self, names, positions):

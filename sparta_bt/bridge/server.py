@@ -26,6 +26,7 @@ Sockets bind to 127.0.0.1 unless told otherwise; with a key folder (``sparta-bt 
 keygen``) the server uses ZeroMQ CURVE and refuses every client whose public key is not in
 ``clients/``.
 """
+
 from __future__ import annotations
 
 import secrets
@@ -66,11 +67,18 @@ class SimAdapter:
         sees them all) and the simulated time.
         """
         q, qd = self.backend.joint_state(), self.backend.joint_velocities()
-        objects = {n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": self.backend.time(), "valid": True}
-                   for n, T in self.backend.object_poses().items()}
+        objects = {
+            n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": self.backend.time(), "valid": True}
+            for n, T in self.backend.object_poses().items()
+        }
         held = {side: self.backend.holding(side) for side in self.robot.arms}
-        return {"q": {n: float(q[n]) for n in self.names}, "qd": {n: float(qd[n]) for n in self.names},
-                "held": held, "objects": objects, "sim_time": self.backend.time()}
+        return {
+            "q": {n: float(q[n]) for n in self.names},
+            "qd": {n: float(qd[n]) for n in self.names},
+            "held": held,
+            "objects": objects,
+            "sim_time": self.backend.time(),
+        }
 
     def apply(self, names, positions):
         """Send position targets for the named joints to the simulation."""
@@ -107,8 +115,12 @@ class NullAdapter:
 
     def describe(self):
         """Its joint names with limits of -pi..pi and velocity limits of 1000, for the ``describe`` reply."""
-        return {"names": self.names, "lower": self.lower.tolist(), "upper": self.upper.tolist(),
-                "velocity": self.velocity.tolist()}
+        return {
+            "names": self.names,
+            "lower": self.lower.tolist(),
+            "upper": self.upper.tolist(),
+            "velocity": self.velocity.tolist(),
+        }
 
     def base(self):
         """The identity pose as 16 floats."""
@@ -116,8 +128,13 @@ class NullAdapter:
 
     def state(self):
         """Joint positions and velocities by name, nothing held, no objects, and its clock."""
-        return {"q": dict(zip(self.names, self.q.tolist())), "qd": dict(zip(self.names, self.qd.tolist())),
-                "held": {}, "objects": {}, "sim_time": self.t}
+        return {
+            "q": dict(zip(self.names, self.q.tolist())),
+            "qd": dict(zip(self.names, self.qd.tolist())),
+            "held": {},
+            "objects": {},
+            "sim_time": self.t,
+        }
 
     def apply(self, names, positions):
         """Jump the named joints to ``positions``; their velocities become what that jump takes in one period."""
@@ -149,11 +166,11 @@ class Refused(Exception):
 class Session:
     """The client that holds the robot: a secret token for its messages, a public id for the state stream."""
 
-    heard: float                                  # monotonic time of its last valid message
+    heard: float  # monotonic time of its last valid message
     token: str = field(default_factory=lambda: secrets.token_hex(16))
     id: str = field(default_factory=lambda: secrets.token_hex(4))
     since: float = field(default_factory=time.time)
-    seq: int = 0                                  # its last accepted command sequence number
+    seq: int = 0  # its last accepted command sequence number
 
 
 class RobotServer:
@@ -163,10 +180,20 @@ class RobotServer:
     rate), paced in real time when ``realtime``; ``keys`` is a key folder for CURVE.
     """
 
-    BUDGET = 256          # messages read per socket per tick: a flood cannot stall the loop
+    BUDGET = 256  # messages read per socket per tick: a flood cannot stall the loop
 
-    def __init__(self, adapter, host: str = "127.0.0.1", port: int = 5555, keys=None, watchdog: float = 0.1,
-                 lease: float = 1.0, rate: float | None = None, realtime: bool = True, handshake: float = 1.0):
+    def __init__(
+        self,
+        adapter,
+        host: str = "127.0.0.1",
+        port: int = 5555,
+        keys=None,
+        watchdog: float = 0.1,
+        lease: float = 1.0,
+        rate: float | None = None,
+        realtime: bool = True,
+        handshake: float = 1.0,
+    ):
         P.check_port(port)
         self.adapter = adapter
         self.watchdog = watchdog
@@ -190,8 +217,8 @@ class RobotServer:
         self.pending = None
         self.estop = False
         self.stop_latched = False
-        self.rejected = 0          # malformed messages
-        self.refused = 0           # well-formed ones from a client that may not send them
+        self.rejected = 0  # malformed messages
+        self.refused = 0  # well-formed ones from a client that may not send them
         self.running = True
         self.lo = np.where(np.isfinite(adapter.lower), adapter.lower, -np.inf)
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
@@ -244,7 +271,7 @@ class RobotServer:
                 self.rejected += 1
                 continue
             kind = m["type"]
-            if kind in ("stop", "estop"):          # from anyone, whatever its seq: a stop button always works
+            if kind in ("stop", "estop"):  # from anyone, whatever its seq: a stop button always works
                 if kind == "estop":
                     self.estop = True
                 else:
@@ -256,7 +283,7 @@ class RobotServer:
             except Refused:
                 self.refused += 1
                 continue
-            if not s.seq < m["seq"] <= s.seq + P.MAX_JUMP:     # stale, repeated or a jump
+            if not s.seq < m["seq"] <= s.seq + P.MAX_JUMP:  # stale, repeated or a jump
                 self.refused += 1
                 continue
             s.seq, s.heard = m["seq"], time.monotonic()
@@ -286,17 +313,27 @@ class RobotServer:
             except Refused as exc:
                 self.refused += 1
                 reply = P.encode("error", 0, reason=str(exc))
-            self.router.send_multipart(envelope + [reply])   # to a peer that is gone (or not reading): dropped
+            self.router.send_multipart(envelope + [reply])  # to a peer that is gone (or not reading): dropped
 
     def _answer(self, m) -> bytes:
         kind, seq = m["type"], m["seq"]
         if kind == "describe":
-            return P.encode("reply", seq, joints=self.adapter.describe(), base=self.adapter.base(),
-                            dt=float(self.adapter.dt))
+            return P.encode(
+                "reply", seq, joints=self.adapter.describe(), base=self.adapter.base(), dt=float(self.adapter.dt)
+            )
         if kind == "hello":
             s = self._hello(m)
-            return P.encode("reply", seq, version=P.VERSION, server="sparta-bt", session=s.token, owner=s.id,
-                            last_seq=s.seq, watchdog=self.watchdog, lease=self.lease)
+            return P.encode(
+                "reply",
+                seq,
+                version=P.VERSION,
+                server="sparta-bt",
+                session=s.token,
+                owner=s.id,
+                last_seq=s.seq,
+                watchdog=self.watchdog,
+                lease=self.lease,
+            )
         s = self._owner_sent(m)
         s.heard = time.monotonic()
         if m["mode"] == "idle":
@@ -317,8 +354,10 @@ class RobotServer:
         if s is not None:
             if not m.get("takeover"):
                 since = time.strftime("%H:%M:%S", time.localtime(s.since))
-                raise Refused(f"the robot is held by another client (session {s.id}, since {since}); "
-                              "pass takeover (sparta-bt run --takeover) to take it")
+                raise Refused(
+                    f"the robot is held by another client (session {s.id}, since {since}); "
+                    "pass takeover (sparta-bt run --takeover) to take it"
+                )
             self._hold()
         self.owner = Session(heard=now)
         return self.owner
@@ -349,7 +388,7 @@ class RobotServer:
         self._commands()
         self._requests()
         now, s = time.monotonic(), self.owner
-        if s is not None and now - s.heard > self.lease:       # the owner is gone: the robot is free again
+        if s is not None and now - s.heard > self.lease:  # the owner is gone: the robot is free again
             self.owner = s = None
         if s is None or now - s.heard > self.watchdog:
             if not self.adapter.stopped:
@@ -360,8 +399,18 @@ class RobotServer:
         self.adapter.step()
         self.seq += 1
         st = self.adapter.state()
-        self.pub.send(P.encode("state", self.seq, last_cmd=s.seq if s else -1, owner=s.id if s else None,
-                               stopped=self.adapter.stopped, estop=self.estop, stop_latched=self.stop_latched, **st))
+        self.pub.send(
+            P.encode(
+                "state",
+                self.seq,
+                last_cmd=s.seq if s else -1,
+                owner=s.id if s else None,
+                stopped=self.adapter.stopped,
+                estop=self.estop,
+                stop_latched=self.stop_latched,
+                **st,
+            )
+        )
 
     def serve(self, duration: float | None = None):
         """Run :meth:`tick` every period until ``running`` is cleared or ``duration`` seconds passed, then close."""

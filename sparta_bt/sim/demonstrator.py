@@ -21,6 +21,7 @@ grasped object and everything resting on it (found by contact, recursively) to t
 a second hand on an already held object is a merge, letting go of it while the other hand
 holds on is a split, and the last release adds the objects to the world.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -34,8 +35,8 @@ from ..events import WORLD, Event
 from ..task import Part, SceneObject, Task, sample_layout
 from .world import World
 
-HOVER = 0.12       # m above the grasp point before descending
-TRANSPORT = 0.18   # m of clearance above the higher of start and goal while carrying
+HOVER = 0.12  # m above the grasp point before descending
+TRANSPORT = 0.18  # m of clearance above the higher of start and goal while carrying
 HAND_HEIGHT = 0.03  # m from an object's top to the hand frame at a top grasp
 REST = np.array([0.35, -0.55, 1.15])
 
@@ -59,11 +60,22 @@ def add_clutter(task: Task, poses: dict, rng, count: int) -> list[SceneObject]:
     for k in range(count):
         for _ in range(200):
             xy = np.array([cx + rng.uniform(-0.4, 0.4) * sx, cy + rng.uniform(-0.4, 0.4) * sy])
-            if all(np.linalg.norm(xy - T[:2, 3]) > o.footprint + 0.06
-                   for o, T in [(o, poses[o.name]) for o in task.objects + out]):
+            if all(
+                np.linalg.norm(xy - T[:2, 3]) > o.footprint + 0.06
+                for o, T in [(o, poses[o.name]) for o in task.objects + out]
+            ):
                 size = tuple(rng.uniform(0.04, 0.06, 3))
-                o = SceneObject(f"clutter_{k + 1}", "clutter", [Part("box", size, _pose([0, 0, size[2] / 2]))], 0.1,
-                                (0.45, 0.5, 0.6, 1.0), _pose([*xy, h], rng.uniform(-np.pi, np.pi)), {}, {}, True)
+                o = SceneObject(
+                    f"clutter_{k + 1}",
+                    "clutter",
+                    [Part("box", size, _pose([0, 0, size[2] / 2]))],
+                    0.1,
+                    (0.45, 0.5, 0.6, 1.0),
+                    _pose([*xy, h], rng.uniform(-np.pi, np.pi)),
+                    {},
+                    {},
+                    True,
+                )
                 poses[o.name] = o.pose
                 out.append(o)
                 break
@@ -138,11 +150,15 @@ class Demonstrator:
         """Minimum-jerk motion of hands to target poses (duration from distance and a random speed)."""
         starts = {h: self.world.hand_pose(h) for h in targets}
         dist = max(np.linalg.norm(targets[h][:3, 3] - starts[h][:3, 3]) for h in targets)
-        ang = max(np.linalg.norm(Rotation.from_matrix(starts[h][:3, :3].T @ targets[h][:3, :3]).as_rotvec()) for h in targets)
+        ang = max(
+            np.linalg.norm(Rotation.from_matrix(starts[h][:3, :3].T @ targets[h][:3, :3]).as_rotvec()) for h in targets
+        )
         v = speed * self.rng.uniform(0.7, 1.3)
         duration = max(0.4, dist / v * 1.875, ang / 2.0)
         n = int(round(duration / self.world.dt))
-        slerps = {h: Slerp([0, 1], Rotation.from_matrix(np.stack([starts[h][:3, :3], targets[h][:3, :3]]))) for h in targets}
+        slerps = {
+            h: Slerp([0, 1], Rotation.from_matrix(np.stack([starts[h][:3, :3], targets[h][:3, :3]]))) for h in targets
+        }
         for k in range(1, n + 1):
             s = k / n
             s = 10 * s**3 - 15 * s**4 + 6 * s**5
@@ -227,8 +243,11 @@ class Demonstrator:
                 Tb = w.object_pose(base)
                 z = self.objects[base].height
             T = Tb @ _pose([off[0] + dx, off[1] + dy, z + 0.004], _yaw(np.eye(4)) + dyaw)
-            T[:3, :3] = Rotation.from_euler("z", _yaw(Tb) + dyaw).as_matrix() @ w.object_pose(obj)[:3, :3] \
-                if step.get("keep_yaw", False) else Rotation.from_euler("z", _yaw(Tb) + dyaw).as_matrix()
+            T[:3, :3] = (
+                Rotation.from_euler("z", _yaw(Tb) + dyaw).as_matrix() @ w.object_pose(obj)[:3, :3]
+                if step.get("keep_yaw", False)
+                else Rotation.from_euler("z", _yaw(Tb) + dyaw).as_matrix()
+            )
             return T
         at = step["at"]
         Tb = w.object_pose(at["relative_to"])
@@ -292,7 +311,9 @@ class Demonstrator:
             Tb = w.object_pose(over)
             for h in hands:
                 T[h][:2, 3] = Tb[:2, 3] + np.array(step.get("offset", [0.0, -0.08]))
-                T[h][2, 3] = Tb[2, 3] + self.objects[over].height + 0.15 + (w.hand_pose(h)[2, 3] - w.object_pose(obj)[2, 3])
+                T[h][2, 3] = (
+                    Tb[2, 3] + self.objects[over].height + 0.15 + (w.hand_pose(h)[2, 3] - w.object_pose(obj)[2, 3])
+                )
             self._move(T)
         start = {h: w.hand_pose(h) for h in hands}
         tilted = {h: start[h] @ _pose([0, 0, 0], rpy=[0, 0, angle]) for h in hands}
@@ -329,7 +350,9 @@ class Demonstrator:
             if clutter and rng.uniform() < task.demos["distractor_pick"]:
                 c = clutter[int(rng.integers(len(clutter)))].name
                 self.grasp(c, ["right_hand"] if "right_hand" in self.hand_names else self.hand_names[:1])
-                self.place(c, {"at": {"relative_to": c, "xyz": [rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04), 0]}})
+                self.place(
+                    c, {"at": {"relative_to": c, "xyz": [rng.uniform(-0.04, 0.04), rng.uniform(-0.04, 0.04), 0]}}
+                )
             for step in self._steps():
                 self._do(step)
             for h in self.hand_names:
@@ -356,7 +379,7 @@ class Demonstrator:
 
     def _demonstration(self, names) -> Demonstration:
         task, rng = self.task, self.rng
-        P = np.stack(self.rec.frames)                     # (T, O, 4, 4)
+        P = np.stack(self.rec.frames)  # (T, O, 4, 4)
         T, O = P.shape[:2]
         P[..., :3, 3] += rng.normal(0, task.demos["noise_pos"], (T, O, 3))
         dR = Rotation.from_rotvec(rng.normal(0, np.radians(task.demos["noise_rot_deg"]), (T * O, 3))).as_matrix()
@@ -397,8 +420,12 @@ def generate(task: Task, n: int, seed: int, out_dir, progress=None, force: bool 
     out_dir = Path(out_dir)
     old = demo_files(out_dir) if out_dir.is_dir() else []
     if old and not force:
-        raise OutputError(out_dir, None, f"already holds {len(old)} demonstrations ({old[0].name}, ...); pass --force "
-                          "to replace them, or choose another folder")
+        raise OutputError(
+            out_dir,
+            None,
+            f"already holds {len(old)} demonstrations ({old[0].name}, ...); pass --force "
+            "to replace them, or choose another folder",
+        )
     out_dir.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(prefix=".generating-", dir=out_dir))
     try:
@@ -410,14 +437,19 @@ def generate(task: Task, n: int, seed: int, out_dir, progress=None, force: bool 
             written.append(path)
             if progress:
                 progress(path)
-        for f in old:                                     # the complete new set replaces the old one
+        for f in old:  # the complete new set replaces the old one
             for q in (f, *sidecar_paths(f)):
                 q.unlink(missing_ok=True)
         for f in sorted(staging.iterdir()):
             f.replace(out_dir / f.name)
         out = [out_dir / p.name for p in written]
-        manifest = {"task": str(task.path), "first_seed": seed, "count": n,
-                    "seeds": {p.name: seed + k for k, p in enumerate(out)}, "sparta_bt": __version__}
+        manifest = {
+            "task": str(task.path),
+            "first_seed": seed,
+            "count": n,
+            "seeds": {p.name: seed + k for k, p in enumerate(out)},
+            "sparta_bt": __version__,
+        }
         atomic_write(out_dir / "generated.yaml", yaml.safe_dump(manifest, sort_keys=False))
         return out
     finally:

@@ -18,6 +18,7 @@ attaches an object by a fixed constraint only if that object is between the fing
 ``grasp_margin`` (default 5 mm) of both finger tips, or touching them. ``open_gripper``
 releases it.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -62,8 +63,17 @@ class World:
     demonstrations); ``hands`` names the free hands to add; physics steps are ``dt`` seconds. ``seed`` is not used.
     """
 
-    def __init__(self, task, gui: bool = False, robot=None, dt: float = 1.0 / 240.0, seed: int | None = None,
-                 hands: tuple[str, ...] = (), with_robot: bool = True, initial_poses: dict | None = None):
+    def __init__(
+        self,
+        task,
+        gui: bool = False,
+        robot=None,
+        dt: float = 1.0 / 240.0,
+        seed: int | None = None,
+        hands: tuple[str, ...] = (),
+        with_robot: bool = True,
+        initial_poses: dict | None = None,
+    ):
         self.p = p = _pb()
         self.task = task
         self.dt = dt
@@ -81,8 +91,12 @@ class World:
         self.table = self._box_body([tx, ty, 0.04], [cx, cy, th - 0.02], 0.0, (0.62, 0.48, 0.33, 1))
         for sx in (-1, 1):
             for sy in (-1, 1):
-                self._box_body([0.05, 0.05, th - 0.04], [cx + sx * (tx / 2 - 0.05), cy + sy * (ty / 2 - 0.05),
-                                                          (th - 0.04) / 2], 0.0, (0.5, 0.38, 0.26, 1))
+                self._box_body(
+                    [0.05, 0.05, th - 0.04],
+                    [cx + sx * (tx / 2 - 0.05), cy + sy * (ty / 2 - 0.05), (th - 0.04) / 2],
+                    0.0,
+                    (0.5, 0.38, 0.26, 1),
+                )
         self.bodies: dict[str, int] = {}
         poses = initial_poses or {o.name: o.pose for o in task.objects}
         for o in task.objects:
@@ -123,11 +137,18 @@ class World:
             ckw = dict(kw)
             if g == p.GEOM_CYLINDER:
                 ckw = {"radius": kw["radius"], "height": kw["height"]}
-            col = p.createCollisionShape(g, collisionFramePosition=xyz.tolist(), collisionFrameOrientation=q.tolist(),
-                                         **ckw, **self.kw)
+            col = p.createCollisionShape(
+                g, collisionFramePosition=xyz.tolist(), collisionFrameOrientation=q.tolist(), **ckw, **self.kw
+            )
             vkw = {"length": kw["height"], "radius": kw["radius"]} if g == p.GEOM_CYLINDER else kw
-            vis = p.createVisualShape(g, visualFramePosition=xyz.tolist(), visualFrameOrientation=q.tolist(),
-                                      rgbaColor=o.colour, **vkw, **self.kw)
+            vis = p.createVisualShape(
+                g,
+                visualFramePosition=xyz.tolist(),
+                visualFrameOrientation=q.tolist(),
+                rgbaColor=o.colour,
+                **vkw,
+                **self.kw,
+            )
         else:
             types = [s[0] for s in shapes]
             half = [s[1].get("halfExtents", [0, 0, 0]) for s in shapes]
@@ -135,14 +156,29 @@ class World:
             lengths = [s[1].get("height", 0.0) for s in shapes]
             pos = [s[2].tolist() for s in shapes]
             orn = [s[3].tolist() for s in shapes]
-            col = p.createCollisionShapeArray(types, radii=radii, halfExtents=half, lengths=lengths,
-                                              collisionFramePositions=pos, collisionFrameOrientations=orn, **self.kw)
-            vis = p.createVisualShapeArray(types, radii=radii, halfExtents=half, lengths=lengths,
-                                           visualFramePositions=pos, visualFrameOrientations=orn,
-                                           rgbaColors=[o.colour] * len(types), **self.kw)
+            col = p.createCollisionShapeArray(
+                types,
+                radii=radii,
+                halfExtents=half,
+                lengths=lengths,
+                collisionFramePositions=pos,
+                collisionFrameOrientations=orn,
+                **self.kw,
+            )
+            vis = p.createVisualShapeArray(
+                types,
+                radii=radii,
+                halfExtents=half,
+                lengths=lengths,
+                visualFramePositions=pos,
+                visualFrameOrientations=orn,
+                rgbaColors=[o.colour] * len(types),
+                **self.kw,
+            )
         xyz, q = geometry.to_xyz_quat(pose)
-        body = p.createMultiBody(o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(),
-                                 baseOrientation=q.tolist(), **self.kw)
+        body = p.createMultiBody(
+            o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
+        )
         p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=0.001, spinningFriction=0.001, **self.kw)
         return body
 
@@ -153,9 +189,14 @@ class World:
         self.model = robot or load_robot(self.task.robot_config)
         base = self.task.robot.get("base", [0.0, 0.0, 0.0])
         with _quiet():
-            self.robot = p.loadURDF(str(self.model.urdf_path), basePosition=[base[0], base[1], 0.0],
-                                    baseOrientation=p.getQuaternionFromEuler([0, 0, base[2] if len(base) > 2 else 0.0]),
-                                    useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, **self.kw)
+            self.robot = p.loadURDF(
+                str(self.model.urdf_path),
+                basePosition=[base[0], base[1], 0.0],
+                baseOrientation=p.getQuaternionFromEuler([0, 0, base[2] if len(base) > 2 else 0.0]),
+                useFixedBase=True,
+                flags=p.URDF_USE_INERTIA_FROM_FILE,
+                **self.kw,
+            )
         n = p.getNumJoints(self.robot, **self.kw)
         self.joint_index, self.link_index = {}, {}
         for i in range(n):
@@ -165,7 +206,9 @@ class World:
         self.movable = [i for i in range(n) if p.getJointInfo(self.robot, i, **self.kw)[2] != p.JOINT_FIXED]
         self.movable_names = [p.getJointInfo(self.robot, i, **self.kw)[1].decode() for i in self.movable]
         # torque mode: switch the default velocity motors off
-        p.setJointMotorControlArray(self.robot, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable), **self.kw)
+        p.setJointMotorControlArray(
+            self.robot, self.movable, p.VELOCITY_CONTROL, forces=[0.0] * len(self.movable), **self.kw
+        )
         self.targets = np.zeros(len(self.movable))
         home = {**self.model.home}
         for g in self.model.grippers.values():
@@ -173,16 +216,29 @@ class World:
                 home[j] = g.open
         self.reset_joints(home)
         self.base_pose = geometry.from_xyz_quat(*p.getBasePositionAndOrientation(self.robot, **self.kw))
-        self.effort = np.array([self.model.joints[nm].effort if nm in self.model.joints else 30.0 for nm in self.movable_names])
+        self.effort = np.array(
+            [self.model.joints[nm].effort if nm in self.model.joints else 30.0 for nm in self.movable_names]
+        )
         self.effort = np.where(np.isfinite(self.effort), self.effort, 100.0)
 
     def _add_hand(self, name):
         p = self.p
         colour = (0.95, 0.75, 0.6, 1) if name.startswith("right") else (0.9, 0.7, 0.55, 1)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], rgbaColor=colour, **self.kw)
-        body = p.createMultiBody(0.5, -1, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw)
-        c = p.createConstraint(body, -1, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0],
-                               [0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw)
+        body = p.createMultiBody(
+            0.5, -1, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw
+        )
+        c = p.createConstraint(
+            body,
+            -1,
+            -1,
+            -1,
+            p.JOINT_FIXED,
+            [0, 0, 0],
+            [0, 0, 0],
+            [0, -0.6 if name.startswith("right") else 0.6, 1.2],
+            **self.kw,
+        )
         p.changeConstraint(c, maxForce=2000, **self.kw)
         self.hands[name] = body
         self.hand_constraints[name] = c
@@ -215,9 +271,16 @@ class World:
         states = p.getJointStates(self.robot, self.movable, **self.kw)
         q = [s[0] for s in states]
         g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * len(q), [0.0] * len(q), **self.kw))
-        p.setJointMotorControlArray(self.robot, self.movable, p.POSITION_CONTROL, targetPositions=self.targets.tolist(),
-                                    forces=(self.effort + g).tolist(), positionGains=[0.2] * len(q),
-                                    velocityGains=[1.0] * len(q), **self.kw)
+        p.setJointMotorControlArray(
+            self.robot,
+            self.movable,
+            p.POSITION_CONTROL,
+            targetPositions=self.targets.tolist(),
+            forces=(self.effort + g).tolist(),
+            positionGains=[0.2] * len(q),
+            velocityGains=[1.0] * len(q),
+            **self.kw,
+        )
 
     def link_pose(self, link: str) -> np.ndarray:
         """The world pose (4x4) of the robot's link ``link``."""
@@ -256,8 +319,19 @@ class World:
         T_obj = self.object_pose(obj)
         rel = geometry.relative(T_tool, T_obj)
         xyz, q = geometry.to_xyz_quat(rel)
-        c = p.createConstraint(self.robot, self.link_index[frame], self.bodies[obj], -1, p.JOINT_FIXED, [0, 0, 0],
-                               xyz.tolist(), [0, 0, 0], q.tolist(), [0, 0, 0, 1], **self.kw)
+        c = p.createConstraint(
+            self.robot,
+            self.link_index[frame],
+            self.bodies[obj],
+            -1,
+            p.JOINT_FIXED,
+            [0, 0, 0],
+            xyz.tolist(),
+            [0, 0, 0],
+            q.tolist(),
+            [0, 0, 0, 1],
+            **self.kw,
+        )
         p.changeConstraint(c, maxForce=300, **self.kw)
         self.attached[side] = (c, obj)
 
@@ -288,8 +362,19 @@ class World:
         p = self.p
         rel = geometry.relative(self.hand_pose(hand), self.object_pose(obj))
         xyz, q = geometry.to_xyz_quat(rel)
-        c = p.createConstraint(self.hands[hand], -1, self.bodies[obj], -1, p.JOINT_FIXED, [0, 0, 0], xyz.tolist(),
-                               [0, 0, 0], q.tolist(), [0, 0, 0, 1], **self.kw)
+        c = p.createConstraint(
+            self.hands[hand],
+            -1,
+            self.bodies[obj],
+            -1,
+            p.JOINT_FIXED,
+            [0, 0, 0],
+            xyz.tolist(),
+            [0, 0, 0],
+            q.tolist(),
+            [0, 0, 0, 1],
+            **self.kw,
+        )
         p.changeConstraint(c, maxForce=500, **self.kw)
         return c
 
@@ -329,8 +414,16 @@ class World:
         target = target or (cx * 0.7, cy, self.task.table["height"])
         view = p.computeViewMatrix(list(eye), list(target), [0, 0, 1], **self.kw)
         proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, **self.kw)
-        _, _, rgb, _, _ = p.getCameraImage(width, height, view, proj, renderer=p.ER_TINY_RENDERER, shadow=int(shadow),
-                                           flags=p.ER_NO_SEGMENTATION_MASK, **self.kw)
+        _, _, rgb, _, _ = p.getCameraImage(
+            width,
+            height,
+            view,
+            proj,
+            renderer=p.ER_TINY_RENDERER,
+            shadow=int(shadow),
+            flags=p.ER_NO_SEGMENTATION_MASK,
+            **self.kw,
+        )
         return np.reshape(np.asarray(rgb, dtype=np.uint8), (height, width, 4))[:, :, :3]
 
     def save_image(self, path, **kw) -> Path:

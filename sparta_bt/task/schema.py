@@ -4,6 +4,7 @@ A task file (``tasks/NAME.yaml``) is read into a :class:`Task`; every error name
 the line and what was expected (an unknown object in a predicate, a negative size, an
 unknown shape...). The schema, field by field, is in ``docs/tasks.md``.
 """
+
 from __future__ import annotations
 
 import re
@@ -29,8 +30,8 @@ class Part:
     """One primitive shape of an object: ``shape`` of ``size`` (metres), at ``offset`` in the object frame."""
 
     shape: str
-    size: tuple[float, ...]      # box: (x, y, z) full extents; cylinder: (radius, height); sphere: (radius,)
-    offset: np.ndarray           # 4x4 part pose in the object frame
+    size: tuple[float, ...]  # box: (x, y, z) full extents; cylinder: (radius, height); sphere: (radius,)
+    offset: np.ndarray  # 4x4 part pose in the object frame
 
 
 @dataclass
@@ -42,11 +43,11 @@ class SceneObject:
     parts: list[Part]
     mass: float
     colour: tuple[float, float, float, float]
-    pose: np.ndarray             # 4x4 initial pose (world)
-    random: dict                 # x, y (m), yaw (rad): uniform half-ranges
-    grasp: dict                  # how a hand holds it: offset (xyz in object frame), approach axis
+    pose: np.ndarray  # 4x4 initial pose (world)
+    random: dict  # x, y (m), yaw (rad): uniform half-ranges
+    grasp: dict  # how a hand holds it: offset (xyz in object frame), approach axis
     distractor: bool = False
-    features: tuple = ()         # the object's feature vector (as in demonstrations' sidecars); () = from its name
+    features: tuple = ()  # the object's feature vector (as in demonstrations' sidecars); () = from its name
 
     @property
     def footprint(self) -> float:
@@ -137,7 +138,7 @@ def _pose(xyz, rpy) -> np.ndarray:
     return T
 
 
-MAX_EXTENT = 100.0      # metres: no size or position in a task file is larger
+MAX_EXTENT = 100.0  # metres: no size or position in a task file is larger
 
 
 class _Reader:
@@ -179,8 +180,13 @@ class _Reader:
         if key not in m and default is not None:
             return default
         v = m.get(key)
-        ok = finite(v) and (not integer or float(v).is_integer()) and (lo is None or v >= lo) \
-            and (hi is None or v <= hi) and (not positive or v > 0)
+        ok = (
+            finite(v)
+            and (not integer or float(v).is_integer())
+            and (lo is None or v >= lo)
+            and (hi is None or v <= hi)
+            and (not positive or v > 0)
+        )
         if not ok:
             self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
         return int(v) if integer else float(v)
@@ -189,8 +195,12 @@ class _Reader:
         """A list of ``n`` (an int or a tuple of allowed lengths) finite numbers."""
         v = m[key]
         sizes = (n,) if isinstance(n, int) else n
-        if not isinstance(v, list) or (n is not None and len(v) not in sizes) or not all(finite(x) for x in v) \
-                or any(abs(x) > MAX_EXTENT for x in v):
+        if (
+            not isinstance(v, list)
+            or (n is not None and len(v) not in sizes)
+            or not all(finite(x) for x in v)
+            or any(abs(x) > MAX_EXTENT for x in v)
+        ):
             self.fail(line_of(m, key), f"field '{key}': expected {what}, got {brief(v)}")
         if positive and any(x <= 0 for x in v):
             self.fail(line_of(m, key), f"field '{key}': expected {what} (all positive), got {brief(v)}")
@@ -251,7 +261,9 @@ def _predicate(r: _Reader, text, line, names) -> Predicate:
     objs = args[:2] if name != "upright" else args[:1]
     for a in objs:
         if a not in names:
-            r.fail(line, f"predicate {brief(text)}: unknown object {brief(a)}; the scene has {', '.join(sorted(names))}")
+            r.fail(
+                line, f"predicate {brief(text)}: unknown object {brief(a)}; the scene has {', '.join(sorted(names))}"
+            )
     if name == "near":
         try:
             d = float(args[2])
@@ -268,10 +280,34 @@ def _read_yaml(path: Path, what: str = "task file"):
     return load_yaml(path, what, TaskError)
 
 
-OBJECT_FIELDS = ("name", "class", "shape", "size", "parts", "offset", "mass", "colour", "pose", "random", "grasp",
-                 "distractor", "features")
-TASK_FIELDS = ("name", "description", "table", "robot", "objects", "demos", "script", "learner", "success",
-               "reference", "time_limit")
+OBJECT_FIELDS = (
+    "name",
+    "class",
+    "shape",
+    "size",
+    "parts",
+    "offset",
+    "mass",
+    "colour",
+    "pose",
+    "random",
+    "grasp",
+    "distractor",
+    "features",
+)
+TASK_FIELDS = (
+    "name",
+    "description",
+    "table",
+    "robot",
+    "objects",
+    "demos",
+    "script",
+    "learner",
+    "success",
+    "reference",
+    "time_limit",
+)
 HANDS = ("right_hand", "left_hand")
 
 
@@ -285,8 +321,11 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
     names.add(oname)
     parts = _parts(r, o)
     mass = r.number(o, "mass", "a positive mass in kg", 0.2, positive=True, hi=1000.0)
-    colour = r.numbers(o, "colour", (3, 4), "[r, g, b] or [r, g, b, a] in 0..1", lo=0.0, hi=1.0) \
-        if "colour" in o else [0.6, 0.6, 0.6, 1.0]
+    colour = (
+        r.numbers(o, "colour", (3, 4), "[r, g, b] or [r, g, b, a] in 0..1", lo=0.0, hi=1.0)
+        if "colour" in o
+        else [0.6, 0.6, 0.6, 1.0]
+    )
     colour = tuple(colour) + ((1.0,) if len(colour) == 3 else ())
     pose = r.need(o, "pose", dict, "a mapping with xyz (z may be 'table') and rpy")
     r.only(pose, ("xyz", "rpy"), "a pose")
@@ -295,7 +334,9 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
         r.fail(line_of(pose, "xyz"), f"field 'xyz': expected [x, y, z] with z a number or 'table', got {brief(xyz)}")
     z = table_height if xyz[2] == "table" else xyz[2]
     if not all(finite(v) and abs(v) <= MAX_EXTENT for v in (xyz[0], xyz[1], z)):
-        r.fail(line_of(pose, "xyz"), f"field 'xyz': expected finite numbers in metres (z may be 'table'), got {brief(xyz)}")
+        r.fail(
+            line_of(pose, "xyz"), f"field 'xyz': expected finite numbers in metres (z may be 'table'), got {brief(xyz)}"
+        )
     rpy = r.numbers(pose, "rpy", 3, "[roll, pitch, yaw] in radians") if "rpy" in pose else [0.0, 0.0, 0.0]
     rnd = r.mapping(o, "random", "a mapping of x, y (m) and yaw (rad) half-ranges")
     r.only(rnd, ("x", "y", "yaw"), "'random'")
@@ -312,28 +353,51 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
     cls = o.get("class", oname)
     if not isinstance(cls, str):
         r.fail(line_of(o, "class"), f"field 'class': expected text, got {brief(cls)}")
-    return SceneObject(oname, cls, parts, mass, colour, _pose([float(xyz[0]), float(xyz[1]), float(z)], rpy),
-                       rnd, dict(grasp), r.flag(o, "distractor"), tuple(float(v) for v in feats))
+    return SceneObject(
+        oname,
+        cls,
+        parts,
+        mass,
+        colour,
+        _pose([float(xyz[0]), float(xyz[1]), float(z)], rpy),
+        rnd,
+        dict(grasp),
+        r.flag(o, "distractor"),
+        tuple(float(v) for v in feats),
+    )
 
 
-DEMOS_FIELDS = ("dir", "count", "seed", "rate", "noise_pos", "noise_rot_deg", "occlusions", "distractor_pick",
-                "max_position")
+DEMOS_FIELDS = (
+    "dir",
+    "count",
+    "seed",
+    "rate",
+    "noise_pos",
+    "noise_rot_deg",
+    "occlusions",
+    "distractor_pick",
+    "max_position",
+)
 
 
 def _demos(r: _Reader, raw, default_dir=None) -> dict:
     demos = r.need(raw, "demos", dict, "a mapping with dir, count, seed")
     r.only(demos, DEMOS_FIELDS, "'demos'")
-    return {"dir": r.text(demos, "dir", "a folder next to this file", default_dir),
-            "count": r.number(demos, "count", "a whole number of demonstrations >= 1", 8, lo=1, hi=10000, integer=True),
-            "seed": r.number(demos, "seed", "a whole number >= 0", 0, lo=0, hi=2**32 - 1, integer=True),
-            "rate": r.number(demos, "rate", "a rate in Hz, 1..10000", 30.0, lo=1.0, hi=10000.0),
-            "noise_pos": r.number(demos, "noise_pos", "a standard deviation >= 0 in metres", 0.002, lo=0.0, hi=1.0),
-            "noise_rot_deg": r.number(demos, "noise_rot_deg", "a standard deviation in degrees, 0..180", 1.0,
-                                      lo=0.0, hi=180.0),
-            "occlusions": r.number(demos, "occlusions", "a probability in 0..1", 0.5, lo=0.0, hi=1.0),
-            "distractor_pick": r.number(demos, "distractor_pick", "a probability in 0..1", 0.3, lo=0.0, hi=1.0),
-            "max_position": r.number(demos, "max_position", "a positive bound in metres on |x|, |y|, |z|",
-                                     POSITION_BOUND, positive=True)}
+    return {
+        "dir": r.text(demos, "dir", "a folder next to this file", default_dir),
+        "count": r.number(demos, "count", "a whole number of demonstrations >= 1", 8, lo=1, hi=10000, integer=True),
+        "seed": r.number(demos, "seed", "a whole number >= 0", 0, lo=0, hi=2**32 - 1, integer=True),
+        "rate": r.number(demos, "rate", "a rate in Hz, 1..10000", 30.0, lo=1.0, hi=10000.0),
+        "noise_pos": r.number(demos, "noise_pos", "a standard deviation >= 0 in metres", 0.002, lo=0.0, hi=1.0),
+        "noise_rot_deg": r.number(
+            demos, "noise_rot_deg", "a standard deviation in degrees, 0..180", 1.0, lo=0.0, hi=180.0
+        ),
+        "occlusions": r.number(demos, "occlusions", "a probability in 0..1", 0.5, lo=0.0, hi=1.0),
+        "distractor_pick": r.number(demos, "distractor_pick", "a probability in 0..1", 0.3, lo=0.0, hi=1.0),
+        "max_position": r.number(
+            demos, "max_position", "a positive bound in metres on |x|, |y|, |z|", POSITION_BOUND, positive=True
+        ),
+    }
 
 
 def _learner(r: _Reader, raw) -> tuple[str, dict]:
@@ -399,8 +463,22 @@ def load_task(path) -> Task:
     description = raw.get("description", "")
     if not isinstance(description, str):
         r.fail(line_of(raw, "description"), f"field 'description': expected text, got {brief(description)}")
-    return Task(path, name, description, table_d, objects, dict(robot), demos, list(script),
-                lname, lparams, success, reference, limit, raw)
+    return Task(
+        path,
+        name,
+        description,
+        table_d,
+        objects,
+        dict(robot),
+        demos,
+        list(script),
+        lname,
+        lparams,
+        success,
+        reference,
+        limit,
+        raw,
+    )
 
 
 def _reference(r: _Reader, steps, names, line=None) -> list:
@@ -474,7 +552,9 @@ def _check_step(r: _Reader, step, names, script):
     if kind in ("place", "pick_place"):
         rel = [k for k in ("on", "inside", "at") if k in step]
         if len(rel) != 1:
-            r.fail(line, f"{kind} needs one target: on: OBJECT, inside: OBJECT or at: {{relative_to: OBJECT, xyz: [...]}}")
+            r.fail(
+                line, f"{kind} needs one target: on: OBJECT, inside: OBJECT or at: {{relative_to: OBJECT, xyz: [...]}}"
+            )
         if rel[0] == "at":
             at = step["at"]
             if not isinstance(at, dict):
@@ -542,7 +622,7 @@ def load_any_task(path):
     return load_set(path, raw) if is_set_file(raw) else load_task(path)
 
 
-SET_PROVENANCE = ("generator", "takes", "names", "corruption")   # how a set was made: kept, never read
+SET_PROVENANCE = ("generator", "takes", "names", "corruption")  # how a set was made: kept, never read
 
 
 def load_set(path, raw=None) -> DemoSetFile:
@@ -553,8 +633,11 @@ def load_set(path, raw=None) -> DemoSetFile:
     r = _Reader(path)
     if not isinstance(raw, dict):
         r.fail(1, "expected a mapping with name, demos and reference")
-    r.only(raw, ("name", "description", "demos", "learner", "reference", "features", "corrupted") + SET_PROVENANCE,
-           "a demonstration-set file")
+    r.only(
+        raw,
+        ("name", "description", "demos", "learner", "reference", "features", "corrupted") + SET_PROVENANCE,
+        "a demonstration-set file",
+    )
     name = r.text(raw, "name", "the set's name")
     r.need(raw, "demos", dict, "a mapping with dir (a folder next to this file)")
     if "dir" not in raw["demos"]:
@@ -563,8 +646,11 @@ def load_set(path, raw=None) -> DemoSetFile:
     lname, lparams = _learner(r, raw)
     feats = raw.get("features", {}) or {}
     if not isinstance(feats, dict) or not all(
-            isinstance(v, list) and v and all(finite(x) for x in v) for v in feats.values()):
-        r.fail(line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of finite numbers")
+        isinstance(v, list) and v and all(finite(x) for x in v) for v in feats.values()
+    ):
+        r.fail(
+            line_of(raw, "features"), "field 'features': expected a mapping of object name -> list of finite numbers"
+        )
     if feats and len({len(v) for v in feats.values()}) != 1:
         r.fail(line_of(raw, "features"), "field 'features': every vector needs the same length")
     if not isinstance(raw.get("generator", {}) or {}, dict):
@@ -575,8 +661,18 @@ def load_set(path, raw=None) -> DemoSetFile:
     description = raw.get("description", "")
     if not isinstance(description, str):
         r.fail(line_of(raw, "description"), f"field 'description': expected text, got {brief(description)}")
-    out = DemoSetFile(path, name, description, demos, lname, lparams, None,
-                      {str(k): [float(x) for x in v] for k, v in feats.items()}, list(corrupted), raw)
+    out = DemoSetFile(
+        path,
+        name,
+        description,
+        demos,
+        lname,
+        lparams,
+        None,
+        {str(k): [float(x) for x in v] for k, v in feats.items()},
+        list(corrupted),
+        raw,
+    )
     if raw.get("reference") is not None:
         if feats:
             names = set(feats)
