@@ -1,4 +1,5 @@
 """Shared test helpers: where ../shared is (tests that need it skip cleanly without it)."""
+
 from __future__ import annotations
 
 import os
@@ -38,7 +39,11 @@ def pytest_terminal_summary(terminalreporter):
     kinds = sorted({k for k, _ in fuzz.TALLY})
     total = sum(fuzz.TALLY.values())
     for k in kinds:
-        terminalreporter.write_line(f"fuzz: {k}: {fuzz.TALLY[k, 'ok'] + fuzz.TALLY[k, 'refused']} inputs, "
-                                    f"{fuzz.TALLY[k, 'ok']} accepted, {fuzz.TALLY[k, 'refused']} refused in one line")
-    terminalreporter.write_line(f"fuzz: {total} inputs in all; every one accepted or refused in one located line "
-                                "(a traceback or a hang fails its test)")
+        terminalreporter.write_line(
+            f"fuzz: {k}: {fuzz.TALLY[k, 'ok'] + fuzz.TALLY[k, 'refused']} inputs, "
+            f"{fuzz.TALLY[k, 'ok']} accepted, {fuzz.TALLY[k, 'refused']} refused in one line"
+        )
+    terminalreporter.write_line(
+        f"fuzz: {total} inputs in all; every one accepted or refused in one located line "
+        "(a traceback or a hang fails its test)"
+    )

@@ -1,4 +1,5 @@
 """Hand-built demonstrations for learner tests (kinematic, see sparta_bt.synthetic)."""
+
 import numpy as np
 
 from sparta_bt.synthetic import Script
@@ -50,7 +51,7 @@ def two_hand_carry(seed: int = 0, noise: float = 0.002):
     s.add_hand("left_hand", [0.4, 0.4, 1.0]).add_hand("right_hand", [0.4, -0.4, 1.0])
     s.wait(0.5).move("left_hand", [0.6, 0.15, 0.8], 1.0).wait(0.3).grasp("left_hand", "box")
     s.move("right_hand", [0.6, -0.15, 0.8], 1.0).wait(0.3).grasp("right_hand", "box")
-    for k, target in enumerate(([0.6, 0.15, 1.0], [0.8, 0.15, 1.0], [0.8, 0.15, 0.8])):
+    for target in ([0.6, 0.15, 1.0], [0.8, 0.15, 1.0], [0.8, 0.15, 0.8]):
         # both hands move together, rigidly, with the box
         start_l, start_r = s.current["left_hand"].copy(), s.current["right_hand"].copy()
         offset = start_r[:3, 3] - start_l[:3, 3]

@@ -4,6 +4,7 @@ Every case runs the real command line (in this process, as ``test_fuzz`` does, o
 subprocess where a run is interrupted) and checks the one ``error:`` line, or that the data
 already on disk is still there.
 """
+
 from __future__ import annotations
 
 import json
@@ -16,13 +17,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from conftest import ROOT
 from test_fuzz import DEMO, SKELETON_TEXT, TREE_TEXT, run_cli
 
-TOAST = (ROOT / "tasks" / "toast.yaml").read_text().replace(
-    "../robots/pr2/pr2.yaml", str(ROOT / "robots" / "pr2" / "pr2.yaml")).replace(
-    "dir: toast/demos", f"dir: {ROOT / 'tasks' / 'toast' / 'demos'}")
+TOAST = (
+    (ROOT / "tasks" / "toast.yaml")
+    .read_text()
+    .replace("../robots/pr2/pr2.yaml", str(ROOT / "robots" / "pr2" / "pr2.yaml"))
+    .replace("dir: toast/demos", f"dir: {ROOT / 'tasks' / 'toast' / 'demos'}")
+)
 
 
 def refused(argv, *expect) -> str:
@@ -46,6 +49,7 @@ def task_file(tmp_path, old=None, new=None, text=None, name="task.yaml") -> Path
 
 
 # ---- 6. encodings and nesting ----------------------------------------------------------------
+
 
 def test_files_in_another_encoding_are_refused_in_one_line(tmp_path):
     task = tmp_path / "task.yaml"
@@ -88,7 +92,8 @@ def test_deep_nesting_is_refused_not_a_recursion_error(tmp_path, suffix):
 # ---- 7. alias bombs ----------------------------------------------------------------------------
 
 BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
-    f"a{k}: &i{'' if k == 8 else k} [{', '.join([('*a' if k == 0 else f'*i{k - 1}')] * 9)}]\n" for k in range(9))
+    f"a{k}: &i{'' if k == 8 else k} [{', '.join([('*a' if k == 0 else f'*i{k - 1}')] * 9)}]\n" for k in range(9)
+)
 
 
 def test_alias_bombs_are_refused_at_once(tmp_path):
@@ -110,32 +115,43 @@ def test_alias_bombs_are_refused_at_once(tmp_path):
 
 # ---- 8. task fields ----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("old,new,expect", [
-    ("pose: {xyz: [0.6, -0.36, table]}", "pose: {xyz: [0.6, -0.36, table], rpy: upright}", "field 'rpy'"),
-    ("pose: {xyz: [0.6, -0.36, table]}", "pose: {xyz: [0.6, -0.36, table], rpy: [0, 0]}", "field 'rpy'"),
-    ("count: 8", "count: eight", "field 'count'"),
-    ("colour: [0.86, 0.64, 0.36]", "colour: [red, green, blue]", "field 'colour'"),
-    ("base: [0.2, 0.05, 0.0]", "base: here", "field 'base'"),
-    ("size: [0.10, 0.03, 0.14]", "size: [.nan, 0.03, 0.14]", "field 'size'"),
-    ("size: [0.10, 0.03, 0.14]", "size: [.inf, 0.03, 0.14]", "field 'size'"),
-    ("mass: 0.06", "mass: .nan", "field 'mass'"),
-    ("mass: 0.06", "mass: .inf", "field 'mass'"),
-    ("rate: 20", "rate: 0", "field 'rate'"),
-    ("seed: 1000", "seed: -4", "field 'seed'"),
-    ("noise_pos: 0.002", "noise_pos: .nan", "field 'noise_pos'"),
-])
+
+@pytest.mark.parametrize(
+    "old,new,expect",
+    [
+        ("pose: {xyz: [0.6, -0.36, table]}", "pose: {xyz: [0.6, -0.36, table], rpy: upright}", "field 'rpy'"),
+        ("pose: {xyz: [0.6, -0.36, table]}", "pose: {xyz: [0.6, -0.36, table], rpy: [0, 0]}", "field 'rpy'"),
+        ("count: 8", "count: eight", "field 'count'"),
+        ("colour: [0.86, 0.64, 0.36]", "colour: [red, green, blue]", "field 'colour'"),
+        ("base: [0.2, 0.05, 0.0]", "base: here", "field 'base'"),
+        ("size: [0.10, 0.03, 0.14]", "size: [.nan, 0.03, 0.14]", "field 'size'"),
+        ("size: [0.10, 0.03, 0.14]", "size: [.inf, 0.03, 0.14]", "field 'size'"),
+        ("mass: 0.06", "mass: .nan", "field 'mass'"),
+        ("mass: 0.06", "mass: .inf", "field 'mass'"),
+        ("rate: 20", "rate: 0", "field 'rate'"),
+        ("seed: 1000", "seed: -4", "field 'seed'"),
+        ("noise_pos: 0.002", "noise_pos: .nan", "field 'noise_pos'"),
+    ],
+)
 def test_task_fields_are_checked_with_their_line(tmp_path, old, new, expect):
     p = task_file(tmp_path, old, new)
     line = refused(["check", p], expect)
-    k = next(i for i, ln in enumerate(p.read_text().splitlines(), 1) if new.split(":")[0].strip() in ln
-             and (new.split(": ", 1)[-1].split(",")[0] in ln))
+    k = next(
+        i
+        for i, ln in enumerate(p.read_text().splitlines(), 1)
+        if new.split(":")[0].strip() in ln and (new.split(": ", 1)[-1].split(",")[0] in ln)
+    )
     assert line.startswith(f"error: {p}:{k}:"), line
 
 
 def test_time_limit_nan_and_inf_are_refused(tmp_path):
     for v in (".nan", ".inf", "-3"):
-        p = task_file(tmp_path, text=TOAST.rstrip("\n") + f"\ntime_limit: {v}\n" if "time_limit" not in TOAST else
-                      TOAST.replace("time_limit:", f"time_limit: {v} #"))
+        p = task_file(
+            tmp_path,
+            text=TOAST.rstrip("\n") + f"\ntime_limit: {v}\n"
+            if "time_limit" not in TOAST
+            else TOAST.replace("time_limit:", f"time_limit: {v} #"),
+        )
         refused(["check", p], "field 'time_limit'")
 
 
@@ -152,8 +168,11 @@ def test_a_task_without_robot_uses_the_shipped_pr2(tmp_path):
 
 
 def test_learn_uses_the_tasks_learner(tmp_path):
-    p = task_file(tmp_path, "learner: {name: sparta", "learner: {name: merlo") if "learner: {name: sparta" in TOAST \
+    p = (
+        task_file(tmp_path, "learner: {name: sparta", "learner: {name: merlo")
+        if "learner: {name: sparta" in TOAST
         else task_file(tmp_path, text=TOAST.rstrip("\n") + "\nlearner: {name: merlo}\n")
+    )
     out = tmp_path / "sk.yaml"
     rc, _, err = run_cli(["learn", str(p), "-o", str(out)])
     assert rc == 0, err
@@ -163,6 +182,7 @@ def test_learn_uses_the_tasks_learner(tmp_path):
 
 
 # ---- 9. skeleton and demonstration values ------------------------------------------------------------
+
 
 def test_skeleton_errors_have_lines_and_no_python_internals(tmp_path):
     p = tmp_path / "sk.yaml"
@@ -188,7 +208,7 @@ def test_a_nan_goal_is_refused_by_skeleton_show(tmp_path):
     p = tmp_path / "sk.yaml"
     text = SKELETON_TEXT
     k = text.index("mean: [") + len("mean: [")
-    p.write_text(text[:k] + ".nan, " + text[text.index(",", k) + 1:])
+    p.write_text(text[:k] + ".nan, " + text[text.index(",", k) + 1 :])
     refused(["skeleton", "show", p], str(p) + ":", "mean")
 
 
@@ -235,7 +255,7 @@ def test_time_going_back_is_reported_without_numpy_reprs(tmp_path):
     p = tmp_path / "d.csv"
     write_csv(DEMO, p)
     lines = p.read_text().splitlines()
-    lines[-1] = "0.5" + lines[-1][lines[-1].index(","):]
+    lines[-1] = "0.5" + lines[-1][lines[-1].index(",") :]
     p.write_text("\n".join(lines) + "\n")
     line = refused(["check", p], "time goes backwards")
     assert "np.float64" not in line
@@ -243,10 +263,14 @@ def test_time_going_back_is_reported_without_numpy_reprs(tmp_path):
 
 # ---- 10. tree ports ----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("old,new,expect", [
-    ('memory="true"', 'memory="maybe"', "memory"),
-    ('timeout="', 'timeout="nan" x="', "timeout"),
-])
+
+@pytest.mark.parametrize(
+    "old,new,expect",
+    [
+        ('memory="true"', 'memory="maybe"', "memory"),
+        ('timeout="', 'timeout="nan" x="', "timeout"),
+    ],
+)
 def test_tree_port_values_are_checked(tmp_path, old, new, expect):
     p = tmp_path / "tree.xml"
     assert old in TREE_TEXT
@@ -260,6 +284,7 @@ def test_tree_port_values_are_checked(tmp_path, old, new, expect):
 
 
 # ---- 11. output paths ----------------------------------------------------------------------------
+
 
 def test_outputs_are_checked_before_any_work(tmp_path):
     (tmp_path / "a_file").write_text("keep")
@@ -278,7 +303,7 @@ def test_outputs_are_checked_before_any_work(tmp_path):
     for argv, expect in cases:
         t0 = time.perf_counter()
         refused(argv, expect)
-        assert time.perf_counter() - t0 < 5, argv          # before learning or evaluating
+        assert time.perf_counter() - t0 < 5, argv  # before learning or evaluating
     assert (tmp_path / "a_file").read_text() == "keep"
     assert not [p for p in tmp_path.rglob("*") if p.name.startswith(".")], "a temporary file was left behind"
 
@@ -310,6 +335,7 @@ def test_check_output_sees_read_only_folders(tmp_path, monkeypatch):
 
 # ---- 12. data already written --------------------------------------------------------------------
 
+
 def test_a_refused_tree_does_not_replace_the_runs_tree(tmp_path):
     out = tmp_path / "run"
     out.mkdir()
@@ -323,8 +349,12 @@ def test_a_refused_tree_does_not_replace_the_runs_tree(tmp_path):
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_run_keeps_its_trace(tmp_path, sig):
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"),
-                             "--sim", "-o", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "-o", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 240
         trace = out / "trace.jsonl"
@@ -368,17 +398,21 @@ def test_generate_refuses_to_mix_and_records_seeds(tmp_path):
 
 # ---- 13. arguments --------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("argv,expect", [
-    (["run", "{task}", "--sim", "--seed", "-1"], "--seed"),
-    (["eval-run", "{task}", "--episodes", "0"], "--episodes"),
-    (["run", "{task}", "--bridge", "tcp://127.0.0.1:notaport"], "notaport"),
-    (["sim", "show", "{task}", "-o", "{tmp}/s.png", "--width", "0"], "--width"),
-    (["sim", "show", "{task}", "-o", "{tmp}/s.png", "--width", "-5"], "--width"),
-    (["learn", "{task}", "-o", "{tmp}/k.yaml", "--set", "alpha_MI=abc"], "alpha_MI"),
-    (["sim", "show", "{task}", "-o", "{tmp}/s.txt"], ".png"),
-    (["learn", "{task}", "-o", "{tmp}/k.txt"], ".yaml"),
-    (["bridge", "serve", "--sim", "{task}", "--port", "70000"], "--port"),
-])
+
+@pytest.mark.parametrize(
+    "argv,expect",
+    [
+        (["run", "{task}", "--sim", "--seed", "-1"], "--seed"),
+        (["eval-run", "{task}", "--episodes", "0"], "--episodes"),
+        (["run", "{task}", "--bridge", "tcp://127.0.0.1:notaport"], "notaport"),
+        (["sim", "show", "{task}", "-o", "{tmp}/s.png", "--width", "0"], "--width"),
+        (["sim", "show", "{task}", "-o", "{tmp}/s.png", "--width", "-5"], "--width"),
+        (["learn", "{task}", "-o", "{tmp}/k.yaml", "--set", "alpha_MI=abc"], "alpha_MI"),
+        (["sim", "show", "{task}", "-o", "{tmp}/s.txt"], ".png"),
+        (["learn", "{task}", "-o", "{tmp}/k.txt"], ".yaml"),
+        (["bridge", "serve", "--sim", "{task}", "--port", "70000"], "--port"),
+    ],
+)
 def test_bad_arguments_end_in_one_line(tmp_path, argv, expect):
     task = str(ROOT / "tasks" / "stack.yaml")
     refused([a.format(task=task, tmp=tmp_path) for a in argv], expect)
@@ -386,8 +420,17 @@ def test_bad_arguments_end_in_one_line(tmp_path, argv, expect):
 
 # ---- found in review ------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("text", ["name: 2001-13-45\n", "x: !!int abc\n", "x: !!float abc\n",
-                                  "x: !!timestamp 2001-02-30\n", "x: " + "9" * 5000 + "\n"])
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "name: 2001-13-45\n",
+        "x: !!int abc\n",
+        "x: !!float abc\n",
+        "x: !!timestamp 2001-02-30\n",
+        "x: " + "9" * 5000 + "\n",
+    ],
+)
 def test_yaml_values_that_yaml_cannot_build_are_one_line(tmp_path, text):
     p = tmp_path / "t.yaml"
     p.write_text(text)
@@ -433,10 +476,13 @@ class _FailingBackend:
         self.inner.step()
 
 
-@pytest.mark.parametrize("error, reason", [
-    (ValueError("bad goal"), "stopped by an error: ValueError: bad goal"),
-    (KeyboardInterrupt(), "interrupted before the run ended"),
-])
+@pytest.mark.parametrize(
+    "error, reason",
+    [
+        (ValueError("bad goal"), "stopped by an error: ValueError: bad goal"),
+        (KeyboardInterrupt(), "interrupted before the run ended"),
+    ],
+)
 def test_a_run_stopped_by_an_error_says_so_in_its_report(tmp_path, error, reason):
     from sparta_bt.robot import load_robot
     from sparta_bt.run import run_task

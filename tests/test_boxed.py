@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
-
 from conftest import boxed_scenes, requires_boxed
+
 from sparta_bt import demo as dm
 from sparta_bt.demo import DemoFormatError
 from sparta_bt.importers import boxed
@@ -14,7 +14,7 @@ def test_every_shared_scene_converts_and_loads(tmp_path):
     written = boxed.import_scenes(scenes, tmp_path)
     demos = dm.load_dir(tmp_path)
     assert len(demos) == len(written) == 40
-    for scene, d in zip(sorted(scenes), demos):
+    for d in demos:
         grasps = [e for e in d.events if e.to != "world"]
         releases = [e for e in d.events if e.to == "world"]
         assert len(grasps) == len(releases) >= 6

@@ -1,4 +1,5 @@
 """The ZeroMQ bridge: protocol, the robot side's safety, the executive through real sockets."""
+
 import json
 import signal
 import socket
@@ -16,20 +17,33 @@ from conftest import ROOT
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sparta_bt.testing import free_port
 from sparta_bt.bridge import protocol as P
 from sparta_bt.bridge.client import BridgeBackend, BridgeError, BridgeLost
 from sparta_bt.bridge.server import NullAdapter, RobotServer
+from sparta_bt.testing import free_port
 
 EYE = [float(x) for x in np.eye(4).reshape(-1)]
 VALID = [
     P.encode("command", 3, session="ab" * 16, mode="position", names=["a", "b"], values=[0.1, 0.2]),
     P.encode("gripper", 4, session="ab" * 16, side="right", action="close", effort=10.0),
-    P.encode("hello", 1, takeover=True), P.encode("mode", 2, session="ab" * 16, mode="resume"),
-    P.encode("heartbeat", 5, session="ab" * 16), P.encode("estop", 0), P.encode("describe", 7),
-    P.encode("state", 9, q={"a": 1.0}, qd={"a": 0.0}, held={"right": None}, last_cmd=3, owner="1234abcd",
-             stopped=False, estop=False, stop_latched=True,
-             objects={"cup": {"pose": EYE, "stamp": 1.0, "valid": True}}),
+    P.encode("hello", 1, takeover=True),
+    P.encode("mode", 2, session="ab" * 16, mode="resume"),
+    P.encode("heartbeat", 5, session="ab" * 16),
+    P.encode("estop", 0),
+    P.encode("describe", 7),
+    P.encode(
+        "state",
+        9,
+        q={"a": 1.0},
+        qd={"a": 0.0},
+        held={"right": None},
+        last_cmd=3,
+        owner="1234abcd",
+        stopped=False,
+        estop=False,
+        stop_latched=True,
+        objects={"cup": {"pose": EYE, "stamp": 1.0, "valid": True}},
+    ),
 ]
 
 
@@ -76,7 +90,7 @@ def test_malformed_messages_are_rejected_with_protocol_errors_only(data):
     try:
         P.decode(raw)
     except P.ProtocolError as exc:
-        assert len(str(exc)) < 200      # an error reply never echoes a large field back
+        assert len(str(exc)) < 200  # an error reply never echoes a large field back
     # anything else propagates and fails the test
 
 
@@ -174,12 +188,12 @@ def test_fuzzed_sockets_never_take_the_server_down(robot):
             bad.append(P.encode("command", 10, mode="fly", names=["j0"], values=[1.0]))
     for b in bad:
         raw.push.send(b)
-    for b in bad[:50]:                                    # requests too: each gets an error reply
+    for b in bad[:50]:  # requests too: each gets an error reply
         (reply,) = raw.request([b])
         assert P.decode(reply[-1])["type"] == "error"
     robot.ticks(5)
     client = BridgeBackend(robot.address)
-    assert client.request("hello")["version"] == P.VERSION   # still serving
+    assert client.request("hello")["version"] == P.VERSION  # still serving
     assert server.rejected >= 550
     client.close()
     raw.close()
@@ -189,17 +203,19 @@ def test_every_request_gets_exactly_one_reply_whatever_its_frames(robot):
     """Hole 1: a two-frame request used to kill the server (REP: 'Operation cannot be accomplished')."""
     raw = Raw(robot.port)
     hello = P.encode("hello", 1)
-    (reply,) = raw.request([hello, b"x"])                    # REQ, two frames: the report's message
+    (reply,) = raw.request([hello, b"x"])  # REQ, two frames: the report's message
     m = P.decode(reply[-1])
     assert m["type"] == "error" and "one frame" in m["reason"]
-    for frames, kind in [([b""], zmq.REQ),                   # an empty body
-                         ([hello, b"x", b"y"], zmq.REQ),
-                         ([b"", hello, b"x"], zmq.DEALER),    # REQ-like envelope, two frames
-                         ([b""], zmq.DEALER),                 # a delimiter and nothing after it
-                         ([b"x", b"y"], zmq.DEALER)]:         # no delimiter, two frames
+    for frames, kind in [
+        ([b""], zmq.REQ),  # an empty body
+        ([hello, b"x", b"y"], zmq.REQ),
+        ([b"", hello, b"x"], zmq.DEALER),  # REQ-like envelope, two frames
+        ([b""], zmq.DEALER),  # a delimiter and nothing after it
+        ([b"x", b"y"], zmq.DEALER),
+    ]:  # no delimiter, two frames
         replies = raw.request(frames, kind)
         assert len(replies) == 1 and P.decode(replies[0][-1])["type"] == "error", frames
-    replies = raw.request([P.encode("describe", 5)], zmq.DEALER)     # no delimiter: the same envelope back
+    replies = raw.request([P.encode("describe", 5)], zmq.DEALER)  # no delimiter: the same envelope back
     assert len(replies) == 1 and len(replies[0]) == 1 and P.decode(replies[0][0])["joints"]["names"][0] == "j0"
     replies = raw.request([b"", P.encode("describe", 6)], zmq.DEALER)
     assert len(replies) == 1 and replies[0][0] == b"" and P.decode(replies[0][1])["seq"] == 6
@@ -220,40 +236,40 @@ def test_stop_and_estop_work_from_anyone_whatever_their_seq_and_latch(robot):
     server = robot.server
     owner = BridgeBackend(robot.address)
     raw = Raw(robot.port)
-    raw.send("heartbeat", 2**63)                           # refused by the decoder
+    raw.send("heartbeat", 2**63)  # refused by the decoder
     raw.send("heartbeat", 2**63, session=owner.session)
     raw.send("heartbeat", P.MAX_SEQ, session=owner.session)
     robot.ticks()
     assert server.rejected == 3
     good = owner.seq
-    owner.seq += P.MAX_JUMP                                 # the owner's own jump past the bound: refused
+    owner.seq += P.MAX_JUMP  # the owner's own jump past the bound: refused
     steps(owner, 1, positions=[1.0])
     assert robot.q == 0.0 and server.owner.seq == good
     owner.seq = good
     steps(owner, 3, positions=[0.5])
     assert robot.q == 0.5
 
-    raw.send("estop", 10)                                  # no session, any seq: the report's e-stop
+    raw.send("estop", 10)  # no session, any seq: the report's e-stop
     robot.ticks()
     steps(owner, 3, positions=[1.0])
     assert owner.state["estop"] and owner.state["stopped"] and robot.q == 0.5
-    assert raw.ask("mode", mode="resume")["type"] == "error"          # only the owner clears it ...
-    assert raw.ask("mode", mode="resume", session=owner.owner)["type"] == "error"   # (its public id is no token)
-    assert owner.request("mode", mode="run")["estop"] is True         # ... and only with resume
+    assert raw.ask("mode", mode="resume")["type"] == "error"  # only the owner clears it ...
+    assert raw.ask("mode", mode="resume", session=owner.owner)["type"] == "error"  # (its public id is no token)
+    assert owner.request("mode", mode="run")["estop"] is True  # ... and only with resume
     steps(owner, 3, positions=[1.0])
     assert robot.q == 0.5
     assert owner.request("mode", mode="resume")["estop"] is False
     steps(owner, 3, positions=[1.0])
     assert robot.q == 1.0
 
-    raw.send("stop", P.MAX_SEQ - 1, session="not a session")          # a stop latches until run or resume
+    raw.send("stop", P.MAX_SEQ - 1, session="not a session")  # a stop latches until run or resume
     robot.ticks()
     steps(owner, 3, positions=[0.0])
     assert owner.state["stop_latched"] and robot.q == 1.0
     assert owner.request("mode", mode="run")["stop_latched"] is False
     steps(owner, 3, positions=[0.0])
     assert robot.q == 0.0
-    assert owner.request("mode", mode="idle")["stop_latched"] is True   # idle latches a stop too
+    assert owner.request("mode", mode="idle")["stop_latched"] is True  # idle latches a stop too
     steps(owner, 3, positions=[1.0])
     assert robot.q == 0.0
     owner.close()
@@ -267,8 +283,8 @@ def test_only_the_owner_feeds_the_watchdog_which_drops_the_command(robot):
     steps(owner, 3, velocities=[0.5])
     assert server.adapter.qd[0] == pytest.approx(0.5)
     other = Raw(robot.port)
-    fakes = [None, "0" * 32, owner.owner, owner.session[:-1]]     # no session, a made-up one, the public id
-    last = time.monotonic()                                          # the owner falls silent here
+    fakes = [None, "0" * 32, owner.owner, owner.session[:-1]]  # no session, a made-up one, the public id
+    last = time.monotonic()  # the owner falls silent here
     k = 0
     while not server.adapter.stopped and time.monotonic() - last < 1.0:
         k += 1
@@ -276,12 +292,12 @@ def test_only_the_owner_feeds_the_watchdog_which_drops_the_command(robot):
         time.sleep(0.002)
     assert server.adapter.stopped and time.monotonic() - last < server.watchdog + 0.05
     q = robot.q
-    for j in range(50):                                              # more of them change nothing
+    for j in range(50):  # more of them change nothing
         other.send("heartbeat", owner.seq + k + j, session=fakes[j % len(fakes)])
         time.sleep(0.004)
     assert robot.q == q and np.all(server.adapter.qd == 0) and server.pending is None
-    steps(owner, 10)                                                 # the owner is back, heartbeats only:
-    assert robot.q == q and owner.state["stopped"]                  # the dropped command stays dropped
+    steps(owner, 10)  # the owner is back, heartbeats only:
+    assert robot.q == q and owner.state["stopped"]  # the dropped command stays dropped
     steps(owner, 3, velocities=[0.5])
     assert robot.q > q
     assert server.refused >= k + 50
@@ -293,36 +309,39 @@ def test_one_owner_takeover_and_lease(robot):
     """Hole 4: anyone used to command the robot, and a second client's hello used to succeed silently."""
     server = robot.server
     raw = Raw(robot.port)
-    for k in range(1, 20):                                            # never said hello
+    for k in range(1, 20):  # never said hello
         raw.send("command", k, mode="position", names=["j0"], values=[1.0])
     robot.ticks()
     assert robot.q == 0.0 and server.refused == 19 and server.owner is None
     first = BridgeBackend(robot.address)
     steps(first, 3, positions=[0.5])
     assert robot.q == 0.5 and first.state["owner"] == first.owner
-    with pytest.raises(BridgeError, match=rf"held by another client \(session {first.owner}, since [0-9:]+\); "
-                                          "pass takeover") as refused:
+    with pytest.raises(
+        BridgeError,
+        match=rf"held by another client \(session {first.owner}, since [0-9:]+\); "
+        "pass takeover",
+    ) as refused:
         BridgeBackend(robot.address)
-    assert first.session not in str(refused.value)                    # the token stays secret
+    assert first.session not in str(refused.value)  # the token stays secret
     second = BridgeBackend(robot.address, takeover=True)
-    assert second.owner != first.owner and server.adapter.stopped     # the robot stopped first
+    assert second.owner != first.owner and server.adapter.stopped  # the robot stopped first
     first.command(["j0"], positions=[1.0])
     with pytest.raises(BridgeError, match="another client took over the robot") as took:
         first.step()
-    assert not isinstance(took.value, BridgeLost)                     # nothing to wait for: the tree halts
+    assert not isinstance(took.value, BridgeLost)  # nothing to wait for: the tree halts
     assert robot.q == 0.5
     t = time.monotonic()
-    assert first.reconnect(5.0) is False and time.monotonic() - t < 1.5   # refused at once
+    assert first.reconnect(5.0) is False and time.monotonic() - t < 1.5  # refused at once
     steps(second, 3, positions=[0.25])
     assert robot.q == 0.25
-    time.sleep(server.lease + 0.1)                                    # the owner falls silent for its lease
+    time.sleep(server.lease + 0.1)  # the owner falls silent for its lease
     assert server.owner is None
-    third = BridgeBackend(robot.address)                             # a new hello gets the robot
+    third = BridgeBackend(robot.address)  # a new hello gets the robot
     steps(third, 3, positions=[0.0])
     assert robot.q == 0.0
     with pytest.raises(BridgeError, match=r"took over the robot \(session [0-9a-f]+\) while this client was silent"):
         second.step()
-    time.sleep(server.lease + 0.1)                                    # a lapsed session is taken back if free
+    time.sleep(server.lease + 0.1)  # a lapsed session is taken back if free
     steps(third, 3, positions=[0.5])
     assert robot.q == 0.5
     for c in (first, second, third):
@@ -339,11 +358,16 @@ def test_ports_are_validated():
         with pytest.raises(BridgeError, match="bridge address"):
             BridgeBackend(address)
     cli = [sys.executable, "-m", "sparta_bt.cli"]
-    r = subprocess.run(cli + ["bridge", "serve", "--sim", "x.yaml", "--port", "70000"], check=False,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        cli + ["bridge", "serve", "--sim", "x.yaml", "--port", "70000"], check=False, capture_output=True, text=True
+    )
     assert r.returncode == 2 and "argument --port: expected a port number from 1 to 65533" in r.stderr
-    r = subprocess.run(cli + ["run", str(ROOT / "tasks" / "stack.yaml"), "--bridge", "tcp://127.0.0.1:notaport"],
-                       check=False, capture_output=True, text=True)
+    r = subprocess.run(
+        cli + ["run", str(ROOT / "tasks" / "stack.yaml"), "--bridge", "tcp://127.0.0.1:notaport"],
+        check=False,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr and r.stderr.count("\n") == 1
     assert r.stderr.startswith("error: bridge address 'tcp://127.0.0.1:notaport': port: expected")
 
@@ -359,12 +383,12 @@ def test_garbage_connections_neither_block_hello_nor_reach_the_robot(robot):
         garbage.append(s)
     try:
         t = time.perf_counter()
-        client = BridgeBackend(robot.address)                          # hello, describe, the first state
+        client = BridgeBackend(robot.address)  # hello, describe, the first state
         assert time.perf_counter() - t < 1.0
         steps(client, 3, positions=[0.5])
-        assert robot.q == 0.5 and robot.server.rejected == 0           # no garbage became a message
+        assert robot.q == 0.5 and robot.server.rejected == 0  # no garbage became a message
         t = time.monotonic()
-        for s in garbage[::2]:                                         # silent ones: dropped after the handshake timeout
+        for s in garbage[::2]:  # silent ones: dropped after the handshake timeout
             s.settimeout(3.0)
             try:
                 while s.recv(4096):
@@ -380,16 +404,18 @@ def test_garbage_connections_neither_block_hello_nor_reach_the_robot(robot):
 
 # ---- a fuzz through the real sockets: the server never dies, every request gets one reply, no non-owner moves it
 SEQS = st.one_of(st.integers(0, 3), st.sampled_from([P.MAX_JUMP, P.MAX_SEQ - 1, P.MAX_SEQ, 2**63, 2**64 - 1, -1]))
-FIELDS = {"command": {"mode": "position", "names": ["j0", "j1"], "values": [0.5, -0.5]},
-          "gripper": {"side": "right", "action": "open", "effort": 10.0},
-          "mode": {"mode": "resume"}}
+FIELDS = {
+    "command": {"mode": "position", "names": ["j0", "j1"], "values": [0.5, -0.5]},
+    "gripper": {"side": "right", "action": "open", "effort": 10.0},
+    "mode": {"mode": "resume"},
+}
 
 
 @pytest.fixture(scope="module")
 def fuzz_robot():
-    r = Robot(rate=1000.0, watchdog=5.0, lease=60.0)                 # the owner below feeds it once per example
+    r = Robot(rate=1000.0, watchdog=5.0, lease=60.0)  # the owner below feeds it once per example
     r.raw = Raw(r.port)
-    r.tokens = []                                                    # every token the owner had: old ones are stale
+    r.tokens = []  # every token the owner had: old ones are stale
     yield r
     assert r.thread.is_alive(), "the server died"
     r.raw.close()
@@ -404,14 +430,14 @@ def own(r):
         if token != mine:
             r.tokens.append(token)
         assert r.raw.ask("mode", mode="resume", session=r.tokens[-1])["type"] == "reply"
-    assert r.raw.ask("hello", session=r.tokens[-1])["session"] == r.tokens[-1]   # now any command would move it
+    assert r.raw.ask("hello", session=r.tokens[-1])["session"] == r.tokens[-1]  # now any command would move it
 
 
 def wire(data, kinds, sessions) -> bytes:
     """A message of one of ``kinds`` from a client that does not hold the robot, perhaps malformed."""
     kind = data.draw(st.sampled_from(kinds))
     m = {"v": P.VERSION, "type": kind, "seq": data.draw(SEQS), "t": time.time(), **FIELDS.get(kind, {})}
-    if kind == "hello":                                      # a takeover gives the robot to a session nobody knows
+    if kind == "hello":  # a takeover gives the robot to a session nobody knows
         m["takeover"] = data.draw(st.booleans())
     session = sessions[data.draw(st.integers(0, len(sessions) - 1))]
     if session is not None:
@@ -434,51 +460,54 @@ def test_fuzzed_messages_and_requests_through_the_sockets(fuzz_robot, data):
     and nothing from a client that does not hold the robot moves it (while its owner keeps the watchdog fed)."""
     r, server = fuzz_robot, fuzz_robot.server
     own(r)
-    stale = (["f" * 32] * 2 + r.tokens[:-1])[-2:]                 # tokens the owner held before, if any
-    sessions = [None, "", "f" * 32, server.owner.id, *stale]          # anything but the owner's token (6 choices:
-                                                                     # a fixed shape keeps hypothesis's draws stable)
+    stale = (["f" * 32] * 2 + r.tokens[:-1])[-2:]  # tokens the owner held before, if any
+    sessions = [None, "", "f" * 32, server.owner.id, *stale]  # anything but the owner's token (6 choices:
+    # a fixed shape keeps hypothesis's draws stable)
     for _ in range(data.draw(st.integers(0, 6))):
         r.raw.push.send(wire(data, ["command", "gripper", "heartbeat", "stop", "estop"], sessions))
     requests = []
     for _ in range(data.draw(st.integers(1, 3))):
-        frames = [data.draw(st.sampled_from([b"", b"x", b"\xff" * 10]))
-                  if data.draw(st.integers(0, 3)) == 0 else wire(data, ["hello", "describe", "mode", "state"], sessions)
-                  for _ in range(data.draw(st.integers(1, 3)))]
+        frames = [
+            data.draw(st.sampled_from([b"", b"x", b"\xff" * 10]))
+            if data.draw(st.integers(0, 3)) == 0
+            else wire(data, ["hello", "describe", "mode", "state"], sessions)
+            for _ in range(data.draw(st.integers(1, 3)))
+        ]
         requests.append([b"", *frames] if data.draw(st.booleans()) else frames)
     if data.draw(st.booleans()):
-        for frames in requests:                                        # one REQ socket each
+        for frames in requests:  # one REQ socket each
             (reply,) = r.raw.request(frames)
             assert P.decode(reply[-1])["type"] in ("reply", "error")
     else:
-        dealer = r.raw._socket(zmq.DEALER, 2)                          # all at once: count the replies
+        dealer = r.raw._socket(zmq.DEALER, 2)  # all at once: count the replies
         for frames in requests:
             dealer.send_multipart(frames)
         replies = []
         while len(replies) < len(requests) and dealer.poll(2000):
             replies.append(dealer.recv_multipart())
-        assert len(replies) == len(requests) and not dealer.poll(5), requests    # exactly one each
+        assert len(replies) == len(requests) and not dealer.poll(5), requests  # exactly one each
         assert all(P.decode(m[-1])["type"] in ("reply", "error") for m in replies)
         dealer.close(0)
     r.ticks(3)
     assert r.thread.is_alive()
-    assert np.all(server.adapter.q == 0) and server.pending is None    # no non-owner moved it
+    assert np.all(server.adapter.q == 0) and server.pending is None  # no non-owner moved it
 
 
 def test_watchdog_limits_and_stale_commands(robot):
     client = BridgeBackend(robot.address)
-    client.command(["j0"], positions=[10.0])          # beyond the joint limit: clipped
+    client.command(["j0"], positions=[10.0])  # beyond the joint limit: clipped
     client.step()
     time.sleep(0.05)
     client.step()
     assert client.joint_state()["j0"] == pytest.approx(np.pi)
     seq = client.seq
-    client.seq = 0                                      # an old sequence number: dropped
+    client.seq = 0  # an old sequence number: dropped
     client.command(["j0"], positions=[0.0])
     time.sleep(0.05)
     client.step()
     assert client.joint_state()["j0"] == pytest.approx(np.pi)
     client.seq = seq
-    time.sleep(0.3)                                     # nothing sent: the watchdog stops the robot
+    time.sleep(0.3)  # nothing sent: the watchdog stops the robot
     client.step()
     assert client.state["stopped"]
     client.estop()
@@ -497,9 +526,11 @@ def test_watchdog_limits_and_stale_commands(robot):
 
 def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
     server, port = robot.server, robot.port
-    code = ("import time; from sparta_bt.bridge.client import BridgeBackend; "
-            f"b = BridgeBackend('tcp://127.0.0.1:{port}'); k = 0\n"
-            "while True:\n    k += 1; b.command(['j0'], positions=[0.001 * (k % 500)]); b.step()")
+    code = (
+        "import time; from sparta_bt.bridge.client import BridgeBackend; "
+        f"b = BridgeBackend('tcp://127.0.0.1:{port}'); k = 0\n"
+        "while True:\n    k += 1; b.command(['j0'], positions=[0.001 * (k % 500)]); b.step()"
+    )
     proc = subprocess.Popen([sys.executable, "-c", code])
     try:
         deadline = time.monotonic() + 10
@@ -519,8 +550,23 @@ def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
         proc.wait()
 
 
+def _hello_from(source: str, port: int, options: dict):
+    """The type of the reply to ``hello`` sent from the address ``source`` with CURVE ``options``, or None."""
+    ctx = zmq.Context()
+    try:
+        s = ctx.socket(zmq.REQ)
+        s.setsockopt(zmq.LINGER, 0)
+        for opt, val in options.items():
+            s.setsockopt(opt, val)
+        s.connect(f"tcp://{source}:0;127.0.0.1:{port + 2}")
+        s.send(P.encode("hello", 1))
+        return P.decode(s.recv())["type"] if s.poll(2000) else None
+    finally:
+        ctx.destroy(linger=0)
+
+
 def test_an_unauthorised_client_is_refused(tmp_path):
-    from sparta_bt.bridge.keys import keygen
+    from sparta_bt.bridge.keys import client_options, keygen
 
     keys = tmp_path / "keys"
     keygen(keys)
@@ -534,17 +580,23 @@ def test_an_unauthorised_client_is_refused(tmp_path):
         good.close()
         other = tmp_path / "other"
         keygen(other)
-        (other / "server.key").write_bytes((keys / "server.key").read_bytes())   # knows the server, is not known
+        (other / "server.key").write_bytes((keys / "server.key").read_bytes())  # knows the server, is not known
         with pytest.raises(BridgeError, match="refused|no reply"):
             BridgeBackend(f"tcp://127.0.0.1:{port}", keys=other)
+        # a known key from another address (the executive on another machine than the robot's) is accepted
+        assert _hello_from("127.0.0.2", port, client_options(keys)) == "reply"
+        assert _hello_from("127.0.0.2", port, client_options(other)) is None
     finally:
         server.running = False
         th.join(5)
 
 
 def serve_task(task, port):
-    return subprocess.Popen([sys.executable, "-m", "sparta_bt.cli", "bridge", "serve", "--sim", str(task),
-                             "--port", str(port)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    return subprocess.Popen(
+        [sys.executable, "-m", "sparta_bt.cli", "bridge", "serve", "--sim", str(task), "--port", str(port)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+    )
 
 
 def wait_for(proc):
@@ -553,13 +605,11 @@ def wait_for(proc):
 
 
 def test_toast_through_the_bridge(tmp_path):
-    from sparta_bt.run import run_task
+    from sparta_bt.run import learn_task, run_task
     from sparta_bt.task import load_task
 
-    from sparta_bt.run import learn_task
-
     task = load_task(ROOT / "tasks" / "toast.yaml")
-    skeleton = learn_task(task)            # as `run --bridge` does: learn, then take the robot
+    skeleton = learn_task(task)  # as `run --bridge` does: learn, then take the robot
     port = free_port()
     proc = serve_task(ROOT / "tasks" / "toast.yaml", port)
     backend = None
@@ -571,7 +621,7 @@ def test_toast_through_the_bridge(tmp_path):
         assert report.success, report
     finally:
         if backend is not None:
-            backend.close()                # a context left to the garbage collector can block in term()
+            backend.close()  # a context left to the garbage collector can block in term()
         proc.kill()
         proc.wait()
 
@@ -591,7 +641,7 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
     reconnects = []
     reconnect = backend.reconnect
     backend.reconnect = lambda wait: reconnects.append(wait) or reconnect(wait)
-    tips = []                                         # (wall time, the tree's tip) at each change of tip
+    tips = []  # (wall time, the tree's tip) at each change of tip
     events = {}
 
     def on_tick(t, tip):
@@ -604,8 +654,18 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
         while not [w for w, _ in tips if w > t0] and time.perf_counter() < end:
             time.sleep(0.05)
 
-    second = [sys.executable, "-m", "sparta_bt.cli", "run", str(stack), "--bridge", address, "-o", str(tmp_path / "2"),
-              "--takeover"]
+    second = [
+        sys.executable,
+        "-m",
+        "sparta_bt.cli",
+        "run",
+        str(stack),
+        "--bridge",
+        address,
+        "-o",
+        str(tmp_path / "2"),
+        "--takeover",
+    ]
 
     def kill_restart_take_over():
         tip_changes_after(0.0)
@@ -615,7 +675,7 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
         time.sleep(1.5)
         procs.append(serve_task(stack, port))
         wait_for(procs[-1])
-        tip_changes_after(time.perf_counter())        # the first run has resumed and goes on
+        tip_changes_after(time.perf_counter())  # the first run has resumed and goes on
         try:
             BridgeBackend(address)
         except BridgeError as exc:
@@ -626,21 +686,22 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
     start = time.perf_counter()
     th.start()
     try:
-        report = run_task(load_task(stack), backend=backend, out_dir=tmp_path / "run", resume_wait=20.0,
-                          on_tick=on_tick)
+        report = run_task(
+            load_task(stack), backend=backend, out_dir=tmp_path / "run", resume_wait=20.0, on_tick=on_tick
+        )
         th.join()
         trace = [json.loads(x) for x in (tmp_path / "run" / "trace.jsonl").read_text().splitlines() if x]
         halted = [r for r in trace if r.get("event") == "halted"]
         resumed = [r for r in trace if r.get("event") == "resumed"]
         assert len(halted) == 2 and "the robot side is gone" in halted[0]["message"]
-        assert halted[0]["wall"] - (events["killed"] - start) <= 0.5      # halted within 0.5 s of the kill
+        assert halted[0]["wall"] - (events["killed"] - start) <= 0.5  # halted within 0.5 s of the kill
         assert len(resumed) == 1 and halted[0]["wall"] < resumed[0]["wall"] < halted[1]["wall"]
         after = [r for r in trace if "node" in r and trace.index(r) > trace.index(resumed[0])]
         assert after, "nothing ran after the server came back"
         assert "the robot is held by another client" in events["refused"] and "--takeover" in events["refused"]
         assert "another client took over the robot" in halted[1]["message"]
         assert report.reason == f"halted: {halted[1]['message']}"
-        assert reconnects == [20.0]                   # after the kill only: a takeover is not waited out
+        assert reconnects == [20.0]  # after the kill only: a takeover is not waited out
     finally:
         for p in procs:
             p.kill()
@@ -667,12 +728,20 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     def Subscriber(topic, kind, cb):
         subscribers[topic] = cb
 
-    rospy = types.SimpleNamespace(init_node=lambda *a, **k: None, Publisher=Publisher, Subscriber=Subscriber,
-                                  Rate=lambda hz: types.SimpleNamespace(sleep=lambda: None), Duration=lambda s: s)
+    rospy = types.SimpleNamespace(
+        init_node=lambda *a, **k: None,
+        Publisher=Publisher,
+        Subscriber=Subscriber,
+        Rate=lambda hz: types.SimpleNamespace(sleep=lambda: None),
+        Duration=lambda s: s,
+    )
     mods = {"rospy": rospy}
-    for mod, names in {"sensor_msgs.msg": ["JointState"], "geometry_msgs.msg": ["PoseStamped"],
-                       "trajectory_msgs.msg": ["JointTrajectory", "JointTrajectoryPoint"],
-                       "pr2_controllers_msgs.msg": ["Pr2GripperCommand"]}.items():
+    for mod, names in {
+        "sensor_msgs.msg": ["JointState"],
+        "geometry_msgs.msg": ["PoseStamped"],
+        "trajectory_msgs.msg": ["JointTrajectory", "JointTrajectoryPoint"],
+        "pr2_controllers_msgs.msg": ["Pr2GripperCommand"],
+    }.items():
         mods[mod] = types.SimpleNamespace(**{n: Msg for n in names})
         mods[mod.split(".")[0]] = types.SimpleNamespace()
     for k, v in mods.items():
@@ -685,7 +754,9 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert set(subscribers) == {"/js", "/sparta_bt/object_poses"}
     subscribers["/js"](Msg(name=["r_elbow_flex_joint", "x"], position=[-1.0, 3.0], velocity=[0.1, 0.0]))
     assert ad.state()["q"]["r_elbow_flex_joint"] == -1.0
-    pose = Msg(header=Msg(frame_id="cup"), pose=Msg(position=Msg(x=1.0, y=0.0, z=0.7), orientation=Msg(x=0, y=0, z=0, w=1)))
+    pose = Msg(
+        header=Msg(frame_id="cup"), pose=Msg(position=Msg(x=1.0, y=0.0, z=0.7), orientation=Msg(x=0, y=0, z=0, w=1))
+    )
     subscribers["/sparta_bt/object_poses"](pose)
     assert ad.state()["objects"]["cup"]["valid"] and ad.state()["objects"]["cup"]["pose"][3] == 1.0
     ad.apply(["r_shoulder_pan_joint"], [0.3])

@@ -2,11 +2,10 @@ import argparse
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
-
 from conftest import ROOT, boxed_scenes, requires_boxed
+
 from sparta_bt import cli
 
 
@@ -39,8 +38,17 @@ def test_version():
 
 def test_run_in_the_simulation(tmp_path):
     out = tmp_path / "stack"
-    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out),
-            "--record", str(tmp_path / "frames"))
+    r = run(
+        "run",
+        str(ROOT / "tasks" / "stack.yaml"),
+        "--sim",
+        "--seed",
+        "2",
+        "-o",
+        str(out),
+        "--record",
+        str(tmp_path / "frames"),
+    )
     assert "task achieved" in r.stdout, r.stdout + r.stderr
     assert r.returncode == 0
     assert {p.name for p in out.iterdir()} >= {"skeleton.yaml", "tree.xml", "trace.jsonl", "report.json"}
@@ -48,7 +56,7 @@ def test_run_in_the_simulation(tmp_path):
 
     report = json.loads((out / "report.json").read_text())
     frames = sorted((tmp_path / "frames").glob("frame_*.png"))
-    assert abs(len(frames) - 10 * report["sim_time_s"]) <= 2          # 10 frames per simulated second
+    assert abs(len(frames) - 10 * report["sim_time_s"]) <= 2  # 10 frames per simulated second
     assert report["nodes"]["Place blue_block with right arm"]["status"] == "success"
     r = run("trace", "show", str(out / "trace.jsonl"))
     assert r.returncode == 0 and "Grasp green_block" in r.stdout
@@ -81,9 +89,16 @@ def test_bad_file_is_one_located_error_line(tmp_path):
     assert "Traceback" not in r.stderr
 
 
-@pytest.mark.parametrize("name,expect", [("demo-io", "CSV/NPZ read ratio"), ("learn", "x faster"),
-                                         ("robot", "Jacobian"), ("control", "ruckig update"),
-                                         ("bridge", "0 lost")])
+@pytest.mark.parametrize(
+    "name,expect",
+    [
+        ("demo-io", "CSV/NPZ read ratio"),
+        ("learn", "x faster"),
+        ("robot", "Jacobian"),
+        ("control", "ruckig update"),
+        ("bridge", "0 lost"),
+    ],
+)
 def test_benchmarks_run_small(tmp_path, name, expect):
     import json
 

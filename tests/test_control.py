@@ -3,7 +3,14 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from sparta_bt import geometry
-from sparta_bt.control.likelihood import AttachedObject, Goal, Term, residuals_and_jacobian, so3_left_jacobian_inv, so3_log
+from sparta_bt.control.likelihood import (
+    AttachedObject,
+    Goal,
+    Term,
+    residuals_and_jacobian,
+    so3_left_jacobian_inv,
+    so3_log,
+)
 from sparta_bt.control.qp import ControllerConfig, LikelihoodQP, solvers
 from sparta_bt.control.skills import Skills, world_goal
 from sparta_bt.control.smoothing import Tracker, retime
@@ -33,23 +40,34 @@ def test_log_map_and_its_jacobian():
         R = Rotation.from_rotvec(phi).as_matrix()
         assert np.allclose(so3_log(R), phi, atol=1e-10)
         d = rng.normal(size=3) * 1e-6
-        moved = so3_log(Rotation.from_rotvec(d).as_matrix() @ R)   # a left perturbation
+        moved = so3_log(Rotation.from_rotvec(d).as_matrix() @ R)  # a left perturbation
         assert np.allclose((moved - phi), so3_left_jacobian_inv(phi) @ d, atol=1e-10)
 
 
 def test_likelihood_jacobian_against_finite_differences():
     rng = np.random.default_rng(1)
-    obj = AttachedObject(CHAIN, base=pose([0.2, 0.05, 0], [0, 0, 0.3]), tool_T_o=pose([0.03, 0.01, -0.02], [0.2, -0.1, 0.3]))
+    obj = AttachedObject(
+        CHAIN, base=pose([0.2, 0.05, 0], [0, 0, 0.3]), tool_T_o=pose([0.03, 0.01, -0.02], [0.2, -0.1, 0.3])
+    )
     refs = {"a": pose([0.8, 0.1, 0.7], [0, 0, 1.0]), "b": pose([0.5, -0.3, 0.75], [0.3, 0.2, -2.0])}
     for _ in range(10):
-        goal = Goal([Term("a", rng.normal(size=6) * 0.5, random_cov(rng)),
-                     Term("b", rng.normal(size=6) * 0.5, random_cov(rng), inverse=True)])
+        goal = Goal(
+            [
+                Term("a", rng.normal(size=6) * 0.5, random_cov(rng)),
+                Term("b", rng.normal(size=6) * 0.5, random_cov(rng), inverse=True),
+            ]
+        )
         q = HOME + rng.normal(size=8) * 0.3
         r, J, To = residuals_and_jacobian(goal, obj, q, refs)
         assert np.allclose(r, goal.residuals(To, refs))
         eps = 1e-7
-        Jn = np.stack([(goal.residuals(obj.pose(q + e), refs) - goal.residuals(obj.pose(q - e), refs)) / (2 * eps)
-                       for e in np.eye(8) * eps], axis=1)
+        Jn = np.stack(
+            [
+                (goal.residuals(obj.pose(q + e), refs) - goal.residuals(obj.pose(q - e), refs)) / (2 * eps)
+                for e in np.eye(8) * eps
+            ],
+            axis=1,
+        )
         assert np.abs(J - Jn).max() < 1e-5 * max(1.0, np.abs(J).max())
         assert np.isclose(goal.nll(To, refs), 0.5 * r @ r + goal.const)
 
@@ -62,7 +80,7 @@ def reachable_goals(n, seed=0):
     while len(out) < n:
         q = rng.uniform(lo, hi)
         T = CHAIN.fk(q)
-        if 0.3 < T[0, 3] < 0.8 and -0.6 < T[1, 3] < 0.3 and 0.75 < T[2, 3] < 1.3:   # the table workspace
+        if 0.3 < T[0, 3] < 0.8 and -0.6 < T[1, 3] < 0.3 and 0.75 < T[2, 3] < 1.3:  # the table workspace
             out.append(Goal([Term("base", geometry.to_6d(T), random_cov(rng))]))
     return out
 
@@ -130,8 +148,12 @@ def test_approach_then_place_skills():
 def test_solver_choice():
     assert "piqp" in solvers() and "piqp-dense" in solvers()
     goal = reachable_goals(1, seed=9)[0]
-    a = LikelihoodQP(CHAIN, ControllerConfig(solver="piqp")).tick(HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)})[0]
-    b = LikelihoodQP(CHAIN, ControllerConfig(solver="piqp-dense")).tick(HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)})[0]
+    a = LikelihoodQP(CHAIN, ControllerConfig(solver="piqp")).tick(
+        HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)}
+    )[0]
+    b = LikelihoodQP(CHAIN, ControllerConfig(solver="piqp-dense")).tick(
+        HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)}
+    )[0]
     assert np.allclose(a, b, atol=1e-6)
     with pytest.raises(ValueError, match="not installed"):
         LikelihoodQP(CHAIN, ControllerConfig(solver="no_such_solver"))
@@ -144,16 +166,16 @@ def test_online_mode_follows_a_moving_reference():
     online = OnlineController(ctl, a_max=np.full(8, 1.5), j_max=np.full(8, 20.0))
     online.reset(HOME)
     box = CHAIN.fk(HOME + np.r_[0.0, 0.2, 0.1, -0.1, 0.2, 0.0, 0.1, 0.0])
-    rel = np.eye(4)                                    # the tool should sit at the box's frame
+    rel = np.eye(4)  # the tool should sit at the box's frame
     goal = Goal([Term("box", geometry.to_6d(rel), np.eye(6) * 1e-5)])
     tool = AttachedObject(CHAIN)
     prev_v = np.zeros(8)
     for k in range(1500):
         moving = box.copy()
-        moving[1, 3] += 0.1 * min(k, 300) / 300        # the box slides 10 cm during the first 3 s
+        moving[1, 3] += 0.1 * min(k, 300) / 300  # the box slides 10 cm during the first 3 s
         q, v, annealed = online.tick(goal, tool, {"box": moving})
         assert np.all(np.abs(v) <= ctl.v_max + 1e-6)
-        assert np.all(np.abs(v - prev_v) / ctl.cfg.dt <= 1.5 + 1e-6)   # acceleration-limited
+        assert np.all(np.abs(v - prev_v) / ctl.cfg.dt <= 1.5 + 1e-6)  # acceleration-limited
         prev_v = v
         if annealed and k > 300:
             break

@@ -7,8 +7,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from sparta_bt import demo as dm
-from sparta_bt.testing import random_demo
 from sparta_bt.events import Event
+from sparta_bt.testing import random_demo
 
 HEADER = "t,object,manipulator,visible,x,y,z,qx,qy,qz,qw"
 GOOD = """# a comment
@@ -49,7 +49,8 @@ def test_missing_rows_mean_not_visible(tmp_path):
 
 def test_csv_npz_csv_loses_nothing(tmp_path):
     demo = random_demo(5, 120, seed=3).with_events(
-        [Event("add", {"object_1"}, "hand_0", t=1.0), Event("add", {"object_1"}, "world", t=2.5)])
+        [Event("add", {"object_1"}, "hand_0", t=1.0), Event("add", {"object_1"}, "world", t=2.5)]
+    )
     dm.write_csv(demo, tmp_path / "a.csv")
     a = dm.read_csv(tmp_path / "a.csv")
     dm.write_npz(a, tmp_path / "b.npz")
@@ -70,22 +71,33 @@ def test_sidecars(tmp_path):
     p = write(tmp_path, GOOD)
     (tmp_path / "d.features.csv").write_text("object,f0,f1\ntoast,1,0\nright_hand,0,1\n")
     (tmp_path / "d.events.yaml").write_text(
-        "events:\n  - {type: add, objects: [toast], to: right_hand, t: 0.05}\n  - {type: add, objects: [toast], to: world}\n")
+        "events:\n  - {type: add, objects: [toast], to: right_hand, t: 0.05}\n  - {type: add, objects: [toast], to: world}\n"
+    )
     d = dm.read_csv(p)
     assert d.features.tolist() == [[0, 1], [1, 0]]
-    assert [e.key() for e in d.events] == [("add", frozenset({"toast"}), "right_hand"),
-                                           ("add", frozenset({"toast"}), "world")]
+    assert [e.key() for e in d.events] == [
+        ("add", frozenset({"toast"}), "right_hand"),
+        ("add", frozenset({"toast"}), "world"),
+    ]
     assert d.events[0].t == 0.05
 
 
-@pytest.mark.parametrize("sidecar,text,line,column", [
-    ("features.csv", "object,f0\ntoast,1\nbread,2\n", 3, "object"),
-    ("features.csv", "object,f0\ntoast,1\nright_hand,x\n", 3, "f0"),
-    ("events.yaml", "events:\n  - {type: add, objects: [toast], to: right_hand}\n  - {type: add, objects: [jam], to: world}\n", 3, None),
-    ("events.yaml", "events:\n  - {type: grab, objects: [toast], to: right_hand}\n", 2, "type"),
-    ("events.yaml", "events:\n  - {type: add, objects: [toast], to: left_hand}\n", 2, None),
-    ("events.yaml", "events: [\n", 2, None),
-])
+@pytest.mark.parametrize(
+    "sidecar,text,line,column",
+    [
+        ("features.csv", "object,f0\ntoast,1\nbread,2\n", 3, "object"),
+        ("features.csv", "object,f0\ntoast,1\nright_hand,x\n", 3, "f0"),
+        (
+            "events.yaml",
+            "events:\n  - {type: add, objects: [toast], to: right_hand}\n  - {type: add, objects: [jam], to: world}\n",
+            3,
+            None,
+        ),
+        ("events.yaml", "events:\n  - {type: grab, objects: [toast], to: right_hand}\n", 2, "type"),
+        ("events.yaml", "events:\n  - {type: add, objects: [toast], to: left_hand}\n", 2, None),
+        ("events.yaml", "events: [\n", 2, None),
+    ],
+)
 def test_bad_sidecars_are_located(tmp_path, sidecar, text, line, column):
     p = write(tmp_path, GOOD)
     (tmp_path / f"d.{sidecar}").write_text(text)
@@ -167,8 +179,20 @@ def corrupt(kind: str, rng) -> tuple[str, int | None, str | None]:
     raise AssertionError(kind)
 
 
-KINDS = ["missing_column", "non_numeric", "nan", "quaternion", "flag_changes", "bad_flag",
-         "time_backwards", "duplicate", "empty", "header_only", "ragged", "bad_quote"]
+KINDS = [
+    "missing_column",
+    "non_numeric",
+    "nan",
+    "quaternion",
+    "flag_changes",
+    "bad_flag",
+    "time_backwards",
+    "duplicate",
+    "empty",
+    "header_only",
+    "ragged",
+    "bad_quote",
+]
 
 
 @settings(max_examples=240, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -226,14 +250,15 @@ def test_resample_holds_visibility_and_never_interpolates_across_gaps():
     d = dm.Demonstration(("box",), [False], t, poses, visible).resample(4.0)
     assert len(d.t) == 13 and np.allclose(d.t[-1], 3.0)
     x = d.poses[:, 0, 0, 3]
-    assert np.allclose(x[:5], [0, 0.25, 0.5, 0.75, 1.0])      # interpolated inside the span
-    assert np.allclose(x[5:8], 1.0)                           # held at the end of the span
-    assert not d.visible[8:12].any()                          # hidden from 2.0 on (hold-last)
+    assert np.allclose(x[:5], [0, 0.25, 0.5, 0.75, 1.0])  # interpolated inside the span
+    assert np.allclose(x[5:8], 1.0)  # held at the end of the span
+    assert not d.visible[8:12].any()  # hidden from 2.0 on (hold-last)
     assert d.visible[12] and np.isclose(x[12], 3.0)
 
 
 def test_resample_slerps_rotations():
     from scipy.spatial.transform import Rotation
+
     poses = np.tile(np.eye(4), (2, 1, 1, 1))
     poses[1, 0, :3, :3] = Rotation.from_rotvec([0, 0, 1.0]).as_matrix()
     d = dm.Demonstration(("a",), [False], [0.0, 1.0], poses, np.ones((2, 1), bool)).resample(2.0)

@@ -12,6 +12,7 @@ failure too: the value must be refused.
 ``pytest --fuzz-n N`` draws N inputs per test instead of the CI size; the totals are
 printed at the end of the run (``fuzz:`` lines).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -27,10 +28,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import ROOT
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT
 from sparta_bt import cli
 
 FUZZ_N = int(os.environ.get("SPARTA_BT_FUZZ_N", "0") or 0)
@@ -43,8 +44,9 @@ def n(ci: int) -> int:
 
 
 def fuzz(ci: int):
-    return settings(max_examples=n(ci), deadline=None, derandomize=True, database=None,
-                    suppress_health_check=list(HealthCheck))
+    return settings(
+        max_examples=n(ci), deadline=None, derandomize=True, database=None, suppress_health_check=list(HealthCheck)
+    )
 
 
 class Hang(Exception):
@@ -64,7 +66,7 @@ def run_cli(argv: list[str]) -> tuple[int, str, str]:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 rc = cli.main(argv)
-            except SystemExit as exc:       # argparse: usage and one error line, status 2
+            except SystemExit as exc:  # argparse: usage and one error line, status 2
                 rc = exc.code if isinstance(exc.code, int) else 2
     finally:
         signal.alarm(0)
@@ -94,8 +96,30 @@ def judge(kind: str, rc: int, err: str, path=None, forbidden: bool = False, loca
 
 # ---- values -------------------------------------------------------------------------------
 
-BAD_VALUES = [float("nan"), float("inf"), float("-inf"), -1, 0, -1e-9, 1e30, "abc", "", None, True, [], {},
-              [1], [1, 2, 3, 4, 5, 6, 7], {"a": 1}, "upright", "eight", 2**63, -(2**63), 0.5, 3]
+BAD_VALUES = [
+    float("nan"),
+    float("inf"),
+    float("-inf"),
+    -1,
+    0,
+    -1e-9,
+    1e30,
+    "abc",
+    "",
+    None,
+    True,
+    [],
+    {},
+    [1],
+    [1, 2, 3, 4, 5, 6, 7],
+    {"a": 1},
+    "upright",
+    "eight",
+    2**63,
+    -(2**63),
+    0.5,
+    3,
+]
 
 
 def is_number(v) -> bool:
@@ -139,24 +163,41 @@ def field_mutation(data: st.DataObject, doc, delete: bool, forbids) -> bool:
 
 
 BOMB = "x: &a [0, 0, 0, 0, 0, 0, 0, 0, 0]\n" + "".join(
-    f"x{k}: &a{k} [{', '.join(['*a' if k == 0 else f'*a{k - 1}'] * 9)}]\n" for k in range(9))
+    f"x{k}: &a{k} [{', '.join(['*a' if k == 0 else f'*a{k - 1}'] * 9)}]\n" for k in range(9)
+)
 
 
 def text_mutation(data: st.DataObject, text: str) -> tuple[bytes, bool]:
     """(bytes, forbidden) of a text-level mutation of a valid UTF-8 file."""
-    kind = data.draw(st.sampled_from(["bomb", "alias", "deep", "latin1", "bom", "utf16", "truncate", "flip",
-                                      "nul", "crlf", "tag", "tag"]))
+    kind = data.draw(
+        st.sampled_from(
+            ["bomb", "alias", "deep", "latin1", "bom", "utf16", "truncate", "flip", "nul", "crlf", "tag", "tag"]
+        )
+    )
     lines = text.splitlines(keepends=True)
-    if kind == "tag":                  # values YAML itself cannot build, or should never build from a user file
+    if kind == "tag":  # values YAML itself cannot build, or should never build from a user file
         k = data.draw(st.integers(0, len(lines) - 1))
         m = re.match(r"^(\s*(?:- )?[\w]+:)\s*\S", lines[k])
-        value = data.draw(st.sampled_from(["2001-13-45", "!!int abc", "!!float x", "!!timestamp 2001-02-30",
-                                           "9" * 5000, "!!python/object/apply:os.system [ls]", "!!binary '???'",
-                                           "!!set {a, b}", "!!omap [a: 1]", "? [1, 2]\n  : x"]))
+        value = data.draw(
+            st.sampled_from(
+                [
+                    "2001-13-45",
+                    "!!int abc",
+                    "!!float x",
+                    "!!timestamp 2001-02-30",
+                    "9" * 5000,
+                    "!!python/object/apply:os.system [ls]",
+                    "!!binary '???'",
+                    "!!set {a, b}",
+                    "!!omap [a: 1]",
+                    "? [1, 2]\n  : x",
+                ]
+            )
+        )
         if m:
             lines[k] = f"{m.group(1)} {value}\n"
         return "".join(lines).encode(), False
-    if kind == "bomb":                 # an alias bomb in front, one alias used in a field
+    if kind == "bomb":  # an alias bomb in front, one alias used in a field
         k = data.draw(st.integers(0, len(lines) - 1))
         ln = lines[k]
         m = re.match(r"^(\s*(?:- )?[\w]+:)\s*\S", ln)
@@ -189,13 +230,31 @@ def text_mutation(data: st.DataObject, text: str) -> tuple[bytes, bool]:
 
 # ---- task files ---------------------------------------------------------------------------
 
-TASK_TEXT = (ROOT / "tasks" / "toast.yaml").read_text().replace(
-    "../robots/pr2/pr2.yaml", str(ROOT / "robots" / "pr2" / "pr2.yaml"))
+TASK_TEXT = (
+    (ROOT / "tasks" / "toast.yaml")
+    .read_text()
+    .replace("../robots/pr2/pr2.yaml", str(ROOT / "robots" / "pr2" / "pr2.yaml"))
+)
 TASK_DOC = yaml.safe_load(TASK_TEXT)
-POSITIVE = [r"table/size/\d", r"objects/\d+/size/\d", r"objects/\d+/parts/\d+/size/\d", r"objects/\d+/mass",
-            r"time_limit", r"demos/rate", r"demos/count"]
-FINITE = [r"table/center/\d", r"objects/\d+/pose/xyz/[01]", r"objects/\d+/pose/rpy/\d", r"objects/\d+/offset/\d",
-          r"demos/noise_pos", r"demos/seed", r"robot/base/\d", r"objects/\d+/grasp/offset/\d"]
+POSITIVE = [
+    r"table/size/\d",
+    r"objects/\d+/size/\d",
+    r"objects/\d+/parts/\d+/size/\d",
+    r"objects/\d+/mass",
+    r"time_limit",
+    r"demos/rate",
+    r"demos/count",
+]
+FINITE = [
+    r"table/center/\d",
+    r"objects/\d+/pose/xyz/[01]",
+    r"objects/\d+/pose/rpy/\d",
+    r"objects/\d+/offset/\d",
+    r"demos/noise_pos",
+    r"demos/seed",
+    r"robot/base/\d",
+    r"objects/\d+/grasp/offset/\d",
+]
 UNIT = [r"objects/\d+/colour/\d", r"demos/occlusions", r"demos/distractor_pick"]
 
 
@@ -213,7 +272,7 @@ def task_forbidden(path: tuple, value) -> bool:
     if re.fullmatch(r"success/\d+", where):
         return not isinstance(value, str)
     if re.fullmatch(r"objects/\d+/pose/xyz|table/size|objects/\d+/pose/rpy", where):
-        return True        # a list replaced by a scalar, a mapping or a list of another length
+        return True  # a list replaced by a scalar, a mapping or a list of another length
     return False
 
 
@@ -241,6 +300,7 @@ def test_task_files(tmp_path_factory, data):
 
 # ---- skeleton files -----------------------------------------------------------------------
 
+
 def _skeleton():
     from sparta_bt.skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton
     from sparta_bt.synthetic import pose
@@ -249,10 +309,18 @@ def _skeleton():
     rel = np.array([pose(rng.normal(0, 0.01, 3) + [0, 0, 0.05], rng.normal(0, 0.05, 3)) for _ in range(6)])
     grasp = RelativePoseGoal.fit("block", "right_hand", rel)
     place = RelativePoseGoal.fit("block", "mat", rel)
-    objs = (SkeletonObject("right_hand", "manipulator"), SkeletonObject("block", "object", (0.1, 0.2)),
-            SkeletonObject("mat", "object", (0.3, 0.4)))
-    return TaskSkeleton(objs, (Step(("block",), "right_hand", (grasp,), 6), Step(("block",), "world", (place,), 6)),
-                        "sparta", {"alpha_MI": 0.18}, 6)
+    objs = (
+        SkeletonObject("right_hand", "manipulator"),
+        SkeletonObject("block", "object", (0.1, 0.2)),
+        SkeletonObject("mat", "object", (0.3, 0.4)),
+    )
+    return TaskSkeleton(
+        objs,
+        (Step(("block",), "right_hand", (grasp,), 6), Step(("block",), "world", (place,), 6)),
+        "sparta",
+        {"alpha_MI": 0.18},
+        6,
+    )
 
 
 SKELETON = _skeleton()
@@ -285,7 +353,7 @@ def test_skeleton_files(tmp_path_factory, data):
         raw, forbidden = text_mutation(data, SKELETON_TEXT)
     else:
         doc = json.loads(json.dumps(SKELETON_DOC))
-        if kind == "cov":                 # positive definite on paper, useless to a controller
+        if kind == "cov":  # positive definite on paper, useless to a controller
             scale = data.draw(st.sampled_from([1e-300, 1e-20, 1e30, -1.0]))
             doc["steps"][0]["goals"][0]["cov"] = (np.eye(6) * scale).tolist()
             forbidden = located = True
@@ -299,6 +367,7 @@ def test_skeleton_files(tmp_path_factory, data):
 
 # ---- tree files ---------------------------------------------------------------------------
 
+
 def _tree_text() -> str:
     from sparta_bt.robot import load_robot
     from sparta_bt.tree.compile import compile_skeleton
@@ -308,8 +377,26 @@ def _tree_text() -> str:
 
 
 TREE_TEXT = _tree_text()
-ATTR_VALUES = ["maybe", "nan", "inf", "-inf", "-1", "0", "1e-300", "", "abc", "1 2", "1e400", "3",
-               "0.01 0.01 0.01 0.1 0.1 nan", "0.01 0.01 0.01 0.1 0.1 1e-300", "left", "world", "²", "7"]
+ATTR_VALUES = [
+    "maybe",
+    "nan",
+    "inf",
+    "-inf",
+    "-1",
+    "0",
+    "1e-300",
+    "",
+    "abc",
+    "1 2",
+    "1e400",
+    "3",
+    "0.01 0.01 0.01 0.1 0.1 nan",
+    "0.01 0.01 0.01 0.1 0.1 1e-300",
+    "left",
+    "world",
+    "²",
+    "7",
+]
 
 
 def tree_forbidden(attr: str, value: str) -> bool:
@@ -318,6 +405,7 @@ def tree_forbidden(attr: str, value: str) -> bool:
             return float(x)
         except ValueError:
             return float("nan")
+
     if attr == "memory":
         return value not in ("true", "false")
     if attr == "timeout":
@@ -337,8 +425,9 @@ def tree_forbidden(attr: str, value: str) -> bool:
 @given(data=st.data())
 def test_tree_files(tmp_path_factory, data):
     path = tmp_path_factory.mktemp("tree") / "tree.xml"
-    kind = data.draw(st.sampled_from(["attr", "attr", "attr", "tag", "drop", "deep", "entities", "latin1",
-                                      "truncate", "flip"]))
+    kind = data.draw(
+        st.sampled_from(["attr", "attr", "attr", "tag", "drop", "deep", "entities", "latin1", "truncate", "flip"])
+    )
     text, forbidden = TREE_TEXT, False
     attrs = [(m.start(2), m.end(2), m.group(1)) for m in re.finditer(r'(\w+)="([^"]*)"', text)]
     if kind == "attr":
@@ -350,24 +439,30 @@ def test_tree_files(tmp_path_factory, data):
     elif kind == "tag":
         tags = [m.start(1) for m in re.finditer(r"<(\w+)", text)]
         k = data.draw(st.sampled_from(tags))
-        raw = (text[:k] + "Q" + text[k:]).encode()          # an unknown node, or a mismatched closing tag
+        raw = (text[:k] + "Q" + text[k:]).encode()  # an unknown node, or a mismatched closing tag
     elif kind == "drop":
         lines = text.splitlines(keepends=True)
         k = data.draw(st.integers(0, len(lines) - 1))
-        raw = "".join(lines[:k] + lines[k + 1:]).encode()
+        raw = "".join(lines[:k] + lines[k + 1 :]).encode()
     elif kind == "deep":
         depth = data.draw(st.sampled_from([70, 3000]))
         inner = '<Sequence memory="true">' * depth + "</Sequence>" * depth
-        raw = text.replace("<BehaviorTree ID=\"fuzz\">", "<BehaviorTree ID=\"fuzz\">" + inner, 1).encode()
+        raw = text.replace('<BehaviorTree ID="fuzz">', '<BehaviorTree ID="fuzz">' + inner, 1).encode()
         forbidden = True
     elif kind == "entities":
-        bomb = '<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">' + "".join(
-            f'<!ENTITY a{k} "{"&a;" * 10 if k == 0 else f"&a{k - 1};" * 10}">' for k in range(9)) + "]>"
+        bomb = (
+            '<!DOCTYPE r [<!ENTITY a "aaaaaaaaaa">'
+            + "".join(f'<!ENTITY a{k} "{"&a;" * 10 if k == 0 else f"&a{k - 1};" * 10}">' for k in range(9))
+            + "]>"
+        )
         raw = text.replace("?>", "?>" + bomb, 1).replace('name="', 'name="&a8;', 1).encode()
         forbidden = True
-    elif kind == "latin1":             # valid: the file declares its encoding
-        raw = text.replace('encoding="UTF-8"', 'encoding="ISO-8859-1"').replace('name="', 'name="caf\xe9 ', 1) \
+    elif kind == "latin1":  # valid: the file declares its encoding
+        raw = (
+            text.replace('encoding="UTF-8"', 'encoding="ISO-8859-1"')
+            .replace('name="', 'name="caf\xe9 ', 1)
             .encode("latin-1")
+        )
     elif kind == "truncate":
         k = data.draw(st.integers(0, len(text) - 1))
         raw = text.encode()[:k]
@@ -383,6 +478,7 @@ def test_tree_files(tmp_path_factory, data):
 
 
 # ---- demonstrations -----------------------------------------------------------------------
+
 
 def _demo():
     from sparta_bt.synthetic import Script
@@ -408,7 +504,7 @@ def _demo_files(folder: Path):
 def events_forbidden(path: tuple, value) -> bool:
     where = "/".join(map(str, path))
     if re.fullmatch(r"events/\d+/type", where):
-        return True                      # every bad value is no event type
+        return True  # every bad value is no event type
     if re.fullmatch(r"events/\d+/t", where):
         return value is not None and not (is_number(value) and value >= 0)
     return False
@@ -436,14 +532,19 @@ def test_demonstration_csv(tmp_path_factory, data):
         row[c] = value
         lines[k] = ",".join(row)
         visible = row[3] == "1" if col != "visible" else old == "1"
+
         def num(x):
             try:
                 return float(x)
             except ValueError:
                 return float("nan")
+
         if col in ("x", "y", "z", "qx", "qy", "qz", "qw") and visible:
-            forbidden = not math.isfinite(num(value)) or (col in "xyz" and abs(num(value)) > 100) \
+            forbidden = (
+                not math.isfinite(num(value))
+                or (col in "xyz" and abs(num(value)) > 100)
                 or (col.startswith("q") and value.strip() in ("2", "1e30"))
+            )
         elif col in ("visible", "manipulator"):
             forbidden = value.strip() not in ("0", "1") or (col == "manipulator" and value.strip() != old)
         elif col == "t":
@@ -509,8 +610,9 @@ def test_demonstration_npz(tmp_path_factory, data):
         key = data.draw(st.sampled_from(sorted(arrays)))
         arrays[key] = np.array([{"x": 1}], dtype=object) if data.draw(st.booleans()) else np.array(["x"])
     elif kind == "events":
-        arrays["events"] = np.array(data.draw(st.sampled_from(['{"a":', "[" * 5000, "[1, 2]", '"x"',
-                                                                '[{"type": "fly"}]'])))
+        arrays["events"] = np.array(
+            data.draw(st.sampled_from(['{"a":', "[" * 5000, "[1, 2]", '"x"', '[{"type": "fly"}]']))
+        )
     elif kind == "shape":
         arrays["visible"] = arrays["visible"][:-1]
     elif kind == "t":
@@ -522,7 +624,7 @@ def test_demonstration_npz(tmp_path_factory, data):
         for _ in range(data.draw(st.integers(1, 16))):
             raw[data.draw(st.integers(0, len(raw) - 1))] ^= 0xFF
         path.write_bytes(bytes(raw))
-        forbidden = False        # a flipped byte may land in padding
+        forbidden = False  # a flipped byte may land in padding
     else:
         with open(path, "wb") as fh:
             np.savez(fh, **arrays)
@@ -540,7 +642,7 @@ def places(tmp_path_factory):
     base = tmp_path_factory.mktemp("places")
     (base / "a_file").write_text("x")
     (base / "a_dir").mkdir()
-    for name in ("d.yaml", "d.json", "d.png"):         # folders where a file is expected
+    for name in ("d.yaml", "d.json", "d.png"):  # folders where a file is expected
         (base / name).mkdir()
     demos = base / "demos"
     demos.mkdir()
@@ -563,14 +665,64 @@ def _arguments(data: st.DataObject, places: Path) -> list[str]:
     return [
         ["run", TASK, "--sim", "--seed", bad],
         ["eval-run", TASK, "--episodes", data.draw(st.sampled_from(["0", "-3"] + BAD_INTS))],
-        ["sim", "show", TASK, "-o", str(places / "s.png"), "--width", data.draw(st.sampled_from(["0", "-5"] + BAD_INTS))],
+        [
+            "sim",
+            "show",
+            TASK,
+            "-o",
+            str(places / "s.png"),
+            "--width",
+            data.draw(st.sampled_from(["0", "-5"] + BAD_INTS)),
+        ],
         ["sim", "show", TASK, "-o", f"{places}/" + data.draw(st.sampled_from(["s.txt", "s", "s.png/", "d.png"]))],
-        ["run", TASK, "--bridge", data.draw(st.sampled_from(["tcp://127.0.0.1:notaport", "tcp://127.0.0.1:70000",
-                                                             "udp://x:1", "tcp://", "tcp://127.0.0.1:-1", ""]))],
-        ["bridge", "serve", "--sim", TASK, "--port", data.draw(st.sampled_from(["70000", "65535", "0", "-1"] + BAD_INTS))],
-        ["learn", TASK, "-o", str(places / "k.yaml"), "--set",
-         data.draw(st.sampled_from(["alpha_MI=abc", "alpha_MI=.nan", "alpha_w=2", "nope=1", "alpha_MI", "=3",
-                                    "alpha_A=5", "matching=zzz", "alpha_w=[1]", "n_jobs=0"]))],
+        [
+            "run",
+            TASK,
+            "--bridge",
+            data.draw(
+                st.sampled_from(
+                    [
+                        "tcp://127.0.0.1:notaport",
+                        "tcp://127.0.0.1:70000",
+                        "udp://x:1",
+                        "tcp://",
+                        "tcp://127.0.0.1:-1",
+                        "",
+                    ]
+                )
+            ),
+        ],
+        [
+            "bridge",
+            "serve",
+            "--sim",
+            TASK,
+            "--port",
+            data.draw(st.sampled_from(["70000", "65535", "0", "-1"] + BAD_INTS)),
+        ],
+        [
+            "learn",
+            TASK,
+            "-o",
+            str(places / "k.yaml"),
+            "--set",
+            data.draw(
+                st.sampled_from(
+                    [
+                        "alpha_MI=abc",
+                        "alpha_MI=.nan",
+                        "alpha_w=2",
+                        "nope=1",
+                        "alpha_MI",
+                        "=3",
+                        "alpha_A=5",
+                        "matching=zzz",
+                        "alpha_w=[1]",
+                        "n_jobs=0",
+                    ]
+                )
+            ),
+        ],
         ["learn", TASK, "-o", out(".yaml")],
         ["learn", TASK, "-o", str(places / data.draw(st.sampled_from(["k.txt", "k", "a_dir"])))],
         ["eval", TASK, "--json", out(".json")],
@@ -578,8 +730,16 @@ def _arguments(data: st.DataObject, places: Path) -> list[str]:
         ["run", TASK, "--sim", "-o", data.draw(st.sampled_from([f, "/sys/run", f + "/sub"]))],
         ["demos", "generate", TASK, "-o", str(places / "demos")],
         ["demos", "generate", TASK, "-n", data.draw(st.sampled_from(["0"] + BAD_INTS)), "-o", d],
-        ["demos", "import", "boxed", str(places / "nothing"), "-o", d, "--rate",
-         data.draw(st.sampled_from(["0", "-1", "nan", "inf", "abc"]))],
+        [
+            "demos",
+            "import",
+            "boxed",
+            str(places / "nothing"),
+            "-o",
+            d,
+            "--rate",
+            data.draw(st.sampled_from(["0", "-1", "nan", "inf", "abc"])),
+        ],
         ["run", TASK, "--sim", "--resume-wait", data.draw(st.sampled_from(["-1", "nan", "inf", "abc"]))],
     ][choice]
 

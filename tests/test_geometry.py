@@ -8,7 +8,8 @@ from sparta_bt import geometry as g
 
 finite = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
 quats = arrays(float, (5, 4), elements=st.floats(-1, 1, allow_nan=False)).filter(
-    lambda q: np.all(np.linalg.norm(q, axis=1) > 0.1))
+    lambda q: np.all(np.linalg.norm(q, axis=1) > 0.1)
+)
 xyzs = arrays(float, (5, 3), elements=finite)
 
 
@@ -23,8 +24,7 @@ def test_xyz_quat_round_trip(xyz, q):
     assert np.allclose(g.from_xyz_quat(xyz2, q2), T, atol=1e-9)
 
 
-@given(xyzs, arrays(float, (5, 3), elements=st.floats(-1, 1, allow_nan=False)),
-       st.floats(0, np.pi - 1e-6))
+@given(xyzs, arrays(float, (5, 3), elements=st.floats(-1, 1, allow_nan=False)), st.floats(0, np.pi - 1e-6))
 def test_6d_round_trip(xyz, axes, angle):
     axes = axes + np.array([1e-3, 0, 0])
     rv = axes / np.linalg.norm(axes, axis=1, keepdims=True) * angle
@@ -34,8 +34,10 @@ def test_6d_round_trip(xyz, axes, angle):
     assert np.allclose(g.from_6d(g.to_6d(T)), T, atol=1e-9)
 
 
-@given(arrays(float, (3,), elements=st.floats(-1, 1, allow_nan=False)).filter(lambda a: np.linalg.norm(a) > 0.1),
-       st.floats(-1e-7, 1e-7))
+@given(
+    arrays(float, (3,), elements=st.floats(-1, 1, allow_nan=False)).filter(lambda a: np.linalg.norm(a) > 0.1),
+    st.floats(-1e-7, 1e-7),
+)
 def test_rotations_near_pi(axis, eps):
     axis = axis / np.linalg.norm(axis)
     R = Rotation.from_rotvec(axis * (np.pi + eps)).as_matrix()

@@ -76,9 +76,24 @@ def test_the_checker_sees_a_private_import(tmp_path):
 
 
 LAYERS = {  # a package may import only packages of its own layer or below (data flows one way)
-    "files": 0, "geometry": 0, "registry": 1, "events": 1, "demo": 1, "features": 1, "metrics": 1,
-    "skeleton": 2, "learn": 3, "task": 4, "predicates": 3, "robot": 2, "control": 3, "backend": 2,
-    "tree": 4, "sim": 4, "bridge": 5, "run": 6,
+    "files": 0,
+    "geometry": 0,
+    "registry": 1,
+    "events": 1,
+    "demo": 1,
+    "features": 1,
+    "metrics": 1,
+    "skeleton": 2,
+    "learn": 3,
+    "task": 4,
+    "predicates": 3,
+    "robot": 2,
+    "control": 3,
+    "backend": 2,
+    "tree": 4,
+    "sim": 4,
+    "bridge": 5,
+    "run": 6,
 }
 
 

@@ -4,6 +4,7 @@ The stress generator (``sparta_bt.stress``) switches each phenomenon on by itsel
 seeds here (20000 + ...) are not those of ``tasks/stress``, so nothing below can pass by
 having been tuned to the shipped recordings.
 """
+
 from pathlib import Path
 
 import numpy as np
@@ -48,9 +49,9 @@ def test_two_hands_moving_alike_never_merge(sparta):
     for d, gen, _, _ in segment_all(sparta, demos):
         assert not [e for e in gen if e.type in ("merge", "split")], (d.source, [str(e) for e in gen])
         grasps = {next(iter(e.objects)): e.to for e in gen if e.type == "add" and e.to != "world"}
-        assert grasps == {"cup": "left_hand", "bowl": "right_hand"}, [str(e) for e in gen]   # the right hand each
+        assert grasps == {"cup": "left_hand", "bowl": "right_hand"}, [str(e) for e in gen]  # the right hand each
         releases = [e for e in gen if e.type == "add" and e.to == "world"]
-        assert sorted(len(e.objects) for e in releases) == [1, 1]      # two hands letting go: two Adds
+        assert sorted(len(e.objects) for e in releases) == [1, 1]  # two hands letting go: two Adds
 
 
 def test_a_real_merge_still_merges(sparta):
@@ -71,15 +72,15 @@ def test_glitch_frames_are_found_and_motion_is_not_one():
     s = Script(rate=30, noise_pos=0.002, seed=5, glitches=1.0)
     s.add("block", [0.5, 0.0, 0.8]).add_hand("right_hand", [0.3, -0.3, 1.0])
     s.move("right_hand", [0.5, 0.0, 0.85], 0.5).grasp("right_hand", "block")
-    s.move("right_hand", [0.9, 0.3, 1.1], 0.4)          # fast: about 1.5 m/s
+    s.move("right_hand", [0.9, 0.3, 1.1], 0.4)  # fast: about 1.5 m/s
     s.release("right_hand").move("right_hand", [0.3, -0.3, 1.0], 1.0).wait(3.0)
     d = s.demonstration()
     g = glitch_frames(d)
     injected = {(o, f + k) for o, f, n, size in s.defects["glitches"] for k in range(n)}
     assert injected, "the script injected no glitch"
     found = {(d.names[o], int(f)) for f, o in zip(*np.nonzero(g))}
-    assert injected <= found                                        # every injected frame is hidden
-    assert len(found - injected) <= 1                               # and (almost) nothing else
+    assert injected <= found  # every injected frame is hidden
+    assert len(found - injected) <= 1  # and (almost) nothing else
 
 
 def test_flicker_is_debounced():
@@ -114,19 +115,29 @@ def test_structural_accuracy_of_partial_orders():
 
     a, b = Step(("a",), "h"), Step(("a",), "world")
     c, d = Step(("c",), "h"), Step(("c",), "world")
-    ref = [{"unordered": [[{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"}],
-                          [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]]}]
-    fixed = [{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"},
-             {"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]
+    ref = [
+        {
+            "unordered": [
+                [{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"}],
+                [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}],
+            ]
+        }
+    ]
+    fixed = [
+        {"objects": ["a"], "to": "h"},
+        {"objects": ["a"], "to": "world"},
+        {"objects": ["c"], "to": "h"},
+        {"objects": ["c"], "to": "world"},
+    ]
 
     def sk(steps, groups=()):
         return TaskSkeleton((), tuple(steps), unordered=groups)
 
-    assert metrics.structural_accuracy(sk([a, c, b, d]), ref) == 1           # one interleaving, flat
-    assert metrics.partial_order_recovered(sk([a, c, b, d]), ref) == 0       # ... but not every order
+    assert metrics.structural_accuracy(sk([a, c, b, d]), ref) == 1  # one interleaving, flat
+    assert metrics.partial_order_recovered(sk([a, c, b, d]), ref) == 0  # ... but not every order
     grouped = sk([a, b, c, d], (((0, 1), (2, 3)),))
     assert metrics.structural_accuracy(grouped, ref) == metrics.partial_order_recovered(grouped, ref) == 1
-    assert metrics.structural_accuracy(grouped, fixed) == 0                   # freedom the task does not have
+    assert metrics.structural_accuracy(grouped, fixed) == 0  # freedom the task does not have
     assert metrics.structural_accuracy(sk([a, b, c, d]), fixed) == 1
     assert metrics.structural_accuracy(sk([b, a, c, d]), fixed) == 0
 
@@ -161,11 +172,11 @@ def test_renaming_every_object_changes_nothing_but_the_names(sparta):
     renamed, maps = [], []
     for d in demos:
         new = [n if m else f"obj_{rng.integers(1 << 30):08x}" for n, m in zip(d.names, d.manipulator)]
-        renamed.append(d.renamed(new))                   # features stay: they carry the identity
+        renamed.append(d.renamed(new))  # features stay: they carry the identity
         maps.append(dict(zip(d.names, new)))
     a, b = sparta.fit(demos), sparta.fit(renamed)
     assert a.report["template"] == b.report["template"]
-    k = int(a.report["template"].split()[-1])                     # "demonstration K" (made in memory)
+    k = int(a.report["template"].split()[-1])  # "demonstration K" (made in memory)
     back = b.renamed({v: n for n, v in maps[k].items()})
     assert [s.describe() for s in back.steps] == [s.describe() for s in a.steps]
     assert len(a.steps) == 2
@@ -182,7 +193,7 @@ def test_identity_from_the_features_sidecar(sparta):
     sk = sparta.fit(demos)
     names = reference_names(sk, t.features)
     assert metrics.structural_accuracy(sk, t.reference, names=names) == 1
-    assert len({d.names for d in demos}) == len(demos)            # every demonstration names them otherwise
+    assert len({d.names for d in demos}) == len(demos)  # every demonstration names them otherwise
 
 
 def test_run_time_binding_by_features():
@@ -191,12 +202,12 @@ def test_run_time_binding_by_features():
     feats = reference("renamed").features
     scene = list(feats)
     bound = sk.bind(scene, np.array([feats[n] for n in scene]))
-    k = int(sk.report["template"].split()[-1])                     # the template's names are the skeleton's
+    k = int(sk.report["template"].split()[-1])  # the template's names are the skeleton's
     truth = {used: identity for identity, used in demos.info["names"][k].items()}
     assert bound == {o.name: truth[o.name] for o in sk.objects if o.role == "object"}
     with pytest.raises(Exception, match="no scene object"):
         sk.bind(["a"], np.zeros((1, 3)))
-    with pytest.raises(Exception, match="no scene object is like"):      # nothing like them: refused, not guessed
+    with pytest.raises(Exception, match="no scene object is like"):  # nothing like them: refused, not guessed
         sk.bind(scene, -np.array([feats[n] for n in scene]))
 
 
@@ -207,7 +218,7 @@ def test_eval_scores_a_set_file(tmp_path):
     ds = DemoSet(t.name, t.load_demos(), t.reference, {}, t.features)
     rows = model_rows(ds, "sparta", {}, sizes=[5, 8], repeats=2)
     assert rows["structural_accuracy_by_n"] == {5: 1.0, 8: 1.0}
-    assert rows["partial_order_by_n"][8] == 1.0 and rows["set_aside_by_n"][8] == 0.0   # all six orders shown
+    assert rows["partial_order_by_n"][8] == 1.0 and rows["set_aside_by_n"][8] == 0.0  # all six orders shown
 
 
 def test_event_learner_params_come_from_the_signature():
@@ -232,8 +243,10 @@ def test_a_skeleton_from_renamed_recordings_runs_on_the_scene_by_features():
     task = load_task(ROOT / "tasks" / "stack.yaml")
     demos = task.load_demos()[:4]
     rng = np.random.default_rng(11)
-    renamed = [d.renamed([n if m else f"thing_{rng.integers(1 << 20):05x}" for n, m in zip(d.names, d.manipulator)])
-               for d in demos]
+    renamed = [
+        d.renamed([n if m else f"thing_{rng.integers(1 << 20):05x}" for n, m in zip(d.names, d.manipulator)])
+        for d in demos
+    ]
     learned = learn.create("sparta").fit(renamed)
     assert not {o.name for o in learned.objects if o.role == "object"} & {o.name for o in task.objects}
     bound = bind_to_scene(learned, task)
@@ -257,7 +270,7 @@ def test_an_unordered_group_on_two_arms_compiles_to_a_parallel(tmp_path):
     par = [n for n in root.iterate() if isinstance(n, py_trees.composites.Parallel)]
     assert len(par) == 1 and isinstance(par[0].policy, py_trees.common.ParallelPolicy.SuccessOnAll)
     assert sorted(c.name.rsplit(".", 1)[-1].split(":")[0] for c in par[0].children) == ["Left arm", "Right arm"]
-    assert tree_xml.to_xml(root, "interleaved") == text                 # written back, byte for byte
+    assert tree_xml.to_xml(root, "interleaved") == text  # written back, byte for byte
     bad = text.replace('success_count="-1"', 'success_count="1"')
     path.write_text(bad)
     with pytest.raises(tree_xml.TreeFileError, match="success_count"):
@@ -269,14 +282,30 @@ def test_a_learned_group_admits_no_order_never_shown():
     from sparta_bt.learn.extraction import partial_order
     from sparta_bt.skeleton import Step
 
-    steps = [Step(("a",), "h"), Step(("a",), "world"), Step(("b",), "h"), Step(("b",), "world"),
-             Step(("c",), "h"), Step(("c",), "world")]
+    steps = [
+        Step(("a",), "h"),
+        Step(("a",), "world"),
+        Step(("b",), "h"),
+        Step(("b",), "world"),
+        Step(("c",), "h"),
+        Step(("c",), "world"),
+    ]
     frames = [{0: 10, 1: 70}, {0: 20, 1: 80}, {0: 30, 1: 90}, {0: 40, 1: 100}, {0: 50, 1: 10}, {0: 60, 1: 20}]
     groups = partial_order(steps, frames)
     assert groups == (((0, 1, 2, 3), (4, 5)),)
-    ref = [{"unordered": [[{"objects": ["a"], "to": "h"}, {"objects": ["a"], "to": "world"},
-                           {"objects": ["b"], "to": "h"}, {"objects": ["b"], "to": "world"}],
-                          [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}]]}]
+    ref = [
+        {
+            "unordered": [
+                [
+                    {"objects": ["a"], "to": "h"},
+                    {"objects": ["a"], "to": "world"},
+                    {"objects": ["b"], "to": "h"},
+                    {"objects": ["b"], "to": "world"},
+                ],
+                [{"objects": ["c"], "to": "h"}, {"objects": ["c"], "to": "world"}],
+            ]
+        }
+    ]
     sk = TaskSkeleton((), tuple(steps), unordered=groups)
     assert metrics.structural_accuracy(sk, ref) == metrics.partial_order_recovered(sk, ref) == 1
 
@@ -288,8 +317,12 @@ def test_unordered_groups_are_checked_when_read():
 
     sk = learn.create("sparta").fit(stress.interleaved(SEED + 10, 5))
     d = yaml.safe_load(sk.to_yaml())
-    for bad, why in (([[[2, 1], [3, 4]]], "in order"), ([[[1, 3], [2, 5]]], "1..4"), ([[[1, 2]]], "two or more"),
-                     ([[[1, 3], [4]]], "consecutive")):
+    for bad, why in (
+        ([[[2, 1], [3, 4]]], "in order"),
+        ([[[1, 3], [2, 5]]], "1..4"),
+        ([[[1, 2]]], "two or more"),
+        ([[[1, 3], [4]]], "consecutive"),
+    ):
         d["unordered"] = bad
         with pytest.raises(SkeletonFormatError, match=why):
             TaskSkeleton.from_dict(d, "sk.yaml")
@@ -322,9 +355,12 @@ def test_chains_on_one_arm_run_in_a_sequence_and_parallel_ports_are_checked(tmp_
     sk = learn.create("sparta").fit(task.load_demos())
     assert sk.unordered
     text = compile_skeleton(sk, load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"), "set_table")
-    assert "in any order" in text and "<Parallel" not in text          # fork and knife share the right arm
-    two = compile_skeleton(learn.create("sparta").fit(stress.interleaved(SEED + 11, 6)),
-                           load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"), "interleaved")
+    assert "in any order" in text and "<Parallel" not in text  # fork and knife share the right arm
+    two = compile_skeleton(
+        learn.create("sparta").fit(stress.interleaved(SEED + 11, 6)),
+        load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"),
+        "interleaved",
+    )
     for edit, why in (('failure_count="1"', 'failure_count="2"'), ('success_count="-1"', 'success_count="--1"')):
         path = tmp_path / "t.xml"
         path.write_text(two.replace(edit, why))

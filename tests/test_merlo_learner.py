@@ -1,6 +1,6 @@
 import numpy as np
-
 from scenes import toast, two_hand_carry
+
 from sparta_bt import learn
 from sparta_bt.metrics import eds
 

@@ -1,15 +1,17 @@
 import numpy as np
 import pytest
-
 from conftest import ROOT, SHARED
+
 from sparta_bt.robot import load_robot
 from sparta_bt.robot.model import RobotConfigError
 
 ROBOT = load_robot("pr2")
 JOINTS = ["torso_lift_joint", *ROBOT.groups["right_arm"], *ROBOT.groups["left_arm"]]
-ARM_LINKS = ["r_gripper_tool_frame", "l_gripper_tool_frame"] + [
-    ROBOT.joints[j].child for j in ROBOT.groups["right_arm"] + ROBOT.groups["left_arm"]] + [
-    "r_gripper_palm_link", "l_gripper_palm_link"]
+ARM_LINKS = (
+    ["r_gripper_tool_frame", "l_gripper_tool_frame"]
+    + [ROBOT.joints[j].child for j in ROBOT.groups["right_arm"] + ROBOT.groups["left_arm"]]
+    + ["r_gripper_palm_link", "l_gripper_palm_link"]
+)
 REFERENCE = SHARED / "reference" / "pr2" / "pr2.urdf"
 FIXTURE = ROOT / "tests" / "fixtures" / "pr2_fk.npz"
 
@@ -38,8 +40,9 @@ def poses_from_reference(Q) -> np.ndarray:
     """Poses ``(len(Q), len(ARM_LINKS), 4, 4)`` from the official URDF, through yourdfpy."""
     import yourdfpy
 
-    ref = yourdfpy.URDF.load(str(REFERENCE), load_meshes=False, build_collision_scene_graph=False,
-                             load_collision_meshes=False)
+    ref = yourdfpy.URDF.load(
+        str(REFERENCE), load_meshes=False, build_collision_scene_graph=False, load_collision_meshes=False
+    )
     poses = np.zeros((len(Q), len(ARM_LINKS), 4, 4))
     for n, q in enumerate(Q):
         ref.update_cfg(dict(zip(JOINTS, q)))
@@ -77,10 +80,12 @@ def test_stored_fixture_is_current():
 def test_every_joint_keeps_the_official_figures():
     import yourdfpy
 
-    ref = yourdfpy.URDF.load(str(REFERENCE), load_meshes=False, build_collision_scene_graph=False,
-                             load_collision_meshes=False)
-    ours_urdf = yourdfpy.URDF.load(str(ROBOT.urdf_path), load_meshes=False, build_collision_scene_graph=False,
-                                   load_collision_meshes=False)
+    ref = yourdfpy.URDF.load(
+        str(REFERENCE), load_meshes=False, build_collision_scene_graph=False, load_collision_meshes=False
+    )
+    ours_urdf = yourdfpy.URDF.load(
+        str(ROBOT.urdf_path), load_meshes=False, build_collision_scene_graph=False, load_collision_meshes=False
+    )
     assert set(ref.joint_map) == set(ours_urdf.joint_map)
     for name, j in ref.joint_map.items():
         o = ours_urdf.joint_map[name]
@@ -93,7 +98,11 @@ def test_every_joint_keeps_the_official_figures():
                 assert getattr(o.limit, f) == getattr(j.limit, f), (name, f)
         assert (o.mimic is None) == (j.mimic is None)
         if j.mimic is not None:
-            assert (o.mimic.joint, o.mimic.multiplier, o.mimic.offset) == (j.mimic.joint, j.mimic.multiplier, j.mimic.offset)
+            assert (o.mimic.joint, o.mimic.multiplier, o.mimic.offset) == (
+                j.mimic.joint,
+                j.mimic.multiplier,
+                j.mimic.offset,
+            )
     for name, link in ref.link_map.items():
         if link.inertial is not None:
             mine = ours_urdf.link_map[name].inertial
@@ -118,8 +127,15 @@ def test_jacobian_matches_pybullet():
                 q = chain.clip(ROBOT.home_vector(chain.joints) + rng.uniform(-0.7, 0.7, chain.n), soft=False)
                 values = {**ROBOT.home, **dict(zip(chain.joints, q))}
                 q_all = [values.get(name_of[i], 0.0) for i in movable]
-                jt, jr = p.calculateJacobian(body, link_index[f"{side}_gripper_tool_frame"], [0, 0, 0], q_all,
-                                             [0.0] * len(movable), [0.0] * len(movable), physicsClientId=cid)
+                jt, jr = p.calculateJacobian(
+                    body,
+                    link_index[f"{side}_gripper_tool_frame"],
+                    [0, 0, 0],
+                    q_all,
+                    [0.0] * len(movable),
+                    [0.0] * len(movable),
+                    physicsClientId=cid,
+                )
                 cols = [movable.index(next(i for i in movable if name_of[i] == j)) for j in chain.joints]
                 Jp = np.vstack([np.array(jt)[:, cols], np.array(jr)[:, cols]])
                 assert np.abs(chain.jacobian(q) - Jp).max() < 1e-6

@@ -1,15 +1,15 @@
 import numpy as np
 import pytest
-
 from scenes import TOAST_REFERENCE, toast, two_hand_carry
+from sparta_learner import SpartaLearner, mi, segment
+
 from sparta_bt import learn
 from sparta_bt.demo import Demonstration
 from sparta_bt.features import NameFeatures, class_name, similarity
+from sparta_bt.learn.matching import k_assignment, match_objects, total_cost
 from sparta_bt.metrics import eds, sd, structural_accuracy
 from sparta_bt.skeleton import TaskSkeleton
 from sparta_bt.synthetic import Script
-from sparta_learner import SegmentParams, SpartaLearner, mi, segment
-from sparta_bt.learn.matching import k_assignment, match_objects, total_cost
 
 
 def noisy_carry(seed=0):
@@ -74,10 +74,10 @@ def test_back_propagation_finds_the_grasp_onset_and_pruning_the_release():
     seg = segment(d)
     (edge,) = seg.edges
     t = d.t
-    assert t[edge.onset] > lift                      # MI only sees the grasp once the cup moves
-    assert abs(t[edge.start] - arrived) < 0.3        # back-propagation: the hand's arrival
-    assert t[edge.raw_end] > placed + 0.7            # the distance model lasts while the hand lingers
-    assert abs(t[edge.end] - placed) < 0.2           # pruning: where the cup came to rest
+    assert t[edge.onset] > lift  # MI only sees the grasp once the cup moves
+    assert abs(t[edge.start] - arrived) < 0.3  # back-propagation: the hand's arrival
+    assert t[edge.raw_end] > placed + 0.7  # the distance model lasts while the hand lingers
+    assert abs(t[edge.end] - placed) < 0.2  # pruning: where the cup came to rest
     assert [e.key() for e in seg.events] == [e.key() for e in d.events]
 
 
@@ -100,9 +100,11 @@ def test_segmentation_of_noisy_toast_demonstrations(kw):
 
 
 def test_k_assignment_vector():
-    C = {(0, 1): np.array([[9, 6, 4], [4, 4, 6], [3, 9, 2]]),
-         (0, 2): np.array([[8, 2, 9], [5, 0, 4], [8, 7, 4]]),
-         (1, 2): np.array([[4, 0, 9], [9, 9, 6], [8, 9, 5]])}
+    C = {
+        (0, 1): np.array([[9, 6, 4], [4, 4, 6], [3, 9, 2]]),
+        (0, 2): np.array([[8, 2, 9], [5, 0, 4], [8, 7, 4]]),
+        (1, 2): np.array([[4, 0, 9], [9, 9, 6], [8, 9, 5]]),
+    }
     assert total_cost(C, k_assignment(C, [3, 3, 3], "A")) == 44
     assert total_cost(C, k_assignment(C, [3, 3, 3], "exact")) == 38
     assert total_cost(C, k_assignment(C, [3, 3, 3], "local")) == 38
@@ -166,6 +168,7 @@ def test_registry_lists_the_learner_with_its_defaults():
 
 
 # ---- bad input: a valid (possibly empty) skeleton or a clear error, never a crash -------------
+
 
 def test_one_demonstration():
     sk = SpartaLearner().fit([toast(0)])

@@ -1,4 +1,5 @@
 """The stress demonstration generator (sparta_bt.stress), its Script additions and the shipped sets."""
+
 import filecmp
 from pathlib import Path
 
@@ -41,7 +42,7 @@ def max_jump(d, objects) -> float:
 def check_labels(d):
     """Labels in strict time order; every grasp released later; merges and splits in pairs; all let go at the end."""
     ts = [e.t for e in d.events]
-    assert np.all(np.diff(ts) > 0) and d.t[0] <= ts[0] and ts[-1] <= d.t[-1]   # no two on one frame
+    assert np.all(np.diff(ts) > 0) and d.t[0] <= ts[0] and ts[-1] <= d.t[-1]  # no two on one frame
     held: dict[str, set] = {}
     for e in d.events:
         if e.type == "add" and e.to != WORLD:
@@ -59,7 +60,7 @@ def check_labels(d):
         else:
             objs = [o for o, h in held.items() if h == set(e.manipulators)]
             assert objs, "split of hands that hold nothing together"
-            held[objs[0]] = {next(iter(e.manipulators))}   # one of them keeps it
+            held[objs[0]] = {next(iter(e.manipulators))}  # one of them keeps it
     assert not any(held.values()), f"still held at the end: {held}"
 
 
@@ -82,7 +83,7 @@ def test_scenario_builds_valid_labelled_demonstrations(sets, name, tmp_path):
     write_csv(d, tmp_path / "d.csv", decimals=stress.DECIMALS)
     back = read_csv(tmp_path / "d.csv")
     assert back.names == d.names and [e.to_dict() for e in back.events] == [e.to_dict() for e in d.events]
-    assert np.allclose(back.poses[back.visible], d.poses[d.visible], atol=1e-4)   # 5 decimals
+    assert np.allclose(back.poses[back.visible], d.poses[d.visible], atol=1e-4)  # 5 decimals
 
 
 def test_demonstration_k_depends_on_seed_and_k_only():
@@ -102,8 +103,8 @@ def test_two_hands_parallel_and_offset(sets):
     for d in demos:
         keys = [(next(iter(e.objects)), e.to) for e in d.events]
         assert sorted(keys) == sorted([("cup", "left_hand"), ("cup", WORLD), ("bowl", "right_hand"), ("bowl", WORLD)])
-        assert {k[1] for k in keys[:2]} == {"left_hand", "right_hand"}      # both held at once
-        assert d.events[0].t < d.events[1].t and d.events[2].t < d.events[3].t   # never on one frame
+        assert {k[1] for k in keys[:2]} == {"left_hand", "right_hand"}  # both held at once
+        assert d.events[0].t < d.events[1].t and d.events[2].t < d.events[3].t  # never on one frame
     # noiseless: in a parallel demonstration cup and bowl move by identical vectors
     clean = stress.two_hands(SEEDS["two_hands"], 8, noise=False)
     for d, mode in zip(clean, modes):
@@ -111,7 +112,10 @@ def test_two_hands_parallel_and_offset(sets):
         db = d.poses[:, d.index("bowl"), :3, 3] - d.poses[0, d.index("bowl"), :3, 3]
         gap = np.abs(dc - db).max()
         assert (gap < 1e-9) if mode == "parallel" else (gap > 0.05)
-    assert all(m == "offset" for m in (t["mode"] for t in stress.two_hands(SEEDS["two_hands"], 8, parallel=False).info["takes"]))
+    assert all(
+        m == "offset"
+        for m in (t["mode"] for t in stress.two_hands(SEEDS["two_hands"], 8, parallel=False).info["takes"])
+    )
 
 
 def test_idle_hands_drift_only_when_switched_on():
@@ -120,7 +124,7 @@ def test_idle_hands_drift_only_when_switched_on():
     for d_on, d_off in zip(on, off):
         first_grasp = d_on.events[0].t
         i = d_on.index("left_hand")
-        before = d_on.t < first_grasp                      # the left hand waits while the right picks the box
+        before = d_on.t < first_grasp  # the left hand waits while the right picks the box
         P_on, P_off = d_on.poses[before, i, :3, 3], d_off.poses[before, i, :3, 3]
         assert np.ptp(P_off, axis=0).max() < 1e-12
         span = np.ptp(P_on, axis=0).max()
@@ -148,7 +152,7 @@ def test_glitchy_switches_change_the_data(sets):
     for d in no_glitch:
         for i in range(d.n_objects):
             runs = np.diff(np.flatnonzero(np.diff(np.r_[1, d.visible[:, i].astype(int), 1]) != 0))[0::2]
-            assert (runs <= 12).all()                        # 2-6 frames, two may touch
+            assert (runs <= 12).all()  # 2-6 frames, two may touch
     # the labels do not change with the defects
     assert all([e.to_dict() for e in a.events] == [e.to_dict() for e in b.events] for a, b in zip(on, no_glitch))
 
@@ -163,7 +167,7 @@ def test_brush_nudges_a_distractor_without_a_label():
         moved = np.linalg.norm(d.poses[-1, i, :3, 3] - d.poses[0, i, :3, 3])
         assert 0.002 < moved < 0.01
         hand = d.poses[:, d.index(t["brush"]), :3, 3]
-        assert np.linalg.norm(hand - d.poses[:, i, :3, 3], axis=1).min() < 0.07   # it passes close by
+        assert np.linalg.norm(hand - d.poses[:, i, :3, 3], axis=1).min() < 0.07  # it passes close by
         assert all(t["brushed"] not in e.objects for e in d.events) and len(d.events) == 2
         i0 = d0.index(t["brushed"])
         assert np.ptp(d0.poses[:, i0, :3, 3], axis=0).max() < 1e-12
@@ -186,13 +190,19 @@ def test_handover_merges_and_splits(sets):
 
 def test_interleaved_orders_vary(sets):
     orders = [t["order"] for t in sets["interleaved"].info["takes"]]
-    assert len(set(orders)) == 6                                  # all six, the set has 8
-    overlapping = [o.split().index("Rf") > o.split().index("Gk") and o.split().index("Rk") > o.split().index("Gf")
-                   for o in orders]
+    assert len(set(orders)) == 6  # all six, the set has 8
+    overlapping = [
+        o.split().index("Rf") > o.split().index("Gk") and o.split().index("Rk") > o.split().index("Gf") for o in orders
+    ]
     assert any(overlapping) and not all(overlapping)
     assert {o.split()[0] for o in orders} == {"Gf", "Gk"}
     for d, o in zip(sets["interleaved"], orders):
-        code = {("fork", "left_hand"): "Gf", ("fork", WORLD): "Rf", ("knife", "right_hand"): "Gk", ("knife", WORLD): "Rk"}
+        code = {
+            ("fork", "left_hand"): "Gf",
+            ("fork", WORLD): "Rf",
+            ("knife", "right_hand"): "Gk",
+            ("knife", WORLD): "Rk",
+        }
         assert " ".join(code[(next(iter(e.objects)), e.to)] for e in d.events) == o
         assert min(np.diff([e.t for e in d.events])) >= 0.3
     plain = stress.interleaved(SEEDS["interleaved"], 3, interleave=False)
@@ -208,7 +218,7 @@ def test_renamed_names_differ_and_features_identify(sets):
     ident = demos.info["features"]
     name_sets = [frozenset(n for n in d.names if n not in stress.HANDS) for d in demos]
     assert len(set(name_sets)) == len(demos)
-    assert len({d.names for d in demos}) == len(demos)           # column order shuffled too
+    assert len({d.names for d in demos}) == len(demos)  # column order shuffled too
     for d, m in zip(demos, demos.info["names"]):
         assert {"left_hand", "right_hand"} <= set(d.names) and m["left_hand"] == "left_hand"
         assert {m[c] for c in ("cup_blue", "cup_red", "cup_green")} == {"cup_1", "cup_2", "cup_3"}
@@ -261,8 +271,16 @@ def test_move_many_and_parallel_do_what_move_does_bit_for_bit():
     a.move("right_hand", [0.7, 0.1, 0.95], 1.3).release("right_hand")
     b = scene().move_many({"right_hand": ([0.5, 0, 0.85], [0, 0.2, 1.0])}, 1.0).grasp("right_hand", "cup")
     b.move_many({"right_hand": [0.7, 0.1, 0.95]}, 1.3).release("right_hand")
-    c = scene().parallel({"right_hand": [("move", ([0.5, 0, 0.85], [0, 0.2, 1.0]), 1.0), ("grasp", "cup"),
-                                         ("move", [0.7, 0.1, 0.95], 1.3), ("release",)]})
+    c = scene().parallel(
+        {
+            "right_hand": [
+                ("move", ([0.5, 0, 0.85], [0, 0.2, 1.0]), 1.0),
+                ("grasp", "cup"),
+                ("move", [0.7, 0.1, 0.95], 1.3),
+                ("release",),
+            ]
+        }
+    )
     da, db, dc = a.demonstration(), b.demonstration(), c.demonstration()
     assert np.array_equal(da.poses, db.poses) and np.array_equal(da.poses, dc.poses)
     assert [e.to_dict() for e in da.events] == [e.to_dict() for e in dc.events]
@@ -270,7 +288,9 @@ def test_move_many_and_parallel_do_what_move_does_bit_for_bit():
     s = Script(seed=1)
     s.add("cup", [0.5, 0, 0.8]).add_hand("left_hand", [0.5, 0, 0.85]).add_hand("right_hand", [0.3, -0.4, 1.0])
     s.grasp("left_hand", "cup").move_many({"left_hand": [0.6, 0.2, 0.95], "right_hand": [0.4, -0.3, 0.9]}, 1.0)
-    assert np.allclose(s.current["cup"][:3, 3], [0.6, 0.2, 0.9]) and np.allclose(s.current["right_hand"][:3, 3], [0.4, -0.3, 0.9])
+    assert np.allclose(s.current["cup"][:3, 3], [0.6, 0.2, 0.9]) and np.allclose(
+        s.current["right_hand"][:3, 3], [0.4, -0.3, 0.9]
+    )
 
 
 def test_defects_and_drift_leave_the_noise_draws_alone():
@@ -281,7 +301,7 @@ def test_defects_and_drift_leave_the_noise_draws_alone():
     assert g.defects["glitches"] and g.defects["dropouts"]
     touched = np.zeros(d0.visible.shape, bool)
     for o, f, n, _ in g.defects["glitches"]:
-        touched[f:f + n, d0.index(o)] = True
+        touched[f : f + n, d0.index(o)] = True
     same = d1.visible & ~touched
     assert np.array_equal(d1.poses[same], d0.poses[same]) and (~d1.visible).sum() > 0
     # drift moves the idle empty hand only; the commanded one and the objects are as before
@@ -317,7 +337,7 @@ def test_shipped_sets_load_and_equal_a_fresh_regeneration(sets, tmp_path):
         shipped = load_dir(f.parent / meta["demos"]["dir"])
         assert len(shipped) == meta["demos"]["count"] == 8
         assert all(d.events for d in shipped)
-        assert meta["generator"]["switches"] == {}           # the fixture's sets are the defaults
+        assert meta["generator"]["switches"] == {}  # the fixture's sets are the defaults
         fresh = stress.write_set(name, tmp_path, meta["demos"]["seed"], meta["demos"]["count"], demos=sets[name])
         assert filecmp.cmp(fresh, f, shallow=False), f"{f.name} differs from a regeneration"
         a, b = f.parent / name / "demos", tmp_path / name / "demos"

@@ -1,9 +1,9 @@
 """Task files, the PyBullet world and the scripted demonstrator."""
+
 import numpy as np
 import pytest
-
 from conftest import ROOT
-from sparta_bt import demo as dm
+
 from sparta_bt.robot.ik import solve
 from sparta_bt.task import TaskError, load_task
 
@@ -26,7 +26,9 @@ def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
             if ev.type != "add" or ev.to == "world":
                 continue
             # the next release of these objects closes the grasp interval
-            end = next(e.t for e in d.events[k + 1:] if e.type == "add" and e.objects == ev.objects and e.to == "world")
+            end = next(
+                e.t for e in d.events[k + 1 :] if e.type == "add" and e.objects == ev.objects and e.to == "world"
+            )
             inside = (d.t > ev.t + 0.2) & (d.t < end - 0.2)
             h = d.index(ev.to)
             for name in ev.objects:
@@ -34,7 +36,7 @@ def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
                 ok = inside & d.visible[:, h] & d.visible[:, o]
                 dist = np.linalg.norm(d.poses[ok, h, :3, 3] - d.poses[ok, o, :3, 3], axis=1)
                 moved = np.linalg.norm(d.poses[ok, o, :3, 3] - d.poses[ok, o, :3, 3][0], axis=1).max()
-                assert moved > 0.05, (d.source, str(ev))              # it really moved
+                assert moved > 0.05, (d.source, str(ev))  # it really moved
                 # ... with the hand (noise ~2 mm); an object riding on the grasped one may slide a little
                 assert np.ptp(dist) < 0.05, (d.source, str(ev))
 
@@ -54,7 +56,7 @@ def _top_grasp(task, obj, pose):
     from scipy.spatial.transform import Rotation
 
     T = np.eye(4)
-    T[:3, :3] = Rotation.from_euler("y", np.pi / 2).as_matrix()   # the tool's approach axis (+x) points down
+    T[:3, :3] = Rotation.from_euler("y", np.pi / 2).as_matrix()  # the tool's approach axis (+x) points down
     off = obj.grasp.get("offset", [0, 0, 0])
     T[:3, 3] = pose[:3, 3] + [off[0], off[1], obj.height + off[2] - 0.01]
     return T
@@ -96,18 +98,25 @@ def _flat(script):
             yield s
 
 
-@pytest.mark.parametrize("edit,line,message", [
-    ("  - on(toast, plat)", None, "unknown object 'plat'"),
-    ("    size: [0.10, -0.03, 0.14]", None, "(all positive)"),
-    ("    shape: blob", None, "unknown shape 'blob'"),
-    ("  - below(toast, plate)", None, "unknown predicate 'below'"),
-])
+@pytest.mark.parametrize(
+    "edit,line,message",
+    [
+        ("  - on(toast, plat)", None, "unknown object 'plat'"),
+        ("    size: [0.10, -0.03, 0.14]", None, "(all positive)"),
+        ("    shape: blob", None, "unknown shape 'blob'"),
+        ("  - below(toast, plate)", None, "unknown predicate 'below'"),
+    ],
+)
 def test_task_errors_are_located(tmp_path, edit, line, message):
     robot_cfg = str(ROOT / "robots" / "pr2" / "pr2.yaml")
     src = (ROOT / "tasks" / "toast.yaml").read_text().replace("../robots/pr2/pr2.yaml", robot_cfg).splitlines()
     key = edit.strip().split(":")[0].split("(")[0]
-    targets = {"- on": "  - on(toast, plate)", "size": "    size: [0.10, 0.03, 0.14]", "shape": "    shape: box",
-               "- below": "  - on(toast, plate)"}
+    targets = {
+        "- on": "  - on(toast, plate)",
+        "size": "    size: [0.10, 0.03, 0.14]",
+        "shape": "    shape: box",
+        "- below": "  - on(toast, plate)",
+    }
     old = targets[key]
     k = src.index(old)
     src[k] = edit
@@ -128,8 +137,8 @@ def test_world_holds_the_arm_and_grasps_only_between_the_fingers():
         w.settle(1.0)
         q1, _ = w.joint_state()
         arm = [n for n in w.model.groups["right_arm"] + w.model.groups["left_arm"]]
-        assert max(abs(q1[n] - q0[n]) for n in arm) < 0.01          # no sag under gravity
-        assert w.close_gripper("right") is None                     # nothing between the fingers: no attachment
+        assert max(abs(q1[n] - q0[n]) for n in arm) < 0.01  # no sag under gravity
+        assert w.close_gripper("right") is None  # nothing between the fingers: no attachment
         assert "right" not in w.attached
         w.open_gripper("right")
         w.settle(0.3)
@@ -138,7 +147,7 @@ def test_world_holds_the_arm_and_grasps_only_between_the_fingers():
         body = w.bodies["green_block"]
         xyz, quat = __import__("sparta_bt.geometry", fromlist=["x"]).to_xyz_quat(T)
         w.p.resetBasePositionAndOrientation(body, xyz.tolist(), quat.tolist(), **w.kw)
-        w.p.changeDynamics(body, -1, mass=0.0, **w.kw)     # keep it there while the fingers close
+        w.p.changeDynamics(body, -1, mass=0.0, **w.kw)  # keep it there while the fingers close
         assert w.between_fingers("right", margin=0.02) == "green_block"
         assert w.close_gripper("right", margin=0.02) == "green_block"
         assert w.open_gripper("right") == "green_block"
@@ -160,5 +169,5 @@ def test_structural_accuracy_from_five_shipped_demonstrations(name):
     task = load_task(ROOT / "tasks" / f"{name}.yaml")
     demos = task.load_demos()
     for start in (0, 3):
-        sk = learn.create("sparta").fit(demos[start:start + 5])
+        sk = learn.create("sparta").fit(demos[start : start + 5])
         assert structural_accuracy(sk, task.reference) == 1, [s.describe() for s in sk.steps]

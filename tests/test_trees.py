@@ -4,11 +4,11 @@ import re
 import xml.etree.ElementTree as ET
 
 import pytest
-
 from conftest import ROOT
+
 from sparta_bt import learn
-from sparta_bt.run import run_task
 from sparta_bt.robot import load_robot
+from sparta_bt.run import run_task
 from sparta_bt.task import load_task
 from sparta_bt.tree import xml as tx
 from sparta_bt.tree.compile import compile_skeleton
@@ -156,3 +156,47 @@ def test_two_arms_run_an_unordered_group_at_once(tmp_path):
 
     left, right = span("Place green_block with left arm"), span("Place red_block with right arm")
     assert min(left[1], right[1]) - max(left[0], right[0]) > 1.0       # the two placements overlap in time
+
+
+def test_port_types_read_and_write_the_text_of_a_file():
+    from sparta_bt.tree import ports
+
+    assert ports.POSE.parse("0 0 0.1, 0 0 1").tolist() == [0, 0, 0.1, 0, 0, 1]
+    assert ports.POSE.format([0.1234567, 0, 0, 0, 0, 2]) == "0.123457 0 0 0 0 2"
+    assert ports.SECONDS.format(40.0) == "40" and ports.SECONDS.parse("12.5") == 12.5
+    assert ports.BOOL.parse("false") is False and ports.BOOL.format(True) == "true"
+    assert ports.COUNT.parse("3") == 3
+    for kind, text, message in [
+        (ports.POSE, "1 2", "port 'mean': expected 6 finite numbers, got '1 2'"),
+        (ports.SPREADS, "1 1 1 1 1 0", "port 'mean': standard deviations must lie in 1e-06..1000"),
+        (ports.SECONDS, "nan", "port 'mean': expected seconds in 0.001..1e+06, got 'nan'"),
+        (ports.ARM, "middle", "port 'mean': expected right or left, got 'middle'"),
+    ]:
+        with pytest.raises(ports.PortError, match=re.escape(message)):
+            kind.parse(text, "port 'mean'")
+    with pytest.raises(ports.PortError, match="memory 'maybe': expected true or false"):
+        ports.BOOL.parse("maybe", "memory")
+    with pytest.raises(ports.PortError, match="num_failures must be a whole number >= 1"):
+        ports.COUNT.parse("0", "num_failures")
+
+
+def test_the_model_declares_what_the_nodes_declare():
+    model = tx.nodes_model()
+    assert [el.attrs["ID"] for el in model.children] == list(NODE_TYPES)
+    for el in model.children:
+        assert [p.attrs["name"] for p in el.children] == list(NODE_TYPES[el.attrs["ID"]].INPUT_PORTS)
+    assert tx.node_models()[0] == "  <TreeNodesModel>"
+
+
+def test_a_skeleton_the_robot_cannot_do_is_a_located_error(skeleton):
+    from sparta_bt.files import LocatedError
+    from sparta_bt.tree.compile import CompileError
+
+    class NoHands:
+        demo_hands: dict = {}
+
+    with pytest.raises(CompileError) as err:
+        compile_skeleton(skeleton, NoHands(), "stack")
+    assert isinstance(err.value, LocatedError) and err.value.path == "<skeleton>" and err.value.line is None
+    assert err.value.reason.startswith("step 1: no robot arm stands in for")
+    assert str(err.value) == f"<skeleton>: {err.value.reason}"

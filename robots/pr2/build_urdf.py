@@ -10,17 +10,22 @@ Gazebo, transmission and sensor elements are dropped. Links without an inertial 
 frames such as the tool frames) get a negligible one (0.1 g), because PyBullet would give
 them 1 kg. The output needs no mesh files.
 """
+
 from __future__ import annotations
 
 import argparse
-import copy
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 
-COLOURS = {"l_": "0.75 0.75 0.78 1", "r_": "0.75 0.75 0.78 1", "base": "0.25 0.25 0.28 1",
-           "torso": "0.55 0.55 0.6 1", "head": "0.3 0.3 0.35 1"}
+COLOURS = {
+    "l_": "0.75 0.75 0.78 1",
+    "r_": "0.75 0.75 0.78 1",
+    "base": "0.25 0.25 0.28 1",
+    "torso": "0.55 0.55 0.6 1",
+    "head": "0.3 0.3 0.35 1",
+}
 WHEEL = (0.079, 0.034)  # radius, length (m): the PR2 caster wheels
 
 
@@ -81,6 +86,7 @@ def _geometry(elem: ET.Element, src_dir: Path, link: str) -> None:
 
 
 def build(src: Path) -> ET.ElementTree:
+    """The compact PR2 URDF derived from the official one at ``src`` (kinematics kept, primitive geometry)."""
     tree = ET.parse(src)
     root = tree.getroot()
     for child in list(root):
@@ -113,13 +119,18 @@ def build(src: Path) -> ET.ElementTree:
         m = ET.Element("material", name=mname)
         ET.SubElement(m, "color", rgba=colour)
         root.insert(k, m)
-    root.insert(0, ET.Comment(
-        " sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1) with primitive "
-        "geometry of our own; made by robots/pr2/build_urdf.py "))
+    root.insert(
+        0,
+        ET.Comment(
+            " sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1) with primitive "
+            "geometry of our own; made by robots/pr2/build_urdf.py "
+        ),
+    )
     return tree
 
 
 def main() -> None:
+    """Command line: read an official PR2 URDF, write the compact one."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("source", type=Path, help="an official PR2 URDF with its meshes beside it")
     ap.add_argument("-o", "--output", type=Path, default=Path(__file__).with_name("pr2.urdf"))

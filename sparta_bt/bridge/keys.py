@@ -33,12 +33,13 @@ def keygen(folder) -> dict:
 def server_options(ctx, folder):
     """Start a ZAP authenticator on ``ctx`` for the keys in ``folder/clients/``; returns it and the CURVE options.
 
-    It also allows only connections from 127.0.0.1 (``auth.allow``): with keys, clients on other hosts are refused.
+    A client is accepted by its key, from whatever address: no address list is set, since
+    any list (even one address) makes the authenticator refuse every other host, and an
+    executive on another machine than the robot's is what keys are for.
     """
     folder = Path(folder)
     auth = ThreadAuthenticator(ctx)
     auth.start()
-    auth.allow("127.0.0.1")
     auth.configure_curve(domain="*", location=str(folder / "clients"))
     pub, sec = zmq.auth.load_certificate(str(folder / "server.key_secret"))
     return auth, {zmq.CURVE_SERVER: 1, zmq.CURVE_PUBLICKEY: pub, zmq.CURVE_SECRETKEY: sec}
