@@ -524,6 +524,27 @@ def test_watchdog_limits_and_stale_commands(robot):
     client.close()
 
 
+def test_a_loop_faster_than_the_robot_still_keeps_its_velocity_limit():
+    port = free_port()
+    adapter = NullAdapter(dt=0.01)  # the robot's period; the loop runs ten times as often
+    adapter.velocity[:] = 1.0  # rad/s
+    server = RobotServer(adapter, port=port, rate=1000.0, watchdog=0.1)
+    th = threading.Thread(target=server.serve, kwargs={"duration": 20.0}, daemon=True)
+    th.start()
+    client = BridgeBackend(f"tcp://127.0.0.1:{port}")
+    try:
+        start = time.monotonic()
+        while time.monotonic() - start < 0.2:
+            client.command(["j0"], positions=[1.0])
+            client.step()
+        moved, elapsed = float(adapter.q[0]), time.monotonic() - start
+        assert 0.0 < moved <= 1.0 * elapsed + 0.01, (moved, elapsed)
+    finally:
+        client.close()
+        server.running = False
+        th.join(5)
+
+
 def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
     server, port = robot.server, robot.port
     code = (

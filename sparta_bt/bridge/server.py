@@ -372,10 +372,13 @@ class RobotServer:
         k = np.array([self.index[n] for n in names], int)
         q = np.array([st["q"][n] for n in names])
         vmax = np.where(np.isfinite(self.adapter.velocity[k]), self.adapter.velocity[k], 3.0)
+        # the shorter of the robot's period and the loop's: a faster loop than the robot
+        # (a real robot is not stepped) must not move a joint more than its limit allows
+        dt = min(self.adapter.dt, self.period)
         if m["mode"] == "velocity":
-            target = q + np.clip(vals, -vmax, vmax) * self.adapter.dt
+            target = q + np.clip(vals, -vmax, vmax) * dt
         else:
-            target = q + np.clip(vals - q, -vmax * self.adapter.dt, vmax * self.adapter.dt)
+            target = q + np.clip(vals - q, -vmax * dt, vmax * dt)
         target = np.clip(target, self.lo[k], self.hi[k])
         self.adapter.apply(names, target.tolist())
 
