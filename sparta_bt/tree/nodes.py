@@ -1,7 +1,8 @@
 """Behaviour-tree nodes: Grasp, Place, Hold, and the conditions IsHolding and AtGoal.
 
-Nodes are py_trees behaviours with typed ports (``py_trees.ports.BehaviourWithPorts``), so
-that py_trees' own BehaviorTree.CPP XML parser builds them from a file. Each ``update()``
+Nodes are py_trees behaviours with ports (:class:`TypedNode`), so that py_trees' own
+BehaviorTree.CPP XML parser builds them from a file; each port is declared by its type
+(:mod:`sparta_bt.tree.ports`), which reads its value. Each ``update()``
 does one control tick: it reads the robot state and object poses from the
 :class:`~sparta_bt.backend.Backend`, solves the likelihood QP for the current phase and
 commands the arm's joints. A phase ends when its likelihood anneals; a node returns
@@ -16,52 +17,72 @@ The shared :class:`Context` reaches every node through ``tree.setup(context=...)
 blackboard carries the object poses (``/objects``, refreshed every tick by the executive),
 the active step (``/active_step``) and each node's outcome (``/results``).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Callable, ClassVar
 
 import numpy as np
 import py_trees
 from py_trees.common import Status
-from py_trees.ports import BehaviourWithPorts, PortInformation
+from py_trees.ports import PortsMixin
 
 from .. import geometry
 from ..control.likelihood import AttachedObject, Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP, goal_errors
 from ..control.skills import VIA_COV, world_goal
+from .ports import ARM, BOOL, COUNT, OBJECT, POSE, SECONDS, SPREADS, TEXT, TOLERANCE, Port, Vector, port
 
-ARMS = ("right", "left")
-PLAUSIBLE = 22.46   # chi-square(6) at 0.999: a pose this close to the mean is one the goal admits
+PLAUSIBLE = 22.46  # chi-square(6) at 0.999: a pose this close to the mean is one the goal admits
 
 
 def parse_vector(text: str, n: int, what: str) -> np.ndarray:
-    try:
-        v = np.array([float(x) for x in str(text).replace(",", " ").split()])
-    except ValueError:
-        raise ValueError(f"{what}: expected {n} numbers, got {text!r}") from None
-    if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ValueError(f"{what}: expected {n} finite numbers, got {text!r}")
-    return v
+    """``n`` finite numbers from ``text`` (:class:`~sparta_bt.tree.ports.PortError` naming ``what`` if not)."""
+    return Vector(n).parse(text, what)
 
 
 def format_vector(v) -> str:
-    return " ".join(f"{float(x):.6g}" for x in v)
+    """Numbers as a port writes them: six significant digits, separated by spaces."""
+    return POSE.format(v)
+
+
+class TypedNode(PortsMixin):
+    """A sparta-bt node: its ports declared in ``PORTS`` by type, read as typed values with :meth:`port`.
+
+    ``PORTS`` (name -> :class:`~sparta_bt.tree.ports.Port`) also becomes py_trees'
+    ``INPUT_PORTS``, which hold the text of the file; ``MODEL_KIND`` is the node's element
+    in a ``<TreeNodesModel>``.
+    """
+
+    PORTS: ClassVar[dict[str, Port]]
+    MODEL_KIND: ClassVar[str] = "Action"
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        if "PORTS" in vars(cls):
+            cls.INPUT_PORTS = dict(cls.PORTS)
+            cls.OUTPUT_PORTS = {}
+        super().__init_subclass__(**kwargs)
+
+    def port(self, name: str) -> Any:
+        """The value of port ``name``, parsed by the port's declared type."""
+        return self.PORTS[name].parse(self.get_input(name), f"{self.name}: {name}")
 
 
 @dataclass
 class Context:
     """What every node shares: the backend, the robot, its arms' chains and controllers."""
 
-    backend: object
-    robot: object
+    backend: Any
+    robot: Any
     objects: set
     hand_in_tool: np.ndarray
     config: ControllerConfig = field(default_factory=ControllerConfig)
-    heights: dict = field(default_factory=dict)       # object name -> height of its top above its origin
+    heights: dict = field(default_factory=dict)  # object name -> height of its top above its origin
     releasing: dict = field(default_factory=dict)
     _chains: dict = field(default_factory=dict)
     _controllers: dict = field(default_factory=dict)
-    _bb: object = None
+    _bb: Any = None
 
     @property
     def blackboard(self):
@@ -74,91 +95,108 @@ class Context:
             self._bb = bb
         return self._bb
 
-    def publish_poses(self):
+    def publish_poses(self) -> None:
+        """Write the objects' world poses to the blackboard (once a tick)."""
         self.blackboard.objects = self.backend.object_poses()
 
     def chain(self, arm: str):
+        """The kinematic chain of ``arm``: the torso lift joint and the arm's joints to its tool frame."""
         if arm not in self._chains:
             a = self.robot.arms[arm]
             self._chains[arm] = self.robot.chain(["torso_lift_joint", *self.robot.groups[a.group]], a.tool_frame)
         return self._chains[arm]
 
     def controller(self, arm: str) -> LikelihoodQP:
+        """The likelihood QP that moves ``arm`` (one per arm, made on first use)."""
         if arm not in self._controllers:
             self._controllers[arm] = LikelihoodQP(self.chain(arm), self.config, base=self.backend.base_pose())
         return self._controllers[arm]
 
     def q(self, arm: str) -> np.ndarray:
+        """The joint positions of ``arm``'s chain."""
         js = self.backend.joint_state()
         return np.array([js[n] for n in self.chain(arm).joints])
 
     def refs(self) -> dict:
+        """The world poses a goal may refer to: ``world`` and every object."""
         return {"world": np.eye(4), **self.backend.object_poses()}
 
     def tool_pose(self, arm: str) -> np.ndarray:
+        """The world pose of ``arm``'s tool frame."""
         return self.backend.base_pose() @ self.chain(arm).fk(self.q(arm))
 
 
 @dataclass
 class Phase:
+    """One part of a skill: a motion to a goal, or an action (a gripper command, a check) and a wait."""
+
     name: str
-    goal: object = None            # callable () -> Goal, for a motion
-    obj: object = None             # callable () -> AttachedObject
-    action: object = None          # callable () -> None (gripper), or a check () -> (done, failure reason)
-    wait: float = 0.0              # seconds to wait after the action
+    goal: Callable[[], Goal] | None = None  # for a motion
+    obj: Callable[[], AttachedObject] | None = None  # what the motion moves to the goal
+    action: Callable[[], str | None] | None = None  # a gripper command, or a check (a failure reason)
+    wait: float = 0.0  # seconds to wait after the action
     tol: tuple = (0.02, np.radians(10.0))
-    via: bool = True               # via-points end when within tolerance, not only on annealing
-    freeze: bool = False           # hold the reference poses of the phase's start (do not chase a bumped object)
+    via: bool = True  # via-points end when within tolerance, not only on annealing
+    freeze: bool = False  # hold the reference poses of the phase's start (do not chase a bumped object)
 
 
-class _Skill(BehaviourWithPorts):
+class _Skill(TypedNode, py_trees.behaviour.Behaviour):
     """A node that runs a list of phases, one control tick per update."""
-
-    INPUT_PORTS: dict = {}
-    OUTPUT_PORTS: dict = {}
 
     def __init__(self, name: str, **kwargs):
         super().__init__(name=name, **kwargs)
         self.context: Context | None = None
 
     def setup(self, **kwargs):
+        """Take the shared :class:`Context` (``tree.setup(context=...)``)."""
         self.context = kwargs.get("context", self.context)
 
-    def port(self, name):
-        return self.get_input(name)
-
-    def phases(self) -> list[Phase]:
-        raise NotImplementedError
-
-    def initialise(self):
+    @property
+    def ctx(self) -> Context:
+        """The shared context (RuntimeError before ``tree.setup(context=...)``)."""
         if self.context is None:
             raise RuntimeError(f"{self.name}: no context; call tree.setup(context=...)")
+        return self.context
+
+    def phases(self) -> list[Phase]:
+        """The skill's phases, in order, for the world as it is when the node starts."""
+        raise NotImplementedError
+
+    def initialise(self) -> None:
+        """Plan the phases and start the clock."""
+        ctx = self.ctx
         self.arm = self.port("arm")
         self.plan = self.phases()
         self.k = 0
         self.ticks = 0
         self.history: list[float] = []
-        self.started = self.context.backend.time()
-        self.wait_until = None
-        self.frozen = None
+        self.started = ctx.backend.time()
+        self.wait_until: float | None = None
+        self.frozen: dict | None = None
         self.feedback_message = self.plan[0].name if self.plan else ""
-        self.context.blackboard.active_step = f"{self.port('step')}: {self.name.rsplit('.', 1)[-1]}"
+        ctx.blackboard.active_step = f"{self.port('step')}: {self.name.rsplit('.', 1)[-1]}"
 
     def fail(self, reason: str) -> Status:
+        """FAILURE, with ``reason`` as the feedback message."""
         self.feedback_message = f"{self.name}: {reason}"
         return Status.FAILURE
 
     def terminate(self, new_status):
+        """Record the outcome under ``/results``."""
         if self.context is not None and new_status in (Status.SUCCESS, Status.FAILURE):
             results = dict(self.context.blackboard.results)
-            results[self.name.rsplit(".", 1)[-1]] = {"status": new_status.name.lower(), "t": self.context.backend.time(),
-                                                     "reason": self.feedback_message if new_status == Status.FAILURE else ""}
+            results[self.name.rsplit(".", 1)[-1]] = {
+                "status": new_status.name.lower(),
+                "t": self.context.backend.time(),
+                "reason": self.feedback_message if new_status == Status.FAILURE else "",
+            }
             self.context.blackboard.results = results
 
     def update(self) -> Status:
-        ctx = self.context
-        if ctx.backend.time() - self.started > float(self.port("timeout")):
-            return self.fail(f"timed out after {float(self.port('timeout')):.0f} s in phase '{self.plan[self.k].name}'")
+        """One control tick of the current phase."""
+        ctx = self.ctx
+        if ctx.backend.time() - self.started > self.port("timeout"):
+            return self.fail(f"timed out after {self.port('timeout'):.0f} s in phase '{self.plan[self.k].name}'")
         while self.k < len(self.plan):
             ph = self.plan[self.k]
             self.feedback_message = ph.name
@@ -177,7 +215,8 @@ class _Skill(BehaviourWithPorts):
         return Status.SUCCESS
 
     def _move(self, ph: Phase) -> Status:
-        ctx = self.context
+        ctx = self.ctx
+        assert ph.goal is not None and ph.obj is not None
         ctl = ctx.controller(self.arm)
         chain = ctl.chain
         q = ctx.q(self.arm)
@@ -201,9 +240,11 @@ class _Skill(BehaviourWithPorts):
             r = goal.residuals(To, refs)
             plausible = float(r @ r) <= PLAUSIBLE or (pe <= 0.03 and re <= np.radians(15))
             if not ph.via and not plausible:
-                return self.fail(f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
-                                 f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
-                                 "(out of reach or blocked?)")
+                return self.fail(
+                    f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
+                    f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
+                    "(out of reach or blocked?)"
+                )
             self.k += 1
             self.history = []
             self.frozen = None
@@ -211,39 +252,35 @@ class _Skill(BehaviourWithPorts):
 
 
 _COMMON = {
-    "object": PortInformation(data_type=str, required=True, description="the object to move"),
-    "arm": PortInformation(data_type=str, required=True, description="right or left"),
-    "mean": PortInformation(data_type=str, required=True, description="goal mean: x y z rx ry rz"),
-    "sd": PortInformation(data_type=str, required=True, description="goal standard deviations (6)"),
-    "step": PortInformation(data_type=str, required=False, default_value="-", description="skeleton step"),
-    "timeout": PortInformation(data_type=str, required=False, default_value="40", description="seconds"),
+    "object": port(OBJECT, "the object to move"),
+    "arm": port(ARM, "right or left"),
+    "mean": port(POSE, "goal mean: x y z rx ry rz"),
+    "sd": port(SPREADS, "goal standard deviations (6)"),
+    "step": port(TEXT, "skeleton step", default="-"),
+    "timeout": port(SECONDS, "seconds", default="40"),
 }
 
 
-def _goal(reference: str, mean: str, sd: str, name: str) -> Goal:
-    m = parse_vector(mean, 6, f"{name}: mean")
-    s = parse_vector(sd, 6, f"{name}: sd")
-    if np.any(s <= 0):
-        raise ValueError(f"{name}: sd must be positive, got {sd!r}")
-    return Goal([Term(reference, m, np.diag(s**2))])
+def _goal(reference: str, mean: np.ndarray, sd: np.ndarray) -> Goal:
+    return Goal([Term(reference, mean, np.diag(sd**2))])
 
 
 class Grasp(_Skill):
     """Grasp ``object`` with ``arm``: pre-grasp, in along the approach axis, close the gripper."""
 
-    INPUT_PORTS = dict(_COMMON)
-    OUTPUT_PORTS: dict = {}
+    PORTS = dict(_COMMON)
 
     def phases(self):
-        ctx = self.context
+        """Open, pre-grasp 10 cm back along the approach axis, in to the grasp, close, check."""
+        ctx = self.ctx
         obj_name = self.port("object")
-        goal = _goal(obj_name, self.port("mean"), self.port("sd"), self.name)
+        goal = _goal(obj_name, self.port("mean"), self.port("sd"))
         chain = ctx.chain(self.arm)
         hand = AttachedObject(chain, ctx.backend.base_pose(), ctx.hand_in_tool)
         tool = AttachedObject(chain, ctx.backend.base_pose())
 
         def pregrasp():
-            T = ctx.refs()[obj_name] @ goal.terms[0].M @ geometry.inverse(ctx.hand_in_tool)   # the tool at the grasp
+            T = ctx.refs()[obj_name] @ goal.terms[0].M @ geometry.inverse(ctx.hand_in_tool)  # the tool at the grasp
             T[:3, 3] -= 0.10 * T[:3, 0]
             return world_goal(T, VIA_COV)
 
@@ -258,11 +295,13 @@ class Grasp(_Skill):
             if held != obj_name:
                 return f"nothing between the fingers after closing ({obj_name} not grasped)"
 
-        return [Phase("open the gripper", action=open_, wait=0.3),
-                Phase("pre-grasp", goal=pregrasp, obj=lambda: tool),
-                Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False),
-                Phase("close the gripper", action=close, wait=0.6),
-                Phase("check the grasp", action=check)]
+        return [
+            Phase("open the gripper", action=open_, wait=0.3),
+            Phase("pre-grasp", goal=pregrasp, obj=lambda: tool),
+            Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False),
+            Phase("close the gripper", action=close, wait=0.6),
+            Phase("check the grasp", action=check),
+        ]
 
 
 class Place(_Skill):
@@ -274,14 +313,13 @@ class Place(_Skill):
     and the lowering holds the reference poses of its start.
     """
 
-    INPUT_PORTS = {**_COMMON, "reference": PortInformation(data_type=str, required=True,
-                                                            description="the object the goal is relative to")}
-    OUTPUT_PORTS: dict = {}
+    PORTS = {**_COMMON, "reference": port(OBJECT, "the object the goal is relative to")}
 
     def phases(self):
-        ctx = self.context
+        """Lift, carry to above the placement, lower, release, retreat."""
+        ctx = self.ctx
         obj_name, ref = self.port("object"), self.port("reference")
-        goal = _goal(ref, self.port("mean"), self.port("sd"), self.name)
+        goal = _goal(ref, self.port("mean"), self.port("sd"))
         chain = ctx.chain(self.arm)
         base = ctx.backend.base_pose()
         tool = AttachedObject(chain, base)
@@ -299,8 +337,11 @@ class Place(_Skill):
 
         clearance = above_pose()[2, 3]
         refs0 = ctx.refs()
-        around = [refs0[n][2, 3] + h for n, h in ctx.heights.items()   # tops of what stands around it (a toaster's slot)
-                  if n != obj_name and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15]
+        around = [
+            refs0[n][2, 3] + h
+            for n, h in ctx.heights.items()  # tops of what stands around it (a toaster's slot)
+            if n != obj_name and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
+        ]
         lift_z = max([start[2, 3] + 0.10, clearance] + [top + 0.04 for top in around])
 
         def lifted():
@@ -327,35 +368,40 @@ class Place(_Skill):
                 retreat_goal["g"] = retreat()
             return retreat_goal["g"]
 
-        return [Phase("lift", goal=lifted, obj=lambda: held),
-                Phase("carry", goal=above, obj=lambda: held, tol=(0.004, np.radians(4.0))),
-                Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True),
-                Phase("release", action=release, wait=0.4),
-                Phase("retreat", goal=retreat_once, obj=lambda: tool)]
+        return [
+            Phase("lift", goal=lifted, obj=lambda: held),
+            Phase("carry", goal=above, obj=lambda: held, tol=(0.004, np.radians(4.0))),
+            Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True),
+            Phase("release", action=release, wait=0.4),
+            Phase("retreat", goal=retreat_once, obj=lambda: tool),
+        ]
 
     def terminate(self, new_status):
+        """Record the outcome; the arm is no longer releasing."""
         super().terminate(new_status)
         if self.context is not None and getattr(self, "arm", None):
             self.context.releasing.pop(self.arm, None)
 
 
-class Hold(py_trees.ports.PortsMixin, py_trees.decorators.Decorator):
+class Hold(TypedNode, py_trees.decorators.Decorator):
     """Keep ``object`` in ``arm``'s hand while the child runs: FAILURE if it drops (before the child releases it)."""
 
-    INPUT_PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
-    OUTPUT_PORTS: dict = {}
+    PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
+    MODEL_KIND = "Decorator"
 
     def __init__(self, name: str, child, **kwargs):
         super().__init__(name=name, child=child, **kwargs)
         self.context = None
 
     def setup(self, **kwargs):
+        """Take the shared :class:`Context` (``tree.setup(context=...)``)."""
         self.context = kwargs.get("context", self.context)
 
     def update(self):
+        """The child's status; FAILURE if the object left the hand while the child runs."""
         ctx = self.context
-        arm, obj = self.get_input("arm"), self.get_input("object")
-        if self.decorated.status != Status.RUNNING:      # the child finished (and may have let go on purpose)
+        arm, obj = self.port("arm"), self.port("object")
+        if self.decorated.status != Status.RUNNING:  # the child finished (and may have let go on purpose)
             self.feedback_message = self.decorated.feedback_message
             return self.decorated.status
         if ctx.backend.holding(arm) != obj and not ctx.releasing.get(arm):
@@ -365,39 +411,60 @@ class Hold(py_trees.ports.PortsMixin, py_trees.decorators.Decorator):
         return self.decorated.status
 
 
-class IsHolding(BehaviourWithPorts):
+class IsHolding(TypedNode, py_trees.behaviour.Behaviour):
     """SUCCESS while ``arm`` holds ``object``."""
 
-    INPUT_PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
-    OUTPUT_PORTS: dict = {}
+    PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
+    MODEL_KIND = "Condition"
 
     def setup(self, **kwargs):
+        """Take the shared :class:`Context` (``tree.setup(context=...)``)."""
         self.context = kwargs.get("context")
 
     def update(self):
-        held = self.context.backend.holding(self.get_input("arm"))
-        return Status.SUCCESS if held == self.get_input("object") else Status.FAILURE
+        """SUCCESS if the arm holds the object, else FAILURE."""
+        held = self.context.backend.holding(self.port("arm"))
+        return Status.SUCCESS if held == self.port("object") else Status.FAILURE
 
 
-class AtGoal(BehaviourWithPorts):
+class AtGoal(TypedNode, py_trees.behaviour.Behaviour):
     """SUCCESS when ``object`` is within ``tolerance`` (m) of the goal mean relative to ``reference``."""
 
-    INPUT_PORTS = {"object": _COMMON["object"], "reference": Place.INPUT_PORTS["reference"],
-                   "mean": _COMMON["mean"],
-                   "tolerance": PortInformation(data_type=str, required=False, default_value="0.02",
-                                                description="metres")}
-    OUTPUT_PORTS: dict = {}
+    PORTS = {
+        "object": _COMMON["object"],
+        "reference": Place.PORTS["reference"],
+        "mean": _COMMON["mean"],
+        "tolerance": port(TOLERANCE, "metres", default="0.02"),
+    }
+    MODEL_KIND = "Condition"
 
     def setup(self, **kwargs):
+        """Take the shared :class:`Context` (``tree.setup(context=...)``)."""
         self.context = kwargs.get("context")
 
     def update(self):
+        """SUCCESS if the object is within the tolerance of the goal mean, else FAILURE."""
         refs = self.context.refs()
-        obj, ref = self.get_input("object"), self.get_input("reference")
-        M = geometry.from_6d(parse_vector(self.get_input("mean"), 6, f"{self.name}: mean"))
+        obj, ref = self.port("object"), self.port("reference")
+        M = geometry.from_6d(self.port("mean"))
         X = geometry.relative(refs[ref], refs[obj])
-        ok = np.linalg.norm(X[:3, 3] - M[:3, 3]) <= float(self.get_input("tolerance"))
+        ok = np.linalg.norm(X[:3, 3] - M[:3, 3]) <= self.port("tolerance")
         return Status.SUCCESS if ok else Status.FAILURE
 
 
-NODE_TYPES = {"Grasp": Grasp, "Place": Place, "Hold": Hold, "IsHolding": IsHolding, "AtGoal": AtGoal}
+# The names a tree file uses, here only: sparta-bt's node types (tag -> class, whose PORTS name its ports)
+# and the control nodes py_trees' parser builds (tag -> ports).
+NODE_TYPES: dict[str, type[TypedNode]] = {
+    "Grasp": Grasp,
+    "Place": Place,
+    "Hold": Hold,
+    "IsHolding": IsHolding,
+    "AtGoal": AtGoal,
+}
+BUILTIN: dict[str, dict[str, Port]] = {
+    "Sequence": {"memory": port(BOOL, default="true")},
+    "Selector": {"memory": port(BOOL, default="true")},
+    "Fallback": {"memory": port(BOOL, default="true")},
+    "Retry": {"num_failures": port(COUNT)},
+    "Parallel": {"success_count": port(TEXT, default="-1"), "failure_count": port(TEXT, default="1")},
+}

@@ -1,0 +1,167 @@
+"""Typed ports: what a node's attribute in a tree file may hold, read and written in one place.
+
+A tree file holds every port as text. Each port type here has ``parse(text, what)``, which
+gives the value or raises :class:`PortError` saying the form it expected (``what`` names
+the port in the message), and ``format(value)``, which writes a value as the file holds
+it. Nodes declare their ports as :class:`Port` (py_trees' port information plus the port
+type), so that the nodes, the validation of a file and its ``<TreeNodesModel>`` all read
+the same declarations.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from py_trees.ports import PortInformation
+
+from ..files import brief
+
+
+class PortError(ValueError):
+    """A port's text that is not of the port's type (the message says what was expected)."""
+
+
+class Text:
+    """Any text (a node's step label, a Parallel's counts)."""
+
+    def parse(self, text: str, what: str = "value") -> Any:
+        """The text itself."""
+        return str(text)
+
+    def format(self, value: Any) -> str:
+        """The value as text."""
+        return str(value)
+
+
+class ObjectName(Text):
+    """The name of a scene object (or ``world``); a file is checked against the scene's objects."""
+
+
+@dataclass(frozen=True)
+class Choice(Text):
+    """One of a few words (an arm: right or left)."""
+
+    words: tuple[str, ...]
+
+    def parse(self, text: str, what: str = "value") -> str:
+        """The word, if it is one of :attr:`words`."""
+        if text not in self.words:
+            raise PortError(f"{what}: expected {' or '.join(self.words)}, got {brief(text)}")
+        return text
+
+
+@dataclass(frozen=True)
+class Vector(Text):
+    """``n`` finite numbers separated by spaces (or commas): a goal mean ``x y z rx ry rz``."""
+
+    n: int = 6
+
+    def parse(self, text: str, what: str = "value") -> np.ndarray:
+        """The numbers as an array of shape ``(n,)``."""
+        try:
+            v = np.array([float(x) for x in str(text).replace(",", " ").split()])
+        except ValueError:
+            raise PortError(f"{what}: expected {self.n} numbers, got {text!r}") from None
+        if v.shape != (self.n,) or not np.all(np.isfinite(v)):
+            raise PortError(f"{what}: expected {self.n} finite numbers, got {text!r}")
+        return v
+
+    def format(self, value: Any) -> str:
+        """Each number with six significant digits."""
+        return " ".join(f"{float(x):.6g}" for x in value)
+
+
+@dataclass(frozen=True)
+class Spreads(Vector):
+    """``n`` standard deviations (m, rad) that a controller can use: each within ``lo..hi``."""
+
+    lo: float = 1e-6
+    hi: float = 1e3
+
+    def parse(self, text: str, what: str = "value") -> np.ndarray:
+        """The standard deviations as an array of shape ``(n,)``."""
+        v = super().parse(text, what)
+        if np.any(v < self.lo) or np.any(v > self.hi):
+            raise PortError(f"{what}: standard deviations must lie in {self.lo:g}..{self.hi:g}")
+        return v
+
+
+@dataclass(frozen=True)
+class Number(Text):
+    """A number within ``lo..hi`` (seconds of a timeout, metres of a tolerance); ``unit`` names it."""
+
+    lo: float
+    hi: float
+    unit: str
+
+    def parse(self, text: str, what: str = "value") -> float:
+        """The number (NaN is refused)."""
+        try:
+            v = float(text)
+        except ValueError:
+            v = float("nan")
+        if not self.lo <= v <= self.hi:
+            raise PortError(f"{what}: expected {self.unit} in {self.lo:g}..{self.hi:g}, got {brief(text)}")
+        return v
+
+    def format(self, value: Any) -> str:
+        """The number in its shortest form (``40``, ``12.5``)."""
+        return f"{float(value):g}"
+
+
+class Count(Text):
+    """A whole number of at least 1 (a Retry's attempts), at most six digits."""
+
+    def parse(self, text: str, what: str = "value") -> int:
+        """The number."""
+        if not re.fullmatch(r"[0-9]{1,6}", text) or int(text) < 1:
+            raise PortError(f"{what} must be a whole number >= 1")
+        return int(text)
+
+
+class Bool(Text):
+    """``true`` or ``false``."""
+
+    def parse(self, text: str, what: str = "value") -> bool:
+        """The truth value."""
+        if text not in ("true", "false"):
+            raise PortError(f"{what} {brief(text)}: expected true or false")
+        return text == "true"
+
+    def format(self, value: Any) -> str:
+        """``true`` or ``false``."""
+        return "true" if value else "false"
+
+
+@dataclass(frozen=True)
+class Port(PortInformation):
+    """A declared input port: py_trees' port information (the text of the file) and its :attr:`kind`."""
+
+    kind: Text = field(default_factory=Text)
+
+    def parse(self, text: str, what: str) -> Any:
+        """The value of the port's ``text`` (:class:`PortError` if it is not of the port's type)."""
+        return self.kind.parse(text, what)
+
+    def format(self, value: Any) -> str:
+        """The text of ``value`` for the file (text is written as it is)."""
+        return value if isinstance(value, str) else self.kind.format(value)
+
+
+def port(kind: Text, description: str = "", default: str | None = None) -> Port:
+    """A port of type ``kind``; required unless it has a ``default`` (as the file would write it)."""
+    return Port(data_type=str, required=default is None, description=description, default_value=default, kind=kind)
+
+
+OBJECT = ObjectName()
+ARM = Choice(("right", "left"))
+POSE = Vector(6)
+SPREADS = Spreads(6)
+SECONDS = Number(1e-3, 1e6, "seconds")
+TOLERANCE = Number(1e-9, 1e6, "a tolerance")
+COUNT = Count()
+BOOL = Bool()
+TEXT = Text()
