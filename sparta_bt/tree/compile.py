@@ -13,20 +13,20 @@ relative to the hand; Place those of ``reference_T_object`` for the step's most 
 reference object (lowest entropy). Spreads are the square roots of the covariance's
 diagonal.
 """
+
 from __future__ import annotations
 
 import numpy as np
-from xml.sax.saxutils import quoteattr
 
-from .nodes import Grasp, Hold, Place, format_vector
-from .xml import node_models
-
-
-class CompileError(ValueError):
-    pass
+from ..files import LocatedError
+from .xml import TreeNode, document, element, write
 
 
-def _grouped(skeleton, blocks) -> list[list[str]]:
+class CompileError(LocatedError):
+    """A skeleton that cannot become a tree for this robot: ``skeleton file: step N: reason``."""
+
+
+def _grouped(skeleton, blocks: list[tuple[int, str, TreeNode]]) -> list[TreeNode]:
     """Blocks in order; the blocks of an unordered group under one node named for it.
 
     The chains of a group may run in any order. When each chain uses an arm of its own, the
@@ -39,103 +39,96 @@ def _grouped(skeleton, blocks) -> list[list[str]]:
         for c in g:
             for k in c:
                 chain_of[k] = (g, c)
-    out: list[list[str]] = []
+    out: list[TreeNode] = []
     done: set = set()
-    for last, _, lines in blocks:
+    for last, _, node in blocks:
         if last not in chain_of:
-            out.append(lines)
+            out.append(node)
             continue
         g, _ = chain_of[last]
         if id(g) in done:
             continue
         done.add(id(g))
         members = [b for b in blocks if b[0] in chain_of and chain_of[b[0]][0] is g]
-        arms_of = {}
+        arms_of: dict = {}
         for b_last, arm, _ in members:
             arms_of.setdefault(chain_of[b_last][1], set()).add(arm)
         first, end = min(k for c in g for k in c) + 1, max(k for c in g for k in c) + 1
-        one_arm_each = all(len(a) == 1 for a in arms_of.values()) and \
-            len({next(iter(a)) for a in arms_of.values()}) == len(arms_of) > 1
+        one_arm_each = (
+            all(len(a) == 1 for a in arms_of.values())
+            and len({next(iter(a)) for a in arms_of.values()}) == len(arms_of) > 1
+        )
         if one_arm_each:
             body = []
             for c, arms in arms_of.items():
-                seq = [b[2] for b in members if chain_of[b[0]][1] == c]
                 label = f"{next(iter(arms)).capitalize()} arm: steps " + ", ".join(str(k + 1) for k in c)
-                body += [f'<Sequence name={quoteattr(label)} memory="true">']
-                body += ["  " + line for b in seq for line in b] + ["</Sequence>"]
-            head = f'<Parallel name={quoteattr(f"Steps {first}-{end} at once")} success_count="-1" failure_count="1">'
-            out.append([head] + ["  " + line for line in body] + ["</Parallel>"])
+                body.append(element("Sequence", label, [b[2] for b in members if chain_of[b[0]][1] == c], memory=True))
+            out.append(element("Parallel", f"Steps {first}-{end} at once", body))
         else:
-            head = f'<Sequence name={quoteattr(f"Steps {first}-{end} in any order")} memory="true">'
-            out.append([head] + ["  " + line for _, _, b in members for line in b] + ["</Sequence>"])
+            out.append(element("Sequence", f"Steps {first}-{end} in any order", [b[2] for b in members], memory=True))
     return out
 
 
-def _attrs(cls, values: dict) -> str:
-    order = list(cls.INPUT_PORTS)
-    out = []
-    for k in order:
-        if k in values:
-            out.append(f"{k}={quoteattr(str(values[k]))}")
-        elif cls.INPUT_PORTS[k].has_default:
-            out.append(f"{k}={quoteattr(str(cls.INPUT_PORTS[k].default_value))}")
-    return " ".join(out)
-
-
-def _sd(cov) -> str:
-    return format_vector(np.sqrt(np.clip(np.diag(np.asarray(cov)), 1e-10, None)))
+def _sd(cov) -> np.ndarray:
+    return np.sqrt(np.clip(np.diag(np.asarray(cov)), 1e-10, None))
 
 
 def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0) -> str:
     """The XML text of the tree that executes ``skeleton`` with ``robot``."""
+    source = getattr(skeleton, "path", None) or "<skeleton>"
     roles = {o.name: o.role for o in skeleton.objects}
-    held: dict[str, tuple[str, str, int]] = {}        # object -> (arm, primary object, step index)
-    blocks: list[tuple[int, str, list[str]]] = []     # (index of the block's last step, arm, XML lines)
-    pending: dict[str, str] = {}                      # arm -> Grasp XML
+    held: dict[str, tuple[str, str, int]] = {}  # object -> (arm, primary object, step index)
+    blocks: list[tuple[int, str, TreeNode]] = []  # (index of the block's last step, arm, node)
+    pending: dict[str, TreeNode] = {}  # arm -> its Grasp
     for i, step in enumerate(skeleton.steps, 1):
         if step.to != "world":
             arm = robot.demo_hands.get(step.to)
             if arm is None:
-                raise CompileError(f"step {i}: no robot arm stands in for {step.to!r} (demo_hands in the robot YAML)")
+                raise CompileError(
+                    source, None, f"step {i}: no robot arm stands in for {step.to!r} (demo_hands in the robot YAML)"
+                )
             goals = [g for g in step.goals if g.reference == step.to and g.object in step.objects]
             if not goals:
-                raise CompileError(f"step {i}: no goal of {', '.join(step.objects)} relative to {step.to}")
-            g = max(goals, key=lambda g: g.mean[2])      # furthest along the hand's approach: the support
+                raise CompileError(
+                    source, None, f"step {i}: no goal of {', '.join(step.objects)} relative to {step.to}"
+                )
+            g = max(goals, key=lambda g: g.mean[2])  # furthest along the hand's approach: the support
             obj = g.object
-            attrs = _attrs(Grasp, {"object": obj, "arm": arm, "mean": format_vector(g.inv_mean), "sd": _sd(g.inv_cov),
-                                   "step": str(i), "timeout": f"{timeout:g}"})
-            pending[arm] = f'<Grasp name={quoteattr(f"Grasp {obj} with {arm} arm")} {attrs}/>'
+            pending[arm] = element(
+                "Grasp",
+                f"Grasp {obj} with {arm} arm",
+                object=obj,
+                arm=arm,
+                mean=g.inv_mean,
+                sd=_sd(g.inv_cov),
+                step=i,
+                timeout=timeout,
+            )
             for o in step.objects:
                 held[o] = (arm, obj, i)
             continue
         carried = [held[o] for o in step.objects if o in held]
         if not carried:
-            continue                                   # a release without a grasp of ours: nothing to do
+            continue  # a release without a grasp of ours: nothing to do
         arm, obj, gi = carried[0]
         goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
         if not goals:
-            raise CompileError(f"step {i}: no goal of {obj} relative to a world object")
+            raise CompileError(source, None, f"step {i}: no goal of {obj} relative to a world object")
         g = min(goals, key=lambda g: g.entropy)
-        attrs = _attrs(Place, {"object": obj, "arm": arm, "mean": format_vector(g.mean), "sd": _sd(g.cov),
-                               "step": str(i), "timeout": f"{timeout:g}", "reference": g.reference})
-        hold = _attrs(Hold, {"object": obj, "arm": arm})
-        blocks.append((i - 1, arm, [
-            f'<Retry name={quoteattr(f"Steps {gi}-{i}: {obj}")} num_failures="{retries + 1}">',
-            f'  <Sequence name={quoteattr(f"Move {obj} (steps {gi}-{i})")} memory="true">',
-            f"    {pending.pop(arm)}",
-            f'    <Hold name={quoteattr(f"Hold {obj} in {arm} arm")} {hold}>',
-            f'      <Place name={quoteattr(f"Place {obj} with {arm} arm")} {attrs}/>',
-            "    </Hold>",
-            "  </Sequence>",
-            "</Retry>",
-        ]))
+        place = element(
+            "Place",
+            f"Place {obj} with {arm} arm",
+            object=obj,
+            arm=arm,
+            mean=g.mean,
+            sd=_sd(g.cov),
+            step=i,
+            timeout=timeout,
+            reference=g.reference,
+        )
+        hold = element("Hold", f"Hold {obj} in {arm} arm", [place], object=obj, arm=arm)
+        move = element("Sequence", f"Move {obj} (steps {gi}-{i})", [pending.pop(arm), hold], memory=True)
+        blocks.append((i - 1, arm, element("Retry", f"Steps {gi}-{i}: {obj}", [move], num_failures=retries + 1)))
         for o in step.objects:
             held.pop(o, None)
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f'<root BTCPP_format="4" main_tree_to_execute={quoteattr(name)}>',
-             f"  <BehaviorTree ID={quoteattr(name)}>",
-             f'    <Sequence name={quoteattr(name)} memory="true">']
-    for b in _grouped(skeleton, blocks):
-        lines += ["      " + line for line in b]
-    lines += ["    </Sequence>", "  </BehaviorTree>"] + node_models() + ["</root>", ""]
-    return "\n".join(lines)
+    return write(document(name, element("Sequence", name, _grouped(skeleton, blocks), memory=True)))
