@@ -3,6 +3,7 @@
 A plugin is any installed distribution that declares an entry point in one of these groups;
 sparta-bt ships its own plugins the same way, so nothing here knows their names.
 """
+
 from __future__ import annotations
 
 from importlib.metadata import EntryPoint, entry_points

@@ -20,8 +20,10 @@ GROUPS = (demos, learn, sim, run, bridge, tree, check, bench)
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every ``sparta-bt`` command."""
-    p = argparse.ArgumentParser(prog="sparta-bt", description=(
-        "Learn what a demonstrated manipulation task achieves and run it as a behaviour tree."))
+    p = argparse.ArgumentParser(
+        prog="sparta-bt",
+        description=("Learn what a demonstrated manipulation task achieves and run it as a behaviour tree."),
+    )
     p.add_argument("--version", action="version", version=f"sparta-bt {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True

@@ -13,8 +13,14 @@ def progress():
     """A progress bar on the console for loops over demonstrations, subsets or episodes."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                    console=console(), transient=False)
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console(),
+        transient=False,
+    )
 
 
 def settings(pairs) -> dict:
@@ -40,6 +46,7 @@ def console():
 
 def int_arg(lo: int, hi: int):
     """An argparse type: a whole number in ``lo..hi``."""
+
     def parse(text: str) -> int:
         import re
 
@@ -49,25 +56,30 @@ def int_arg(lo: int, hi: int):
         if not lo <= v <= hi:
             raise argparse.ArgumentTypeError(f"expected a whole number in {lo}..{hi}, got {v}")
         return v
+
     return parse
 
 
 def float_arg(lo: float, hi: float, low_open: bool = False):
     """An argparse type: a finite number in ``lo..hi`` (above ``lo`` with ``low_open``)."""
+
     def parse(text: str) -> float:
         try:
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}") from None
-        if not (lo < v <= hi if low_open else lo <= v <= hi):      # also refuses NaN
-            raise argparse.ArgumentTypeError(f"expected a number {'>' if low_open else '>='} {lo:g} and <= {hi:g}, "
-                                             f"got {text[:40]}")
+        if not (lo < v <= hi if low_open else lo <= v <= hi):  # also refuses NaN
+            raise argparse.ArgumentTypeError(
+                f"expected a number {'>' if low_open else '>='} {lo:g} and <= {hi:g}, got {text[:40]}"
+            )
         return v
+
     return parse
 
 
 def out_path(*suffixes: str, folder: bool = False):
     """An argparse type: a path to write (a file with one of ``suffixes``, or a folder), checked now."""
+
     def parse(text: str) -> str:
         if not text:
             raise argparse.ArgumentTypeError("expected a path")
@@ -78,6 +90,7 @@ def out_path(*suffixes: str, folder: bool = False):
         except LocatedError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
         return text
+
     return parse
 
 

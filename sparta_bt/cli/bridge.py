@@ -36,8 +36,9 @@ def cmd_bridge_serve(args) -> int:
     import zmq
 
     try:
-        server = RobotServer(adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog,
-                             lease=args.lease)
+        server = RobotServer(
+            adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog, lease=args.lease
+        )
     except (zmq.ZMQError, OSError) as exc:
         print(f"error: cannot serve on {args.host}:{args.port}..{args.port + 2}: {exc}", file=sys.stderr)
         return 2
@@ -58,19 +59,28 @@ def cmd_bridge_keygen(args) -> int:
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     bsub = group(sub, "bridge", "the ZeroMQ bridge to a robot")
-    serve = bsub.add_parser("serve", help="the robot side: serve a simulated PR2 (--sim TASK.yaml) or the real one (--ros)")
+    serve = bsub.add_parser(
+        "serve", help="the robot side: serve a simulated PR2 (--sim TASK.yaml) or the real one (--ros)"
+    )
     serve.add_argument("--sim", metavar="TASK.yaml", help="a PyBullet world of this task")
     serve.add_argument("--ros", action="store_true", help="the PR2 through ROS (rospy)")
     serve.add_argument("--seed", type=SEED, default=0)
     serve.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
     serve.add_argument("--port", type=bridge_port, default=5555, help="state port (1..65533); commands +1, requests +2")
     serve.add_argument("--keys", metavar="DIR", help="serve with CURVE; accept the public keys in DIR/clients")
-    serve.add_argument("--watchdog", type=float_arg(0.0, 10.0, low_open=True), default=0.1,
-                       help="seconds without a command before the arms stop")
-    serve.add_argument("--lease", type=float_arg(0.0, 3600.0, low_open=True), default=1.0,
-                       help="seconds of silence after which the owning client loses the robot (default 1)")
+    serve.add_argument(
+        "--watchdog",
+        type=float_arg(0.0, 10.0, low_open=True),
+        default=0.1,
+        help="seconds without a command before the arms stop",
+    )
+    serve.add_argument(
+        "--lease",
+        type=float_arg(0.0, 3600.0, low_open=True),
+        default=1.0,
+        help="seconds of silence after which the owning client loses the robot (default 1)",
+    )
     serve.set_defaults(func=cmd_bridge_serve)
     kg = bsub.add_parser("keygen", help="make CURVE keys for a server and a client")
     kg.add_argument("folder", metavar="DIR", type=out_path(folder=True))
     kg.set_defaults(func=cmd_bridge_keygen)
-

@@ -42,8 +42,11 @@ def check_file(path) -> str:
         if hasattr(t, "objects"):
             return f"task {t.name!r}: {len(t.objects)} objects, {len(t.success)} success predicates"
         return f"demonstration set {t.name!r}"
-    raise LocatedError(path, None, "expected a task, set or skeleton (.yaml), a tree (.xml) or a demonstration "
-                                   "(.csv, .npz, or a folder of them)")
+    raise LocatedError(
+        path,
+        None,
+        "expected a task, set or skeleton (.yaml), a tree (.xml) or a demonstration (.csv, .npz, or a folder of them)",
+    )
 
 
 def cmd_check(args) -> int:
@@ -61,7 +64,10 @@ def cmd_check(args) -> int:
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     chk = sub.add_parser("check", help="read files as sparta-bt would and say what is wrong with each, by line")
-    chk.add_argument("files", nargs="+", metavar="FILE",
-                     help="task / set / skeleton YAML, tree XML, demonstration CSV / NPZ or a folder of them")
+    chk.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="task / set / skeleton YAML, tree XML, demonstration CSV / NPZ or a folder of them",
+    )
     chk.set_defaults(func=cmd_check)
-

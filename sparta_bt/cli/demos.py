@@ -29,8 +29,16 @@ def cmd_demos_info(args) -> int:
         table.add_column(col, justify="left" if col in ("file", "manipulators") else "right")
     for f in files:
         d = load(f)
-        table.add_row(f.name, str(d.n_objects), ", ".join(d.manipulators) or "-", str(d.n_frames),
-                      f"{d.rate:.1f}", f"{d.duration:.1f}", f"{d.visible.mean():.0%}", str(len(d.events)))
+        table.add_row(
+            f.name,
+            str(d.n_objects),
+            ", ".join(d.manipulators) or "-",
+            str(d.n_frames),
+            f"{d.rate:.1f}",
+            f"{d.duration:.1f}",
+            f"{d.visible.mean():.0%}",
+            str(len(d.events)),
+        )
     console().print(table)
     return 0
 
@@ -51,8 +59,7 @@ def cmd_demos_import(args) -> int:
 
     if args.source != "boxed":
         raise PluginError(f"unknown demonstration source {args.source!r}; known: boxed")
-    written = boxed.import_scenes(args.scenes, args.output, rate=args.rate,
-                                  progress=lambda p: print(f"wrote {p}"))
+    written = boxed.import_scenes(args.scenes, args.output, rate=args.rate, progress=lambda p: print(f"wrote {p}"))
     print(f"{len(written)} scene(s) converted into {args.output}")
     return 0
 
@@ -102,27 +109,53 @@ def add_commands(sub) -> None:
     imp.add_argument("source", choices=["boxed"], help="the recording format")
     imp.add_argument("scenes", nargs="+", metavar="SCENE_DIR")
     imp.add_argument("-o", "--output", required=True, metavar="OUT_DIR", type=out_path(folder=True))
-    imp.add_argument("--rate", type=float_arg(0.0, 10000.0, low_open=True), default=20.0,
-                     help="frame rate of the output grid in Hz (default 20)")
+    imp.add_argument(
+        "--rate",
+        type=float_arg(0.0, 10000.0, low_open=True),
+        default=20.0,
+        help="frame rate of the output grid in Hz (default 20)",
+    )
     imp.set_defaults(func=cmd_demos_import)
 
     gen = dsub.add_parser("generate", help="record demonstrations of a task with the scripted demonstrator")
     gen.add_argument("task", metavar="TASK.yaml")
     gen.add_argument("-n", type=int_arg(1, 10000), default=None, help="how many (default: the task's demos.count)")
     gen.add_argument("--seed", type=SEED, default=None, help="first seed (default: the task's demos.seed)")
-    gen.add_argument("-o", "--output", default=None, metavar="DIR", type=out_path(folder=True),
-                     help="default: the task's demos.dir")
-    gen.add_argument("--force", action="store_true",
-                     help="replace the demonstrations already in the folder (default: refuse to mix them)")
+    gen.add_argument(
+        "-o", "--output", default=None, metavar="DIR", type=out_path(folder=True), help="default: the task's demos.dir"
+    )
+    gen.add_argument(
+        "--force",
+        action="store_true",
+        help="replace the demonstrations already in the folder (default: refuse to mix them)",
+    )
     gen.set_defaults(func=cmd_demos_generate)
 
-    st = dsub.add_parser("stress", help="write the stress demonstration sets (two hands at once, glitches, "
-                                        "handovers, interleaved steps, renamed objects, a failed recording)")
-    st.add_argument("-o", "--output", default="tasks/stress", metavar="DIR", type=out_path(folder=True),
-                    help="default: tasks/stress")
-    st.add_argument("--seed", type=int_arg(0, 2**32 - 1000), default=7000, help="base seed; scenario i uses seed + 100 i (default 7000)")
+    st = dsub.add_parser(
+        "stress",
+        help="write the stress demonstration sets (two hands at once, glitches, "
+        "handovers, interleaved steps, renamed objects, a failed recording)",
+    )
+    st.add_argument(
+        "-o",
+        "--output",
+        default="tasks/stress",
+        metavar="DIR",
+        type=out_path(folder=True),
+        help="default: tasks/stress",
+    )
+    st.add_argument(
+        "--seed",
+        type=int_arg(0, 2**32 - 1000),
+        default=7000,
+        help="base seed; scenario i uses seed + 100 i (default 7000)",
+    )
     st.add_argument("-n", type=int_arg(1, 1000), default=8, help="demonstrations per scenario (default 8)")
-    st.add_argument("--only", action="append", default=None, metavar="NAME",
-                    help="only this scenario (repeatable): two_hands, glitchy, handover, interleaved, renamed, one_failed")
+    st.add_argument(
+        "--only",
+        action="append",
+        default=None,
+        metavar="NAME",
+        help="only this scenario (repeatable): two_hands, glitchy, handover, interleaved, renamed, one_failed",
+    )
     st.set_defaults(func=cmd_demos_stress)
-

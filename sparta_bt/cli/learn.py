@@ -20,9 +20,17 @@ def demo_sets(paths):
             from ..task import load_any_task
 
             task = load_any_task(p)
-            sets.append(DemoSet(task.name, task.load_demos(), task.reference, dict(task.learner_params),
-                                dict(getattr(task, "features", {}) or {}), task.learner,
-                                list(getattr(task, "corrupted", []) or [])))
+            sets.append(
+                DemoSet(
+                    task.name,
+                    task.load_demos(),
+                    task.reference,
+                    dict(task.learner_params),
+                    dict(getattr(task, "features", {}) or {}),
+                    task.learner,
+                    list(getattr(task, "corrupted", []) or []),
+                )
+            )
         else:
             sets.append(DemoSet(p.stem if p.is_file() else p.name, load_any(p)))
     return sets
@@ -56,7 +64,7 @@ def cmd_learn(args) -> int:
         default, defaults = t.learner, t.learner_params
     name = args.learner or default
     params = {**(defaults if name == default else {}), **settings(args.set)}
-    learner = learn.create(name, **params)            # refused before any demonstration is read
+    learner = learn.create(name, **params)  # refused before any demonstration is read
     (dset,) = demo_sets([args.source])
     with progress() as bar:
         task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
@@ -100,10 +108,21 @@ def cmd_skeleton_show(args) -> int:
 
     sk = TaskSkeleton.load(args.file)
     con = console()
-    con.print(f"[bold]{args.file}[/bold]: learner {sk.learner or '?'}, {sk.n_demos} demonstrations, "
-              f"{len(sk.steps)} steps; objects: " + ", ".join(f"{o.name} ({o.role})" for o in sk.objects))
+    con.print(
+        f"[bold]{args.file}[/bold]: learner {sk.learner or '?'}, {sk.n_demos} demonstrations, "
+        f"{len(sk.steps)} steps; objects: " + ", ".join(f"{o.name} ({o.role})" for o in sk.objects)
+    )
     table = Table()
-    for col in ("step", "what", "seen", "reference", "mean xyz [m]", "mean rpy [deg]", "spread xyz [mm]", "spread rot [deg]"):
+    for col in (
+        "step",
+        "what",
+        "seen",
+        "reference",
+        "mean xyz [m]",
+        "mean rpy [deg]",
+        "spread xyz [mm]",
+        "spread rot [deg]",
+    ):
         table.add_column(col)
     for i, s in enumerate(sk.steps, 1):
         first = True
@@ -115,9 +134,14 @@ def cmd_skeleton_show(args) -> int:
                 continue
             rpy = Rotation.from_rotvec(g.mean[3:]).as_euler("xyz", degrees=True)
             sd = np.sqrt(np.diag(g.cov))
-            table.add_row(*row, g.reference, " ".join(f"{v:+.3f}" for v in g.mean[:3]),
-                          " ".join(f"{v:+.0f}" for v in rpy), " ".join(f"{v * 1e3:.1f}" for v in sd[:3]),
-                          " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]))
+            table.add_row(
+                *row,
+                g.reference,
+                " ".join(f"{v:+.3f}" for v in g.mean[:3]),
+                " ".join(f"{v:+.0f}" for v in rpy),
+                " ".join(f"{v * 1e3:.1f}" for v in sd[:3]),
+                " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]),
+            )
     con.print(table)
     for gi, g in enumerate(sk.unordered, 1):
         chains = " | ".join(", ".join(str(k + 1) for k in c) for c in g)
@@ -147,43 +171,68 @@ def cmd_eval(args) -> int:
                 with progress() as bar:
                     sizes = [n for n in range(2, 9) if n <= len(dset.demos)]
                     task = bar.add_task(f"{dset.name} / {name}: fitting subsets", total=len(sizes) * args.repeats)
-                    models.append(model_rows(dset, name, params, sizes=sizes, repeats=args.repeats,
-                                             progress=lambda k, job=task: bar.advance(job, k)))
+                    models.append(
+                        model_rows(
+                            dset,
+                            name,
+                            params,
+                            sizes=sizes,
+                            repeats=args.repeats,
+                            progress=lambda k, job=task: bar.advance(job, k),
+                        )
+                    )
     summ = summary(rows)
     sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
     po = {(m["task"], m["learner"]): m.get("partial_order_by_n", {}) for m in models}
     aside = {(m["task"], m["learner"]): m.get("set_aside_by_n", {}) for m in models}
-    table = Table(title="EDS: labelled events found in order; SD: (generated - labelled) / labelled; "
-                        "SA: structural accuracy by number of training demonstrations")
+    table = Table(
+        title="EDS: labelled events found in order; SD: (generated - labelled) / labelled; "
+        "SA: structural accuracy by number of training demonstrations"
+    )
     for col in ("set", "learner", "demos", "EDS", "SD", "SA (n: value)"):
         table.add_column(col)
     for r in summ:
         by_n = sa.get((r["set"], r["learner"]), {})
-        table.add_row(r["set"], r["learner"], str(r["demos"]), f"{r['eds']:.2f}", f"{r['sd']:+.2f}",
-                      "  ".join(f"{n}: {v:.2f}" for n, v in by_n.items()) or "-")
+        table.add_row(
+            r["set"],
+            r["learner"],
+            str(r["demos"]),
+            f"{r['eds']:.2f}",
+            f"{r['sd']:+.2f}",
+            "  ".join(f"{n}: {v:.2f}" for n, v in by_n.items()) or "-",
+        )
     con = console()
     con.print(table)
     extra = [(k, po[k], aside[k]) for k in po if po[k] or any(aside[k].values())]
     if extra:
-        xt = Table(title="partial order recovered (every order the reference admits) and demonstrations set aside, "
-                         "by number of training demonstrations")
+        xt = Table(
+            title="partial order recovered (every order the reference admits) and demonstrations set aside, "
+            "by number of training demonstrations"
+        )
         for col in ("set", "learner", "partial order (n: value)", "set aside per fit (n: mean)"):
             xt.add_column(col)
         for (sname, lname), p_, a_ in extra:
-            xt.add_row(sname, lname, "  ".join(f"{n}: {v:.2f}" for n, v in p_.items()) or "-",
-                       "  ".join(f"{n}: {v:.1f}" for n, v in a_.items()))
+            xt.add_row(
+                sname,
+                lname,
+                "  ".join(f"{n}: {v:.2f}" for n, v in p_.items()) or "-",
+                "  ".join(f"{n}: {v:.1f}" for n, v in a_.items()),
+            )
         con.print(xt)
     marked = [r for r in rows if r.get("corrupted")]
     for r in marked:
-        con.print(f"left out of the means (marked corrupted in its set file): {r['file']} "
-                  f"({r['learner']}: EDS {r['eds']}, {r['events_generated']} events for {r['events_labelled']} labels)")
+        con.print(
+            f"left out of the means (marked corrupted in its set file): {r['file']} "
+            f"({r['learner']}: EDS {r['eds']}, {r['events_generated']} events for {r['events_labelled']} labels)"
+        )
     if models and any(m["heldout_loglik_by_n"] for m in models):
         mt = Table(title="held-out log-likelihood by number of training demonstrations")
         for col in ("task", "learner", "n: mean log-likelihood of the held-out demonstrations"):
             mt.add_column(col)
         for m in models:
-            mt.add_row(m["task"], m["learner"],
-                       "  ".join(f"{n}: {v:.1f}" for n, v in m["heldout_loglik_by_n"].items()) or "-")
+            mt.add_row(
+                m["task"], m["learner"], "  ".join(f"{n}: {v:.1f}" for n, v in m["heldout_loglik_by_n"].items()) or "-"
+            )
         con.print(mt)
     if args.json:
         atomic_write(args.json, json.dumps({"demos": rows, "summary": summ, "tasks": models}, indent=2))
@@ -223,9 +272,12 @@ def add_commands(sub) -> None:
     ev.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
     ev.add_argument("--json", metavar="FILE", type=out_path(".json"), help="also write machine-readable results")
     ev.add_argument("--plot", metavar="FILE.png", type=out_path(*IMAGE), help="also draw the results")
-    ev.add_argument("--models", action="store_true",
-                    help="also fit models on training subsets for sets without a reference (held-out likelihood)")
-    ev.add_argument("--repeats", type=int_arg(1, 100000), default=10,
-                    help="random training subsets per size (default 10)")
+    ev.add_argument(
+        "--models",
+        action="store_true",
+        help="also fit models on training subsets for sets without a reference (held-out likelihood)",
+    )
+    ev.add_argument(
+        "--repeats", type=int_arg(1, 100000), default=10, help="random training subsets per size (default 10)"
+    )
     ev.set_defaults(func=cmd_eval)
-

@@ -16,8 +16,10 @@ def cmd_run(args) -> int:
     from ..task import load_task
 
     if not args.sim and not args.bridge:
-        print("error: say where to run: --sim (PyBullet) or --bridge tcp://HOST:PORT (a robot-side server)",
-              file=sys.stderr)
+        print(
+            "error: say where to run: --sim (PyBullet) or --bridge tcp://HOST:PORT (a robot-side server)",
+            file=sys.stderr,
+        )
         return 2
     task = load_task(args.task)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
@@ -26,8 +28,8 @@ def cmd_run(args) -> int:
         from ..bridge.client import BridgeBackend, parse_endpoint
         from ..run import learn_task
 
-        parse_endpoint(args.bridge)                        # a malformed address is refused before learning
-        if skeleton is None and args.tree is None:      # learn first: a session idle while learning would lapse
+        parse_endpoint(args.bridge)  # a malformed address is refused before learning
+        if skeleton is None and args.tree is None:  # learn first: a session idle while learning would lapse
             con = console()
             con.print(f"learning {task.name} from {task.demo_dir} ...")
             skeleton = learn_task(task)
@@ -45,8 +47,18 @@ def cmd_run(args) -> int:
 
     if skeleton is None and args.tree is None:
         con.print(f"learning {task.name} from {task.demo_dir} ...")
-    report = run_task(task, seed=args.seed, skeleton=skeleton, tree_file=args.tree, out_dir=out, gui=args.gui,
-                      record_dir=args.record, on_tick=show, backend=backend, resume_wait=args.resume_wait)
+    report = run_task(
+        task,
+        seed=args.seed,
+        skeleton=skeleton,
+        tree_file=args.tree,
+        out_dir=out,
+        gui=args.gui,
+        record_dir=args.record,
+        on_tick=show,
+        backend=backend,
+        resume_wait=args.resume_wait,
+    )
     for pred, ok in report.predicates.items():
         con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
     for st in report.steps:
@@ -88,22 +100,32 @@ def add_commands(sub) -> None:
     run.add_argument("--seed", type=SEED, default=0, help="randomises the initial scene (default 0)")
     run.add_argument("--tree", metavar="FILE", help="run this (edited) tree instead of compiling one")
     run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
-    run.add_argument("--record", metavar="DIR", type=out_path(folder=True), help="save 10 frames per simulated second here")
+    run.add_argument(
+        "--record", metavar="DIR", type=out_path(folder=True), help="save 10 frames per simulated second here"
+    )
     run.add_argument("-o", "--output", metavar="DIR", type=out_path(folder=True), help="default: runs/TASK")
     run.add_argument("--bridge", metavar="tcp://HOST:PORT", help="run through a robot-side bridge server")
     run.add_argument("--keys", metavar="DIR", help="CURVE keys (sparta-bt bridge keygen) for the bridge")
-    run.add_argument("--resume-wait", type=float_arg(0.0, 3600.0), default=0.0, metavar="S",
-                     help="when the bridge is lost, wait this long for it to come back (default: halt)")
-    run.add_argument("--takeover", action="store_true",
-                     help="take the robot from another client that holds it (the robot first stops)")
+    run.add_argument(
+        "--resume-wait",
+        type=float_arg(0.0, 3600.0),
+        default=0.0,
+        metavar="S",
+        help="when the bridge is lost, wait this long for it to come back (default: halt)",
+    )
+    run.add_argument(
+        "--takeover",
+        action="store_true",
+        help="take the robot from another client that holds it (the robot first stops)",
+    )
     run.set_defaults(func=cmd_run)
 
     er = sub.add_parser("eval-run", help="run a task on randomised scenes and report the success rate")
     er.add_argument("task", metavar="TASK.yaml")
     er.add_argument("--episodes", type=int_arg(1, 100000), default=20)
-    er.add_argument("--first-seed", type=int_arg(0, 2**31), default=100,
-                    help="seeds other than the demonstrations' (default 100..)")
+    er.add_argument(
+        "--first-seed", type=int_arg(0, 2**31), default=100, help="seeds other than the demonstrations' (default 100..)"
+    )
     er.add_argument("--runs", default="runs", type=out_path(folder=True), help="where each episode's run folder goes")
     er.add_argument("--json", metavar="FILE", type=out_path(".json"))
     er.set_defaults(func=cmd_eval_run)
-

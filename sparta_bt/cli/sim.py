@@ -27,4 +27,3 @@ def add_commands(sub) -> None:
     sshow.add_argument("--width", type=int_arg(16, 8192), default=800, help="pixels (16..8192, default 800)")
     sshow.add_argument("--height", type=int_arg(16, 8192), default=600, help="pixels (16..8192, default 600)")
     sshow.set_defaults(func=cmd_sim_show)
-

@@ -33,8 +33,10 @@ def cmd_tree_render(args) -> int:
     dot_path = out.with_suffix(".dot")
     atomic_write(dot_path, dot.to_string())
     if shutil.which("dot") is None:
-        print(f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
-              f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})")
+        print(
+            f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
+            f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})"
+        )
         return 0
     fmt = out.suffix[1:] or "svg"
     atomic_write(out, dot.create(format=fmt))
@@ -69,7 +71,9 @@ def add_commands(sub) -> None:
     tshow.set_defaults(func=cmd_tree_show)
     trender = tsub.add_parser("render", help="draw the tree (Graphviz if installed, else the .dot file)")
     trender.add_argument("file", metavar="tree.xml")
-    trender.add_argument("-o", "--output", required=True, metavar="tree.svg", type=out_path(".svg", ".png", ".pdf", ".dot"))
+    trender.add_argument(
+        "-o", "--output", required=True, metavar="tree.svg", type=out_path(".svg", ".png", ".pdf", ".dot")
+    )
     trender.set_defaults(func=cmd_tree_render)
 
     trsub = group(sub, "trace", "inspect run traces")
@@ -77,4 +81,3 @@ def add_commands(sub) -> None:
     trshow.add_argument("file", metavar="trace.jsonl")
     trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
     trshow.set_defaults(func=cmd_trace_show)
-

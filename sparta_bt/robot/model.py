@@ -81,8 +81,13 @@ class RobotModel:
         self.urdf_path = Path(urdf_path)
         self.config_path = str(config_path)
         try:
-            urdf = yourdfpy.URDF.load(str(self.urdf_path), load_meshes=False, build_scene_graph=False,
-                                      build_collision_scene_graph=False, load_collision_meshes=False)
+            urdf = yourdfpy.URDF.load(
+                str(self.urdf_path),
+                load_meshes=False,
+                build_scene_graph=False,
+                build_collision_scene_graph=False,
+                load_collision_meshes=False,
+            )
         except Exception as exc:
             raise RobotConfigError(self.urdf_path, None, f"not a URDF yourdfpy can read ({exc})") from None
         self.base_link = config.get("base_link", urdf.base_link)
@@ -101,9 +106,21 @@ class RobotModel:
             else:
                 sl, su = lower + margin, upper - margin
             mimic = (j.mimic.joint, float(j.mimic.multiplier or 1.0), float(j.mimic.offset or 0.0)) if j.mimic else None
-            self.joints[name] = Joint(name, j.type, j.parent, j.child, origin, axis / np.linalg.norm(axis), lower, upper,
-                                      float(lim.velocity) if lim is not None and lim.velocity else np.inf,
-                                      float(lim.effort) if lim is not None and lim.effort else np.inf, sl, su, mimic)
+            self.joints[name] = Joint(
+                name,
+                j.type,
+                j.parent,
+                j.child,
+                origin,
+                axis / np.linalg.norm(axis),
+                lower,
+                upper,
+                float(lim.velocity) if lim is not None and lim.velocity else np.inf,
+                float(lim.effort) if lim is not None and lim.effort else np.inf,
+                sl,
+                su,
+                mimic,
+            )
         self.links = set(urdf.link_map)
         self.parent_joint = {j.child: j for j in self.joints.values()}
         self.groups: dict[str, tuple[str, ...]] = {}
@@ -117,8 +134,14 @@ class RobotModel:
             for n in [c.get("joint"), *c.get("mimics", [])]:
                 if n not in self.joints:
                     raise RobotConfigError(config_path, None, f"grippers.{g}: unknown joint {n!r}")
-            self.grippers[g] = Gripper(g, c["joint"], tuple(c.get("mimics", [])), float(c["open"]), float(c["closed"]),
-                                       tuple(c.get("fingers", [])))
+            self.grippers[g] = Gripper(
+                g,
+                c["joint"],
+                tuple(c.get("mimics", [])),
+                float(c["open"]),
+                float(c["closed"]),
+                tuple(c.get("fingers", [])),
+            )
         self.arms = {}
         for a, c in (config.get("arms") or {}).items():
             if c.get("group") not in self.groups:

@@ -25,19 +25,48 @@ from .report import Report, failure_reason
 from .trace import TraceWriter, read_trace
 
 
-def run_task(task: Task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
-             gui: bool = False, record_dir=None, on_tick=None, backend: Backend | None = None,
-             resume_wait: float = 0.0) -> Report:
+def run_task(
+    task: Task,
+    seed: int = 0,
+    skeleton: TaskSkeleton | None = None,
+    tree_file=None,
+    out_dir=None,
+    gui: bool = False,
+    record_dir=None,
+    on_tick=None,
+    backend: Backend | None = None,
+    resume_wait: float = 0.0,
+) -> Report:
     """Run ``task`` once: :func:`prepare` it, then :func:`execute` it; in simulation unless a ``backend`` is given.
 
     Through a bridge, a lost robot side halts the tree at once (no more ticks, so the robot
     side's watchdog stops the arms); with ``resume_wait`` the run waits that long for it to
     come back and then goes on ticking where it stopped.
     """
-    with prepare(task, seed=seed, skeleton=skeleton, tree_file=tree_file, out_dir=out_dir, backend=backend,
-                 gui=gui, record_dir=record_dir) as run:
+    with prepare(
+        task,
+        seed=seed,
+        skeleton=skeleton,
+        tree_file=tree_file,
+        out_dir=out_dir,
+        backend=backend,
+        gui=gui,
+        record_dir=record_dir,
+    ) as run:
         return execute(run, on_tick=on_tick, resume_wait=resume_wait)
 
 
-__all__ = ["Prepared", "Report", "TraceWriter", "bind_to_scene", "controller_config", "execute", "failure_reason",
-           "learn_task", "prepare", "read_trace", "run_episodes", "run_task"]
+__all__ = [
+    "Prepared",
+    "Report",
+    "TraceWriter",
+    "bind_to_scene",
+    "controller_config",
+    "execute",
+    "failure_reason",
+    "learn_task",
+    "prepare",
+    "read_trace",
+    "run_episodes",
+    "run_task",
+]

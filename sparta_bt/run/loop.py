@@ -30,8 +30,13 @@ FRAME_RATE = 10  # frames per simulated second that --record writes
 
 def controller_config(robot, dt: float) -> ControllerConfig:
     """The QP controller's settings for ``robot`` ticked every ``dt`` seconds."""
-    return ControllerConfig(dt=dt, velocity_scale=dict(robot.sim_velocity_scale), anneal_window=30,
-                            tool_linear_speed=0.3, tool_angular_speed=1.2)
+    return ControllerConfig(
+        dt=dt,
+        velocity_scale=dict(robot.sim_velocity_scale),
+        anneal_window=30,
+        tool_linear_speed=0.3,
+        tool_angular_speed=1.2,
+    )
 
 
 def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float = 0.0) -> Report:
@@ -43,9 +48,14 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
     report = Report(task=task.name, seed=run.seed)
     trace = None
     try:
-        ctx = Context(backend, run.robot, {o.name for o in task.objects}, run.robot.demo_hand_in_tool,
-                      config=controller_config(run.robot, backend.control_dt),
-                      heights={o.name: o.height for o in task.objects})
+        ctx = Context(
+            backend,
+            run.robot,
+            {o.name for o in task.objects},
+            run.robot.demo_hand_in_tool,
+            config=controller_config(run.robot, backend.control_dt),
+            heights={o.name: o.height for o in task.objects},
+        )
         tree = py_trees.trees.BehaviourTree(root)
         tree.setup(timeout=5.0, context=ctx)
         trace = TraceWriter(run.out / "trace.jsonl", root, backend.time)
@@ -90,11 +100,22 @@ def _tick_until_done(run: Prepared, tree, ctx: Context, trace: TraceWriter, on_t
         try:
             backend.step()
         except BackendLost as exc:
-            trace.event({"t": round(t, 3), "event": "halted", "message": str(exc),
-                         "wall": round(time.perf_counter() - run.started, 3)})
+            trace.event(
+                {
+                    "t": round(t, 3),
+                    "event": "halted",
+                    "message": str(exc),
+                    "wall": round(time.perf_counter() - run.started, 3),
+                }
+            )
             if resume_wait > 0 and exc.recoverable and backend.reconnect(resume_wait):
-                trace.event({"t": round(backend.time(), 3), "event": "resumed",
-                             "wall": round(time.perf_counter() - run.started, 3)})
+                trace.event(
+                    {
+                        "t": round(backend.time(), 3),
+                        "event": "resumed",
+                        "wall": round(time.perf_counter() - run.started, 3),
+                    }
+                )
                 continue
             return str(exc)
 

@@ -75,8 +75,16 @@ class Prepared:
         self.close()
 
 
-def prepare(task: Task, seed: int = 0, skeleton: TaskSkeleton | None = None, tree_file=None, out_dir=None,
-            backend: Backend | None = None, gui: bool = False, record_dir=None) -> Prepared:
+def prepare(
+    task: Task,
+    seed: int = 0,
+    skeleton: TaskSkeleton | None = None,
+    tree_file=None,
+    out_dir=None,
+    backend: Backend | None = None,
+    gui: bool = False,
+    record_dir=None,
+) -> Prepared:
     """A run of ``task`` made ready: learned (unless ``skeleton``), compiled (unless ``tree_file``), on a backend.
 
     Without a ``backend`` the run is simulated: the scene of ``seed`` in PyBullet (``gui``

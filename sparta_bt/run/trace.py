@@ -44,18 +44,31 @@ class TraceWriter(py_trees.visitors.VisitorBase):
             return
         self.last[behaviour.name] = status
         t = self.now
-        self.lines.append(json.dumps({"t": round(t, 3), "node": short_name(behaviour.name),
-                                      "type": type(behaviour).__name__, "status": status,
-                                      "message": behaviour.feedback_message}))
+        self.lines.append(
+            json.dumps(
+                {
+                    "t": round(t, 3),
+                    "node": short_name(behaviour.name),
+                    "type": type(behaviour).__name__,
+                    "status": status,
+                    "message": behaviour.feedback_message,
+                }
+            )
+        )
         if behaviour.parent is self.root:
             if status == "RUNNING":
                 self.starts[behaviour.name] = t
             elif status in ("SUCCESS", "FAILURE") and behaviour.name in self.starts:
                 from .report import failure_reason
 
-                self.steps.append({"name": short_name(behaviour.name), "status": status.lower(),
-                                   "duration_s": round(t - self.starts.pop(behaviour.name), 3),
-                                   "reason": failure_reason(behaviour) if status == "FAILURE" else ""})
+                self.steps.append(
+                    {
+                        "name": short_name(behaviour.name),
+                        "status": status.lower(),
+                        "duration_s": round(t - self.starts.pop(behaviour.name), 3),
+                        "reason": failure_reason(behaviour) if status == "FAILURE" else "",
+                    }
+                )
 
     def finalise(self) -> None:
         """After a tick: the tick's lines reach the file (flushed) before the next control period."""
@@ -90,8 +103,14 @@ def read_trace(path) -> list[dict]:
             r = json.loads(line)
             if "event" in r and "node" not in r:  # a halt or a resume of the run
                 r = {"t": r["t"], "node": "(run)", "status": str(r["event"]).upper(), "message": r.get("message")}
-            records.append({"t": float(r["t"]), "node": str(r["node"]), "status": str(r["status"]),
-                            "message": r.get("message") or ""})
+            records.append(
+                {
+                    "t": float(r["t"]),
+                    "node": str(r["node"]),
+                    "status": str(r["status"]),
+                    "message": r.get("message") or "",
+                }
+            )
         except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
             raise LocatedError(path, k, "expected a JSON object with t, node, status") from None
     return records
