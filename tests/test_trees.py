@@ -1,4 +1,5 @@
 """Behaviour trees: compilation, BT.CPP v4 XML round trips, located errors, edits that change a run."""
+
 import json
 import re
 import xml.etree.ElementTree as ET
@@ -40,7 +41,10 @@ def test_btcpp_v4_structure(tree_text):
     assert used <= set(declared) and set(declared) == set(NODE_TYPES)
     for name, cls in NODE_TYPES.items():
         assert declared[name] == set(cls.INPUT_PORTS)
-    assert [el.get("name") for el in bt.iter("Grasp")] == ["Grasp green_block with right arm", "Grasp blue_block with right arm"]
+    assert [el.get("name") for el in bt.iter("Grasp")] == [
+        "Grasp green_block with right arm",
+        "Grasp blue_block with right arm",
+    ]
 
 
 def test_round_trip_through_py_trees_is_exact(tmp_path, tree_text):
@@ -54,17 +58,20 @@ def edit(text, old, new, count=1):
     return text.replace(old, new, count)
 
 
-@pytest.mark.parametrize("change,message", [
-    (lambda t: edit(t, "<Grasp ", "<Grab "), "unknown node type <Grab>"),
-    (lambda t: re.sub(r' arm="right"', "", t, count=1), "missing port 'arm'"),
-    (lambda t: re.sub(r'mean="[^"]*"', 'mean="0 0 0.1"', t, count=1), "port 'mean': expected 6 finite numbers"),
-    (lambda t: re.sub(r'sd="[^"]*"', 'sd="0.01 0.01 0.01 0.1 0.1 -0.1"', t, count=1), "must lie in 1e-06..1000"),
-    (lambda t: edit(t, 'arm="right"', 'arm="middle"'), "expected right or left"),
-    (lambda t: edit(t, 'reference="red_block"', 'reference="purple_block"'), "unknown object 'purple_block'"),
-    (lambda t: edit(t, 'object="blue_block"', 'object="bleu_block"'), "unknown object 'bleu_block'"),
-    (lambda t: edit(t, 'timeout="40"', 'colour="40"'), "unknown port 'colour'"),
-    (lambda t: edit(t, "</Hold>", "</Hld>"), "malformed XML"),
-])
+@pytest.mark.parametrize(
+    "change,message",
+    [
+        (lambda t: edit(t, "<Grasp ", "<Grab "), "unknown node type <Grab>"),
+        (lambda t: re.sub(r' arm="right"', "", t, count=1), "missing port 'arm'"),
+        (lambda t: re.sub(r'mean="[^"]*"', 'mean="0 0 0.1"', t, count=1), "port 'mean': expected 6 finite numbers"),
+        (lambda t: re.sub(r'sd="[^"]*"', 'sd="0.01 0.01 0.01 0.1 0.1 -0.1"', t, count=1), "must lie in 1e-06..1000"),
+        (lambda t: edit(t, 'arm="right"', 'arm="middle"'), "expected right or left"),
+        (lambda t: edit(t, 'reference="red_block"', 'reference="purple_block"'), "unknown object 'purple_block'"),
+        (lambda t: edit(t, 'object="blue_block"', 'object="bleu_block"'), "unknown object 'bleu_block'"),
+        (lambda t: edit(t, 'timeout="40"', 'colour="40"'), "unknown port 'colour'"),
+        (lambda t: edit(t, "</Hold>", "</Hld>"), "malformed XML"),
+    ],
+)
 def test_a_broken_edit_is_located(tmp_path, tree_text, change, message):
     broken = change(tree_text)
     # the line the error must name: the first line where the files differ
@@ -74,7 +81,7 @@ def test_a_broken_edit_is_located(tmp_path, tree_text, change, message):
     with pytest.raises(tx.TreeFileError) as err:
         tx.load(p, OBJECTS)
     assert message in str(err.value)
-    assert err.value.line in (line, line + 1), (err.value, line)   # expat reports a bad end tag where it ends
+    assert err.value.line in (line, line + 1), (err.value, line)  # expat reports a bad end tag where it ends
     assert str(err.value).startswith(f"{p}:")
 
 
@@ -123,7 +130,7 @@ def test_changing_a_goal_mean_moves_the_placement(baseline, tree_text, skeleton)
     d, (base_report, _) = baseline
     m = re.search(r'(<Place name="Place green_block[^>]*mean=")([^"]*)"', tree_text)
     mean = [float(v) for v in m.group(2).split()]
-    mean[1] += 0.15                                  # 15 cm to the side of the red block
+    mean[1] += 0.15  # 15 cm to the side of the red block
     edited = tree_text.replace(m.group(0), m.group(1) + " ".join(f"{v:.6g}" for v in mean) + '"')
     report, _ = run(d, "moved", edited, skeleton)
     assert base_report.predicates["on(green_block, red_block)"]
@@ -155,7 +162,7 @@ def test_two_arms_run_an_unordered_group_at_once(tmp_path):
         return min(ts), max(ts)
 
     left, right = span("Place green_block with left arm"), span("Place red_block with right arm")
-    assert min(left[1], right[1]) - max(left[0], right[0]) > 1.0       # the two placements overlap in time
+    assert min(left[1], right[1]) - max(left[0], right[0]) > 1.0  # the two placements overlap in time
 
 
 def test_port_types_read_and_write_the_text_of_a_file():

@@ -29,9 +29,11 @@ from py_trees.common import Status
 from py_trees.ports import PortsMixin
 
 from .. import geometry
+from ..backend import Backend
 from ..control.likelihood import AttachedObject, Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP, goal_errors
 from ..control.skills import VIA_COV, world_goal
+from ..robot import RobotModel
 from .ports import ARM, BOOL, COUNT, OBJECT, POSE, SECONDS, SPREADS, TEXT, TOLERANCE, Port, Vector, port
 
 PLAUSIBLE = 22.46  # chi-square(6) at 0.999: a pose this close to the mean is one the goal admits
@@ -73,8 +75,8 @@ class TypedNode(PortsMixin):
 class Context:
     """What every node shares: the backend, the robot, its arms' chains and controllers."""
 
-    backend: Any
-    robot: Any
+    backend: Backend
+    robot: RobotModel
     objects: set
     hand_in_tool: np.ndarray
     config: ControllerConfig = field(default_factory=ControllerConfig)

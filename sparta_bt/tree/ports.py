@@ -64,9 +64,9 @@ class Vector(Text):
         try:
             v = np.array([float(x) for x in str(text).replace(",", " ").split()])
         except ValueError:
-            raise PortError(f"{what}: expected {self.n} numbers, got {text!r}") from None
+            raise PortError(f"{what}: expected {self.n} numbers, got {brief(text)}") from None
         if v.shape != (self.n,) or not np.all(np.isfinite(v)):
-            raise PortError(f"{what}: expected {self.n} finite numbers, got {text!r}")
+            raise PortError(f"{what}: expected {self.n} finite numbers, got {brief(text)}")
         return v
 
     def format(self, value: Any) -> str:
