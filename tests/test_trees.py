@@ -207,3 +207,31 @@ def test_a_skeleton_the_robot_cannot_do_is_a_located_error(skeleton):
     assert isinstance(err.value, LocatedError) and err.value.path == "<skeleton>" and err.value.line is None
     assert err.value.reason.startswith("step 1: no robot arm stands in for")
     assert str(err.value) == f"<skeleton>: {err.value.reason}"
+
+
+def _steps(skeleton, *picks, **changes):
+    """The stack skeleton with its steps picked (1-based) and changed: a skeleton a learner could not make."""
+    import dataclasses
+
+    steps = [skeleton.steps[k - 1] for k in picks]
+    for k, fields in changes.items():
+        i = int(k.removeprefix("step"))
+        steps[i - 1] = dataclasses.replace(steps[i - 1], **fields)
+    return dataclasses.replace(skeleton, steps=tuple(steps), unordered=())
+
+
+@pytest.mark.parametrize(
+    "picks, changes, message",
+    [
+        ((2, 3, 4), {}, "step 1: puts down green_block, which no earlier step grasps"),
+        ((1, 2, 3), {}, "step 3: grasps blue_block, which no later step puts down"),
+        ((1, 3, 2, 4), {}, "step 2: the right arm still holds green_block from step 1; a grasp needs a free arm"),
+        ((1, 2), {"step1": {"type": "merge"}}, "step 1: a merge step (two hands on one object) has no robot skill"),
+        ((1, 2), {"step2": {"objects": ("green_block", "blue_block")}}, "step 2: puts down green_block, blue_block at"),
+    ],
+)
+def test_the_compiler_refuses_what_it_cannot_execute(skeleton, picks, changes, message):
+    from sparta_bt.tree.compile import CompileError
+
+    with pytest.raises(CompileError, match=re.escape(message)):
+        compile_skeleton(_steps(skeleton, *picks, **changes), ROBOT, "stack")

@@ -17,12 +17,16 @@ grippers:
     open: 0.548                                 # rad of the finger joint
     closed: 0.0
     fingers: [r_gripper_l_finger_tip_link, r_gripper_r_finger_tip_link]
+    force: 50.0                                 # N the fingers squeeze with (the bridge's gripper effort)
+    friction: 1.0                               # rubber finger pads: holds 2 x 1.0 x 50 = 100 N
   left_gripper:
     joint: l_gripper_l_finger_joint
     mimics: [l_gripper_r_finger_joint, l_gripper_l_finger_tip_joint, l_gripper_r_finger_tip_joint]
     open: 0.548
     closed: 0.0
     fingers: [l_gripper_l_finger_tip_link, l_gripper_r_finger_tip_link]
+    force: 50.0
+    friction: 1.0
 # The tool frame's +x is the approach direction (0.18 m ahead of the palm).
 home:
   torso_lift_joint: 0.2

@@ -70,6 +70,13 @@ class Gripper:
     open: float
     closed: float
     fingers: tuple[str, ...]
+    force: float = 50.0  # N the fingers squeeze with when closed
+    friction: float = 1.0  # between the finger pads and an object
+
+    @property
+    def holding_force(self) -> float:
+        """The largest force (N) the closed fingers hold an object against: friction on both pads."""
+        return 2.0 * self.friction * self.force
 
 
 class RobotModel:
@@ -141,6 +148,8 @@ class RobotModel:
                 float(c["open"]),
                 float(c["closed"]),
                 tuple(c.get("fingers", [])),
+                float(c.get("force", 50.0)),
+                float(c.get("friction", 1.0)),
             )
         self.arms = {}
         for a, c in (config.get("arms") or {}).items():

@@ -17,6 +17,7 @@ from ..task import Task, sample_layout
 from .world import World
 
 SETTLE_S = 0.3  # simulated seconds the scene settles before the run starts
+SEAT_S = 0.3  # seconds an object settles in the fingers after they take hold, before slips count
 
 
 def make_sim(task: Task, robot, seed: int = 0, gui: bool = False, control_dt: float = 1.0 / 60.0) -> SimBackend:
@@ -39,6 +40,7 @@ class SimBackend:
         self.substeps = max(1, int(round(control_dt / world.dt)))
         self._t = 0.0
         self.closing: set[str] = set()
+        self.grasped_at: dict[str, float] = {}  # side -> when its fingers took hold of an object
 
     def joint_state(self) -> dict[str, float]:
         """Joint positions of the simulated robot by name."""
@@ -90,15 +92,24 @@ class SimBackend:
         return self._t
 
     def step(self) -> None:
-        """Advance the physics one control period, and attach what closing fingers now hold."""
+        """Advance the physics one control period; attach what closing fingers now hold, drop what slipped out."""
         self.world.step(self.substeps)
         self._t += self.control_dt
+        for side in list(self.world.attached):
+            if self._t - self.grasped_at.get(side, -1.0) < SEAT_S:
+                self.world.reseat(side)  # the object settles between the stalled fingers
+            elif self.world.slipped(side):
+                self.world.drop(side)
+                self.closing.discard(side)  # the fingers close on nothing now, until the next close
         for side in list(self.closing):
             if side not in self.world.attached:
                 obj = self.world.between_fingers(side)
                 if obj is not None:
-                    arm, _ = self.world.gripper_of(side)
+                    arm, g = self.world.gripper_of(side)
                     self.world.attach(side, arm.tool_frame, obj)
+                    q = self.world.joint_state()[0]  # the fingers stall on the object, as a real gripper's do
+                    self.world.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
+                    self.grasped_at[side] = self._t
 
     def reconnect(self, wait: float) -> bool:
         """A simulation is never lost, so there is nothing to reconnect to."""

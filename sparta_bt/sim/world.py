@@ -104,7 +104,8 @@ class World:
         self.robot = None
         self.hands: dict[str, int] = {}
         self.hand_constraints: dict[str, int] = {}
-        self.attached: dict[str, tuple[int, str]] = {}
+        self.attached: dict[str, tuple[int, str]] = {}  # side -> (constraint, object)
+        self.grips: dict[str, np.ndarray] = {}  # side -> the object's pose in the tool frame when grasped
         if with_robot:
             self._add_robot(robot)
         for h in hands:
@@ -332,18 +333,48 @@ class World:
             [0, 0, 0, 1],
             **self.kw,
         )
-        p.changeConstraint(c, maxForce=300, **self.kw)
+        _, g = self.gripper_of(side)
+        p.changeConstraint(c, maxForce=g.holding_force, **self.kw)  # more pulls the object out of the fingers
         self.attached[side] = (c, obj)
+        self.grips[side] = rel
+
+    def slipped(self, side: str, distance: float = 0.015, angle: float = np.radians(15.0)) -> bool:
+        """Whether what ``side`` holds has moved in the fingers by more than ``distance`` (m) or ``angle`` (rad).
+
+        The grasp is a constraint no stronger than the fingers' friction, so a pull beyond
+        it (a collision, a load too heavy) moves the object in the hand: this is how a drop
+        is sensed, from the object's pose relative to the tool frame.
+        """
+        held = self.attached.get(side)
+        if held is None:
+            return False
+        arm, _ = self.gripper_of(side)
+        now = geometry.relative(self.link_pose(arm.tool_frame), self.object_pose(held[1]))
+        d = geometry.relative(self.grips[side], now)
+        rot = np.linalg.norm(geometry.to_6d(d)[3:])
+        return bool(np.linalg.norm(d[:3, 3]) > distance or rot > angle)
+
+    def reseat(self, side: str) -> None:
+        """Take the held object's pose in the fingers as it is now as the grasp (while it settles)."""
+        held = self.attached.get(side)
+        if held is not None:
+            arm, _ = self.gripper_of(side)
+            self.grips[side] = geometry.relative(self.link_pose(arm.tool_frame), self.object_pose(held[1]))
+
+    def drop(self, side: str) -> str | None:
+        """The grasp of ``side`` is lost (the fingers stay as they are): the object is free; its name."""
+        held = self.attached.pop(side, None)
+        self.grips.pop(side, None)
+        if held is None:
+            return None
+        self.p.removeConstraint(held[0], **self.kw)
+        return held[1]
 
     def open_gripper(self, side: str) -> str | None:
         """Open the fingers and release what they held (its name, or None)."""
         _, g = self.gripper_of(side)
         self.set_joint_targets({j: g.open for j in [g.joint, *g.mimics]})
-        held = self.attached.pop(side, None)
-        if held is not None:
-            self.p.removeConstraint(held[0], **self.kw)
-            return held[1]
-        return None
+        return self.drop(side)
 
     # ---- hands (demonstrations) -------------------------------------------------------------
     def move_hand(self, name: str, pose: np.ndarray):

@@ -6,7 +6,13 @@ YAML); the next step that returns those objects to the world becomes a ``Place``
 ``Hold``. Each grasp-and-place pair sits in a ``Retry`` (a drop or a failed grasp starts
 the pair again, ``retries`` times) and its nodes carry simulated-time limits. When several
 objects join a hand together (a plate with a toast on it), the robot grasps the one
-furthest along the hand's approach axis (the support) and the others ride on it.
+furthest along the hand's approach axis (the support) and the others ride on it (the
+Hold's ``riders``, which it checks).
+
+Nothing is dropped silently: a step the robot cannot execute is a :class:`CompileError`
+naming it (a two-hand step, a hand no arm stands in for, a grasp on a busy arm, a release
+of what no step grasped, a grasp never put down, objects put down together that were not
+grasped together).
 
 Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
 relative to the hand; Place those of ``reference_T_object`` for the step's most certain
@@ -81,11 +87,23 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
     blocks: list[tuple[int, str, TreeNode]] = []  # (index of the block's last step, arm, node)
     pending: dict[str, TreeNode] = {}  # arm -> its Grasp
     for i, step in enumerate(skeleton.steps, 1):
+        if step.type != "add":
+            raise CompileError(
+                source, None, f"step {i}: a {step.type} step (two hands on one object) has no robot skill to run it"
+            )
         if step.to != "world":
             arm = robot.demo_hands.get(step.to)
             if arm is None:
                 raise CompileError(
                     source, None, f"step {i}: no robot arm stands in for {step.to!r} (demo_hands in the robot YAML)"
+                )
+            if arm in pending:
+                busy = next(o for o, (a, _, _) in held.items() if a == arm)
+                raise CompileError(
+                    source,
+                    None,
+                    f"step {i}: the {arm} arm still holds {busy} from step {held[busy][2]}; "
+                    "a grasp needs a free arm (put it down first, or use the other hand)",
                 )
             goals = [g for g in step.goals if g.reference == step.to and g.object in step.objects]
             if not goals:
@@ -109,7 +127,13 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
             continue
         carried = [held[o] for o in step.objects if o in held]
         if not carried:
-            continue  # a release without a grasp of ours: nothing to do
+            raise CompileError(
+                source, None, f"step {i}: puts down {', '.join(step.objects)}, which no earlier step grasps"
+            )
+        if len(set(carried)) > 1 or len(carried) < len(step.objects):
+            raise CompileError(
+                source, None, f"step {i}: puts down {', '.join(step.objects)} at once, which were not grasped together"
+            )
         arm, obj, gi = carried[0]
         goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
         if not goals:
@@ -126,9 +150,13 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
             timeout=timeout,
             reference=g.reference,
         )
-        hold = element("Hold", f"Hold {obj} in {arm} arm", [place], object=obj, arm=arm)
+        riders = [o for o in step.objects if o != obj and held.get(o, (None, None, None))[:2] == (arm, obj)]
+        hold = element("Hold", f"Hold {obj} in {arm} arm", [place], object=obj, arm=arm, riders=" ".join(riders))
         move = element("Sequence", f"Move {obj} (steps {gi}-{i})", [pending.pop(arm), hold], memory=True)
         blocks.append((i - 1, arm, element("Retry", f"Steps {gi}-{i}: {obj}", [move], num_failures=retries + 1)))
         for o in step.objects:
             held.pop(o, None)
+    if held:
+        o = min(held, key=lambda o: held[o][2])
+        raise CompileError(source, None, f"step {held[o][2]}: grasps {o}, which no later step puts down")
     return write(document(name, element("Sequence", name, _grouped(skeleton, blocks), memory=True)))

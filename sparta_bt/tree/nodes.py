@@ -34,9 +34,14 @@ from ..control.likelihood import AttachedObject, Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP, goal_errors
 from ..control.skills import VIA_COV, world_goal
 from ..robot import RobotModel
-from .ports import ARM, BOOL, COUNT, OBJECT, POSE, SECONDS, SPREADS, TEXT, TOLERANCE, Port, Vector, port
+from .ports import ARM, BOOL, COUNT, OBJECT, OBJECTS, POSE, SECONDS, SPREADS, TEXT, TOLERANCE, Port, Vector, port
 
 PLAUSIBLE = 22.46  # chi-square(6) at 0.999: a pose this close to the mean is one the goal admits
+
+
+def _plausible(residuals: np.ndarray, position_error: float, rotation_error: float) -> bool:
+    """A pose the goal admits: within its spread (chi-square 0.999), or within 3 cm and 15 degrees of its mean."""
+    return float(residuals @ residuals) <= PLAUSIBLE or (position_error <= 0.03 and rotation_error <= np.radians(15))
 
 
 def parse_vector(text: str, n: int, what: str) -> np.ndarray:
@@ -239,9 +244,7 @@ class _Skill(TypedNode, py_trees.behaviour.Behaviour):
         w = ctl.cfg.anneal_window
         annealed = len(self.history) > w and self.history[-w - 1] - self.history[-1] < ctl.cfg.anneal_tol
         if (ph.via and pe <= ph.tol[0] and re <= ph.tol[1]) or annealed:
-            r = goal.residuals(To, refs)
-            plausible = float(r @ r) <= PLAUSIBLE or (pe <= 0.03 and re <= np.radians(15))
-            if not ph.via and not plausible:
+            if not ph.via and not _plausible(goal.residuals(To, refs), pe, re):
                 return self.fail(
                     f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
                     f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
@@ -370,12 +373,27 @@ class Place(_Skill):
                 retreat_goal["g"] = retreat()
             return retreat_goal["g"]
 
+        def placed():
+            """After the retreat, the object must rest where the goal admits it (else Retry places it again)."""
+            refs = ctx.refs()
+            if obj_name not in refs:
+                return f"{obj_name} is out of sight after the release"
+            r = goal.residuals(refs[obj_name], refs)
+            pe, re = goal_errors(goal, refs[obj_name], refs)
+            if not _plausible(r, pe, re):
+                return (
+                    f"{obj_name} rests {pe * 100:.1f} cm and {np.degrees(re):.0f} deg from the goal mean "
+                    f"relative to {ref}, outside the goal's spread"
+                )
+            return None
+
         return [
             Phase("lift", goal=lifted, obj=lambda: held),
             Phase("carry", goal=above, obj=lambda: held, tol=(0.004, np.radians(4.0))),
             Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True),
             Phase("release", action=release, wait=0.4),
             Phase("retreat", goal=retreat_once, obj=lambda: tool),
+            Phase("check the placement", action=placed),
         ]
 
     def terminate(self, new_status):
@@ -385,10 +403,23 @@ class Place(_Skill):
             self.context.releasing.pop(self.arm, None)
 
 
-class Hold(TypedNode, py_trees.decorators.Decorator):
-    """Keep ``object`` in ``arm``'s hand while the child runs: FAILURE if it drops (before the child releases it)."""
+RIDER_TOLERANCE = 0.03  # m a riding object may shift on the held one before it counts as fallen off
 
-    PORTS = {"object": _COMMON["object"], "arm": _COMMON["arm"]}
+
+class Hold(TypedNode, py_trees.decorators.Decorator):
+    """Keep ``object`` in ``arm``'s hand while the child runs: FAILURE if it drops (before the child releases it).
+
+    The backend senses the grasp (in simulation, the object's pose in the fingers; on the
+    robot, the gripper's aperture and effort). Each of ``riders`` (objects carried on the
+    held one: a toast on a plate) must stay within 3 cm of where it sat on it when the
+    Hold began; one that falls off fails the Hold too, so the Retry around it acts.
+    """
+
+    PORTS = {
+        "object": _COMMON["object"],
+        "arm": _COMMON["arm"],
+        "riders": port(OBJECTS, "objects carried on the held one (space-separated)", default=""),
+    }
     MODEL_KIND = "Decorator"
 
     def __init__(self, name: str, child, **kwargs):
@@ -399,16 +430,34 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
         """Take the shared :class:`Context` (``tree.setup(context=...)``)."""
         self.context = kwargs.get("context", self.context)
 
+    def initialise(self) -> None:
+        """Remember where each rider sits on the held object."""
+        refs: dict = self.context.refs() if self.context is not None else {}
+        obj = self.port("object")
+        self.seats = {
+            r: geometry.relative(refs[obj], refs[r]) for r in self.port("riders") if obj in refs and r in refs
+        }
+
     def update(self):
-        """The child's status; FAILURE if the object left the hand while the child runs."""
+        """The child's status; FAILURE if the object left the hand, or a rider fell off it, while the child runs."""
         ctx = self.context
         arm, obj = self.port("arm"), self.port("object")
         if self.decorated.status != Status.RUNNING:  # the child finished (and may have let go on purpose)
             self.feedback_message = self.decorated.feedback_message
             return self.decorated.status
-        if ctx.backend.holding(arm) != obj and not ctx.releasing.get(arm):
+        if ctx.releasing.get(arm):
+            self.feedback_message = self.decorated.feedback_message
+            return self.decorated.status
+        if ctx.backend.holding(arm) != obj:
             self.feedback_message = f"{self.name}: {obj} dropped"
             return Status.FAILURE
+        refs = ctx.refs()
+        for rider, seat in self.seats.items():
+            if obj in refs and rider in refs:
+                moved = np.linalg.norm(geometry.relative(refs[obj], refs[rider])[:3, 3] - seat[:3, 3])
+                if moved > RIDER_TOLERANCE:
+                    self.feedback_message = f"{self.name}: {rider} fell off {obj} ({moved * 100:.0f} cm)"
+                    return Status.FAILURE
         self.feedback_message = self.decorated.feedback_message
         return self.decorated.status
 

@@ -39,6 +39,26 @@ class Text:
 class ObjectName(Text):
     """The name of a scene object (or ``world``); a file is checked against the scene's objects."""
 
+    def names(self, text: str) -> list[str]:
+        """The object names the text holds (one), for the check against the scene."""
+        return [text]
+
+
+class ObjectNames(ObjectName):
+    """Names of scene objects separated by spaces, possibly none (the objects riding on a held one)."""
+
+    def parse(self, text: str, what: str = "value") -> tuple[str, ...]:
+        """The names, in order."""
+        return tuple(str(text).split())
+
+    def format(self, value: Any) -> str:
+        """The names separated by spaces."""
+        return value if isinstance(value, str) else " ".join(value)
+
+    def names(self, text: str) -> list[str]:
+        """Each name the text holds."""
+        return list(self.parse(text))
+
 
 @dataclass(frozen=True)
 class Choice(Text):
@@ -157,6 +177,7 @@ def port(kind: Text, description: str = "", default: str | None = None) -> Port:
 
 
 OBJECT = ObjectName()
+OBJECTS = ObjectNames()
 ARM = Choice(("right", "left"))
 POSE = Vector(6)
 SPREADS = Spreads(6)

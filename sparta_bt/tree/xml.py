@@ -120,8 +120,10 @@ def _check_node(el: TreeNode, path, objects: set | None) -> None:
             info.parse(value, k if builtin else f"port {k!r}")
         except PortError as exc:
             raise TreeFileError(path, el.line, f"<{el.tag}>: {exc}") from None
-        if objects is not None and isinstance(info.kind, ObjectName) and value not in objects and value != "world":
-            raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(value)}")
+        if objects is not None and isinstance(info.kind, ObjectName):
+            for name in info.kind.names(value):
+                if name not in objects and name != "world":
+                    raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(name)}")
     if not builtin:
         if NODE_TYPES[el.tag].MODEL_KIND == "Decorator" and len(el.children) != 1:
             raise TreeFileError(path, el.line, f"<{el.tag}> must have exactly one child")

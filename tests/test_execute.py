@@ -1,0 +1,143 @@
+"""Executing what was learned: a Hold that senses a drop, a Place that checks where the object rests.
+
+Each test injects the failure into a real simulated run (a backend wrapped around
+``make_sim``) and reads what the tree did from the run's trace.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+from sparta_bt import learn
+from sparta_bt.robot import load_robot
+from sparta_bt.run import run_task
+from sparta_bt.sim.backend import make_sim
+from sparta_bt.task import load_task
+
+
+def _skeleton(task):
+    return learn.create(task.learner, **task.learner_params).fit(task.load_demos())
+
+
+class Injecting:
+    """A simulated backend that calls ``inject(sim)`` after every control period."""
+
+    def __init__(self, sim, inject):
+        self.sim, self.inject = sim, inject
+        self.control_dt = sim.control_dt
+
+    def __getattr__(self, name):
+        return getattr(self.sim, name)
+
+    def step(self):
+        self.sim.step()
+        self.inject(self.sim)
+
+
+def _run(tmp_path, task_file, inject, seed):
+    task = load_task(ROOT / "tasks" / task_file)
+    sim = make_sim(task, load_robot(task.robot_config), seed=seed)
+    try:
+        report = run_task(task, skeleton=_skeleton(task), backend=Injecting(sim, inject), out_dir=tmp_path)
+    finally:
+        sim.close()
+    trace = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]
+    return report, trace
+
+
+def _statuses(trace, prefix):
+    return [(r["status"], r["message"] or "") for r in trace if r.get("node", "").startswith(prefix)]
+
+
+def test_a_drop_mid_carry_fails_the_hold_and_the_retry_recovers(tmp_path):
+    """The held block turns 100 times heavier while it is carried: more than the fingers' friction holds."""
+    state = {"done": False, "start": None}
+
+    def heavier(sim):
+        w = sim.world
+        body = w.bodies["green_block"]
+        z = w.object_pose("green_block")[2, 3]
+        if state["start"] is None:
+            state["start"] = z
+        if not state["done"] and sim.holding("right") == "green_block" and z > state["start"] + 0.05:
+            state["mass"] = w.p.getDynamicsInfo(body, -1, **w.kw)[0]
+            w.p.changeDynamics(body, -1, mass=100 * state["mass"], **w.kw)
+            state["done"] = True
+        elif state["done"] and "mass" in state and sim.holding("right") is None:
+            w.p.changeDynamics(body, -1, mass=state.pop("mass"), **w.kw)  # on the table, it is a block again
+
+    report, trace = _run(tmp_path, "stack.yaml", heavier, seed=3)
+    assert state["done"] and "mass" not in state, "the block was never made heavy, or never dropped"
+    holds = _statuses(trace, "Hold green_block")
+    assert any(s == "FAILURE" and m.endswith("Hold green_block in right arm: green_block dropped") for s, m in holds)
+    grasps = [s for s, _ in _statuses(trace, "Grasp green_block")]
+    assert grasps.count("SUCCESS") == 2  # grasped again by the Retry
+    assert report.success, report.reason
+
+
+def test_a_placement_that_misses_fails_place_and_the_retry_places_again(tmp_path):
+    """Just after the first release the block is moved 12 cm aside: Place must see it and fail."""
+    state = {"released": None, "moved": False}
+
+    def nudge(sim):
+        w = sim.world
+        if state["released"] is None and not state["moved"] and sim.holding("right") is None:
+            if "green_block" in state.get("held", ()):
+                state["released"] = sim.time()
+        if sim.holding("right") is not None:
+            state["held"] = {sim.holding("right")}
+        if state["released"] is not None and not state["moved"] and sim.time() > state["released"] + 0.1:
+            T = w.object_pose("green_block")
+            xyz = T[:3, 3] + np.array([0.0, -0.12, 0.0])
+            xyz[2] = w.task.table["height"] + 0.03
+            q = w.p.getBasePositionAndOrientation(w.bodies["green_block"], **w.kw)[1]
+            w.p.resetBasePositionAndOrientation(w.bodies["green_block"], xyz.tolist(), q, **w.kw)
+            state["moved"] = True
+
+    report, trace = _run(tmp_path, "stack.yaml", nudge, seed=3)
+    assert state["moved"]
+    places = _statuses(trace, "Place green_block")
+    fails = [m for s, m in places if s == "FAILURE"]
+    assert len(fails) == 1 and "outside the goal's spread" in fails[0] and "green_block rests" in fails[0]
+    assert [s for s, _ in places].count("SUCCESS") == 1  # placed again, after the Retry
+    assert report.success, report.reason
+
+
+def test_a_rider_that_falls_off_fails_the_hold(tmp_path):
+    """The cup riding on the carried tray is knocked off it mid-carry."""
+    state = {"knocked": False}
+
+    def knock(sim):
+        w = sim.world
+        tray = w.object_pose("tray")
+        if not state["knocked"] and sim.holding("right") == "tray" and tray[2, 3] > w.task.table["height"] + 0.08:
+            xyz = tray[:3, 3] + np.array([0.0, 0.25, 0.0])
+            q = w.p.getBasePositionAndOrientation(w.bodies["cup"], **w.kw)[1]
+            w.p.resetBasePositionAndOrientation(w.bodies["cup"], xyz.tolist(), q, **w.kw)
+            state["knocked"] = True
+
+    report, trace = _run(tmp_path, "tray_carry.yaml", knock, seed=3)
+    assert state["knocked"]
+    holds = [m for s, m in _statuses(trace, "Hold tray") if s == "FAILURE"]
+    assert holds and "cup fell off tray" in holds[0]
+    assert not report.success
+
+
+@pytest.mark.parametrize("task_file", ["toast.yaml", "tray_carry.yaml"])
+def test_objects_grasped_together_ride_on_the_support(task_file):
+    from sparta_bt.run import bind_to_scene
+    from sparta_bt.tree.compile import compile_skeleton
+
+    task = load_task(ROOT / "tasks" / task_file)
+    text = compile_skeleton(bind_to_scene(_skeleton(task), task), load_robot(task.robot_config), task.name)
+    riders = {
+        h.split('object="')[1].split('"')[0]: h.split('riders="')[1].split('"')[0]
+        for h in text.splitlines()
+        if "<Hold " in h
+    }
+    expected = {"toast.yaml": {"toast": "", "plate": "toast"}, "tray_carry.yaml": {"tray": "cup"}}[task_file]
+    assert riders == expected
