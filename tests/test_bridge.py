@@ -786,5 +786,25 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert msg.points[0].positions[0] == 0.3 and msg.points[0].positions[3] == -1.0
     ad.gripper("left", "close")
     assert published[-1][0] == "/l_gripper_controller/command" and published[-1][1].position == 0.0
+    ad.apply(["torso_lift_joint", "r_shoulder_pan_joint"], [0.25, 0.3])  # the QP moves the torso: so does the PR2
+    torso = [m for t, m in published if t == "/torso_controller/command"]
+    assert torso and torso[-1].joint_names == ["torso_lift_joint"] and torso[-1].points[0].positions == [0.25]
+    # holding, sensed from the gripper: a cup at the right tool frame, the fingers closed on it (4 cm, 20 N)
+    chain = ad.chains["right"]
+    tool = chain.fk(np.array([ad.q[j] for j in chain.joints]))
+    at_tool = Msg(
+        header=Msg(frame_id="cup"),
+        pose=Msg(position=Msg(x=tool[0, 3], y=tool[1, 3], z=tool[2, 3]), orientation=Msg(x=0, y=0, z=0, w=1)),
+    )
+    subscribers["/sparta_bt/object_poses"](at_tool)
+    fingers = lambda gap, effort: Msg(name=["r_gripper_joint"], position=[gap], velocity=[0.0], effort=[effort])
+    subscribers["/js"](fingers(0.04, -20.0))
+    assert ad.state()["held"]["right"] is None  # no close was commanded: the gripper is only touching
+    ad.gripper("right", "close")
+    assert ad.state()["held"] == {"right": "cup", "left": None}
+    subscribers["/js"](fingers(0.0005, -20.0))  # closed on nothing: the cup slipped out
+    assert ad.state()["held"]["right"] is None
+    subscribers["/js"](fingers(0.04, -1.0))  # open wide but not pushing
+    assert ad.state()["held"]["right"] is None
     ad.stop()
     assert ad.stopped

@@ -1,10 +1,16 @@
 """The robot-side adapter for a physical PR2 through ROS 1 (rospy is imported only here).
 
-Joint states come in on ``joint_states``; arm commands go out as one-point
-``trajectory_msgs/JointTrajectory`` messages to the PR2's arm controllers; gripper commands
-as ``pr2_controllers_msgs/Pr2GripperCommand``; object poses come from a marker tracker as
-``geometry_msgs/PoseStamped`` whose ``header.frame_id`` names the object (a pose older than
-``stale_s`` is reported as not valid). Topic names are configurable. Tested against a fake
+Joint states come in on ``joint_states``; arm and torso commands go out as one-point
+``trajectory_msgs/JointTrajectory`` messages to the PR2's arm controllers and its torso
+controller; gripper commands as ``pr2_controllers_msgs/Pr2GripperCommand``; object poses
+come from a marker tracker as ``geometry_msgs/PoseStamped`` whose ``header.frame_id`` names
+the object (a pose older than ``stale_s`` is reported as not valid).
+
+Holding is sensed from the gripper: after a close, an arm holds something while its
+gripper joint (``r_gripper_joint``: the gap between the fingers, m) stays open more than
+:data:`MIN_GAP` and pushes with more than :data:`MIN_EFFORT`; what it holds is the tracked
+object nearest its tool frame (within :data:`REACH`). Fingers closed on nothing, or an
+object that slipped out, read as holding nothing. Topic names are configurable. Tested against a fake
 rospy (``tests/test_bridge.py``); see docs/bridge.md for what has and has not been tried on
 hardware.
 """
@@ -19,8 +25,13 @@ TOPICS = {
     "joint_states": "/joint_states",
     "objects": "/sparta_bt/object_poses",
     "arms": {"right": "/r_arm_controller/command", "left": "/l_arm_controller/command"},
+    "torso": "/torso_controller/command",
     "grippers": {"right": "/r_gripper_controller/command", "left": "/l_gripper_controller/command"},
 }
+GAP_JOINTS = {"right": "r_gripper_joint", "left": "l_gripper_joint"}  # the gap between the fingers, m
+MIN_GAP = 0.003  # m: fingers closer than this hold nothing
+MIN_EFFORT = 5.0  # N: a gripper that pushes less than this has nothing to push against
+REACH = 0.10  # m from the tool frame within which a tracked object can be the one held
 
 
 class RosAdapter:
@@ -62,21 +73,46 @@ class RosAdapter:
         self.q = {n: 0.0 for n in self.names}
         self.qd = {n: 0.0 for n in self.names}
         self.poses: dict[str, tuple[np.ndarray, float]] = {}
-        self.held: dict[str, str | None] = {side: None for side in robot.arms}
+        self.closed = {side: False for side in robot.arms}  # the last gripper command was close
+        self.gap: dict[str, tuple[float, float]] = {}  # side -> (finger gap m, effort N) from joint states
+        self.chains = {
+            side: robot.chain(["torso_lift_joint", *robot.groups[arm.group]], arm.tool_frame)
+            for side, arm in robot.arms.items()
+        }
         self.stopped = False
         rospy.init_node(node, anonymous=True, disable_signals=True)
         rospy.Subscriber(self.topics["joint_states"], JointState, self._joints)
         rospy.Subscriber(self.topics["objects"], PoseStamped, self._object)
         self.arm_pub = {s: rospy.Publisher(t, JointTrajectory, queue_size=1) for s, t in self.topics["arms"].items()}
+        self.torso_pub = rospy.Publisher(self.topics["torso"], JointTrajectory, queue_size=1)
         self.grip_pub = {
             s: rospy.Publisher(t, Pr2GripperCommand, queue_size=1) for s, t in self.topics["grippers"].items()
         }
         self.rate = rospy.Rate(rate)
 
     def _joints(self, msg):
-        for n, p, v in zip(msg.name, msg.position, msg.velocity or [0.0] * len(msg.name)):
+        efforts = list(getattr(msg, "effort", None) or [0.0] * len(msg.name))
+        gaps = {j: side for side, j in GAP_JOINTS.items()}
+        for n, p, v, e in zip(msg.name, msg.position, msg.velocity or [0.0] * len(msg.name), efforts):
             if n in self.q:
                 self.q[n], self.qd[n] = float(p), float(v)
+            if n in gaps:
+                self.gap[gaps[n]] = (float(p), float(e))
+
+    def holding(self, side: str, objects: dict) -> str | None:
+        """What arm ``side`` holds, sensed from its gripper (see the module docstring), among the valid ``objects``."""
+        gap, effort = self.gap.get(side, (0.0, 0.0))
+        if not self.closed[side] or gap < MIN_GAP or abs(effort) < MIN_EFFORT:
+            return None
+        chain = self.chains[side]
+        tool = chain.fk(np.array([self.q[j] for j in chain.joints]))[:3, 3]
+        near = {
+            n: float(np.linalg.norm(np.array(o["pose"]).reshape(4, 4)[:3, 3] - tool))
+            for n, o in objects.items()
+            if o["valid"]
+        }
+        best = min(near, key=near.__getitem__, default=None)
+        return best if best is not None and near[best] <= REACH else None
 
     def _object(self, msg):
         from scipy.spatial.transform import Rotation
@@ -97,23 +133,32 @@ class RosAdapter:
         return [float(x) for x in np.eye(4).reshape(-1)]
 
     def state(self) -> dict:
-        """The latest joint positions and velocities, what each arm holds (not sensed: ``None``), the tracked object
-        poses and the wall-clock time as ``sim_time``.
+        """The latest joint positions and velocities, what each arm holds (sensed from its gripper), the tracked
+        object poses and the wall-clock time as ``sim_time``.
         """
         now = time.time()
         objects = {
             n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": stamp, "valid": now - stamp < self.stale_s}
             for n, (T, stamp) in self.poses.items()
         }
-        return {"q": dict(self.q), "qd": dict(self.qd), "held": dict(self.held), "objects": objects, "sim_time": now}
+        held = {side: self.holding(side, objects) for side in self.closed}
+        return {"q": dict(self.q), "qd": dict(self.qd), "held": held, "objects": objects, "sim_time": now}
 
     def apply(self, names, positions):
-        """Send each arm with a named joint a one-point trajectory to ``positions``, reached in two control periods.
+        """Send each arm with a named joint, and the torso if named, a one-point trajectory to ``positions``.
 
-        The arm's other joints keep their current positions; the torso is never commanded.
+        Each is reached in two control periods; an arm's other joints keep their current positions.
         """
         self.stopped = False
         target = dict(zip(names, positions))
+        if "torso_lift_joint" in target:
+            msg = self.JointTrajectory()
+            msg.joint_names = ["torso_lift_joint"]
+            pt = self.Point()
+            pt.positions = [float(target["torso_lift_joint"])]
+            pt.time_from_start = self.rospy.Duration(2 * self.dt)
+            msg.points = [pt]
+            self.torso_pub.publish(msg)
         for side, joints in self.arm_joints.items():
             if not any(j in target for j in joints):
                 continue
@@ -127,6 +172,7 @@ class RosAdapter:
 
     def gripper(self, side, action):
         """Open (to 8 cm) or close the gripper of arm ``side`` (``action``: open or close), with at most 50 N."""
+        self.closed[side] = action == "close"
         msg = self.Gripper()
         msg.position = 0.08 if action == "open" else 0.0
         msg.max_effort = 50.0
