@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .files import atomic_write
 from .testing import free_port, random_demo
 
 
@@ -319,6 +320,6 @@ def main(args) -> int:
     """Run benchmark ``args.name`` (reduced with ``args.small``), write its figures as JSON to ``args.json`` if given."""
     result = BENCHES[args.name](args.small)
     if args.json:
-        Path(args.json).write_text(json.dumps({args.name: result}, indent=2))
+        atomic_write(args.json, json.dumps({args.name: result}, indent=2))
         print(f"wrote {args.json}")
     return 0

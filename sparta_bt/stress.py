@@ -47,6 +47,7 @@ from scipy.spatial.transform import Rotation
 
 from .demo import Demonstration, write_csv
 from .events import Event
+from .files import atomic_write
 from .synthetic import Script
 
 __all__ = [
@@ -1016,8 +1017,7 @@ def write_set(name: str, out_dir, seed: int, n: int = 8, demos: StressDemos | No
     lines.append("takes:")
     lines += [f"  {demo_name(k)}: {_flow(t)}" for k, t in enumerate(info["takes"])]
     path = out_dir / f"{name}.yaml"
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
-    return path
+    return atomic_write(path, "\n".join(lines) + "\n")
 
 
 def write_all(out_dir, seed: int = BASE_SEED, n: int = 8, only=None) -> list[Path]:
