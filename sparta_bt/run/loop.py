@@ -55,6 +55,7 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
             run.robot.demo_hand_in_tool,
             config=controller_config(run.robot, backend.control_dt),
             heights={o.name: o.height for o in task.objects},
+            footprints={o.name: o.footprint for o in task.objects},
         )
         tree = py_trees.trees.BehaviourTree(root)
         tree.setup(timeout=5.0, context=ctx)

@@ -339,7 +339,7 @@ class World:
         self.grips[side] = rel
 
     def slipped(self, side: str, distance: float = 0.015, angle: float = np.radians(15.0)) -> bool:
-        """Whether what ``side`` holds has moved in the fingers by more than ``distance`` (m) or ``angle`` (rad).
+        """Whether what ``side`` holds has slid in the fingers by more than ``distance`` (m) or turned by ``angle`` (rad).
 
         The grasp is a constraint no stronger than the fingers' friction, so a pull beyond
         it (a collision, a load too heavy) moves the object in the hand: this is how a drop
@@ -350,9 +350,10 @@ class World:
             return False
         arm, _ = self.gripper_of(side)
         now = geometry.relative(self.link_pose(arm.tool_frame), self.object_pose(held[1]))
-        d = geometry.relative(self.grips[side], now)
-        rot = np.linalg.norm(geometry.to_6d(d)[3:])
-        return bool(np.linalg.norm(d[:3, 3]) > distance or rot > angle)
+        # where the fingers are on the object: a pivot about the grasp moves a large object's centre, not this
+        slide = geometry.inverse(now)[:3, 3] - geometry.inverse(self.grips[side])[:3, 3]
+        rot = np.linalg.norm(geometry.to_6d(geometry.relative(self.grips[side], now))[3:])
+        return bool(np.linalg.norm(slide) > distance or rot > angle)
 
     def reseat(self, side: str) -> None:
         """Take the held object's pose in the fingers as it is now as the grasp (while it settles)."""

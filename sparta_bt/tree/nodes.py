@@ -86,6 +86,7 @@ class Context:
     hand_in_tool: np.ndarray
     config: ControllerConfig = field(default_factory=ControllerConfig)
     heights: dict = field(default_factory=dict)  # object name -> height of its top above its origin
+    footprints: dict = field(default_factory=dict)  # object name -> radius of its footprint (m)
     releasing: dict = field(default_factory=dict)
     _chains: dict = field(default_factory=dict)
     _controllers: dict = field(default_factory=dict)
@@ -403,7 +404,7 @@ class Place(_Skill):
             self.context.releasing.pop(self.arm, None)
 
 
-RIDER_TOLERANCE = 0.03  # m a riding object may shift on the held one before it counts as fallen off
+RIDER_TOLERANCE = 0.05  # m a rider may shift on a held object of unknown size before it counts as fallen off
 
 
 class Hold(TypedNode, py_trees.decorators.Decorator):
@@ -411,8 +412,9 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
 
     The backend senses the grasp (in simulation, the object's pose in the fingers; on the
     robot, the gripper's aperture and effort). Each of ``riders`` (objects carried on the
-    held one: a toast on a plate) must stay within 3 cm of where it sat on it when the
-    Hold began; one that falls off fails the Hold too, so the Retry around it acts.
+    held one: a toast on a plate) must stay on it: within the held object's footprint radius
+    of where it sat when the Hold began (:data:`RIDER_TOLERANCE` if the size is unknown);
+    one that falls off fails the Hold too, so the Retry around it acts.
     """
 
     PORTS = {
@@ -452,10 +454,11 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
             self.feedback_message = f"{self.name}: {obj} dropped"
             return Status.FAILURE
         refs = ctx.refs()
+        room = ctx.footprints.get(obj, RIDER_TOLERANCE)
         for rider, seat in self.seats.items():
             if obj in refs and rider in refs:
                 moved = np.linalg.norm(geometry.relative(refs[obj], refs[rider])[:3, 3] - seat[:3, 3])
-                if moved > RIDER_TOLERANCE:
+                if moved > room:
                     self.feedback_message = f"{self.name}: {rider} fell off {obj} ({moved * 100:.0f} cm)"
                     return Status.FAILURE
         self.feedback_message = self.decorated.feedback_message
