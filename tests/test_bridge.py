@@ -686,6 +686,8 @@ def test_killing_the_server_halts_the_tree_the_run_resumes_and_a_takeover_halts_
         "-o",
         str(tmp_path / "2"),
         "--takeover",
+        "--skeleton",  # the first run's: the takeover must not wait for learning, or the first run may finish
+        str(tmp_path / "run" / "skeleton.yaml"),
     ]
 
     def kill_restart_take_over():
