@@ -92,15 +92,24 @@ class SimBackend:
         return self._t
 
     def step(self) -> None:
-        """Advance the physics one control period; attach what closing fingers now hold, drop what slipped out."""
+        """Advance the physics one control period; attach what closing fingers now hold, drop what slipped out.
+
+        An object pulled harder than the fingers' friction holds slides in the hand (the
+        grasp constraint yields): while it is still between the fingers they hold it where it
+        slid to; once it has left them, it is dropped and :meth:`holding` says so.
+        """
         self.world.step(self.substeps)
         self._t += self.control_dt
         for side in list(self.world.attached):
             if self._t - self.grasped_at.get(side, -1.0) < SEAT_S:
                 self.world.reseat(side)  # the object settles between the stalled fingers
             elif self.world.slipped(side):
-                self.world.drop(side)
-                self.closing.discard(side)  # the fingers close on nothing now, until the next close
+                arm, _ = self.world.gripper_of(side)
+                obj = self.world.drop(side)
+                if obj is not None and self.world.between_fingers(side) == obj:
+                    self.world.attach(side, arm.tool_frame, obj)  # it slid, and the fingers hold it where it is now
+                else:
+                    self.closing.discard(side)  # it left the fingers: they close on nothing now, until the next close
         for side in list(self.closing):
             if side not in self.world.attached:
                 obj = self.world.between_fingers(side)
