@@ -190,7 +190,7 @@ def bench_control(small: bool) -> dict:
     from . import geometry
     from .control.likelihood import AttachedObject, Goal, Term
     from .control.qp import ControllerConfig, LikelihoodQP, solvers
-    from .control.smoothing import Tracker, retime
+    from .control.smoothing import Stream, retime
     from .robot import load_robot
 
     robot = load_robot("pr2")
@@ -222,10 +222,10 @@ def bench_control(small: bool) -> dict:
     a_max = np.full(8, 1.5)
     reps = 3 if small else 20
     out["toppra_ms_per_path"] = float(np.median(_timed(lambda: retime(path, ctl.v_max, a_max), reps))) * 1e3
-    tr = Tracker(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
-    tr.reset(home)
-    target = path[-1]
-    out["ruckig_update"] = _stats(_timed(lambda: tr.update(target), 200 if small else 2000))
+    stream = Stream(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
+    stream.reset(home)
+    target = np.full(8, 0.5)
+    out["ruckig_update"] = _stats(_timed(lambda: stream.track(target), 200 if small else 2000))
     print(f"  toppra retiming of a {len(path)}-tick QP path: {out['toppra_ms_per_path']:.1f} ms per path")
     print(
         f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us"

@@ -52,6 +52,7 @@ class ControllerConfig:
     damping: float = 1e-4
     tool_linear_speed: float = 0.25  # m/s, per axis
     tool_angular_speed: float = 1.0  # rad/s, per axis
+    tool_linear_acceleration: float = 1.5  # m/s^2, of a planned motion (what rides on a held object stays on)
     posture_weight: float = 0.0
     posture_gain: float = 1.0
     solver: str = FAST_PIQP  # piqp without qpsolvers' per-call conversion; any of solvers()
@@ -94,10 +95,15 @@ def goal_errors(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[float, float]:
 
 
 class LikelihoodQP:
-    """Joint velocities that maximise a goal's likelihood, tick by tick, within the robot's limits."""
+    """Joint velocities that maximise a goal's likelihood, tick by tick, within the robot's limits.
 
-    def __init__(self, chain, config: ControllerConfig | None = None, base: np.ndarray | None = None):
+    ``a_max`` (per joint), when given, bounds each joint's speed near a position limit to
+    one from which it can still stop there.
+    """
+
+    def __init__(self, chain, config: ControllerConfig | None = None, base: np.ndarray | None = None, a_max=None):
         self.chain = chain
+        self.a_max = None if a_max is None else np.asarray(a_max, float)
         self.cfg = config or ControllerConfig()
         self.base = np.eye(4) if base is None else base
         scale = np.array([self.cfg.velocity_scale.get(n, 1.0) for n in chain.joints])
@@ -109,18 +115,31 @@ class LikelihoodQP:
             raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
     def bounds(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper joint-velocity bounds (rad/s or m/s) at ``q``: velocity limits and position limits over one tick."""
+        """Lower and upper joint-velocity bounds (rad/s or m/s) at ``q``: the velocity limits, and the
+        position limits over one tick, or, with ``a_max``, the speed from which a joint still stops
+        before its limit. Standing still is always allowed (a joint just past a soft limit is not
+        forced back faster than the QP can also keep the tool's speed limit)."""
         dt = self.cfg.dt
-        lb = np.maximum(-self.v_max, np.where(np.isfinite(self.lo), (self.lo - q) / dt, -np.inf))
-        ub = np.minimum(self.v_max, np.where(np.isfinite(self.hi), (self.hi - q) / dt, np.inf))
-        return np.minimum(lb, ub), np.maximum(lb, ub)
+        room_lo = np.where(np.isfinite(self.lo), q - self.lo, np.inf)
+        room_hi = np.where(np.isfinite(self.hi), self.hi - q, np.inf)
+        lb = np.maximum(-self.v_max, -room_lo / dt)
+        ub = np.minimum(self.v_max, room_hi / dt)
+        if self.a_max is not None:
+            lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.clip(room_lo, 0, None)))
+            ub = np.minimum(ub, np.sqrt(2 * self.a_max * np.clip(room_hi, 0, None)))
+        return np.minimum(lb, 0.0), np.maximum(ub, 0.0)
 
-    def tick(self, q, goal: Goal, obj: AttachedObject, refs: dict, posture=None):
-        """One tick: ``(qdot, nll, T_o)``; qdot is None when the QP has no solution."""
+    def tick(self, q, goal: Goal, obj: AttachedObject, refs: dict, posture=None, horizon: float | None = None):
+        """One tick: ``(qdot, nll, T_o)``; qdot is None when the QP has no solution.
+
+        ``qdot`` would remove the residual in one tick (a Gauss-Newton step), or, with
+        ``horizon`` (s), over that time: a gain of 1/horizon, for a command stream that
+        cannot change velocity at once.
+        """
         cfg = self.cfg
         r, J, To, Jtool = residuals_and_jacobian(goal, obj, q, refs, with_tool=True)
         n = len(q)
-        dt = cfg.dt
+        dt = max(cfg.dt, horizon or 0.0)
         P = dt * dt * (J.T @ J) + 2 * cfg.damping * np.eye(n)
         c = dt * (J.T @ r)
         if cfg.posture_weight and posture is not None:

@@ -1,46 +1,80 @@
-"""Skills that tree nodes call: approach a grasp, lift-transport-lower a placement, retreat.
+"""The skills the tree's nodes run: phase plans for a grasp and a placement, and their runner.
 
-Each skill is a short sequence of goals, each run through the likelihood QP
-(:class:`~.qp.LikelihoodQP`); in plan mode the ticks are integrated into a joint path that
-:func:`~.smoothing.retime` times with toppra. Via-points (the pre-grasp, the lift, the
-point above the placement) are tight Gaussians on the moved object's world pose; the last
-phase of a skill is the step's own goal, so the skill ends where its likelihood anneals.
+A skill is a list of :class:`Phase`: motions (a goal for an object on the arm, reached by
+maximising its likelihood) and actions (a gripper command, a check) with a wait.
+:class:`SkillRun` executes one, one control tick per :meth:`SkillRun.tick`, on an
+:class:`Arm` (the skills' view of one arm of the robot: its chain, its QP controller and its
+command :class:`~.smoothing.Stream`). It knows nothing of behaviour trees; a node parses its
+ports, builds the plan (:func:`grasp_plan`, :func:`place_plan`) and ticks the run.
 
-- ``approach``: the tool frame to ``offset`` behind the grasp pose along the tool's
-  approach axis (+x), then in along that axis to the grasp goal.
-- ``place``: lift the held object by ``lift``, carry it to ``lift`` above the placement the
-  goal's most certain term implies, then lower it to maximise the goal's likelihood.
-- ``retreat``: the tool back along its approach axis by ``distance``.
+Each motion phase runs in one of three modes; a run's mode (:data:`MODES`, a node port) is
+one of them for every phase, or ``smooth``: each phase its own smoothed mode (``Phase.mode``):
 
-Plan mode is the skills above plus :func:`execute` (stream the retimed trajectory to a
-command callback); online mode is :class:`OnlineController` (QP every tick, ruckig
-tracking of its next state, so moving references are followed as they move).
+- ``direct`` (the default): each tick the QP at the measured joint positions gives the
+  Gauss-Newton step that removes the residual in one tick, and the joints are commanded one
+  tick of it ahead of where they are; the phase ends where the likelihood anneals. The
+  command's velocity jumps from tick to tick (no acceleration or jerk limit); it is
+  compliant (what resists the motion is pushed no harder) and it is what the success rates
+  in docs/evaluation.md are measured with. The smoothed modes below keep the limits, but
+  have not reached those rates yet (the figures are in docs/evaluation.md).
+
+- ``plan``: when the phase starts, the likelihood QP is iterated from the commanded state
+  until it anneals (the reference poses as they are then) and toppra times the path within
+  the joints' velocity, acceleration and jerk limits (:func:`~.smoothing.retime`); each
+  tick commands the trajectory's next sample. Time-optimal, smooth, and exactly on the
+  path the QP found: for a free motion to a target that stands still while the arm moves
+  (the pre-grasp, the lift, the carry, the retreat).
+- ``online``: each tick the QP, at the commanded joint positions and the reference poses
+  sensed at that tick, gives the velocity that removes the residual over
+  :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
+  jerk limits. The phase ends where the likelihood anneals. For a reference that may move while the arm moves (the
+  object the fingers close in on, another arm's hand) and for contact (lowering an object
+  onto its support).
+
+Online motion, and the braking while an action waits, go through the arm's stream (ruckig),
+which continues from wherever the last command left the joints, so the joints' velocity,
+acceleration and jerk limits hold at every tick, across phases and nodes. Each
+motion phase's commands are reported to ``Arm.log`` as one ``motion`` record (its mode and
+every commanded position, velocity and acceleration; ``hold`` for the braking while an
+action waits), which the run's trace keeps.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any, Callable
 
 import numpy as np
 
 from .. import geometry
 from .likelihood import AttachedObject, Goal, Term
-from .qp import LikelihoodQP, StepResult
-from .smoothing import Trajectory, retime
+from .qp import LikelihoodQP, goal_errors
+from .smoothing import Stream, Trajectory, retime
 
 VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
+MODES = ("direct", "smooth", "plan", "online")
+ONLINE_HORIZON = 0.3  # s: online, the QP removes the residual over this time
+RESYNC = 0.05  # rad (m): a command this far from the measured joints restarts from them
+PLAUSIBLE = 0.999  # a pose whose squared whitened residual is within this quantile of chi-square is one the goal admits
+GRASP_OFFSET = 0.10  # m behind the grasp, along the approach axis, where the approach starts
+RETREAT = 0.08  # m the tool backs off along its approach axis after a release
 
 
-@dataclass
-class SkillResult:
-    """How a skill ended: ``success`` and ``reason``, the joint ``path`` ``(N, n)``, each phase's
-    :class:`~.qp.StepResult` and, when retimed and successful, the timed ``trajectory``."""
+def traj_dt(traj: Trajectory) -> float:
+    """The sample period of a timed trajectory."""
+    return float(traj.t[1] - traj.t[0]) if len(traj.t) > 1 else 1.0
 
-    success: bool
-    reason: str
-    path: np.ndarray
-    phases: list[StepResult] = field(default_factory=list)
-    trajectory: Trajectory | None = None
+
+def plausible(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[bool, float, float]:
+    """Whether the goal admits the object pose ``T_o`` (within its spread: the squared whitened residual
+    within the :data:`PLAUSIBLE` quantile of chi-square with 6 per term; or within 3 cm and 15 degrees
+    of every term's mean), and the largest distances (m, rad) from its terms' means."""
+    from scipy.stats import chi2
+
+    r = goal.residuals(T_o, refs)
+    pe, re = goal_errors(goal, T_o, refs)
+    within = float(r @ r) <= float(chi2.ppf(PLAUSIBLE, len(r)))
+    return (within or (pe <= 0.03 and re <= np.radians(15))), pe, re
 
 
 def world_goal(T: np.ndarray, cov=VIA_COV) -> Goal:
@@ -53,119 +87,364 @@ def implied_pose(goal: Goal, refs: dict) -> np.ndarray:
     direct = [t for t in goal.terms if not t.inverse] or goal.terms
     t = min(direct, key=lambda t: np.linalg.slogdet(t.cov)[1])
     T = refs[t.reference] @ t.M
-    return geometry.inverse(T) if t.inverse else T
+    return refs[t.reference] @ geometry.inverse(t.M) if t.inverse else T
 
 
-class Skills:
-    """Approach, place and retreat in plan mode on one controller (see the module docstring).
+@dataclass
+class Phase:
+    """One part of a skill: a motion of ``obj()`` to ``goal()``, or an ``action`` and a ``wait`` (s).
 
-    ``a_max`` are the joint acceleration limits for retiming (default 2 per joint); without
-    ``retime_paths`` the skills return untimed joint paths.
+    An action returns a failure reason, or None. A motion with ``via`` ends within ``tol``
+    (m, rad) of its goal; one without ends where the likelihood anneals, and fails there
+    unless the goal admits the pose (:func:`plausible`). ``freeze`` holds the reference
+    poses of the phase's start (do not chase an object the motion bumps); ``mode`` is the
+    phase's own (see the module docstring).
     """
 
-    def __init__(self, controller: LikelihoodQP, a_max=None, retime_paths: bool = True):
-        self.ctl = controller
-        n = controller.chain.n
-        self.a_max = np.full(n, 2.0) if a_max is None else np.asarray(a_max, float)
-        self.retime_paths = retime_paths
-
-    def _run(self, q, phases, obj: AttachedObject, refs) -> SkillResult:
-        refs = {"world": np.eye(4), **refs}
-        results, path = [], [np.asarray(q, float)[None]]
-        for goal in phases:
-            res = self.ctl.run(path[-1][-1], goal, obj, refs)
-            results.append(res)
-            path.append(res.path[1:])
-            if not res.success:
-                return SkillResult(False, res.reason, np.vstack(path), results)
-        full = np.vstack(path)
-        traj = (
-            retime(full, self.ctl.v_max, self.a_max, self.ctl.cfg.dt) if self.retime_paths and len(full) > 1 else None
-        )
-        return SkillResult(True, "done", full, results, traj)
-
-    def approach(self, q, grasp: Goal, tool: AttachedObject, refs, offset: float = 0.10) -> SkillResult:
-        """Move the tool to ``offset`` (m) behind the grasp along its approach axis (+x), then in to the grasp goal."""
-        refs_w = {"world": np.eye(4), **refs}
-        T = implied_pose(grasp, refs_w)
-        pre = T.copy()
-        pre[:3, 3] -= offset * T[:3, 0]  # back along the approach axis
-        return self._run(q, [world_goal(pre), grasp], tool, refs)
-
-    def place(self, q, goal: Goal, held: AttachedObject, refs, lift: float = 0.10) -> SkillResult:
-        """Lift the held object by ``lift`` (m), carry it to ``lift`` above the placement, lower it onto the goal."""
-        refs_w = {"world": np.eye(4), **refs}
-        now = held.pose(q)
-        up = now.copy()
-        up[2, 3] += lift
-        target = implied_pose(goal, refs_w)
-        above = target.copy()
-        above[2, 3] += lift
-        return self._run(q, [world_goal(up), world_goal(above), goal], held, refs)
-
-    def retreat(self, q, tool: AttachedObject, distance: float = 0.10) -> SkillResult:
-        """Move the tool back along its approach axis by ``distance`` (m)."""
-        T = tool.pose(q)
-        back = T.copy()
-        back[:3, 3] -= distance * T[:3, 0]
-        return self._run(q, [world_goal(back)], tool, {})
+    name: str
+    goal: Callable[[], Goal] | None = None
+    obj: Callable[[], AttachedObject] | None = None
+    action: Callable[[], str | None] | None = None
+    wait: float = 0.0
+    tol: tuple = (0.02, np.radians(10.0))
+    via: bool = True
+    freeze: bool = False
+    mode: str = "plan"
 
 
-def execute(trajectory: Trajectory, command) -> None:
-    """Plan mode: stream a retimed trajectory's positions and velocities to ``command(q, qd)``."""
-    for q, qd in zip(trajectory.q, trajectory.qd):
-        command(q, qd)
+@dataclass
+class Arm:
+    """One arm as the skills see it: the backend, the arm's chain and QP, and its command stream."""
+
+    name: str
+    backend: Any  # a sparta_bt.backend.Backend
+    controller: LikelihoodQP
+    stream: Stream
+    hand_in_tool: np.ndarray
+    heights: dict = field(default_factory=dict)  # object -> height of its top above its origin (m)
+    log: Callable[[dict], None] | None = None
+    releasing: bool = False  # a Place has opened the fingers on purpose
+
+    @property
+    def chain(self):
+        """The chain the arm's QP moves: the torso and the arm's joints to its tool frame."""
+        return self.controller.chain
+
+    def q(self) -> np.ndarray:
+        """The measured positions of the chain's joints."""
+        js = self.backend.joint_state()
+        return np.array([js[n] for n in self.chain.joints])
+
+    def refs(self) -> dict:
+        """The world poses a goal may refer to: ``world`` and every object."""
+        return {"world": np.eye(4), **self.backend.object_poses()}
+
+    def tool_pose(self) -> np.ndarray:
+        """The world pose of the tool frame (measured)."""
+        return self.backend.base_pose() @ self.chain.fk(self.q())
+
+    def tool(self, tool_T_o: np.ndarray | None = None) -> AttachedObject:
+        """The tool frame, or an object held at ``tool_T_o`` in it, as a thing the QP moves."""
+        return AttachedObject(self.chain, self.backend.base_pose(), tool_T_o)
+
+    def sync(self) -> None:
+        """Restart the stream from the measured joints if the command is far from them (first use, a reconnect)."""
+        q = self.q()
+        if not np.all(np.isfinite(self.stream.q)) or np.max(np.abs(self.stream.q - q)) > RESYNC:
+            self.stream.reset(q)
+
+    def play(self, q, qd, qdd) -> None:
+        """One command: a sample of a timed trajectory (which keeps to the limits), as it is."""
+        self.stream.reset(q, qd, qdd)
+        self.backend.command(self.chain.joints, positions=q, velocities=qd)
+
+    def send(self, qd_target) -> None:
+        """One command: the stream's next state towards the velocities ``qd_target``."""
+        q, qd = self.stream.track(qd_target)
+        self.backend.command(self.chain.joints, positions=q, velocities=qd)
 
 
-class OnlineController:
-    """Online mode: every control tick, the QP's next state becomes ruckig's target.
+class SkillRun:
+    """Runs a skill's phases on ``arm``, one control tick per :meth:`tick`; ``mode`` overrides the phases' own."""
 
-    The QP reads the reference objects' current poses at every tick, so a moving reference
-    moves the target (replanning is continuous); ruckig turns the sequence of targets into
-    jerk-limited motion at the control rate. ``tick`` returns the command for this period and
-    whether the goal's likelihood has annealed.
+    def __init__(self, arm: Arm, phases: list[Phase], mode: str = "direct", timeout: float = 40.0, label: str = ""):
+        if mode not in MODES:
+            raise ValueError(f"mode {mode!r}: expected one of {', '.join(MODES)}")
+        self.arm, self.phases, self.mode, self.timeout, self.label = arm, phases, mode, timeout, label
+        self.k = 0
+        self.started = arm.backend.time()
+        self.wait_until: float | None = None
+        self.active: dict | None = None  # the motion phase under way: its mode, plan, history, record
+        self.message = phases[0].name if phases else ""
+        arm.sync()
+
+    @property
+    def phase(self) -> str:
+        """The name of the phase under way."""
+        return self.phases[min(self.k, len(self.phases) - 1)].name if self.phases else ""
+
+    def tick(self) -> tuple[str, str]:
+        """``("running" | "success" | "failure", message)`` after this tick's command."""
+        now = self.arm.backend.time()
+        if now - self.started > self.timeout:
+            return self._fail(f"timed out after {self.timeout:.0f} s in phase '{self.phase}'")
+        while self.k < len(self.phases):
+            ph = self.phases[self.k]
+            self.message = ph.name
+            if ph.action is None:
+                return self._move(ph)
+            if self.wait_until is None:
+                res = ph.action()
+                if isinstance(res, str):
+                    return self._fail(res)
+                self.wait_until = now + ph.wait
+            if now < self.wait_until:
+                if self.active is None:
+                    self.active = self._state(ph, "hold")
+                self.arm.send(np.zeros(self.arm.chain.n))  # brake to rest while waiting
+                self._note(self.active["record"])
+                return "running", self.message
+            self._end_phase()
+            self.wait_until = None
+            self.k += 1
+        return "success", "done"
+
+    def stop(self) -> None:
+        """End the phase under way (a halt or a failure): its motion record is reported."""
+        self._end_phase()
+
+    def _fail(self, reason: str) -> tuple[str, str]:
+        self._end_phase()
+        return "failure", reason
+
+    def _end_phase(self) -> None:
+        a, self.active = self.active, None
+        if a is not None and a["record"]["q"] and self.arm.log is not None:
+            self.arm.log(a["record"])
+
+    def _note(self, record: dict) -> None:
+        """Add this tick's command to ``record``."""
+        s = self.arm.stream
+        record["q"].append([round(float(v), 6) for v in s.q])
+        record["qd"].append([round(float(v), 6) for v in s.qd])
+        record["qdd"].append([round(float(v), 5) for v in s.qdd])
+
+    def _state(self, ph: Phase, mode: str, refs: dict | None = None) -> dict:
+        """A phase under way in ``mode`` (``hold``: an action's wait), with its empty motion record."""
+        return {
+            "mode": mode,
+            "refs": refs if ph.freeze else None,
+            "ticks": 0,
+            "history": [],
+            "record": {
+                "event": "motion",
+                "t": round(self.arm.backend.time(), 4),
+                "node": self.label,
+                "arm": self.arm.name,
+                "phase": ph.name,
+                "mode": mode,
+                "dt": self.arm.stream.dt,
+                "joints": list(self.arm.chain.joints),
+                "q": [],
+                "qd": [],
+                "qdd": [],
+            },
+        }
+
+    def _start(self, ph: Phase) -> dict | str:
+        """The state of motion phase ``ph`` as it starts (its plan in plan mode), or a failure reason."""
+        mode = ph.mode if self.mode == "smooth" else self.mode
+        refs = self.arm.refs()
+        a = self._state(ph, mode, refs)
+        if mode == "plan":
+            assert ph.goal is not None and ph.obj is not None
+            ctl = self.arm.controller
+            res = ctl.run(self.arm.stream.q, ph.goal(), ph.obj(), refs)
+            if res.reason.startswith("the QP has no solution"):
+                return f"phase '{ph.name}': {res.reason}"
+            s = self.arm.stream
+            try:
+                a["plan"] = (
+                    retime(res.path, s.v_max, s.a_max, s.dt, j_max=s.j_max, slowdown=self._tool_limits)
+                    if len(res.path) > 1
+                    else Trajectory(np.zeros(1), res.path[:1], np.zeros((1, ctl.chain.n)), np.zeros((1, ctl.chain.n)))
+                )
+            except RuntimeError as exc:
+                return f"phase '{ph.name}': {exc}"
+        return a
+
+    def _tool_limits(self, traj: Trajectory) -> float:
+        """How much ``traj`` must be slowed down for the tool to keep to the controller's speed limits (per
+        axis, as in the QP) and its linear acceleration limit."""
+        cfg, chain = self.arm.controller.cfg, self.arm.chain
+        v = np.array([chain.fk_jacobian(q)[1] @ qd for q, qd in zip(traj.q, traj.qd)])
+        over = max(np.max(np.abs(v[:, :3])) / cfg.tool_linear_speed, np.max(np.abs(v[:, 3:])) / cfg.tool_angular_speed)
+        if len(v) > 1:
+            acc = np.max(np.linalg.norm(np.diff(v[:, :3], axis=0), axis=1)) / traj_dt(traj)
+            over = max(over, float(np.sqrt(acc / cfg.tool_linear_acceleration)))
+        return float(over)
+
+    def _move(self, ph: Phase) -> tuple[str, str]:
+        if self.active is None:
+            a = self._start(ph)
+            if isinstance(a, str):
+                return self._fail(a)
+            self.active = a
+        a = self.active
+        arm, s = self.arm, self.arm.stream
+        if a["mode"] == "plan":
+            traj = a["plan"]
+            i = min(a["ticks"] + 1, len(traj.t) - 1)
+            arm.play(traj.q[i], traj.qd[i], traj.qdd[i])
+            finished = i >= len(traj.t) - 1
+        elif a["mode"] == "direct":
+            assert ph.goal is not None and ph.obj is not None
+            live = arm.refs()
+            refs = {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
+            q = arm.q()
+            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs)
+            if qdot is None:
+                return self._fail(f"phase '{ph.name}': the QP has no solution")
+            dt = arm.controller.cfg.dt
+            s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
+            arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
+            a["history"].append(nll)
+            w = arm.controller.cfg.anneal_window
+            h = a["history"]
+            finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
+        else:
+            assert ph.goal is not None and ph.obj is not None
+            live = arm.refs()
+            refs = {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
+            q = arm.q()
+            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs, horizon=ONLINE_HORIZON)
+            if qdot is None:
+                return self._fail(f"phase '{ph.name}': the QP has no solution")
+            s.reset(q, s.qd, s.qdd)  # from where the joints are: what resists the motion is not pushed harder
+            arm.send(qdot)
+            a["history"].append(nll)
+            w = arm.controller.cfg.anneal_window
+            h = a["history"]
+            finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
+        a["ticks"] += 1
+        self._note(a["record"])
+        assert ph.goal is not None and ph.obj is not None
+        if not finished and ph.via and a["mode"] != "plan":
+            To = ph.obj().pose(arm.q())
+            pe, re = goal_errors(ph.goal(), To, arm.refs())
+            finished = pe <= ph.tol[0] and re <= ph.tol[1]
+        if not finished:
+            return "running", self.message
+        if not ph.via:
+            refs = arm.refs()
+            if a["refs"]:
+                refs = {**refs, **{k: v for k, v in a["refs"].items() if k in refs}}
+            ok, pe, re = plausible(ph.goal(), ph.obj().pose(arm.q()), refs)
+            if not ok:
+                return self._fail(
+                    f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
+                    f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
+                    "(out of reach or blocked?)"
+                )
+        self._end_phase()
+        self.k += 1
+        return "running", self.message
+
+
+def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
+    """Open, to :data:`GRASP_OFFSET` behind the grasp along the approach axis (plan), in to the grasp
+    (online: the object may move as the fingers reach it), close, check that the fingers hold ``obj``.
+
+    ``goal`` is over the pose of the demonstrated hand frame (``Arm.hand_in_tool``) relative to ``obj``.
     """
+    hand, tool = arm.tool(arm.hand_in_tool), arm.tool()
 
-    def __init__(self, controller: LikelihoodQP, a_max=None, j_max=None, lookahead: int = 5):
-        from .smoothing import Tracker
+    def pregrasp():
+        T = implied_pose(goal, arm.refs()) @ geometry.inverse(arm.hand_in_tool)  # the tool at the grasp
+        T[:3, 3] -= GRASP_OFFSET * T[:3, 0]
+        return world_goal(T)
 
-        n = controller.chain.n
-        self.ctl = controller
-        self.tracker = Tracker(
-            n,
-            controller.cfg.dt,
-            controller.v_max,
-            np.full(n, 2.0) if a_max is None else a_max,
-            np.full(n, 30.0) if j_max is None else j_max,
-        )
-        self.lookahead = lookahead
-        self.history: list[float] = []
+    def open_():
+        arm.backend.gripper(arm.name, "open")
 
-    def reset(self, q):
-        """Start from joint positions ``q`` at rest, forgetting the likelihood history."""
-        self.tracker.reset(q)
-        self.q = np.asarray(q, float).copy()
-        self.history = []
+    def close():
+        arm.backend.gripper(arm.name, "close")
 
-    def tick(self, goal: Goal, obj: AttachedObject, refs: dict):
-        """``(q, qd, annealed)`` for this control period; raises if the QP has no solution."""
-        refs = {"world": np.eye(4), **refs}
-        qdot, nll, _ = self.ctl.tick(self.q, goal, obj, refs)
-        if qdot is None:
-            raise RuntimeError("the QP has no solution (limits cannot all be met)")
-        lo, hi = self.ctl.lo, self.ctl.hi
-        target = np.clip(
-            self.q + qdot * self.ctl.cfg.dt * self.lookahead,
-            np.where(np.isfinite(lo), lo, -np.inf),
-            np.where(np.isfinite(hi), hi, np.inf),
-        )
-        q, qd, _ = self.tracker.update(target)
-        self.q = q
-        self.history.append(nll)
-        w = self.ctl.cfg.anneal_window
-        annealed = (
-            len(self.history) > w
-            and self.history[-w - 1] - self.history[-1] < self.ctl.cfg.anneal_tol
-            and float(np.max(np.abs(qd))) < 1e-2
-        )  # a steady lag behind a moving target is not the end
-        return q, qd, annealed
+    def check():
+        if arm.backend.holding(arm.name) != obj:
+            return f"nothing between the fingers after closing ({obj} not grasped)"
+        return None
+
+    return [
+        Phase("open the gripper", action=open_, wait=0.3),
+        Phase("pre-grasp", goal=pregrasp, obj=lambda: tool),
+        Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False, mode="online"),
+        Phase("close the gripper", action=close, wait=0.6),
+        Phase("check the grasp", action=check),
+    ]
+
+
+def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
+    """Lift, carry to above the placement, lower onto it (online), release, retreat, check the placement.
+
+    The lift clears by 4 cm the tops of objects standing within 15 cm of ``obj`` (so a toast
+    comes out of a toaster's slot before it moves sideways) and the point above the
+    placement; the carry ends 10 cm above the placement (or 4 cm above the top of
+    ``reference``); the lowering holds the reference poses of its start. After the retreat
+    ``obj`` must rest where the goal admits it, else the skill fails with the distance (so a
+    Retry places it again).
+    """
+    refs0 = arm.refs()
+    tool = arm.tool()
+    held = arm.tool(geometry.relative(arm.tool_pose(), refs0[obj]))
+    start = held.pose(arm.q())
+
+    def above_pose():
+        """10 cm above the placement, and at least 4 cm above the reference's top."""
+        refs = arm.refs()
+        T = implied_pose(goal, refs)
+        top = refs[reference][2, 3] + arm.heights.get(reference, 0.0) if reference in refs else T[2, 3]
+        T[2, 3] += max(0.10, top + 0.04 - T[2, 3])
+        return T
+
+    around = [
+        refs0[n][2, 3] + h
+        for n, h in arm.heights.items()  # tops of what stands around it (a toaster's slot)
+        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
+    ]
+    lift_z = max([start[2, 3] + 0.10, above_pose()[2, 3]] + [top + 0.04 for top in around])
+    lifted = start.copy()
+    lifted[2, 3] = lift_z
+    retreat: dict = {}
+
+    def release():
+        arm.releasing = True
+        arm.backend.gripper(arm.name, "open")
+
+    def back():
+        if "goal" not in retreat:  # fixed where the retreat starts
+            T = arm.tool_pose()
+            T[:3, 3] -= RETREAT * T[:3, 0]
+            retreat["goal"] = world_goal(T)
+        return retreat["goal"]
+
+    def placed():
+        refs = arm.refs()
+        if obj not in refs:
+            return f"{obj} is out of sight after the release"
+        ok, pe, re = plausible(goal, refs[obj], refs)
+        if not ok:
+            return (
+                f"{obj} rests {pe * 100:.1f} cm and {np.degrees(re):.0f} deg from the goal mean "
+                f"relative to {reference}, outside the goal's spread"
+            )
+        return None
+
+    return [
+        Phase("lift", goal=lambda: world_goal(lifted), obj=lambda: held),
+        Phase("carry", goal=lambda: world_goal(above_pose()), obj=lambda: held, tol=(0.004, np.radians(4.0))),
+        Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True, mode="online"),
+        Phase("release", action=release, wait=0.4),
+        Phase("retreat", goal=back, obj=lambda: tool),
+        Phase("check the placement", action=placed),
+    ]

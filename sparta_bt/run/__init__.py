@@ -22,7 +22,7 @@ from .episodes import run_episodes
 from .loop import controller_config, execute
 from .prepare import Prepared, bind_to_scene, learn_task, prepare
 from .report import Report, failure_reason
-from .trace import TraceWriter, read_trace
+from .trace import TraceWriter, read_motion, read_trace
 
 
 def run_task(
@@ -66,6 +66,7 @@ __all__ = [
     "failure_reason",
     "learn_task",
     "prepare",
+    "read_motion",
     "read_trace",
     "run_episodes",
     "run_task",

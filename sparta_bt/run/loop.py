@@ -60,6 +60,7 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
         tree = py_trees.trees.BehaviourTree(root)
         tree.setup(timeout=5.0, context=ctx)
         trace = TraceWriter(run.out / "trace.jsonl", root, backend.time)
+        ctx.log = trace.motion
         tree.visitors.append(trace)
         lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait)
         preds = predicates.evaluate(task, backend.object_poses())

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Callable
+from typing import Any, Callable
 
 import py_trees
 
@@ -26,6 +26,9 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         super().__init__(full=True)
         self.root, self.clock = root, clock
         self.fh = open(path, "w", encoding="utf-8")  # noqa: SIM115 - held for the run, closed by close()
+        self.motion_path = Path(path).with_name("motion.jsonl")
+        self.motion_path.unlink(missing_ok=True)  # a previous run's, in a reused folder
+        self.motion_fh: Any = None  # opened with the first motion record
         self.last: dict[str, str] = {}
         self.starts: dict[str, float] = {}
         self.steps: list[dict] = []
@@ -82,11 +85,20 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         self.fh.write(json.dumps(record) + "\n")
         self.fh.flush()
 
+    def motion(self, record: dict) -> None:
+        """A motion phase's commands (its mode, and q, qd, qdd at every tick) to ``motion.jsonl``, at once."""
+        if self.motion_fh is None:
+            self.motion_fh = open(self.motion_path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+        self.motion_fh.write(json.dumps(record) + "\n")
+        self.motion_fh.flush()
+
     def close(self) -> None:
-        """Write what is pending and close the file."""
+        """Write what is pending and close the files."""
         if not self.fh.closed:
             self.finalise()
             self.fh.close()
+        if self.motion_fh is not None and not self.motion_fh.closed:
+            self.motion_fh.close()
 
 
 def read_trace(path) -> list[dict]:
@@ -114,3 +126,24 @@ def read_trace(path) -> list[dict]:
         except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
             raise LocatedError(path, k, "expected a JSON object with t, node, status") from None
     return records
+
+
+def read_motion(path) -> list[dict]:
+    """The records of a run's ``motion.jsonl``: per phase, its node, arm, mode (``hold``: braking while an
+    action waits), start ``t``, ``dt`` and the commanded ``q``, ``qd``, ``qdd`` at every tick (lists per
+    joint, in ``joints`` order). A line that is not such a record is a LocatedError naming it."""
+    path = Path(path)
+    out = []
+    for k, line in enumerate(read_text(path, "motion file").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            r = json.loads(line)
+            if not (
+                isinstance(r, dict) and r.get("event") == "motion" and {"t", "dt", "mode", "q", "qd", "qdd"} <= set(r)
+            ):
+                raise ValueError
+        except (ValueError, RecursionError):
+            raise LocatedError(path, k, "expected a JSON motion record with t, dt, mode, q, qd, qdd") from None
+        out.append(r)
+    return out
