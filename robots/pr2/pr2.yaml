@@ -47,6 +47,11 @@ home:
 # Soft limits: the URDF's safety-controller limits are used where it has them; these margins
 # (rad or m) are kept inside the hard limits of joints that have none.
 soft_limit_margin: 0.02
+# The URDF gives no acceleration or jerk limits; every executed motion keeps to these
+# (rad/s^2, rad/s^3; m/s^2, m/s^3 for the torso), ruckig being the last stage of every command.
+motion_limits:
+  acceleration: {default: 3.0, torso_lift_joint: 0.2}
+  jerk: {default: 100.0, torso_lift_joint: 2.0}
 # In simulation the torso may move faster than the real PR2's 0.013 m/s (see docs/robot.md).
 sim_velocity_scale: {torso_lift_joint: 4.0}
 # How demonstrations map onto the robot: which arm stands in for which demonstrated hand, and

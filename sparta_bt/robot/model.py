@@ -166,6 +166,17 @@ class RobotModel:
                 raise RobotConfigError(config_path, None, f"home: unknown joint {n!r}")
             self.home[n] = float(v)
         self.sim_velocity_scale = {k: float(v) for k, v in (config.get("sim_velocity_scale") or {}).items()}
+        self.motion_limits: dict[str, dict[str, float]] = {}
+        for kind in ("acceleration", "jerk"):
+            given = (config.get("motion_limits") or {}).get(kind) or {}
+            for n, v in given.items():
+                if n != "default" and n not in self.joints:
+                    raise RobotConfigError(config_path, None, f"motion_limits.{kind}: unknown joint {n!r}")
+                if not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
+                    raise RobotConfigError(
+                        config_path, None, f"motion_limits.{kind}.{n}: expected a positive number, got {v!r}"
+                    )
+            self.motion_limits[kind] = {k: float(v) for k, v in given.items()}
         self.demo_hands = dict(config.get("demo_hands") or {})
         for hand, arm in self.demo_hands.items():
             if arm not in self.arms:
@@ -204,6 +215,18 @@ class RobotModel:
     def velocity_limits(self, joints) -> np.ndarray:
         """Velocity limits (rad/s or m/s; inf where the URDF gives none) of ``joints`` (names)."""
         return np.array([self.joints[n].velocity for n in joints])
+
+    def acceleration_limits(self, joints) -> np.ndarray:
+        """Acceleration limits (rad/s^2 or m/s^2) of ``joints``: ``motion_limits.acceleration`` of the robot YAML."""
+        return self._motion_limit("acceleration", joints, 2.0)
+
+    def jerk_limits(self, joints) -> np.ndarray:
+        """Jerk limits (rad/s^3 or m/s^3) of ``joints``: ``motion_limits.jerk`` of the robot YAML."""
+        return self._motion_limit("jerk", joints, 60.0)
+
+    def _motion_limit(self, kind: str, joints, fallback: float) -> np.ndarray:
+        given = self.motion_limits.get(kind, {})
+        return np.array([given.get(n, given.get("default", fallback)) for n in joints])
 
     def home_vector(self, joints) -> np.ndarray:
         """The home pose's values of ``joints`` (names), 0 for joints it does not name."""
