@@ -12,8 +12,8 @@ from sparta_bt.control.likelihood import (
     so3_log,
 )
 from sparta_bt.control.qp import ControllerConfig, LikelihoodQP, solvers
-from sparta_bt.control.skills import Skills, world_goal
-from sparta_bt.control.smoothing import Tracker, retime
+from sparta_bt.control.skills import world_goal
+from sparta_bt.control.smoothing import Stream, retime
 from sparta_bt.robot import load_robot
 from sparta_bt.synthetic import pose
 
@@ -106,43 +106,49 @@ def test_an_unreachable_goal_fails_with_a_reason_and_does_not_hang():
     assert "out of reach" in res.reason or "no convergence" in res.reason
 
 
-def test_retimed_paths_and_tracking_respect_the_limits():
+def test_retimed_paths_respect_velocity_acceleration_and_jerk_limits():
     ctl = LikelihoodQP(CHAIN, FAST_SIM)
-    goal = reachable_goals(1, seed=5)[0]
-    res = ctl.run(HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)})
-    a_max = np.full(8, 1.5)
-    traj = retime(res.path, ctl.v_max, a_max, dt=0.01)
-    assert np.all(np.abs(traj.qd) <= ctl.v_max * 1.001 + 1e-9)
-    assert np.all(np.abs(traj.qdd) <= a_max * 1.001 + 1e-9)
-    assert np.allclose(traj.q[0], res.path[0], atol=1e-6) and np.allclose(traj.q[-1], res.path[-1], atol=1e-6)
-    tr = Tracker(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
-    tr.reset(HOME)
-    q = HOME
-    prev_v = np.zeros(8)
-    for _ in range(600):
-        q, v, a = tr.update(res.path[-1])
-        assert np.all(np.abs(v) <= ctl.v_max + 1e-6) and np.all(np.abs(a) <= a_max + 1e-6)
-        prev_v = v
-    assert np.allclose(q, res.path[-1], atol=1e-6) and np.allclose(prev_v, 0, atol=1e-9)
+    dt = 1 / 60
+    for seed in (5, 6, 7):
+        goal = reachable_goals(1, seed=seed)[0]
+        res = ctl.run(HOME, goal, AttachedObject(CHAIN), {"base": np.eye(4)})
+        a_max, j_max = np.full(8, 3.0), np.full(8, 100.0)
+        traj = retime(res.path, ctl.v_max, a_max, dt=dt, j_max=j_max)
+        assert np.all(np.abs(traj.qd) <= ctl.v_max * 1.001 + 1e-9)
+        assert np.all(np.abs(traj.qdd) <= a_max * 1.001 + 1e-9)
+        assert np.all(np.abs(np.diff(traj.qdd, axis=0)) / dt <= j_max * 1.01)
+        assert np.allclose(traj.q[0], res.path[0], atol=1e-6) and np.allclose(traj.q[-1], res.path[-1], atol=1e-6)
+        assert np.allclose(traj.qd[[0, -1]], 0.0, atol=1e-6)
+        slow = retime(res.path, ctl.v_max, a_max, dt=dt, j_max=j_max, slowdown=lambda t: 2.0)
+        assert slow.duration == pytest.approx(2.0 * traj.duration, rel=0.02)
 
 
-def test_approach_then_place_skills():
-    ctl = LikelihoodQP(CHAIN, FAST_SIM)
-    skills = Skills(ctl)
-    tool = AttachedObject(CHAIN)
-    grasp_T = CHAIN.fk(HOME + np.r_[0.05, 0.2, 0.1, -0.1, 0.2, 0.0, 0.1, 0.0])
-    res = skills.approach(HOME, world_goal(grasp_T, np.eye(6) * 1e-5), tool, {})
-    assert res.success and len(res.phases) == 2 and res.trajectory is not None
-    q = res.path[-1]
-    held = AttachedObject(CHAIN, tool_T_o=pose([0.05, 0, 0]))
-    target = held.pose(q)
-    target[:3, 3] += [0.0, 0.15, 0.0]
-    res2 = skills.place(q, world_goal(target, np.eye(6) * 1e-5), held, {})
-    assert res2.success and len(res2.phases) == 3
-    assert np.linalg.norm(held.pose(res2.path[-1])[:3, 3] - target[:3, 3]) < 0.01
-    lifted = max(held.pose(qq)[2, 3] for qq in res2.path[::10])
-    assert lifted > target[2, 3] + 0.08
-    assert skills.retreat(res2.path[-1], tool).success
+def test_the_stream_keeps_to_its_limits_whatever_it_is_asked():
+    rng = np.random.default_rng(3)
+    v, a, j, dt = np.full(8, 1.0), np.full(8, 3.0), np.full(8, 100.0), 1 / 60
+    s = Stream(8, dt, v, a, j)
+    s.reset(HOME)
+    prev = (s.q.copy(), s.qd.copy(), s.qdd.copy())
+    for k in range(600):
+        target = rng.normal(size=8) * 3.0 if k < 400 else np.zeros(8)  # wild targets, then a stop
+        q, qd = s.track(target)
+        assert np.all(np.abs(qd) <= v + 1e-9) and np.all(np.abs(s.qdd) <= a + 1e-9)
+        assert np.all(np.abs(s.qdd - prev[2]) / dt <= j * (1 + 1e-6))
+        assert np.allclose(q - prev[0], 0.5 * (qd + prev[1]) * dt, atol=1e-3)  # positions follow the velocities
+        prev = (q.copy(), qd.copy(), s.qdd.copy())
+    assert s.at_rest
+
+
+def test_standing_still_is_always_within_the_bounds():
+    ctl = LikelihoodQP(CHAIN, FAST_SIM, a_max=np.full(8, 3.0))
+    for q in (CHAIN.soft_upper + 0.01, CHAIN.soft_lower - 0.01, HOME):
+        q = np.where(np.isfinite(q), q, 0.0)
+        lb, ub = ctl.bounds(q)
+        assert np.all(lb <= 0.0) and np.all(ub >= 0.0)
+    # near a limit, a joint may only move as fast as it can still stop before the limit
+    q = HOME.copy()
+    q[4] = CHAIN.soft_upper[4] - 0.01
+    assert ctl.bounds(q)[1][4] == pytest.approx(np.sqrt(2 * 3.0 * 0.01))
 
 
 def test_solver_choice():
@@ -159,24 +165,79 @@ def test_solver_choice():
         LikelihoodQP(CHAIN, ControllerConfig(solver="no_such_solver"))
 
 
-def test_online_mode_follows_a_moving_reference():
-    from sparta_bt.control.skills import OnlineController
+class KinematicBackend:
+    """A backend whose joints are exactly where they were commanded (for the skill runner alone)."""
 
-    ctl = LikelihoodQP(CHAIN, FAST_SIM)
-    online = OnlineController(ctl, a_max=np.full(8, 1.5), j_max=np.full(8, 20.0))
-    online.reset(HOME)
+    control_dt = 1 / 60
+
+    def __init__(self, objects):
+        self.q = dict(zip(JOINTS, HOME))
+        self.objects, self.t, self.commands = objects, 0.0, 0
+
+    def joint_state(self):
+        return dict(self.q)
+
+    def object_poses(self):
+        return {k: v.copy() for k, v in self.objects.items()}
+
+    def base_pose(self):
+        return np.eye(4)
+
+    def command(self, names, positions=None, velocities=None):
+        self.q.update(zip(names, positions))
+        self.commands += 1
+
+    def time(self):
+        return self.t
+
+
+@pytest.mark.parametrize("mode", ["plan", "online", "smooth", "direct"])
+def test_a_skill_run_moves_within_the_limits_in_every_mode(mode):
+    from sparta_bt.control.skills import Arm, Phase, SkillRun
+
     box = CHAIN.fk(HOME + np.r_[0.0, 0.2, 0.1, -0.1, 0.2, 0.0, 0.1, 0.0])
-    rel = np.eye(4)  # the tool should sit at the box's frame
-    goal = Goal([Term("box", geometry.to_6d(rel), np.eye(6) * 1e-5)])
-    tool = AttachedObject(CHAIN)
-    prev_v = np.zeros(8)
-    for k in range(1500):
-        moving = box.copy()
-        moving[1, 3] += 0.1 * min(k, 300) / 300  # the box slides 10 cm during the first 3 s
-        q, v, annealed = online.tick(goal, tool, {"box": moving})
-        assert np.all(np.abs(v) <= ctl.v_max + 1e-6)
-        assert np.all(np.abs(v - prev_v) / ctl.cfg.dt <= 1.5 + 1e-6)  # acceleration-limited
-        prev_v = v
-        if annealed and k > 300:
-            break
-    assert np.linalg.norm(CHAIN.fk(q)[:3, 3] - moving[:3, 3]) < 0.01
+    backend = KinematicBackend({"box": box})
+    dt = backend.control_dt
+    ctl = LikelihoodQP(CHAIN, ControllerConfig(dt=dt, velocity_scale={"torso_lift_joint": 5.0}), a_max=np.full(8, 3.0))
+    stream = Stream(8, dt, ctl.v_max, np.full(8, 3.0), np.full(8, 100.0))
+    stream.reset(np.full(8, np.nan))
+    records = []
+    arm = Arm("right", backend, ctl, stream, np.eye(4), log=records.append)
+    tool = arm.tool()
+    T_above = box.copy()
+    T_above[2, 3] += 0.1
+    phases = [
+        Phase("above", goal=lambda: world_goal(T_above), obj=lambda: tool),  # plan by default
+        Phase("wait", action=lambda: None, wait=0.2),
+        Phase(
+            "onto the box",
+            goal=lambda: Goal([Term("box", np.zeros(6), np.eye(6) * 1e-5)]),
+            obj=lambda: tool,
+            via=False,
+            mode="online",
+        ),
+    ]
+    run = SkillRun(arm, phases, mode=mode, timeout=30.0, label="test")
+    status = "running"
+    while status == "running":
+        status, message = run.tick()
+        backend.t += dt
+    assert status == "success", message
+    assert np.linalg.norm(CHAIN.fk(arm.q())[:3, 3] - box[:3, 3]) < 0.01
+    expected = {
+        "plan": ["plan", "hold", "plan"],
+        "online": ["online", "hold", "online"],
+        "smooth": ["plan", "hold", "online"],
+        "direct": ["direct", "hold", "direct"],
+    }
+    assert [r["mode"] for r in records] == expected[mode]
+    assert [r["phase"] for r in records] == ["above", "wait", "onto the box"]
+    assert sum(len(r["q"]) for r in records) == backend.commands  # every command is in a record
+    if mode == "direct":
+        return  # a Gauss-Newton step every tick: no acceleration limit to check
+    qd = np.vstack([r["qd"] for r in records])
+    qdd = np.vstack([r["qdd"] for r in records])
+    assert np.all(np.abs(qd) <= ctl.v_max * 1.001 + 1e-6) and np.all(np.abs(qdd) <= 3.0 * 1.001)
+    for r in records:
+        j = np.abs(np.diff(np.array(r["qdd"]), axis=0)) / dt
+        assert np.all(j <= 100.0 * 1.02 + 1e-3)

@@ -54,7 +54,7 @@ def _statuses(trace, prefix):
 
 
 def test_a_drop_mid_carry_fails_the_hold_and_the_retry_recovers(tmp_path):
-    """The held block turns 100 times heavier while it is carried: more than the fingers' friction holds."""
+    """The held block turns heavy while it is carried: its weight three times what the fingers' friction holds."""
     state = {"done": False, "start": None}
 
     def heavier(sim):
@@ -65,7 +65,8 @@ def test_a_drop_mid_carry_fails_the_hold_and_the_retry_recovers(tmp_path):
             state["start"] = z
         if not state["done"] and sim.holding("right") == "green_block" and z > state["start"] + 0.05:
             state["mass"] = w.p.getDynamicsInfo(body, -1, **w.kw)[0]
-            w.p.changeDynamics(body, -1, mass=100 * state["mass"], **w.kw)
+            _, g = w.gripper_of("right")
+            w.p.changeDynamics(body, -1, mass=3 * g.holding_force / 9.81, **w.kw)
             state["done"] = True
         elif state["done"] and "mass" in state and sim.holding("right") is None:
             w.p.changeDynamics(body, -1, mass=state.pop("mass"), **w.kw)  # on the table, it is a block again
@@ -141,3 +142,55 @@ def test_objects_grasped_together_ride_on_the_support(task_file):
     }
     expected = {"toast.yaml": {"toast": "", "plate": "toast"}, "tray_carry.yaml": {"tray": "cup"}}[task_file]
     assert riders == expected
+
+
+def assert_motion_within_limits(motion, task):
+    """Every command of the run, arm by arm and tick by tick, within the robot's velocity, acceleration and
+    jerk limits; velocity continuous from one phase to the next (where toppra's spline starts or ends a
+    planned phase the acceleration may step, so the jerk there is bounded by 2 a_max / dt); at rest
+    wherever the commands pause."""
+    from sparta_bt.run import read_motion
+
+    robot = load_robot(task.robot_config)
+    records = read_motion(motion)
+    assert {r["mode"] for r in records} == {"plan", "online", "hold"}
+    by_arm: dict = {}
+    for r in records:
+        by_arm.setdefault(r["arm"], []).append(r)
+    for arm, recs in by_arm.items():
+        joints = recs[0]["joints"]
+        v = robot.velocity_limits(joints) * np.array([robot.sim_velocity_scale.get(n, 1.0) for n in joints])
+        a, j = robot.acceleration_limits(joints), robot.jerk_limits(joints)
+        prev = None
+        for r in sorted(recs, key=lambda r: r["t"]):
+            dt = r["dt"]
+            qd, qdd = np.array(r["qd"]), np.array(r["qdd"])
+            where = f"{arm} arm, {r['node']}: {r['phase']} ({r['mode']}) at {r['t']} s"
+            assert np.all(np.abs(qd) <= v * 1.001 + 1e-6), where
+            assert np.all(np.abs(qdd) <= a * 1.001 + 1e-4), where
+            assert np.all(np.abs(np.diff(qd, axis=0)) / dt <= a * 1.01 + 1e-3), where
+            assert np.all(np.abs(np.diff(qdd, axis=0)) / dt <= j * 1.01 + 1e-2), where
+            if prev is not None and abs(r["t"] - (prev["t"] + len(prev["q"]) * dt)) < dt / 2:  # the next tick
+                assert np.all(np.abs(qd[0] - prev["qd"][-1]) / dt <= a * 1.01 + 1e-3), where
+                assert np.all(np.abs(qdd[0] - np.array(prev["qdd"][-1])) / dt <= 2 * a / dt * 1.01), where
+            elif prev is not None:  # the commands paused: only ever at rest
+                assert np.max(np.abs(prev["qd"][-1])) < 0.02 and np.max(np.abs(qd[0])) < 0.05, where
+            prev = r
+
+
+def test_a_smoothed_toast_run_keeps_to_the_limits_at_every_tick(tmp_path):
+    """The tree file's ``mode`` port set to ``smooth`` (as a user edits it): every command of a whole
+    toast run, from its ``motion.jsonl``, within the PR2's velocity, acceleration and jerk limits, each phase's
+    mode in the trace."""
+    from sparta_bt.run import learn_task
+    from sparta_bt.tree.compile import compile_skeleton
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    skeleton = learn_task(task)
+    text = compile_skeleton(skeleton, load_robot(task.robot_config), task.name)
+    tree = tmp_path / "tree.xml"
+    assert text.count('mode="direct"') == 6  # three grasps, three placements
+    tree.write_text(text.replace('mode="direct"', 'mode="smooth"'))
+    report = run_task(task, skeleton=skeleton, tree_file=tree, out_dir=tmp_path / "run", seed=5001)
+    assert report.tree_status in ("success", "failure") and report.sim_time_s > 10.0
+    assert_motion_within_limits(tmp_path / "run" / "motion.jsonl", task)
