@@ -241,3 +241,31 @@ def test_a_skill_run_moves_within_the_limits_in_every_mode(mode):
     for r in records:
         j = np.abs(np.diff(np.array(r["qdd"]), axis=0)) / dt
         assert np.all(j <= 100.0 * 1.02 + 1e-3)
+
+
+def test_an_inverted_term_is_the_gaussian_of_the_inverse_pose():
+    """To first order: against the Gaussian fitted to the inverted samples of a tight one."""
+    from sparta_bt.skeleton import RelativePoseGoal
+
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        mean = pose(rng.normal(size=3) * 0.3, rng.normal(size=3))
+        cov = random_cov(rng, pos=(0.001, 0.004), rot=(0.5, 2.0))
+        L = np.linalg.cholesky(cov)
+        samples = np.array([mean @ geometry.from_6d(np.r_[0, 0, 0, 0, 0, 0]) for _ in range(1)])
+        r = rng.normal(size=(4000, 6)) @ L.T
+        samples = np.array(
+            [
+                np.block(
+                    [
+                        [mean[:3, :3] @ Rotation.from_rotvec(x[3:]).as_matrix(), (mean[:3, 3] + x[:3])[:, None]],
+                        [np.zeros((1, 3)), np.ones((1, 1))],
+                    ]
+                )
+                for x in r
+            ]
+        )
+        fitted = RelativePoseGoal.fit("o", "l", samples, floor=(0.0, 0.0))
+        inv = Term("l", fitted.mean, fitted.cov).inverted()
+        assert inv.inverse and np.allclose(inv.mean, fitted.inv_mean, atol=1e-3)
+        assert np.allclose(inv.cov, fitted.inv_cov, atol=0.05 * np.abs(fitted.inv_cov).max())

@@ -235,3 +235,87 @@ def test_the_compiler_refuses_what_it_cannot_execute(skeleton, picks, changes, m
 
     with pytest.raises(CompileError, match=re.escape(message)):
         compile_skeleton(_steps(skeleton, *picks, **changes), ROBOT, "stack")
+
+
+def test_goal_ports_read_and_write_terms_and_correlations():
+    import numpy as np
+
+    from sparta_bt.tree import ports
+
+    terms = (("plate", np.r_[0.1, 0, 0.02, 0, 0, 1.0], np.full(6, 0.01), np.r_[0.5, np.zeros(14)]),)
+    text = ports.TERMS.format(terms)
+    assert text == "plate: 0.1 0 0.02 0 0 1 | 0.01 0.01 0.01 0.01 0.01 0.01 | 0.5" + " 0" * 14
+    ((ref, mean, sd, corr),) = ports.TERMS.parse(text)
+    assert ref == "plate" and np.allclose(mean, terms[0][1]) and np.allclose(corr, terms[0][3])
+    assert ports.TERMS.parse("") == () and ports.TERMS.names(text + "; cup: 0 0 0 0 0 0 | 1 1 1 1 1 1") == [
+        "plate",
+        "cup",
+    ]
+    assert ports.CORRELATIONS.parse("").tolist() == [0.0] * 15
+    for kind, text, message in [
+        (
+            ports.TERMS,
+            "plate 0 0 0 0 0 0",
+            "terms, term 1: expected 'reference: mean (6) | sd (6) | correlations (15)'",
+        ),
+        (ports.TERMS, "plate: 0 0 0 | 1 1 1 1 1 1", "terms, term 1, mean: expected 6 finite numbers"),
+        (ports.TERMS, "a: 0 0 0 0 0 0 | 1 1 1 1 1 1; b: 0 0 0 0 0 0 | 1 1 1 1 1 -1", "terms, term 2, sd: standard dev"),
+        (ports.CORRELATIONS, "0.9 0.9" + " 0" * 3 + " -0.9" + " 0" * 9, "positive-definite"),
+        (ports.CORRELATIONS, "1" + " 0" * 14, "positive-definite"),
+    ]:
+        with pytest.raises(ports.PortError, match=re.escape(message)):
+            kind.parse(text, "terms")
+
+
+def test_every_term_of_the_learned_goal_reaches_the_qp(tmp_path):
+    """The compiled tree carries each Place's whole goal (every world reference the step keeps, full
+    covariances) and each Grasp's; the node builds from its ports the goal Goal.from_step gives, inverse
+    terms included, and the QP's residuals have six rows for each of them."""
+    import numpy as np
+
+    from sparta_bt.control.likelihood import AttachedObject, Goal, residuals_and_jacobian
+    from sparta_bt.control.qp import ControllerConfig, LikelihoodQP
+    from sparta_bt.tree.nodes import Grasp, Place, node_goal
+
+    toast = load_task(ROOT / "tasks" / "toast.yaml")
+    skel = learn.create(toast.learner, **toast.learner_params).fit(toast.load_demos())
+    path = tmp_path / "tree.xml"
+    path.write_text(compile_skeleton(skel, load_robot(toast.robot_config), toast.name, whole_goal=True))
+    root = tx.load(path, {o.name for o in toast.objects})
+    hands = {"right_hand", "left_hand"}
+    seen = 0
+    for node in root.iterate():
+        if not isinstance(node, (Grasp, Place)):
+            continue
+        step = skel.steps[int(node.port("step")) - 1]
+        obj = node.port("object")
+        if isinstance(node, Place):
+            ref = node.port("reference")
+            expected = Goal.from_step(step, obj, exclude=hands)
+            assert len(expected.terms) == 2 * len(
+                [g for g in step.goals if g.object == obj and g.reference not in hands]
+            )
+        else:
+            ref = obj
+            g = next(g for g in step.goals if g.object == obj and g.reference in hands)
+            from sparta_bt.control.likelihood import Term
+
+            expected = Goal([Term(obj, g.inv_mean, g.inv_cov)]).with_inverses()
+        goal = node_goal(node, ref)
+        assert [(t.reference, t.inverse) for t in goal.terms] == [(t.reference, t.inverse) for t in expected.terms]
+        for t, e in zip(goal.terms, expected.terms):
+            assert np.allclose(t.mean, e.mean, atol=1e-5)
+            assert np.allclose(t.cov, e.cov, rtol=1e-4, atol=1e-5 * np.abs(e.cov).max())  # six digits in the file
+        chain = ROBOT.chain(["torso_lift_joint", *ROBOT.groups["right_arm"]], "r_gripper_tool_frame")
+        refs = {"world": np.eye(4), **{o.name: np.eye(4) for o in toast.objects}}
+        for o, T in zip(toast.objects, np.linspace(0, 1, len(toast.objects))):
+            refs[o.name] = np.eye(4)
+            refs[o.name][:3, 3] = [0.6 + 0.1 * T, -0.2 + 0.3 * T, 0.75]
+        r, J, _ = residuals_and_jacobian(goal, AttachedObject(chain), ROBOT.home_vector(chain.joints), refs)
+        assert r.shape == (6 * len(goal.terms),) and J.shape == (6 * len(goal.terms), chain.n)
+        qdot, _, _ = LikelihoodQP(chain, ControllerConfig()).tick(
+            ROBOT.home_vector(chain.joints), goal, AttachedObject(chain), refs
+        )
+        assert qdot is not None
+        seen += 1
+    assert seen == 6

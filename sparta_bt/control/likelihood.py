@@ -70,6 +70,20 @@ class Term:
         self.Linv = np.linalg.inv(L)
         self.const = float(np.sum(np.log(np.diag(L))) + 3 * np.log(2 * np.pi))
 
+    def inverted(self) -> "Term":
+        """The same Gaussian seen from the other side: over the inverse relative pose, to first order.
+
+        With ``X = M exp`` of a residual ``r = (dp, phi)``, the residual of ``X^-1`` about
+        ``M^-1`` is ``A r``, ``A = [[-R^T, -[R^T p]x], [0, -R]]`` (R, p of the mean), so its
+        covariance is ``A cov A^T``.
+        """
+        R, p = self.M[:3, :3], self.M[:3, 3]
+        A = np.zeros((6, 6))
+        A[:3, :3] = -R.T
+        A[:3, 3:] = -_skew(R.T @ p)
+        A[3:, 3:] = -R
+        return Term(self.reference, geometry.to_6d(geometry.inverse(self.M)), A @ self.cov @ A.T, not self.inverse)
+
 
 class Goal:
     """A product of relative-pose Gaussians for one moved object (from a skeleton step, or built)."""
@@ -81,19 +95,22 @@ class Goal:
         self.const = sum(t.const for t in terms)
 
     @classmethod
-    def from_step(cls, step, obj: str, inverse_terms: bool = True) -> "Goal":
-        """The goal of skeleton ``step`` for moved object ``obj``: one term per relative-pose goal of it.
+    def from_step(cls, step, obj: str, inverse_terms: bool = True, exclude=()) -> "Goal":
+        """The goal of skeleton ``step`` for moved object ``obj``: a term per relative-pose goal of it
+        (references in ``exclude`` left out), most certain first.
 
-        With ``inverse_terms`` each goal adds a second term, its Gaussian over o_T_l.
+        With ``inverse_terms`` each adds its Gaussian over o_T_l, derived from the direct one
+        (:meth:`Term.inverted`), so that a goal moved by editing its direct term moves whole.
         """
-        terms = []
-        for g in step.goals:
-            if g.object != obj:
-                continue
-            terms.append(Term(g.reference, g.mean, g.cov))
-            if inverse_terms:
-                terms.append(Term(g.reference, g.inv_mean, g.inv_cov, inverse=True))
-        return cls(terms)
+        goals = sorted(
+            (g for g in step.goals if g.object == obj and g.reference not in exclude), key=lambda g: g.entropy
+        )
+        terms = [Term(g.reference, g.mean, g.cov) for g in goals]
+        return cls(terms).with_inverses() if inverse_terms else cls(terms)
+
+    def with_inverses(self) -> "Goal":
+        """This goal and, for each of its direct terms, the inverted term (:meth:`Term.inverted`)."""
+        return Goal([*self.terms, *(t.inverted() for t in self.terms if not t.inverse)])
 
     def residuals(self, T_o: np.ndarray, refs: dict[str, np.ndarray]) -> np.ndarray:
         """Whitened residuals (6 per term) of the object pose ``T_o`` given reference poses."""

@@ -17,7 +17,10 @@ grasped together).
 Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
 relative to the hand; Place those of ``reference_T_object`` for the step's most certain
 reference object (lowest entropy). Spreads are the square roots of the covariance's
-diagonal.
+diagonal. With ``whole_goal`` the nodes carry the whole learned goal: the correlations
+too (with the spreads they give the covariance back), in Place's ``terms`` every other
+world object the step keeps a goal to, and ``inverse="true"`` (each term's Gaussian over
+the inverse pose, derived from it).
 """
 
 from __future__ import annotations
@@ -79,8 +82,32 @@ def _sd(cov) -> np.ndarray:
     return np.sqrt(np.clip(np.diag(np.asarray(cov)), 1e-10, None))
 
 
-def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0) -> str:
-    """The XML text of the tree that executes ``skeleton`` with ``robot``."""
+def _whole(whole: bool, cov, terms=None) -> dict:
+    """The ports of the rest of a goal, when the tree carries whole goals."""
+    if not whole:
+        return {}
+    out = {"correlation": _correlations(cov), "inverse": True}
+    if terms is not None:
+        out["terms"] = terms
+    return out
+
+
+def _correlations(cov) -> np.ndarray:
+    """The 15 correlations above the diagonal of ``cov``, row by row."""
+    sd = _sd(cov)
+    C = np.asarray(cov) / sd[:, None] / sd[None, :]
+    return np.clip(C[np.triu_indices(6, 1)], -0.999999, 0.999999)
+
+
+def compile_skeleton(
+    skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0, whole_goal: bool = False
+) -> str:
+    """The XML text of the tree that executes ``skeleton`` with ``robot``.
+
+    With ``whole_goal`` each node carries the step's whole learned goal (correlations, every
+    world reference in ``terms``, the inverse terms); without, the most certain term's mean and
+    spreads, which is what the shipped success rates are measured with (docs/evaluation.md).
+    """
     source = getattr(skeleton, "path", None) or "<skeleton>"
     roles = {o.name: o.role for o in skeleton.objects}
     held: dict[str, tuple[str, str, int]] = {}  # object -> (arm, primary object, step index)
@@ -119,6 +146,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
                 arm=arm,
                 mean=g.inv_mean,
                 sd=_sd(g.inv_cov),
+                **_whole(whole_goal, g.inv_cov),
                 step=i,
                 timeout=timeout,
             )
@@ -138,7 +166,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
         goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
         if not goals:
             raise CompileError(source, None, f"step {i}: no goal of {obj} relative to a world object")
-        g = min(goals, key=lambda g: g.entropy)
+        g, *others = sorted(goals, key=lambda g: g.entropy)
         place = element(
             "Place",
             f"Place {obj} with {arm} arm",
@@ -146,6 +174,7 @@ def compile_skeleton(skeleton, robot, name: str, retries: int = 2, timeout: floa
             arm=arm,
             mean=g.mean,
             sd=_sd(g.cov),
+            **_whole(whole_goal, g.cov, [(o.reference, o.mean, _sd(o.cov), _correlations(o.cov)) for o in others]),
             step=i,
             timeout=timeout,
             reference=g.reference,

@@ -10,9 +10,12 @@ seconds, an unsolvable QP, a pose the goal does not admit, an object not grasped
 ``mode`` port chooses how the motion is commanded (direct, smooth, plan, online). Nodes
 know nothing of PyBullet.
 
-Goals are ports: ``mean`` (x y z rx ry rz) and ``sd`` (six standard deviations) of
+Goals are ports, the whole learned goal as editable numbers: ``mean`` (x y z rx ry rz),
+``sd`` (six standard deviations) and ``correlation`` (the 15 above the diagonal) of
 ``reference_T_object`` for Place, of ``object_T_hand`` for Grasp (the demonstrated hand
-frame relative to the object), so that editing the XML changes what the robot does.
+frame relative to the object); Place's ``terms`` the step's other references, each as
+``reference: mean | sd | correlations``; ``inverse`` adds each term's Gaussian over the
+inverse relative pose, derived from it. Editing the XML changes what the robot does.
 The shared :class:`Context` reaches every node through ``tree.setup(context=...)``; the
 blackboard carries the object poses (``/objects``, refreshed every tick by the executive),
 the active step (``/active_step``) and each node's outcome (``/results``).
@@ -38,17 +41,20 @@ from ..robot import RobotModel
 from .ports import (
     ARM,
     BOOL,
+    CORRELATIONS,
     COUNT,
     OBJECT,
     OBJECTS,
     POSE,
     SECONDS,
     SPREADS,
+    TERMS,
     TEXT,
     TOLERANCE,
     Choice,
     Port,
     Vector,
+    correlation_matrix,
     port,
 )
 
@@ -230,6 +236,8 @@ _COMMON = {
     "arm": port(ARM, "right or left"),
     "mean": port(POSE, "goal mean: x y z rx ry rz"),
     "sd": port(SPREADS, "goal standard deviations (6)"),
+    "correlation": port(CORRELATIONS, "the goal's correlations above the diagonal (15; none if empty)", ""),
+    "inverse": port(BOOL, "also the goal's Gaussian over the inverse relative pose (derived)", "false"),
     "step": port(TEXT, "skeleton step", default="-"),
     "timeout": port(SECONDS, "seconds", default="40"),
     "mode": port(
@@ -241,8 +249,20 @@ _COMMON = {
 }
 
 
-def _goal(reference: str, mean: np.ndarray, sd: np.ndarray) -> Goal:
-    return Goal([Term(reference, mean, np.diag(sd**2))])
+def covariance(sd, correlations) -> np.ndarray:
+    """The covariance of standard deviations ``sd`` (6) and the 15 correlations above the diagonal."""
+    sd = np.asarray(sd, float)
+    return sd[:, None] * correlation_matrix(correlations) * sd[None, :]
+
+
+def node_goal(node: TypedNode, reference: str) -> Goal:
+    """The goal a Grasp or Place node's ports hold: the term of ``mean``, ``sd`` and ``correlation``
+    relative to ``reference``, every term of ``terms`` (Place), and their inverses unless ``inverse`` is false."""
+    terms = [Term(reference, node.port("mean"), covariance(node.port("sd"), node.port("correlation")))]
+    if "terms" in node.PORTS:
+        terms += [Term(ref, m, covariance(sd, c)) for ref, m, sd, c in node.port("terms")]
+    goal = Goal(terms)
+    return goal.with_inverses() if node.port("inverse") else goal
 
 
 class Grasp(_Skill):
@@ -253,18 +273,22 @@ class Grasp(_Skill):
     def plan(self, arm):
         """:func:`sparta_bt.control.skills.grasp_plan` for the goal of the ports."""
         obj = self.port("object")
-        return skills.grasp_plan(arm, obj, _goal(obj, self.port("mean"), self.port("sd")))
+        return skills.grasp_plan(arm, obj, node_goal(self, obj))
 
 
 class Place(_Skill):
     """Place the held ``object`` relative to ``reference``: lift, carry, lower, release, retreat, check."""
 
-    PORTS = {**_COMMON, "reference": port(OBJECT, "the object the goal is relative to")}
+    PORTS = {
+        **_COMMON,
+        "reference": port(OBJECT, "the object the goal is relative to"),
+        "terms": port(TERMS, "more terms: 'reference: mean (6) | sd (6) | correlations (15)', separated by ;", ""),
+    }
 
     def plan(self, arm):
         """:func:`sparta_bt.control.skills.place_plan` for the goal of the ports."""
         ref = self.port("reference")
-        return skills.place_plan(arm, self.port("object"), ref, _goal(ref, self.port("mean"), self.port("sd")))
+        return skills.place_plan(arm, self.port("object"), ref, node_goal(self, ref))
 
 
 RIDER_TOLERANCE = 0.05  # m a rider may shift on a held object of unknown size before it counts as fallen off

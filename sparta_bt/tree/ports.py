@@ -110,6 +110,67 @@ class Spreads(Vector):
 
 
 @dataclass(frozen=True)
+class Correlations(Vector):
+    """The 15 correlations of a 6D Gaussian above its diagonal, row by row (x-y, x-z, ..., rx-rz, ry-rz):
+    each in -1..1, together a positive-definite correlation matrix."""
+
+    n: int = 15
+
+    def parse(self, text: str, what: str = "value") -> np.ndarray:
+        """The correlations as an array of shape ``(15,)`` (all zero for an empty text)."""
+        if not str(text).strip():
+            return np.zeros(self.n)
+        v = super().parse(text, what)
+        C = correlation_matrix(v)
+        if np.any(np.abs(v) >= 1.0) or np.linalg.eigvalsh(C)[0] <= 1e-9:
+            raise PortError(f"{what}: expected correlations in -1..1 that make a positive-definite matrix")
+        return v
+
+
+def correlation_matrix(c) -> np.ndarray:
+    """The 6x6 correlation matrix of the 15 correlations above its diagonal (row by row)."""
+    C = np.eye(6)
+    C[np.triu_indices(6, 1)] = c
+    return C + np.triu(C, 1).T
+
+
+class Terms(ObjectNames):
+    """More Gaussian terms of a goal, separated by ``;``: ``reference: mean (6) | sd (6) | correlations (15)``.
+
+    The correlations may be left out (none); an empty text is no term.
+    """
+
+    def parse(self, text: str, what: str = "value") -> tuple:
+        """``(reference, mean, sd, correlations)`` per term."""
+        out = []
+        for k, part in enumerate(t for t in str(text).split(";") if t.strip()):
+            where = f"{what}, term {k + 1}"
+            ref, colon, rest = part.partition(":")
+            fields = rest.split("|")
+            if not colon or not ref.strip() or len(ref.split()) != 1 or len(fields) not in (2, 3):
+                raise PortError(
+                    f"{where}: expected 'reference: mean (6) | sd (6) | correlations (15)', got {brief(part)}"
+                )
+            mean = POSE.parse(fields[0], f"{where}, mean")
+            sd = SPREADS.parse(fields[1], f"{where}, sd")
+            corr = CORRELATIONS.parse(fields[2], f"{where}, correlations") if len(fields) == 3 else np.zeros(15)
+            out.append((ref.strip(), mean, sd, corr))
+        return tuple(out)
+
+    def format(self, value: Any) -> str:
+        """Each term as ``reference: mean | sd | correlations``, separated by ``; ``."""
+        if isinstance(value, str):
+            return value
+        return "; ".join(
+            f"{ref}: {POSE.format(m)} | {SPREADS.format(sd)} | {CORRELATIONS.format(c)}" for ref, m, sd, c in value
+        )
+
+    def names(self, text: str) -> list[str]:
+        """The reference of each term."""
+        return [p.partition(":")[0].strip() for p in str(text).split(";") if p.strip()]
+
+
+@dataclass(frozen=True)
 class Number(Text):
     """A number within ``lo..hi`` (seconds of a timeout, metres of a tolerance); ``unit`` names it."""
 
@@ -181,6 +242,8 @@ OBJECTS = ObjectNames()
 ARM = Choice(("right", "left"))
 POSE = Vector(6)
 SPREADS = Spreads(6)
+CORRELATIONS = Correlations()
+TERMS = Terms()
 SECONDS = Number(1e-3, 1e6, "seconds")
 TOLERANCE = Number(1e-9, 1e6, "a tolerance")
 COUNT = Count()
