@@ -114,7 +114,7 @@ class LikelihoodQP:
         if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
-    def bounds(self, q) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, q, braking: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """Lower and upper joint-velocity bounds (rad/s or m/s) at ``q``: the velocity limits, and the
         position limits over one tick, or, with ``a_max``, the speed from which a joint still stops
         before its limit. Standing still is always allowed (a joint just past a soft limit is not
@@ -124,17 +124,20 @@ class LikelihoodQP:
         room_hi = np.where(np.isfinite(self.hi), self.hi - q, np.inf)
         lb = np.maximum(-self.v_max, -room_lo / dt)
         ub = np.minimum(self.v_max, room_hi / dt)
-        if self.a_max is not None:
+        if self.a_max is not None and braking:
             lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.clip(room_lo, 0, None)))
             ub = np.minimum(ub, np.sqrt(2 * self.a_max * np.clip(room_hi, 0, None)))
         return np.minimum(lb, 0.0), np.maximum(ub, 0.0)
 
-    def tick(self, q, goal: Goal, obj: AttachedObject, refs: dict, posture=None, horizon: float | None = None):
+    def tick(
+        self, q, goal: Goal, obj: AttachedObject, refs: dict, posture=None, horizon: float | None = None, braking=True
+    ):
         """One tick: ``(qdot, nll, T_o)``; qdot is None when the QP has no solution.
 
         ``qdot`` would remove the residual in one tick (a Gauss-Newton step), or, with
         ``horizon`` (s), over that time: a gain of 1/horizon, for a command stream that
-        cannot change velocity at once.
+        cannot change velocity at once. ``braking`` (with ``a_max``) keeps each joint slow enough
+        near a limit to stop there; a command that may change velocity at once does not need it.
         """
         cfg = self.cfg
         r, J, To, Jtool = residuals_and_jacobian(goal, obj, q, refs, with_tool=True)
@@ -147,7 +150,7 @@ class LikelihoodQP:
             c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
         G = np.vstack([Jtool, -Jtool])[[0, 1, 2, 6, 7, 8, 3, 4, 5, 9, 10, 11]]
         h = np.concatenate([np.full(6, cfg.tool_linear_speed), np.full(6, cfg.tool_angular_speed)])
-        lb, ub = self.bounds(q)
+        lb, ub = self.bounds(q, braking)
         if cfg.solver == FAST_PIQP:
             qdot = self._piqp(P, c, G, h, lb, ub)
         else:

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .. import geometry
 from .likelihood import AttachedObject, Goal, Term
@@ -65,15 +66,34 @@ def traj_dt(traj: Trajectory) -> float:
     return float(traj.t[1] - traj.t[0]) if len(traj.t) > 1 else 1.0
 
 
+def best_pose(goal: Goal, refs: dict, iterations: int = 20) -> np.ndarray:
+    """The object pose (4x4) the goal's product of Gaussians likes best, the references where they are
+    (Gauss-Newton on the object's world pose, from the most certain term's mean)."""
+    T = implied_pose(goal, refs)
+    for _ in range(iterations):
+        r, J = goal.residuals_and_twist_jacobian(T, refs)
+        step = -np.linalg.lstsq(J, r, rcond=None)[0]
+        T = T.copy()
+        T[:3, 3] += step[:3]
+        T[:3, :3] = Rotation.from_rotvec(step[3:]).as_matrix() @ T[:3, :3]
+        if np.linalg.norm(step) < 1e-9:
+            break
+    return T
+
+
 def plausible(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[bool, float, float]:
-    """Whether the goal admits the object pose ``T_o`` (within its spread: the squared whitened residual
-    within the :data:`PLAUSIBLE` quantile of chi-square with 6 per term; or within 3 cm and 15 degrees
-    of every term's mean), and the largest distances (m, rad) from its terms' means."""
+    """Whether the goal admits the object pose ``T_o``, and its distance (m, rad) from the pose the goal
+    likes best (:func:`best_pose`): admitted within the goal's spread there (its NLL above the best one by
+    no more than the :data:`PLAUSIBLE` quantile of chi-square with 6 degrees of freedom), or within 3 cm
+    and 15 degrees of it. References that disagree (a scene unlike the demonstrations) shift the best
+    pose; they do not make every pose implausible."""
     from scipy.stats import chi2
 
-    r = goal.residuals(T_o, refs)
-    pe, re = goal_errors(goal, T_o, refs)
-    within = float(r @ r) <= float(chi2.ppf(PLAUSIBLE, len(r)))
+    best = best_pose(goal, refs)
+    r, r0 = goal.residuals(T_o, refs), goal.residuals(best, refs)
+    pe = float(np.linalg.norm(T_o[:3, 3] - best[:3, 3]))
+    re = float(np.linalg.norm(geometry.rotation_log(best[:3, :3].T @ T_o[:3, :3])))
+    within = float(r @ r - r0 @ r0) <= float(chi2.ppf(PLAUSIBLE, 6))
     return (within or (pe <= 0.03 and re <= np.radians(15))), pe, re
 
 
@@ -302,7 +322,7 @@ class SkillRun:
             live = arm.refs()
             refs = {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
             q = arm.q()
-            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs)
+            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs, braking=False)
             if qdot is None:
                 return self._fail(f"phase '{ph.name}': the QP has no solution")
             dt = arm.controller.cfg.dt
@@ -343,7 +363,7 @@ class SkillRun:
             if not ok:
                 return self._fail(
                     f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
-                    f"{np.degrees(re):.0f} deg from the goal mean, outside the goal's spread "
+                    f"{np.degrees(re):.0f} deg from the goal's best pose, outside the goal's spread "
                     "(out of reach or blocked?)"
                 )
         self._end_phase()
@@ -435,7 +455,7 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
         ok, pe, re = plausible(goal, refs[obj], refs)
         if not ok:
             return (
-                f"{obj} rests {pe * 100:.1f} cm and {np.degrees(re):.0f} deg from the goal mean "
+                f"{obj} rests {pe * 100:.1f} cm and {np.degrees(re):.0f} deg from the goal's best pose "
                 f"relative to {reference}, outside the goal's spread"
             )
         return None
