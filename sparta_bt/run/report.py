@@ -50,5 +50,6 @@ def failure_reason(node) -> str:
     for n in node.iterate():
         if type(n).__name__ in NODE_TYPES and n.status == Status.FAILURE and n.feedback_message:
             msg = n.feedback_message
-            best = msg.rsplit(".", 1)[-1] if "." in msg.split(":")[0] else msg
+            head, sep, rest = msg.partition(": ")  # the node's full (dotted) name, then what it says
+            best = f"{head.rsplit('.', 1)[-1]}: {rest}" if sep else msg
     return best
