@@ -46,6 +46,7 @@ from typing import Any, Callable
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from scipy.stats import chi2
 
 from .. import geometry
 from .likelihood import AttachedObject, Goal, Term
@@ -87,8 +88,6 @@ def plausible(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[bool, float, flo
     no more than the :data:`PLAUSIBLE` quantile of chi-square with 6 degrees of freedom), or within 3 cm
     and 15 degrees of it. References that disagree (a scene unlike the demonstrations) shift the best
     pose; they do not make every pose implausible."""
-    from scipy.stats import chi2
-
     best = best_pose(goal, refs)
     r, r0 = goal.residuals(T_o, refs), goal.residuals(best, refs)
     pe = float(np.linalg.norm(T_o[:3, 3] - best[:3, 3]))

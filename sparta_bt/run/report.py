@@ -50,6 +50,6 @@ def failure_reason(node) -> str:
     for n in node.iterate():
         if type(n).__name__ in NODE_TYPES and n.status == Status.FAILURE and n.feedback_message:
             msg = n.feedback_message
-            head, sep, rest = msg.partition(": ")  # the node's full (dotted) name, then what it says
-            best = f"{head.rsplit('.', 1)[-1]}: {rest}" if sep else msg
+            prefix = f"{n.name}: "  # the node's full (dotted) name, then what it says
+            best = f"{n.name.rsplit('.', 1)[-1]}: {msg[len(prefix) :]}" if msg.startswith(prefix) else msg
     return best
