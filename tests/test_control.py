@@ -228,10 +228,12 @@ def test_a_skill_run_moves_within_the_limits_in_every_mode(mode):
         "plan": ["plan", "hold", "plan"],
         "online": ["online", "hold", "online"],
         "smooth": ["plan", "hold", "online"],
-        "direct": ["direct", "hold", "direct"],
+        "direct": ["direct", "direct"],  # a direct command stands still while an action waits: nothing to brake
     }
     assert [r["mode"] for r in records] == expected[mode]
-    assert [r["phase"] for r in records] == ["above", "wait", "onto the box"]
+    assert [r["phase"] for r in records] == (
+        ["above", "onto the box"] if mode == "direct" else ["above", "wait", "onto the box"]
+    )
     assert sum(len(r["q"]) for r in records) == backend.commands  # every command is in a record
     if mode == "direct":
         return  # a Gauss-Newton step every tick: no acceleration limit to check

@@ -218,10 +218,11 @@ class SkillRun:
                     return self._fail(res)
                 self.wait_until = now + ph.wait
             if now < self.wait_until:
-                if self.active is None:
-                    self.active = self._state(ph, "hold")
-                self.arm.send(np.zeros(self.arm.chain.n))  # brake to rest while waiting
-                self._note(self.active["record"])
+                if self.mode != "direct":  # brake to rest while waiting (a direct command already stands still)
+                    if self.active is None:
+                        self.active = self._state(ph, "hold")
+                    self.arm.send(np.zeros(self.arm.chain.n))
+                    self._note(self.active["record"])
                 return "running", self.message
             self._end_phase()
             self.wait_until = None
