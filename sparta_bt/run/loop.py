@@ -44,7 +44,7 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
 
     ``on_tick(t, tip)`` is called after every tick with the run's time and the tree's tip.
     """
-    import ruckig  # noqa: F401  loaded before the first tick: a Ctrl-C that lands in an import may be lost
+    import ruckig  # noqa: F401  loaded before the first tick: a robot is not left waiting on an import (toppra: seconds)
     import toppra  # noqa: F401
 
     task, backend, root = run.task, run.backend, run.root
