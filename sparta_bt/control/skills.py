@@ -304,6 +304,11 @@ class SkillRun:
             over = max(over, float(np.sqrt(acc / cfg.tool_linear_acceleration)))
         return float(over)
 
+    def _refs(self, a: dict) -> dict:
+        """The reference poses for this tick: as sensed, or as they were when a frozen phase started."""
+        live = self.arm.refs()
+        return {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
+
     def _move(self, ph: Phase) -> tuple[str, str]:
         if self.active is None:
             a = self._start(ph)
@@ -317,34 +322,25 @@ class SkillRun:
             i = min(a["ticks"] + 1, len(traj.t) - 1)
             arm.play(traj.q[i], traj.qd[i], traj.qdd[i])
             finished = i >= len(traj.t) - 1
-        elif a["mode"] == "direct":
+        else:  # direct or online: the QP at the measured joints, every tick, until the likelihood anneals
             assert ph.goal is not None and ph.obj is not None
-            live = arm.refs()
-            refs = {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
+            direct = a["mode"] == "direct"
             q = arm.q()
-            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs, braking=False)
+            qdot, nll, To = arm.controller.tick(
+                q, ph.goal(), ph.obj(), self._refs(a), horizon=None if direct else ONLINE_HORIZON, braking=not direct
+            )
             if qdot is None:
                 return self._fail(f"phase '{ph.name}': the QP has no solution")
-            dt = arm.controller.cfg.dt
-            s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
-            arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
-            a["history"].append(nll)
-            w = arm.controller.cfg.anneal_window
+            if direct:
+                dt = arm.controller.cfg.dt
+                s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
+                arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
+            else:
+                s.reset(q, s.qd, s.qdd)  # from where the joints are: what resists the motion is not pushed harder
+                arm.send(qdot)
             h = a["history"]
-            finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
-        else:
-            assert ph.goal is not None and ph.obj is not None
-            live = arm.refs()
-            refs = {**live, **{k: v for k, v in a["refs"].items() if k in live}} if a["refs"] else live
-            q = arm.q()
-            qdot, nll, To = arm.controller.tick(q, ph.goal(), ph.obj(), refs, horizon=ONLINE_HORIZON)
-            if qdot is None:
-                return self._fail(f"phase '{ph.name}': the QP has no solution")
-            s.reset(q, s.qd, s.qdd)  # from where the joints are: what resists the motion is not pushed harder
-            arm.send(qdot)
-            a["history"].append(nll)
+            h.append(nll)
             w = arm.controller.cfg.anneal_window
-            h = a["history"]
             finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
         a["ticks"] += 1
         self._note(a["record"])
@@ -356,10 +352,7 @@ class SkillRun:
         if not finished:
             return "running", self.message
         if not ph.via:
-            refs = arm.refs()
-            if a["refs"]:
-                refs = {**refs, **{k: v for k, v in a["refs"].items() if k in refs}}
-            ok, pe, re = plausible(ph.goal(), ph.obj().pose(arm.q()), refs)
+            ok, pe, re = plausible(ph.goal(), ph.obj().pose(arm.q()), self._refs(a))
             if not ok:
                 return self._fail(
                     f"phase '{ph.name}': the likelihood annealed {pe * 100:.1f} cm and "
