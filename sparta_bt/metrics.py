@@ -30,11 +30,13 @@ def sd(labelled: Sequence, generated: Sequence) -> float:
 
 
 def step_matches(step, ref: dict, strict: bool = False) -> bool:
-    """Whether a skeleton step matches reference step ``ref``: same objects and graph, and its references.
+    """Whether a skeleton step matches reference step ``ref``: same type, objects and graph, and its references.
 
     The reference's ``reference`` objects must be among the step's (``strict``: exactly the step's).
     """
     if set(step.objects) != set(ref["objects"]) or step.to != ref["to"]:
+        return False
+    if getattr(step, "type", "add") != ref.get("type", "add"):
         return False
     want = set(ref.get("reference", ()) or ())
     have = set(step.references)

@@ -124,7 +124,12 @@ class RelativePoseGoal:
 
 @dataclass(frozen=True)
 class Step:
-    """``objects`` join graph ``to`` (a manipulator or ``"world"``), with goals per reference."""
+    """``objects`` join graph ``to`` (a manipulator or ``"world"``), with goals per reference.
+
+    ``type`` is ``add`` (that), ``merge`` (hand ``to`` joins the grasp of ``objects``, which
+    another hand holds; goals relative to ``to``) or ``split`` (hand ``to`` lets go of
+    ``objects`` while the other hand holds on; goals relative to world objects).
+    """
 
     objects: tuple[str, ...]
     to: str
@@ -150,7 +155,12 @@ class Step:
     def describe(self) -> str:
         """One line for people, e.g. ``grasp cup with right_hand relative to plate``."""
         what = ", ".join(self.objects)
-        verb = f"place {what}" if self.to == "world" else f"grasp {what} with {self.to}"
+        if self.type == "merge":
+            verb = f"{self.to} joins the grasp of {what}"
+        elif self.type == "split":
+            verb = f"{self.to} lets go of {what}"
+        else:
+            verb = f"place {what}" if self.to == "world" else f"grasp {what} with {self.to}"
         refs = f" relative to {', '.join(self.references)}" if self.references else ""
         return verb + refs
 

@@ -19,5 +19,7 @@ success:
   - on(box, board)
 reference:
   - {objects: [box], to: left_hand, reference: [left_hand]}
+  - {type: merge, objects: [box], to: right_hand, reference: [right_hand]}
+  - {type: split, objects: [box], to: right_hand, reference: [board]}
   - {objects: [box], to: world, reference: [board]}
 time_limit: 90

@@ -20,8 +20,13 @@
    same G' and same receiving graph H_m for a manipulator Add; same G' and an overlapping
    world graph for an Add to the world (``H_W,i ∩ H_W,j ≠ ∅``). A record of the objects
    currently held filters the G' of world Adds, and an event serves one step at most.
-   Merge and Split are commutative in the matching but, as in the paper, only Adds become
-   steps.
+   Merge and Split are commutative in the matching (objects are matched by Adds alone).
+   Beyond the paper, they become steps too (a robot with two arms executes them): a Merge
+   is a step whose ``to`` is the hand that joins (the one that held nothing), with goals of
+   the held objects relative to it; a Split is a step whose ``to`` is the hand that lets go
+   (the one whose pose relative to the objects changes most in the second after the event),
+   with goals of the objects relative to the world objects, as for a placement. Their
+   candidates are the other demonstrations' events of the same type and hands.
 5. Among the combinations of candidates (one per demonstration), the one whose relative-
    pose distributions (l_T_o and o_T_l for l in H, o in G') have the lowest average
    entropy probability is chosen: over all combinations' distributions, the mean and
@@ -202,10 +207,11 @@ class Extractor:
             self._pose_cache[key] = P
         return self._pose_cache[key]
 
-    def _entropies(self, combo, objs) -> dict:
-        """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination."""
+    def _entropies(self, combo, objs, refs=None) -> dict:
+        """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination, over the
+        references its events share (or ``refs``)."""
         out: dict = {}
-        refs = np.array(self._references(combo, objs), dtype=int)
+        refs = np.array(self._references(combo, objs) if refs is None else sorted(refs), dtype=int)
         if not len(refs):
             return out
         P = np.stack([self._poses(e) for e in combo])  # (N, G, 4, 4)
@@ -222,7 +228,7 @@ class Extractor:
                 out[(o, int(l))] = (float(h1[k]), float(h2[k]), rel[k])
         return out
 
-    def _choose(self, e: GEvent, options: list[list[GEvent]], objs):
+    def _choose(self, e: GEvent, options: list[list[GEvent]], objs, refs=None):
         if not options:
             combos = [[e]]
         else:
@@ -230,8 +236,8 @@ class Extractor:
             if np.prod(sizes, dtype=float) <= self.max_combinations:
                 combos = [[e, *c] for c in itertools.product(*options)]
             else:
-                return self._descend(e, options, objs)
-        ents = [self._entropies(c, objs) for c in combos]
+                return self._descend(e, options, objs, refs)
+        ents = [self._entropies(c, objs, refs) for c in combos]
         pool = np.array([s for en in ents for v in en.values() for s in v[:2]])
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
@@ -245,11 +251,11 @@ class Extractor:
         best = int(np.argmin(scores))
         return combos[best], ents[best]
 
-    def _descend(self, e, options, objs):
+    def _descend(self, e, options, objs, refs=None):
         choice = [o[0] for o in options]
 
         def score(ch):
-            en = self._entropies([e, *ch], objs)
+            en = self._entropies([e, *ch], objs, refs)
             return np.mean([s for v in en.values() for s in v[:2]]) if en else np.inf
 
         best = score(choice)
@@ -264,7 +270,7 @@ class Extractor:
             if not changed:
                 break
         combo = [e, *choice]
-        return combo, self._entropies(combo, objs)
+        return combo, self._entropies(combo, objs, refs)
 
     # -- 3. the template by consensus -------------------------------------------------------------
     def _adds(self, n: int) -> Counter:
@@ -302,6 +308,84 @@ class Extractor:
         cover = [1.0 if K == 0 else shared(n, tpl) / K for n in range(self.N)]
         return tpl, cover
 
+    def _goals(self, ents: dict, objs, gname: dict, world: bool) -> list:
+        """Each object's goals: the references whose entropy is at most the mean over its references
+        (with ``minimize``, a world step keeps only the lowest)."""
+        goals = []
+        for o in sorted(objs):
+            cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
+            if not cands:
+                continue
+            cands.sort(key=lambda c: c[0])
+            if self.minimize and world:
+                cands = cands[:1]
+            else:
+                mean_s = np.mean([c[0] for c in cands])
+                cands = [c for c in cands if c[0] <= mean_s + 1e-12]
+            goals += [RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor) for _, l, rel in cands]
+        return goals
+
+    def _moved_apart(self, e: GEvent, m: int, objs) -> float:
+        """How far (m) hand ``m`` moves relative to ``objs`` in the second after event ``e``."""
+        d = self.demos[e.demo]
+        end = int(np.searchsorted(d.t, d.t[e.frame] + 1.0))
+        end = min(max(end, e.frame + 1), len(d.t) - 1)
+        out = 0.0
+        for o in objs:
+            a = [_pose_at(d, f, int(self.phi[m, e.demo])) for f in (e.frame, end)]
+            b = [_pose_at(d, f, int(self.phi[o, e.demo])) for f in (e.frame, end)]
+            if any(x is None for x in a + b):
+                continue
+            r0, r1 = (geometry.relative(b[k], a[k])[:3, 3] for k in (0, 1))
+            out += float(np.linalg.norm(r1 - r0))
+        return out
+
+    def _two_hand_step(self, e: GEvent, nminus: int, used: list, hands: dict, gname: dict):
+        """The Merge or Split step of template event ``e`` and its frames per demonstration, or None
+        (seen in no more than alpha_A of the demonstrations, or its hands cannot be told apart)."""
+        pair = sorted(e.manipulators)
+        if e.type == "merge":
+            empty = [m for m in pair if not hands.get(m)]
+            full = [m for m in pair if hands.get(m)]
+            if len(empty) != 1 or len(full) != 1:
+                return None
+            hand, objs = empty[0], frozenset(hands[full[0]])
+        else:
+            objs = frozenset(hands.get(pair[0], set()) & hands.get(pair[1], set()))
+            if not objs:
+                return None
+            hand = None
+        options = []
+        for n in range(self.N):
+            if n == nminus:
+                continue
+            opts = [
+                f
+                for j, f in enumerate(self.gevents[n])
+                if j not in used[n] and f.type == e.type and f.manipulators == e.manipulators
+            ]
+            if opts:
+                options.append(opts[:1])  # the first not yet used: Merges and Splits of one pair come in turn
+        if self.N > 1 and (1 + len(options)) / self.N <= self.alpha_A:
+            return None
+        combo = [e, *[o[0] for o in options]]
+        for f in combo:
+            used[f.demo].add(self.gevents[f.demo].index(f))
+        if hand is None:  # a Split: the hand that moves away from the objects lets go
+            hand = max(pair, key=lambda m: sum(self._moved_apart(f, m, objs) for f in combo))
+            refs = {g for g in range(len(self.phi)) if g not in self.gmanip and g not in objs}
+        else:
+            refs = {hand}
+        ents = self._entropies(combo, objs, refs)
+        goals = self._goals(ents, objs, gname, world=e.type == "split")
+        if e.type == "merge":
+            hands[hand] = set(objs)
+        else:
+            hands[hand] = set()
+        names = tuple(sorted(gname[o] for o in objs))
+        step = Step(names, gname[hand], tuple(goals), len(combo), type=e.type)
+        return step, {f.demo: f.frame for f in combo}
+
     # -- 3-7 -------------------------------------------------------------------------------------
     def run(self, learner_name="", hyper=None, template: int | None = None) -> TaskSkeleton:
         """The task skeleton (steps 3-7): the template's Adds with candidates, goals and partial order.
@@ -315,9 +399,14 @@ class Extractor:
         gname = {g: names[int(self.phi[g, nminus])] for g in range(len(self.phi))}
         used: list[set[int]] = [set() for _ in range(self.N)]
         held: set = set()
+        hands: dict = {m: set() for m in self.gmanip}  # manipulator -> the objects it holds
         steps, frames = [], []
         for e in self.gevents[nminus] if self.N else []:
             if e.type != "add":
+                step = self._two_hand_step(e, nminus, used, hands, gname)
+                if step is not None:
+                    steps.append(step[0])
+                    frames.append(step[1])
                 continue
             objs = (e.objects & held) if e.to == WORLD else e.objects
             if not objs:
@@ -335,25 +424,17 @@ class Extractor:
             combo, ents = self._choose(e, options, objs)
             for f in combo:
                 used[f.demo].add(self.gevents[f.demo].index(f))
-            goals = []
-            for o in sorted(objs):
-                cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
-                if not cands:
-                    continue
-                cands.sort(key=lambda c: c[0])
-                if self.minimize and e.to == WORLD:
-                    cands = cands[:1]
-                else:
-                    mean_s = np.mean([c[0] for c in cands])
-                    cands = [c for c in cands if c[0] <= mean_s + 1e-12]
-                goals += [RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor) for _, l, rel in cands]
+            goals = self._goals(ents, objs, gname, world=e.to == WORLD)
             to = WORLD if e.to == WORLD else gname[e.to]
             steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, tuple(goals), support))
             frames.append({f.demo: f.frame for f in combo})
             if e.to == WORLD:
                 held -= objs
+                for m in hands:
+                    hands[m] -= objs
             else:
                 held |= objs
+                hands.setdefault(e.to, set()).update(objs)
         used_names = (
             {o for s in steps for o in s.objects}
             | {g.reference for s in steps for g in s.goals}

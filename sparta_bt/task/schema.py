@@ -496,14 +496,19 @@ def _reference(r: _Reader, steps, names, line=None) -> list:
             continue
         if not isinstance(step, dict) or "objects" not in step or "to" not in step:
             r.fail(line, "each reference step needs 'objects' and 'to'")
-        r.only(step, ("objects", "to", "reference"), "a reference step")
+        r.only(step, ("type", "objects", "to", "reference"), "a reference step")
         objs, refs, to = step["objects"], step.get("reference", []) or [], step["to"]
+        kind = step.get("type", "add")
+        if kind not in ("add", "merge", "split"):
+            r.fail(line, f"a reference step's 'type' is add, merge or split, got {brief(kind)}")
         if not isinstance(objs, list) or not objs or not isinstance(refs, list):
             r.fail(line, "a reference step's 'objects' and 'reference' are lists of object names")
         for o in list(objs) + list(refs) + [to]:
             if not isinstance(o, str) or (o not in names and o not in HANDS and o != "world"):
                 r.fail(line, f"reference step names unknown object {brief(o)}")
         out.append({"objects": list(objs), "to": to, "reference": list(refs)})
+        if kind != "add":
+            out[-1]["type"] = kind
     return out
 
 
