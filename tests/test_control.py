@@ -271,3 +271,96 @@ def test_an_inverted_term_is_the_gaussian_of_the_inverse_pose():
         inv = Term("l", fitted.mean, fitted.cov).inverted()
         assert inv.inverse and np.allclose(inv.mean, fitted.inv_mean, atol=1e-3)
         assert np.allclose(inv.cov, fitted.inv_cov, atol=0.05 * np.abs(fitted.inv_cov).max())
+
+
+LEFT = ROBOT.chain(["torso_lift_joint", *ROBOT.groups["left_arm"]], "l_gripper_tool_frame")
+
+
+def test_a_chain_union_is_its_chains_over_one_joint_vector():
+    from sparta_bt.robot import ChainUnion
+
+    both = ChainUnion([LEFT, CHAIN])
+    assert both.n == 15 and both.joints[:8] == LEFT.joints and both.joints[8:] == CHAIN.joints[1:]
+    rng = np.random.default_rng(2)
+    q = ROBOT.home_vector(both.joints) + rng.normal(size=15) * 0.2
+    for k, chain in enumerate((LEFT, CHAIN)):
+        T, J = both.frame(k).fk_jacobian(q)
+        assert np.allclose(T, chain.fk(q[both.index[k]]))
+        eps = 1e-6  # the Jacobian against finite differences, over every joint of the union
+        for j in range(15):
+            dq = np.zeros(15)
+            dq[j] = eps
+            T2 = both.frame(k).fk(q + dq)
+            assert np.allclose((T2[:3, 3] - T[:3, 3]) / eps, J[:3, j], atol=1e-4)
+            assert np.allclose(so3_log(T2[:3, :3] @ T[:3, :3].T) / eps, J[3:, j], atol=1e-4)
+        other = [c for c in range(15) if c not in both.index[k]]
+        assert not J[:, other].any()  # a tool does not move with the other arm's joints
+    assert both.velocity[0] == CHAIN.velocity[0] and both.soft_lower[8] == CHAIN.soft_lower[1]
+
+
+class TwoHandBackend(KinematicBackend):
+    """A kinematic backend for both arms whose ``box`` is welded to the left tool while the left gripper is closed."""
+
+    def __init__(self, box_in_left, union):
+        super().__init__({})
+        self.union = union
+        self.q = dict(zip(union.joints, ROBOT.home_vector(union.joints)))
+        self.box_in_left = box_in_left
+        self.opened: list = []
+
+    def object_poses(self):
+        q = np.array([self.q[n] for n in self.union.joints])
+        return {"box": self.union.fk(q) @ self.box_in_left}
+
+    def gripper(self, side, action):
+        self.opened.append((side, action))
+
+    def holding(self, side):
+        return None if (side, "open") in self.opened else "box"
+
+
+def test_two_arms_carry_an_object_rigid_between_their_tools():
+    """The carry a Split runs: one QP over both arms and the torso moves the object to its goal while the
+    leaving tool keeps its grasp on it; then that tool alone lets go and backs off."""
+    from sparta_bt.control.skills import Arm, SkillRun, two_arm_carry_plan
+    from sparta_bt.robot import ChainUnion
+
+    union = ChainUnion([LEFT, CHAIN])
+    box_in_left = geometry.from_6d(np.r_[0.08, 0.0, 0.0, 0.0, 0.0, 0.0])
+    backend = TwoHandBackend(box_in_left, union)
+    dt = backend.control_dt
+    ctl = LikelihoodQP(union, ControllerConfig(dt=dt, velocity_scale={"torso_lift_joint": 5.0}), a_max=np.full(15, 3.0))
+    stream = Stream(15, dt, ctl.v_max, np.full(15, 3.0), np.full(15, 100.0))
+    stream.reset(np.full(15, np.nan))
+    both = Arm("left+right", backend, ctl, stream, np.eye(4))
+    leaving = Arm(
+        "right",
+        backend,
+        LikelihoodQP(CHAIN),
+        Stream(8, dt, ctl.v_max[:8], np.full(8, 3.0), np.full(8, 100.0)),
+        np.eye(4),
+    )
+
+    def grip():  # where the right tool is on the box
+        q = np.array([backend.q[n] for n in union.joints])
+        return geometry.relative(union.fk(q) @ box_in_left, union.frame(1).fk(q))
+
+    start_grip = grip()
+    box0 = backend.object_poses()["box"]
+    target = box0.copy()
+    target[:3, 3] += [0.05, -0.06, 0.04]
+    goal = Goal([Term("world", geometry.to_6d(target), np.diag([1e-6] * 3 + [1e-4] * 3))])
+    run = SkillRun(both, two_arm_carry_plan(both, "box", "world", goal, leaving), timeout=30.0)
+    status, worst = "running", 0.0
+    while status == "running":
+        status, message = run.tick()
+        backend.t += dt
+        if ("right", "open") not in backend.opened:
+            d = geometry.relative(start_grip, grip())
+            worst = max(worst, float(np.linalg.norm(d[:3, 3])))
+    assert status == "success", message
+    box = backend.object_poses()["box"]
+    assert np.linalg.norm(box[:3, 3] - target[:3, 3]) < 0.01
+    assert worst < 0.004  # the right hand stayed where it held the box, within 4 mm, all the way
+    assert backend.opened == [("right", "open")]
+    assert np.linalg.norm(geometry.relative(start_grip, grip())[:3, 3]) > 0.05  # then it backed off

@@ -226,7 +226,17 @@ def _steps(skeleton, *picks, **changes):
         ((2, 3, 4), {}, "step 1: puts down green_block, which no earlier step grasps"),
         ((1, 2, 3), {}, "step 3: grasps blue_block, which no later step puts down"),
         ((1, 3, 2, 4), {}, "step 2: the right arm still holds green_block from step 1; a grasp needs a free arm"),
-        ((1, 2), {"step1": {"type": "merge"}}, "step 1: a merge step (two hands on one object) has no robot skill"),
+        ((1, 2), {"step1": {"type": "merge"}}, "step 1: a hand joins the grasp of green_block, which no earlier step"),
+        (
+            (1, 2),
+            {"step2": {"type": "split", "to": "right_hand"}},
+            "step 2: right_hand lets go of green_block, which it",
+        ),
+        (
+            (1, 2),
+            {"step2": {"type": "merge", "to": "left_hand"}},
+            "step 2: no goal of green_block relative to left_hand",
+        ),
         ((1, 2), {"step2": {"objects": ("green_block", "blue_block")}}, "step 2: puts down green_block, blue_block at"),
     ],
 )
@@ -319,3 +329,34 @@ def test_every_term_of_the_learned_goal_reaches_the_qp(tmp_path):
         assert qdot is not None
         seen += 1
     assert seen == 6
+
+
+def test_two_hand_steps_compile_to_two_arm_nodes():
+    """bimanual_box: the left grasps, the right joins (a Grasp under the left's Hold), both carry and the
+    right lets go (a Split under the right's Hold), the left places. The handover (the right grasps, the
+    left joins, the right lets go) has overlapping holds: the right's Hold ends where the left's begins."""
+    from sparta_bt.demo import load_dir
+
+    box = load_task(ROOT / "tasks" / "bimanual_box.yaml")
+    skel = learn.create(box.learner, **box.learner_params).fit(box.load_demos())
+    assert [s.type for s in skel.steps] == ["add", "merge", "split", "add"]
+    root = ET.fromstring(compile_skeleton(skel, ROBOT, "box"))
+    move = root.find(".//Retry/Sequence")
+    assert [c.tag for c in move] == ["Grasp", "Hold"] and move[0].get("arm") == "left"
+    inner = move[1].find("Sequence")
+    assert [(c.tag, c.get("arm")) for c in inner] == [("Grasp", "right"), ("Hold", "right"), ("Place", "left")]
+    split = inner[1].find("Split")
+    assert split.get("arm") == "right" and split.get("with") == "left" and split.get("reference") == "board"
+
+    demos = load_dir(ROOT / "tasks" / "stress" / "handover" / "demos")
+    skel = learn.create("sparta").fit(demos)
+    assert [(s.type, s.to) for s in skel.steps] == [
+        ("add", "right_hand"),
+        ("merge", "left_hand"),
+        ("split", "right_hand"),
+        ("add", "world"),
+    ]
+    move = ET.fromstring(compile_skeleton(skel, ROBOT, "handover")).find(".//Retry/Sequence")
+    assert [(c.tag, c.get("arm")) for c in move] == [("Grasp", "right"), ("Hold", "right"), ("Hold", "left")]
+    assert [c.tag for c in move[1].find("Sequence")] == ["Grasp", "Hold"]
+    assert move[2].find("Place").get("arm") == "left"

@@ -111,6 +111,7 @@ class LikelihoodQP:
         self.lo = chain.soft_lower
         self.hi = chain.soft_upper
         self._dense = None
+        self._dense_shape: tuple = ()
         if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
@@ -141,6 +142,10 @@ class LikelihoodQP:
         """
         cfg = self.cfg
         r, J, To, Jtool = residuals_and_jacobian(goal, obj, q, refs, with_tool=True)
+        coupling = getattr(obj, "coupling", None)  # an object held by two tools: the other tool stays on it
+        if coupling is not None:
+            rc, Jc, Jtool2 = coupling(q)
+            r, J, Jtool = np.concatenate([r, rc]), np.vstack([J, Jc]), np.vstack([Jtool, Jtool2])
         n = len(q)
         dt = max(cfg.dt, horizon or 0.0)
         P = dt * dt * (J.T @ J) + 2 * cfg.damping * np.eye(n)
@@ -148,8 +153,9 @@ class LikelihoodQP:
         if cfg.posture_weight and posture is not None:
             P += 2 * cfg.posture_weight * np.eye(n)
             c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
-        G = np.vstack([Jtool, -Jtool])[[0, 1, 2, 6, 7, 8, 3, 4, 5, 9, 10, 11]]
-        h = np.concatenate([np.full(6, cfg.tool_linear_speed), np.full(6, cfg.tool_angular_speed)])
+        G = np.vstack([Jtool, -Jtool])
+        lin = np.tile(np.repeat([True, False], 3), 2 * (len(Jtool) // 6))
+        h = np.where(lin, cfg.tool_linear_speed, cfg.tool_angular_speed)
         lb, ub = self.bounds(q, braking)
         if cfg.solver == FAST_PIQP:
             qdot = self._piqp(P, c, G, h, lb, ub)
@@ -162,7 +168,8 @@ class LikelihoodQP:
         import piqp
 
         n = len(c)
-        if self._dense is None:
+        if self._dense is None or self._dense_shape != G.shape:  # set up again when the rows change (a coupling)
+            self._dense_shape = G.shape
             s = piqp.DenseSolver()
             s.settings.verbose = False
             s.setup(P, c, np.zeros((0, n)), np.zeros(0), G, np.full(len(h), -np.inf), h, lb, ub)

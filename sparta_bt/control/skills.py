@@ -407,27 +407,8 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
     ``obj`` must rest where the goal admits it, else the skill fails with the distance (so a
     Retry places it again).
     """
-    refs0 = arm.refs()
     tool = arm.tool()
-    held = arm.tool(geometry.relative(arm.tool_pose(), refs0[obj]))
-    start = held.pose(arm.q())
-
-    def above_pose():
-        """10 cm above the placement, and at least 4 cm above the reference's top."""
-        refs = arm.refs()
-        T = implied_pose(goal, refs)
-        top = refs[reference][2, 3] + arm.heights.get(reference, 0.0) if reference in refs else T[2, 3]
-        T[2, 3] += max(0.10, top + 0.04 - T[2, 3])
-        return T
-
-    around = [
-        refs0[n][2, 3] + h
-        for n, h in arm.heights.items()  # tops of what stands around it (a toaster's slot)
-        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
-    ]
-    lift_z = max([start[2, 3] + 0.10, above_pose()[2, 3]] + [top + 0.04 for top in around])
-    lifted = start.copy()
-    lifted[2, 3] = lift_z
+    held = arm.tool(geometry.relative(arm.tool_pose(), arm.refs()[obj]))
     retreat: dict = {}
 
     def release():
@@ -453,11 +434,93 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
             )
         return None
 
+    refs = arm.refs()
+    there = plausible(goal, refs[obj], refs)[0]  # already put there (by two arms): only let go
+    return [
+        *([] if there else carry_phases(arm, obj, reference, goal, held)),
+        Phase("release", action=release, wait=0.4),
+        Phase("retreat", goal=back, obj=lambda: tool),
+        Phase("check the placement", action=placed),
+    ]
+
+
+def carry_phases(arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedObject) -> list[Phase]:
+    """Lift ``obj`` (moved as ``held``), carry it to above the placement ``goal``, lower it there (online).
+
+    The lift clears by 4 cm the tops of objects standing within 15 cm of ``obj`` (so a toast
+    comes out of a toaster's slot before it moves sideways) and the point above the
+    placement; the carry ends 10 cm above the placement (or 4 cm above the top of
+    ``reference``); the lowering holds the reference poses of its start.
+    """
+    refs0 = arm.refs()
+    start = held.pose(arm.q())
+
+    def above_pose():
+        """10 cm above the placement, and at least 4 cm above the reference's top."""
+        refs = arm.refs()
+        T = implied_pose(goal, refs)
+        top = refs[reference][2, 3] + arm.heights.get(reference, 0.0) if reference in refs else T[2, 3]
+        T[2, 3] += max(0.10, top + 0.04 - T[2, 3])
+        return T
+
+    around = [
+        refs0[n][2, 3] + h
+        for n, h in arm.heights.items()  # tops of what stands around it (a toaster's slot)
+        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
+    ]
+    lift_z = max([start[2, 3] + 0.10, above_pose()[2, 3]] + [top + 0.04 for top in around])
+    lifted = start.copy()
+    lifted[2, 3] = lift_z
     return [
         Phase("lift", goal=lambda: world_goal(lifted), obj=lambda: held),
         Phase("carry", goal=lambda: world_goal(above_pose()), obj=lambda: held, tol=(0.004, np.radians(4.0))),
         Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True, mode="online"),
-        Phase("release", action=release, wait=0.4),
-        Phase("retreat", goal=back, obj=lambda: tool),
-        Phase("check the placement", action=placed),
+    ]
+
+
+def two_arm_carry_plan(both: Arm, obj: str, reference: str, goal: Goal, leaving: Arm) -> list[Phase]:
+    """Carry ``obj``, held by two arms, to the ``goal`` where one of them, ``leaving``, lets go.
+
+    ``both`` is the two arms as one: its chain a :class:`~sparta_bt.robot.chain.ChainUnion` of
+    the arm that holds on (the primary) and of ``leaving``, so that one QP moves both arms and
+    the torso. The object moves with the primary tool and the QP keeps the leaving tool where it
+    holds the object (:class:`~.likelihood.HeldBetween`): lift, carry and lower as a one-arm
+    placement does (:func:`carry_phases`); then ``leaving`` opens and backs off
+    :data:`RETREAT` along its approach axis while the other arm holds on, and the object must
+    still be in that hand.
+    """
+    from .likelihood import HeldBetween, Pinned
+
+    union = both.chain
+    q = both.q()
+    base = both.backend.base_pose()
+    TA = base @ union.fk(q)
+    TB = base @ union.frame(1).fk(q)
+    held = HeldBetween(union, base, geometry.relative(TA, both.refs()[obj]), 1, geometry.relative(TA, TB))
+    holder = both.name.split("+")[0]
+    retreat: dict = {}
+
+    def release():
+        leaving.releasing = True
+        both.backend.gripper(leaving.name, "open")
+
+    def still_held():
+        if both.backend.holding(holder) != obj:
+            return f"{obj} is not in the {holder} hand after the {leaving.name} hand let go"
+        return None
+
+    def backing_off():  # the leaving tool moves; the holding one stays where it is (they share the torso)
+        if "tool" not in retreat:
+            q = both.q()
+            T = base @ union.frame(1).fk(q)
+            T[:3, 3] -= RETREAT * T[:3, 0]
+            retreat["goal"] = world_goal(T)
+            retreat["tool"] = Pinned(union.frame(1), base, None, 0, base @ union.fk(q))
+        return retreat["tool"]
+
+    return [
+        *carry_phases(both, obj, reference, goal, held),
+        Phase(f"{leaving.name} lets go", action=release, wait=0.4),
+        Phase(f"{leaving.name} backs off", goal=lambda: (backing_off(), retreat["goal"])[1], obj=backing_off),
+        Phase("check the other hand holds on", action=still_held),
     ]

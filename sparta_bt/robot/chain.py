@@ -162,3 +162,62 @@ class KinematicChain:
         """``q`` clipped into the joint limits, the soft ones unless ``soft`` is False."""
         lo, hi = (self.soft_lower, self.soft_upper) if soft else (self.lower, self.upper)
         return np.clip(q, lo, hi)
+
+
+class ChainUnion:
+    """Several chains over one joint vector (each joint once, in the order the chains name them):
+    two arms that share the torso, moved by one QP.
+
+    It behaves as the chain of its ``primary`` chain's tip (``fk``, ``fk_jacobian``; the Jacobian
+    has a column for every joint of the union, zero where the tip does not depend on it);
+    :meth:`frame` is the same union seen from another chain's tip.
+
+        both = ChainUnion([left, right])
+        T, J = both.frame(1).fk_jacobian(q)   # the right tool frame, 6 x 15
+    """
+
+    def __init__(self, chains, primary: int = 0):
+        self.chains = tuple(chains)
+        joints: list[str] = []
+        for c in self.chains:
+            joints += [j for j in c.joints if j not in joints]
+        self.joints = tuple(joints)
+        self.n = len(joints)
+        self.primary = primary
+        self.tip = self.chains[primary].tip
+        self.index = [np.array([joints.index(j) for j in c.joints]) for c in self.chains]
+
+        def union(name: str) -> np.ndarray:
+            values = {j: v for c in self.chains for j, v in zip(c.joints, getattr(c, name))}
+            return np.array([values[j] for j in joints])
+
+        self.lower, self.upper = union("lower"), union("upper")
+        self.soft_lower, self.soft_upper = union("soft_lower"), union("soft_upper")
+        self.velocity, self.continuous = union("velocity"), union("continuous")
+
+    def frame(self, k: int) -> "ChainUnion":
+        """The union seen from chain ``k``'s tip."""
+        return ChainUnion(self.chains, k)
+
+    def fk(self, q) -> np.ndarray:
+        """The primary tip's pose (4x4) in the base frame."""
+        q = np.asarray(q, float)
+        return self.chains[self.primary].fk(q[self.index[self.primary]])
+
+    def fk_jacobian(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """The primary tip's pose and its 6 x n Jacobian over the union's joints."""
+        q = np.asarray(q, float)
+        k = self.primary
+        T, Jk = self.chains[k].fk_jacobian(q[self.index[k]])
+        J = np.zeros((6, self.n))
+        J[:, self.index[k]] = Jk
+        return T, J
+
+    def jacobian(self, q) -> np.ndarray:
+        """The primary tip's 6 x n Jacobian over the union's joints."""
+        return self.fk_jacobian(q)[1]
+
+    def clip(self, q, soft: bool = True) -> np.ndarray:
+        """``q`` clipped into the joint limits, the soft ones unless ``soft`` is False."""
+        lo, hi = (self.soft_lower, self.soft_upper) if soft else (self.lower, self.upper)
+        return np.clip(q, lo, hi)

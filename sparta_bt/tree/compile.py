@@ -25,6 +25,8 @@ the inverse pose, derived from it).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
 from ..files import LocatedError
@@ -35,7 +37,7 @@ class CompileError(LocatedError):
     """A skeleton that cannot become a tree for this robot: ``skeleton file: step N: reason``."""
 
 
-def _grouped(skeleton, blocks: list[tuple[int, str, TreeNode]]) -> list[TreeNode]:
+def _grouped(skeleton, blocks: list[tuple[int, frozenset, TreeNode]]) -> list[TreeNode]:
     """Blocks in order; the blocks of an unordered group under one node named for it.
 
     The chains of a group may run in any order. When each chain uses an arm of its own, the
@@ -60,13 +62,11 @@ def _grouped(skeleton, blocks: list[tuple[int, str, TreeNode]]) -> list[TreeNode
         done.add(id(g))
         members = [b for b in blocks if b[0] in chain_of and chain_of[b[0]][0] is g]
         arms_of: dict = {}
-        for b_last, arm, _ in members:
-            arms_of.setdefault(chain_of[b_last][1], set()).add(arm)
+        for b_last, arms, _ in members:
+            arms_of.setdefault(chain_of[b_last][1], set()).update(arms)
         first, end = min(k for c in g for k in c) + 1, max(k for c in g for k in c) + 1
-        one_arm_each = (
-            all(len(a) == 1 for a in arms_of.values())
-            and len({next(iter(a)) for a in arms_of.values()}) == len(arms_of) > 1
-        )
+        every = [a for arms in arms_of.values() for a in arms]
+        one_arm_each = all(len(a) == 1 for a in arms_of.values()) and len(set(every)) == len(every) == len(arms_of) > 1
         if one_arm_each:
             body = []
             for c, arms in arms_of.items():
@@ -75,6 +75,51 @@ def _grouped(skeleton, blocks: list[tuple[int, str, TreeNode]]) -> list[TreeNode
             out.append(element("Parallel", f"Steps {first}-{end} at once", body))
         else:
             out.append(element("Sequence", f"Steps {first}-{end} in any order", [b[2] for b in members], memory=True))
+    return out
+
+
+@dataclass
+class _Move:
+    """An object on its way from its grasp to its placement: the arms that hold it now and its nodes,
+    each with the arms that hold the object while it runs."""
+
+    obj: str
+    first: int  # the grasp's step
+    holders: list
+    items: list = field(default_factory=list)  # (node, frozenset of holding arms)
+    riders: list = field(default_factory=list)
+
+
+def _held(items: list, move: _Move, outer: frozenset) -> list[TreeNode]:
+    """``items`` under the Holds of the arms that hold the object while they run: each arm's Hold
+    around the longest run of nodes during which it holds it (nested where runs nest)."""
+    out: list[TreeNode] = []
+    k = 0
+    while k < len(items):
+        node, holders = items[k]
+        free = holders - outer
+        if not free:
+            out.append(node)
+            k += 1
+            continue
+
+        def run(a, k=k):
+            j = k
+            while j < len(items) and a in items[j][1]:
+                j += 1
+            return j
+
+        arm = max(sorted(free), key=run)
+        j = run(arm)
+        inner = _held(items[k:j], move, outer | {arm})
+        child = (
+            inner[0]
+            if len(inner) == 1
+            else element("Sequence", f"While {arm} arm holds {move.obj}", inner, memory=True)
+        )
+        riders = " ".join(move.riders) if not outer else ""
+        out.append(element("Hold", f"Hold {move.obj} in {arm} arm", [child], object=move.obj, arm=arm, riders=riders))
+        k = j
     return out
 
 
@@ -109,83 +154,122 @@ def compile_skeleton(
     spreads, which is what the shipped success rates are measured with (docs/evaluation.md).
     """
     source = getattr(skeleton, "path", None) or "<skeleton>"
+
+    def refuse(i: int, reason: str):
+        raise CompileError(source, None, f"step {i}: {reason}")
+
     roles = {o.name: o.role for o in skeleton.objects}
-    held: dict[str, tuple[str, str, int]] = {}  # object -> (arm, primary object, step index)
-    blocks: list[tuple[int, str, TreeNode]] = []  # (index of the block's last step, arm, node)
-    pending: dict[str, TreeNode] = {}  # arm -> its Grasp
-    for i, step in enumerate(skeleton.steps, 1):
-        if step.type != "add":
-            raise CompileError(
-                source, None, f"step {i}: a {step.type} step (two hands on one object) has no robot skill to run it"
+    moves: dict[str, _Move] = {}  # primary object -> the move under way
+    of: dict[str, str] = {}  # object -> the primary object it moves with
+    blocks: list[tuple[int, frozenset, TreeNode]] = []  # (index of the block's last step, its arms, node)
+
+    def arm_for(i: int, hand: str) -> str:
+        arm = robot.demo_hands.get(hand)
+        if arm is None:
+            refuse(i, f"no robot arm stands in for {hand!r} (demo_hands in the robot YAML)")
+        busy = next((m for m in moves.values() if arm in m.holders), None)
+        if busy is not None:
+            refuse(
+                i,
+                f"the {arm} arm still holds {busy.obj} from step {busy.first}; "
+                "a grasp needs a free arm (put it down first, or use the other hand)",
             )
-        if step.to != "world":
+        return arm
+
+    def move_of(i: int, step, verb: str) -> _Move:
+        carried = {of[o] for o in step.objects if o in of}
+        if not carried:
+            refuse(i, f"{verb} {', '.join(step.objects)}, which no earlier step grasps")
+        if len(carried) > 1 or any(o not in of for o in step.objects):
+            refuse(i, f"{verb} {', '.join(step.objects)} at once, which were not grasped together")
+        return moves[next(iter(carried))]
+
+    def world_goals(i: int, step, obj: str):
+        goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
+        if not goals:
+            refuse(i, f"no goal of {obj} relative to a world object")
+        g, *others = sorted(goals, key=lambda g: g.entropy)
+        terms = [(o.reference, o.mean, _sd(o.cov), _correlations(o.cov)) for o in others]
+        return dict(mean=g.mean, sd=_sd(g.cov), **_whole(whole_goal, g.cov, terms), reference=g.reference)
+
+    def grasp_node(i: int, step, arm: str, hand: str, what: str) -> tuple[str, TreeNode]:
+        goals = [g for g in step.goals if g.reference == hand and g.object in step.objects]
+        if not goals:
+            refuse(i, f"no goal of {', '.join(step.objects)} relative to {hand}")
+        g = max(goals, key=lambda g: g.mean[2])  # furthest along the hand's approach: the support
+        node = element(
+            "Grasp",
+            f"Grasp {g.object} with {arm} arm{what}",
+            object=g.object,
+            arm=arm,
+            mean=g.inv_mean,
+            sd=_sd(g.inv_cov),
+            **_whole(whole_goal, g.inv_cov),
+            step=i,
+            timeout=timeout,
+        )
+        return g.object, node
+
+    for i, step in enumerate(skeleton.steps, 1):
+        if step.type == "merge":  # a second hand joins the grasp
+            m = move_of(i, step, "a hand joins the grasp of")
+            arm = arm_for(i, step.to)
+            _, node = grasp_node(i, step, arm, step.to, f" (with the {m.holders[0]} arm)")
+            m.items.append((node, frozenset(m.holders)))
+            m.holders.append(arm)
+        elif step.type == "split":  # one of two hands lets go where both carried the object
+            m = move_of(i, step, "a hand lets go of")
             arm = robot.demo_hands.get(step.to)
-            if arm is None:
-                raise CompileError(
-                    source, None, f"step {i}: no robot arm stands in for {step.to!r} (demo_hands in the robot YAML)"
-                )
-            if arm in pending:
-                busy = next(o for o, (a, _, _) in held.items() if a == arm)
-                raise CompileError(
-                    source,
-                    None,
-                    f"step {i}: the {arm} arm still holds {busy} from step {held[busy][2]}; "
-                    "a grasp needs a free arm (put it down first, or use the other hand)",
-                )
-            goals = [g for g in step.goals if g.reference == step.to and g.object in step.objects]
-            if not goals:
-                raise CompileError(
-                    source, None, f"step {i}: no goal of {', '.join(step.objects)} relative to {step.to}"
-                )
-            g = max(goals, key=lambda g: g.mean[2])  # furthest along the hand's approach: the support
-            obj = g.object
-            pending[arm] = element(
-                "Grasp",
-                f"Grasp {obj} with {arm} arm",
-                object=obj,
+            if arm not in m.holders or len(m.holders) != 2:
+                refuse(i, f"{step.to} lets go of {m.obj}, which it does not hold together with another hand")
+            other = next(a for a in m.holders if a != arm)
+            node = element(
+                "Split",
+                f"Carry {m.obj} with both arms, {arm} lets go",
+                object=m.obj,
                 arm=arm,
-                mean=g.inv_mean,
-                sd=_sd(g.inv_cov),
-                **_whole(whole_goal, g.inv_cov),
+                **{"with": other},
+                **world_goals(i, step, m.obj),
                 step=i,
                 timeout=timeout,
             )
+            m.items.append((node, frozenset(m.holders)))
+            m.holders.remove(arm)
+        elif step.to != "world":
+            arm = arm_for(i, step.to)
+            obj, node = grasp_node(i, step, arm, step.to, "")
+            moves[obj] = _Move(obj, i, [arm], [(node, frozenset())], riders=[o for o in step.objects if o != obj])
             for o in step.objects:
-                held[o] = (arm, obj, i)
-            continue
-        carried = [held[o] for o in step.objects if o in held]
-        if not carried:
-            raise CompileError(
-                source, None, f"step {i}: puts down {', '.join(step.objects)}, which no earlier step grasps"
+                of[o] = obj
+        else:
+            m = move_of(i, step, "puts down")
+            if len(step.objects) < len(m.riders) + 1:
+                refuse(i, f"puts down {', '.join(step.objects)} at once, which were not grasped together")
+            if len(m.holders) != 1:
+                refuse(i, f"puts down {m.obj} while {' and '.join(m.holders)} hold it (one must let go first)")
+            arm = m.holders[0]
+            node = element(
+                "Place",
+                f"Place {m.obj} with {arm} arm",
+                object=m.obj,
+                arm=arm,
+                **world_goals(i, step, m.obj),
+                step=i,
+                timeout=timeout,
             )
-        if len(set(carried)) > 1 or len(carried) < len(step.objects):
-            raise CompileError(
-                source, None, f"step {i}: puts down {', '.join(step.objects)} at once, which were not grasped together"
+            m.items.append((node, frozenset(m.holders)))
+            first, *rest = m.items
+            body = [first[0], *_held(rest, m, frozenset())]
+            label = f"Move {m.obj} (steps {m.first}-{i})"
+            seq = element("Sequence", label, body, memory=True)
+            arms = frozenset(a for _, hs in m.items for a in hs)
+            blocks.append(
+                (i - 1, arms, element("Retry", f"Steps {m.first}-{i}: {m.obj}", [seq], num_failures=retries + 1))
             )
-        arm, obj, gi = carried[0]
-        goals = [g for g in step.goals if g.object == obj and roles.get(g.reference) != "manipulator"]
-        if not goals:
-            raise CompileError(source, None, f"step {i}: no goal of {obj} relative to a world object")
-        g, *others = sorted(goals, key=lambda g: g.entropy)
-        place = element(
-            "Place",
-            f"Place {obj} with {arm} arm",
-            object=obj,
-            arm=arm,
-            mean=g.mean,
-            sd=_sd(g.cov),
-            **_whole(whole_goal, g.cov, [(o.reference, o.mean, _sd(o.cov), _correlations(o.cov)) for o in others]),
-            step=i,
-            timeout=timeout,
-            reference=g.reference,
-        )
-        riders = [o for o in step.objects if o != obj and held.get(o, (None, None, None))[:2] == (arm, obj)]
-        hold = element("Hold", f"Hold {obj} in {arm} arm", [place], object=obj, arm=arm, riders=" ".join(riders))
-        move = element("Sequence", f"Move {obj} (steps {gi}-{i})", [pending.pop(arm), hold], memory=True)
-        blocks.append((i - 1, arm, element("Retry", f"Steps {gi}-{i}: {obj}", [move], num_failures=retries + 1)))
-        for o in step.objects:
-            held.pop(o, None)
-    if held:
-        o = min(held, key=lambda o: held[o][2])
-        raise CompileError(source, None, f"step {held[o][2]}: grasps {o}, which no later step puts down")
+            del moves[m.obj]
+            for o in [o for o, p in of.items() if p == m.obj]:
+                del of[o]
+    if moves:
+        m = min(moves.values(), key=lambda m: m.first)
+        refuse(m.first, f"grasps {m.obj}, which no later step puts down")
     return write(document(name, element("Sequence", name, _grouped(skeleton, blocks), memory=True)))

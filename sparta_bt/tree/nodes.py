@@ -1,4 +1,4 @@
-"""Behaviour-tree nodes: Grasp, Place, Hold, and the conditions IsHolding and AtGoal.
+"""Behaviour-tree nodes: Grasp, Place, Split (two arms), Hold, and the conditions IsHolding and AtGoal.
 
 Nodes are py_trees behaviours with ports (:class:`TypedNode`), so that py_trees' own
 BehaviorTree.CPP XML parser builds them from a file; each port is declared by its type
@@ -37,7 +37,7 @@ from ..control import skills
 from ..control.likelihood import Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP
 from ..control.smoothing import Stream
-from ..robot import RobotModel
+from ..robot import ChainUnion, RobotModel
 from .ports import (
     ARM,
     BOOL,
@@ -155,6 +155,26 @@ class Context:
             self._arms[arm] = skills.Arm(arm, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log)
         return self._arms[arm]
 
+    def both(self, holder: str, other: str) -> skills.Arm:
+        """Two arms as one, for a carry with both: one chain over both arms and the torso, its primary
+        tool ``holder``'s (made on first use, like :meth:`arm`)."""
+        key = f"{holder}+{other}"
+        if key not in self._arms:
+            union = ChainUnion([self.chain(holder), self.chain(other)])
+            ctl = LikelihoodQP(
+                union, self.config, base=self.backend.base_pose(), a_max=self.robot.acceleration_limits(union.joints)
+            )
+            stream = Stream(
+                union.n,
+                self.config.dt,
+                ctl.v_max,
+                self.robot.acceleration_limits(union.joints),
+                self.robot.jerk_limits(union.joints),
+            )
+            stream.reset(np.full(union.n, np.nan))
+            self._arms[key] = skills.Arm(key, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log)
+        return self._arms[key]
+
     def q(self, arm: str) -> np.ndarray:
         """The joint positions of ``arm``'s chain."""
         js = self.backend.joint_state()
@@ -192,11 +212,15 @@ class _Skill(TypedNode, py_trees.behaviour.Behaviour):
         """The skill's phases, for the world as it is when the node starts."""
         raise NotImplementedError
 
+    def skill_arm(self) -> skills.Arm:
+        """The arm the skill moves: the ``arm`` port's."""
+        return self.ctx.arm(self.port("arm"))
+
     def initialise(self) -> None:
         """Plan the skill's phases and start its run."""
         ctx = self.ctx
         self.arm = self.port("arm")
-        arm = ctx.arm(self.arm)
+        arm = self.skill_arm()
         self.run = skills.SkillRun(arm, self.plan(arm), self.port("mode"), self.port("timeout"), short_name(self.name))
         self.feedback_message = self.run.message
         ctx.blackboard.active_step = f"{self.port('step')}: {short_name(self.name)}"
@@ -216,6 +240,8 @@ class _Skill(TypedNode, py_trees.behaviour.Behaviour):
         if self.run is not None:
             self.run.stop()
             self.run.arm.releasing = False
+            if self.context is not None and "arm" in self.PORTS:
+                self.context.arm(self.port("arm")).releasing = False
         if self.context is not None and new_status in (Status.SUCCESS, Status.FAILURE):
             results = dict(self.context.blackboard.results)
             results[short_name(self.name)] = {
@@ -289,6 +315,24 @@ class Place(_Skill):
         """:func:`sparta_bt.control.skills.place_plan` for the goal of the ports."""
         ref = self.port("reference")
         return skills.place_plan(arm, self.port("object"), ref, node_goal(self, ref))
+
+
+class Split(_Skill):
+    """Carry ``object``, held by ``arm`` and ``with``, to the goal relative to ``reference``; there ``arm``
+    lets go and backs off while ``with`` holds on (one QP over both arms and the torso keeps the
+    object rigid between the two hands)."""
+
+    PORTS = {**Place.PORTS, "arm": port(ARM, "the arm that lets go"), "with": port(ARM, "the arm that holds on")}
+
+    def skill_arm(self) -> skills.Arm:
+        """Both arms as one, the holding arm's tool first."""
+        return self.ctx.both(self.port("with"), self.port("arm"))
+
+    def plan(self, arm):
+        """:func:`sparta_bt.control.skills.two_arm_carry_plan` for the goal of the ports."""
+        ref = self.port("reference")
+        leaving = self.ctx.arm(self.port("arm"))
+        return skills.two_arm_carry_plan(arm, self.port("object"), ref, node_goal(self, ref), leaving)
 
 
 RIDER_TOLERANCE = 0.05  # m a rider may shift on a held object of unknown size before it counts as fallen off
@@ -398,6 +442,7 @@ class AtGoal(TypedNode, py_trees.behaviour.Behaviour):
 NODE_TYPES: dict[str, type[TypedNode]] = {
     "Grasp": Grasp,
     "Place": Place,
+    "Split": Split,
     "Hold": Hold,
     "IsHolding": IsHolding,
     "AtGoal": AtGoal,
