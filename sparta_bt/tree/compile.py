@@ -9,10 +9,16 @@ objects join a hand together (a plate with a toast on it), the robot grasps the 
 furthest along the hand's approach axis (the support) and the others ride on it (the
 Hold's ``riders``, which it checks).
 
+Two hands: a merge step (a second hand joins the grasp) becomes a ``Grasp`` by the joining
+arm; a split step (one of two hands lets go) a ``Split``: both arms carry the object to the
+split's goal in one QP and the leaving arm lets go there. Each arm's ``Hold`` wraps the run
+of nodes during which it holds the object (:func:`_held`).
+
 Nothing is dropped silently: a step the robot cannot execute is a :class:`CompileError`
-naming it (a two-hand step, a hand no arm stands in for, a grasp on a busy arm, a release
-of what no step grasped, a grasp never put down, objects put down together that were not
-grasped together).
+naming it (a hand no arm stands in for, a grasp on a busy arm, a release or a second hand on
+what no step grasped, a split by a hand that does not hold the object with another, a
+placement while two hands hold it, a grasp never put down, objects put down together that
+were not grasped together).
 
 Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
 relative to the hand; Place those of ``reference_T_object`` for the step's most certain
