@@ -12,7 +12,7 @@ NAMES = [p.stem for p in TASKS]
 
 
 def test_the_shipped_tasks():
-    assert set(NAMES) == {"toast", "stack", "set_table", "tray_carry", "bimanual_box", "pour", "two_arms"}
+    assert set(NAMES) == {"toast", "stack", "set_table", "tray_carry", "bimanual_box", "handover", "pour", "two_arms"}
 
 
 @pytest.mark.parametrize("path", TASKS, ids=NAMES)
@@ -25,9 +25,12 @@ def test_every_task_loads_and_its_demonstrations_agree_with_their_labels(path):
         for k, ev in enumerate(d.events):
             if ev.type != "add" or ev.to == "world":
                 continue
-            # the next release of these objects closes the grasp interval
+            # the next release of these objects, or a split of this hand from another, closes the grasp interval
             end = next(
-                e.t for e in d.events[k + 1 :] if e.type == "add" and e.objects == ev.objects and e.to == "world"
+                e.t
+                for e in d.events[k + 1 :]
+                if (e.type == "add" and e.objects == ev.objects and e.to == "world")
+                or (e.type == "split" and ev.to in e.manipulators)
             )
             inside = (d.t > ev.t + 0.2) & (d.t < end - 0.2)
             h = d.index(ev.to)

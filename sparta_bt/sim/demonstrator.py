@@ -172,15 +172,21 @@ class Demonstrator:
     def _pause(self, lo=0.15, hi=0.5):
         self.rec.seconds(self.rng.uniform(lo, hi))
 
+    def _top(self, obj: str, hand: str, both: bool) -> bool:
+        """Whether ``hand`` grasps ``obj`` from above: alone, or with two hands where the object's
+        ``grasp: hands`` gives this hand's place."""
+        return not both or hand in (self.objects[obj].grasp or {}).get("hands", {})
+
     def _grasp_frame(self, obj: str, hand: str, both: bool) -> np.ndarray:
-        """obj_T_hand for a grasp: on top (one hand), or on the object's sides (two hands)."""
+        """obj_T_hand for a grasp: on top (one hand, or two at the places ``grasp: hands`` names), or on
+        the object's sides (two hands)."""
         o = self.objects[obj]
         g = o.grasp or {}
-        if both:
+        if not self._top(obj, hand, both):
             half = float(g.get("half_width", 0.12))
             side = -1.0 if hand == "right_hand" else 1.0
             return _pose([0, side * half, o.height * 0.6], rpy=[side * np.pi / 2, 0, 0])
-        off = g.get("offset", [0.0, 0.0, 0.0])
+        off = g["hands"][hand] if hand in g.get("hands", {}) else g.get("offset", [0.0, 0.0, 0.0])
         return _pose([off[0], off[1], o.height + HAND_HEIGHT + off[2]], rpy=[np.pi, 0, 0])
 
     def _riders(self, obj: str) -> set[str]:
@@ -211,7 +217,7 @@ class Demonstrator:
         for h in hands:
             G = self._grasp_frame(obj, h, len(hands) > 1)
             T = T_obj.copy()
-            T[:3, :3] = yaw_obj if len(hands) == 1 else T_obj[:3, :3]
+            T[:3, :3] = yaw_obj if self._top(obj, h, len(hands) > 1) else T_obj[:3, :3]
             targets[h] = T @ G
             hovers[h] = targets[h].copy()
             hovers[h][2, 3] += HOVER
@@ -250,7 +256,10 @@ class Demonstrator:
             )
             return T
         at = step["at"]
-        Tb = w.object_pose(at["relative_to"])
+        if at["relative_to"] == "table":  # the table's centre, on its top
+            Tb = _pose([*self.task.table["center"], self.task.table["height"]])
+        else:
+            Tb = w.object_pose(at["relative_to"])
         xyz = np.array(at.get("xyz", [0, 0, 0]), float) + [dx, dy, 0.004]
         return Tb @ _pose(xyz, float(at.get("yaw", 0.0)) + dyaw * 0.25)
 
@@ -288,6 +297,36 @@ class Demonstrator:
                 self.labels.append(Event("add", frozenset(group), WORLD, t=self.rec.t))
         self._pause(0.2, 0.5)
         self._retreat(hands)
+
+    def carry(self, obj: str, step: dict):
+        """Lift ``obj`` with the hands that hold it and carry it to the step's target, holding on."""
+        w = self.world
+        hands = [h for h, held in self.held.items() if obj in held]
+        goal = self._target(obj, step)
+        T_obj = w.object_pose(obj)
+        rel = {h: geometry.relative(T_obj, w.hand_pose(h)) for h in hands}
+        up = {h: w.hand_pose(h) for h in hands}
+        for h in hands:
+            up[h][2, 3] += TRANSPORT
+        self._move(up)
+        self._move({h: goal @ rel[h] for h in hands})
+        self._pause(0.2, 0.5)
+
+    def release(self, obj: str, hand: str):
+        """``hand`` lets go of ``obj`` and backs off: a ``split`` while another hand holds it, else an ``add`` to the world."""
+        if hand not in self.constraints or obj not in self.held.get(hand, ()):
+            raise ValueError(f"release: {hand} does not hold {obj}")
+        group = self.held[hand]
+        self.world.hand_release(self.constraints.pop(hand))
+        del self.held[hand]
+        rest = [h for h in self.held if obj in self.held[h]]
+        if rest:
+            self.labels.append(Event("split", manipulators=frozenset([rest[0], hand]), t=self.rec.t))
+        else:
+            self.labels.append(Event("add", frozenset(group), WORLD, t=self.rec.t))
+        self._pause(0.1, 0.3)
+        self._retreat([hand])
+        self._pause(0.1, 0.3)
 
     def _retreat(self, hands):
         away = {}
@@ -374,6 +413,10 @@ class Demonstrator:
         elif "pick_place" in step:
             self.grasp(step["pick_place"], hands)
             self.place(step["pick_place"], step)
+        elif "carry" in step:
+            self.carry(step["carry"], step)
+        elif "release" in step:
+            self.release(step["release"], hands[0])
         elif "tilt" in step:
             self.tilt(step["tilt"], step)
 

@@ -341,10 +341,19 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
     rnd = r.mapping(o, "random", "a mapping of x, y (m) and yaw (rad) half-ranges")
     r.only(rnd, ("x", "y", "yaw"), "'random'")
     rnd = {k: r.number(rnd, k, "a half-range >= 0", lo=0.0, hi=MAX_EXTENT) for k in rnd}
-    grasp = r.mapping(o, "grasp", "a mapping with offset [x, y, z] (and half_width for two hands)")
-    r.only(grasp, ("offset", "half_width"), "'grasp'")
+    grasp = r.mapping(o, "grasp", "a mapping with offset [x, y, z] (and half_width or hands for two hands)")
+    r.only(grasp, ("offset", "half_width", "hands"), "'grasp'")
     if "offset" in grasp:
         r.numbers(grasp, "offset", 3, "[x, y, z] in metres")
+    if "hands" in grasp:
+        places = r.mapping(grasp, "hands", "a mapping of hand names to [x, y, z] top-grasp offsets")
+        for hand in places:
+            if hand not in HANDS:
+                r.fail(
+                    line_of(places, hand),
+                    f"grasp.hands: unknown hand {brief(hand)}; expected one of {', '.join(HANDS)}",
+                )
+            r.numbers(places, hand, 3, "[x, y, z] in metres")
     if "half_width" in grasp:
         r.number(grasp, "half_width", "a positive half width in metres", positive=True, hi=MAX_EXTENT)
     feats = o.get("features", []) or []
@@ -512,7 +521,7 @@ def _reference(r: _Reader, steps, names, line=None) -> list:
     return out
 
 
-STEP_KINDS = ("grasp", "place", "pick_place", "tilt", "wait")
+STEP_KINDS = ("grasp", "place", "pick_place", "carry", "release", "tilt", "wait")
 STEP_FIELDS = STEP_KINDS + ("hand", "on", "inside", "at", "jitter", "offset", "keep_yaw", "over", "angle")
 
 
@@ -531,7 +540,7 @@ def _check_step(r: _Reader, step, names, script):
     r.only(step, STEP_FIELDS, "a script step")
     kinds = [k for k in STEP_KINDS if k in step]
     if len(kinds) != 1:
-        r.fail(line, "a step has exactly one of grasp, place, pick_place, tilt, wait")
+        r.fail(line, f"a step has exactly one of {', '.join(STEP_KINDS)}")
     kind = kinds[0]
     if kind == "wait":
         r.number(step, "wait", "seconds, 0..3600", lo=0.0, hi=3600.0)
@@ -554,7 +563,9 @@ def _check_step(r: _Reader, step, names, script):
     if "over" in step and step["over"] not in names:
         r.fail(line_of(step, "over"), f"over: unknown object {brief(step['over'])}")
     r.flag(step, "keep_yaw")
-    if kind in ("place", "pick_place"):
+    if kind == "release" and isinstance(hands, list):
+        r.fail(line, f"release: one hand lets go at a time; expected {' or '.join(HANDS)}")
+    if kind in ("place", "pick_place", "carry"):
         rel = [k for k in ("on", "inside", "at") if k in step]
         if len(rel) != 1:
             r.fail(
@@ -563,7 +574,7 @@ def _check_step(r: _Reader, step, names, script):
         if rel[0] == "at":
             at = step["at"]
             if not isinstance(at, dict):
-                r.fail(line_of(step, "at"), "at: expected {relative_to: OBJECT, xyz: [x, y, z], yaw: radians}")
+                r.fail(line_of(step, "at"), "at: expected {relative_to: OBJECT or table, xyz: [x, y, z], yaw: radians}")
             r.only(at, ("relative_to", "xyz", "yaw"), "'at'")
             target = at.get("relative_to")
             if "xyz" in at:

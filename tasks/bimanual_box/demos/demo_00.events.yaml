@@ -1,5 +1,5 @@
 events:
-  - {"type": "add", "objects": ["box"], "to": "left_hand", "t": 4.3}
-  - {"type": "merge", "manipulators": ["left_hand", "right_hand"], "t": 7.2}
-  - {"type": "split", "manipulators": ["left_hand", "right_hand"], "t": 12.5}
-  - {"type": "add", "objects": ["box"], "to": "world", "t": 13.05}
+  - {"type": "add", "objects": ["box"], "to": "left_hand", "t": 4.25}
+  - {"type": "merge", "manipulators": ["left_hand", "right_hand"], "t": 7.15}
+  - {"type": "split", "manipulators": ["left_hand", "right_hand"], "t": 12.45}
+  - {"type": "add", "objects": ["box"], "to": "world", "t": 12.95}
