@@ -226,9 +226,13 @@ class World:
         p = self.p
         colour = (0.95, 0.75, 0.6, 1) if name.startswith("right") else (0.9, 0.7, 0.55, 1)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], rgbaColor=colour, **self.kw)
+        # the collision shape gives the hand an inertia, without which its constraint cannot turn it;
+        # it collides with nothing (a person's hand only holds)
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], **self.kw)
         body = p.createMultiBody(
-            0.5, -1, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw
+            0.5, col, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw
         )
+        p.setCollisionFilterGroupMask(body, -1, 0, 0, **self.kw)
         c = p.createConstraint(
             body,
             -1,

@@ -1,3 +1,3 @@
 events:
   - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 3.65}
-  - {"type": "add", "objects": ["cup"], "to": "world", "t": 14.05}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 14.55}

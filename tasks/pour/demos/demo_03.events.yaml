@@ -1,3 +1,3 @@
 events:
   - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 4.4}
-  - {"type": "add", "objects": ["cup"], "to": "world", "t": 15.9}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 16.3}

@@ -1,5 +1,5 @@
 events:
-  - {"type": "add", "objects": ["clutter_1"], "to": "right_hand", "t": 5.25}
-  - {"type": "add", "objects": ["clutter_1"], "to": "world", "t": 9.6}
-  - {"type": "add", "objects": ["cup", "tray"], "to": "right_hand", "t": 15.3}
-  - {"type": "add", "objects": ["cup", "tray"], "to": "world", "t": 21.2}
+  - {"type": "add", "objects": ["clutter_1"], "to": "right_hand", "t": 5.05}
+  - {"type": "add", "objects": ["clutter_1"], "to": "world", "t": 9.35}
+  - {"type": "add", "objects": ["cup", "tray"], "to": "right_hand", "t": 15.05}
+  - {"type": "add", "objects": ["cup", "tray"], "to": "world", "t": 20.95}
