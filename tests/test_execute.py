@@ -146,9 +146,7 @@ def test_objects_grasped_together_ride_on_the_support(task_file):
 
 def assert_motion_within_limits(motion, task):
     """Every command of the run, arm by arm and tick by tick, within the robot's velocity, acceleration and
-    jerk limits; velocity continuous from one phase to the next (where toppra's spline starts or ends a
-    planned phase the acceleration may step, so the jerk there is bounded by 2 a_max / dt); at rest
-    wherever the commands pause."""
+    jerk limits, from one phase to the next as well; at rest wherever the commands pause."""
     from sparta_bt.run import read_motion
 
     robot = load_robot(task.robot_config)
@@ -172,7 +170,7 @@ def assert_motion_within_limits(motion, task):
             assert np.all(np.abs(np.diff(qdd, axis=0)) / dt <= j * 1.01 + 1e-2), where
             if prev is not None and abs(r["t"] - (prev["t"] + len(prev["q"]) * dt)) < dt / 2:  # the next tick
                 assert np.all(np.abs(qd[0] - prev["qd"][-1]) / dt <= a * 1.01 + 1e-3), where
-                assert np.all(np.abs(qdd[0] - np.array(prev["qdd"][-1])) / dt <= 2 * a / dt * 1.01), where
+                assert np.all(np.abs(qdd[0] - np.array(prev["qdd"][-1])) / dt <= j * 1.01 + 1e-2), where
             elif prev is not None:  # the commands paused: only ever at rest
                 assert np.max(np.abs(prev["qd"][-1])) < 0.02 and np.max(np.abs(qd[0])) < 0.05, where
             prev = r

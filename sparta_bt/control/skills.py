@@ -20,10 +20,12 @@ one of them for every phase, or ``smooth``: each phase its own smoothed mode (``
 
 - ``plan``: when the phase starts, the likelihood QP is iterated from the commanded state
   until it anneals (the reference poses as they are then) and toppra times the path within
-  the joints' velocity, acceleration and jerk limits (:func:`~.smoothing.retime`); each
-  tick commands the trajectory's next sample. Time-optimal, smooth, and exactly on the
-  path the QP found: for a free motion to a target that stands still while the arm moves
-  (the pre-grasp, the lift, the carry, the retreat).
+  the joints' velocity and acceleration limits and the tool's (:func:`~.smoothing.retime`);
+  each tick the stream follows the trajectory's next sample (its velocity, plus the
+  position error over :data:`PLAN_TRACKING`), so ruckig adds the jerk limit where toppra's
+  acceleration steps. Time-optimal up to that, and on the path the QP found: for a free
+  motion to a target that stands still while the arm moves (the pre-grasp, the lift, the
+  carry, the retreat).
 - ``online``: each tick the QP, at the commanded joint positions and the reference poses
   sensed at that tick, gives the velocity that removes the residual over
   :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
@@ -31,9 +33,11 @@ one of them for every phase, or ``smooth``: each phase its own smoothed mode (``
   object the fingers close in on, another arm's hand) and for contact (lowering an object
   onto its support).
 
-Online motion, and the braking while an action waits, go through the arm's stream (ruckig),
-which continues from wherever the last command left the joints, so the joints' velocity,
-acceleration and jerk limits hold at every tick, across phases and nodes. Each
+Planned and online motion, and the braking while an action waits, go through the arm's
+stream (ruckig), which continues from wherever the last command left the joints, so the
+joints' velocity, acceleration and jerk limits hold at every tick, across phases and nodes;
+a motion phase that starts with the stream at rest starts it from the measured joints
+(contact may hold them off the last command). Each
 motion phase's commands are reported to ``Arm.log`` as one ``motion`` record (its mode and
 every commanded position, velocity and acceleration; ``hold`` for the braking while an
 action waits), which the run's trace keeps.
@@ -57,6 +61,8 @@ VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
 MODES = ("direct", "smooth", "plan", "online")
 ONLINE_HORIZON = 0.3  # s: online, the QP removes the residual over this time
 RESYNC = 0.05  # rad (m): a command this far from the measured joints restarts from them
+PLAN_TRACKING = 0.1  # s: plan mode streams a timed trajectory's velocity plus its position error over this time
+SETTLED = 1e-3  # rad (m): a planned phase ends when the command is this close to its end (or 1 s after it)
 PLAUSIBLE = 0.999  # a pose whose squared whitened residual is within this quantile of chi-square is one the goal admits
 GRASP_OFFSET = 0.10  # m behind the grasp, along the approach axis, where the approach starts
 RETREAT = 0.08  # m the tool backs off along its approach axis after a release
@@ -172,11 +178,6 @@ class Arm:
         if not np.all(np.isfinite(self.stream.q)) or np.max(np.abs(self.stream.q - q)) > RESYNC:
             self.stream.reset(q)
 
-    def play(self, q, qd, qdd) -> None:
-        """One command: a sample of a timed trajectory (which keeps to the limits), as it is."""
-        self.stream.reset(q, qd, qdd)
-        self.backend.command(self.chain.joints, positions=q, velocities=qd)
-
     def send(self, qd_target) -> None:
         """One command: the stream's next state towards the velocities ``qd_target``."""
         q, qd = self.stream.track(qd_target)
@@ -276,6 +277,8 @@ class SkillRun:
         mode = ph.mode if self.mode == "smooth" else self.mode
         refs = self.arm.refs()
         a = self._state(ph, mode, refs)
+        if self.arm.stream.at_rest:  # start from where the joints are (contact may hold them off the command)
+            self.arm.stream.reset(self.arm.q())
         if mode == "plan":
             assert ph.goal is not None and ph.obj is not None
             ctl = self.arm.controller
@@ -285,7 +288,7 @@ class SkillRun:
             s = self.arm.stream
             try:
                 a["plan"] = (
-                    retime(res.path, s.v_max, s.a_max, s.dt, j_max=s.j_max, slowdown=self._tool_limits)
+                    retime(res.path, s.v_max, s.a_max, s.dt, slowdown=self._tool_limits)
                     if len(res.path) > 1
                     else Trajectory(np.zeros(1), res.path[:1], np.zeros((1, ctl.chain.n)), np.zeros((1, ctl.chain.n)))
                 )
@@ -320,8 +323,9 @@ class SkillRun:
         if a["mode"] == "plan":
             traj = a["plan"]
             i = min(a["ticks"] + 1, len(traj.t) - 1)
-            arm.play(traj.q[i], traj.qd[i], traj.qdd[i])
-            finished = i >= len(traj.t) - 1
+            arm.send(traj.qd[i] + (traj.q[i] - s.q) / PLAN_TRACKING)  # ruckig keeps the jerk limit
+            settled = np.max(np.abs(traj.q[-1] - s.q)) < SETTLED and np.max(np.abs(s.qd)) < SETTLED / PLAN_TRACKING
+            finished = i >= len(traj.t) - 1 and (settled or a["ticks"] - i > 1.0 / s.dt)
         else:  # direct or online: the QP at the measured joints, every tick, until the likelihood anneals
             assert ph.goal is not None and ph.obj is not None
             direct = a["mode"] == "direct"
