@@ -26,10 +26,12 @@ one of them for every phase, or ``smooth``: each phase its own smoothed mode (``
   acceleration steps. Time-optimal up to that, and on the path the QP found: for a free
   motion to a target that stands still while the arm moves (the pre-grasp, the lift, the
   carry, the retreat).
-- ``online``: each tick the QP, at the commanded joint positions and the reference poses
+- ``online``: each tick the QP, at the measured joint positions and the reference poses
   sensed at that tick, gives the velocity that removes the residual over
   :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
-  jerk limits. The phase ends where the likelihood anneals. For a reference that may move while the arm moves (the
+  jerk limits. The command may lead the joints by up to :data:`RESYNC` (so that a joint
+  that sags under a load is still driven to the goal); beyond, the stream restarts from
+  where the joints are (so that what resists the motion is not pushed harder). The phase ends where the likelihood anneals. For a reference that may move while the arm moves (the
   object the fingers close in on, another arm's hand) and for contact (lowering an object
   onto its support).
 
@@ -340,7 +342,8 @@ class SkillRun:
                 s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
                 arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
             else:
-                s.reset(q, s.qd, s.qdd)  # from where the joints are: what resists the motion is not pushed harder
+                if np.max(np.abs(s.q - q)) > RESYNC:  # what resists the motion is not pushed harder than this
+                    s.reset(q, s.qd, s.qdd)
                 arm.send(qdot)
             h = a["history"]
             h.append(nll)
