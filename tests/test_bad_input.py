@@ -84,7 +84,7 @@ def test_deep_nesting_is_refused_not_a_recursion_error(tmp_path, suffix):
         p.write_text(TOAST + "deep: " + "[" * 3000 + "]" * 3000 + "\n")
         refused(["check", p], str(p), "nested deeper than 64")
     else:
-        inner = '<Sequence memory="true">' * 3000 + "</Sequence>" * 3000
+        inner = "<Sequence>" * 3000 + "</Sequence>" * 3000
         p.write_text(TREE_TEXT.replace('<BehaviorTree ID="fuzz">', '<BehaviorTree ID="fuzz">' + inner, 1))
         refused(["check", p], str(p), "nested deeper than 64")
 
@@ -267,7 +267,7 @@ def test_time_going_back_is_reported_without_numpy_reprs(tmp_path):
 @pytest.mark.parametrize(
     "old,new,expect",
     [
-        ('memory="true"', 'memory="maybe"', "memory"),
+        ('num_attempts="3"', 'num_attempts="maybe"', "num_attempts"),
         ('timeout="', 'timeout="nan" x="', "timeout"),
     ],
 )
@@ -341,7 +341,7 @@ def test_a_refused_tree_does_not_replace_the_runs_tree(tmp_path):
     out.mkdir()
     (out / "tree.xml").write_text(TREE_TEXT)
     bad = tmp_path / "bad.xml"
-    bad.write_text(TREE_TEXT.replace('memory="true"', 'memory="maybe"', 1))
+    bad.write_text(TREE_TEXT.replace('num_attempts="3"', 'num_attempts="maybe"', 1))
     refused(["run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--tree", bad, "-o", out], str(bad))
     assert (out / "tree.xml").read_text() == TREE_TEXT
 

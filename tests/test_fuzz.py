@@ -406,8 +406,6 @@ def tree_forbidden(attr: str, value: str) -> bool:
         except ValueError:
             return float("nan")
 
-    if attr == "memory":
-        return value not in ("true", "false")
     if attr == "timeout":
         return not (math.isfinite(num(value)) and num(value) > 0)
     if attr in ("sd", "mean"):
@@ -416,8 +414,8 @@ def tree_forbidden(attr: str, value: str) -> bool:
         return len(parts) != 6 or not all(math.isfinite(v) for v in vals) or (attr == "sd" and min(vals) <= 0)
     if attr == "arm":
         return value not in ("right", "left")
-    if attr == "num_failures":
-        return not re.fullmatch(r"[0-9]+", value) or int(value) < 1
+    if attr == "num_attempts":
+        return not re.fullmatch(r"-?[0-9]{1,7}", value) or int(value) < -1
     return False
 
 
@@ -446,7 +444,7 @@ def test_tree_files(tmp_path_factory, data):
         raw = "".join(lines[:k] + lines[k + 1 :]).encode()
     elif kind == "deep":
         depth = data.draw(st.sampled_from([70, 3000]))
-        inner = '<Sequence memory="true">' * depth + "</Sequence>" * depth
+        inner = "<Sequence>" * depth + "</Sequence>" * depth
         raw = text.replace('<BehaviorTree ID="fuzz">', '<BehaviorTree ID="fuzz">' + inner, 1).encode()
         forbidden = True
     elif kind == "entities":

@@ -255,9 +255,8 @@ def test_a_skeleton_from_renamed_recordings_runs_on_the_scene_by_features():
 
 
 def test_an_unordered_group_on_two_arms_compiles_to_a_parallel(tmp_path):
-    import py_trees
-
     from sparta_bt.robot import load_robot
+    from sparta_bt.tree import standard
     from sparta_bt.tree import xml as tree_xml
     from sparta_bt.tree.compile import compile_skeleton
 
@@ -267,11 +266,11 @@ def test_an_unordered_group_on_two_arms_compiles_to_a_parallel(tmp_path):
     path = tmp_path / "tree.xml"
     path.write_text(text)
     root = tree_xml.load(path)
-    par = [n for n in root.iterate() if isinstance(n, py_trees.composites.Parallel)]
-    assert len(par) == 1 and isinstance(par[0].policy, py_trees.common.ParallelPolicy.SuccessOnAll)
+    par = [n for n in root.iterate() if isinstance(n, standard.Parallel)]
+    assert len(par) == 1 and par[0].port("success_count") == -1 and par[0].port("failure_count") == 1
     assert sorted(c.name.rsplit(".", 1)[-1].split(":")[0] for c in par[0].children) == ["Left arm", "Right arm"]
     assert tree_xml.to_xml(root, "interleaved") == text  # written back, byte for byte
-    bad = text.replace('success_count="-1"', 'success_count="1"')
+    bad = text.replace('success_count="-1"', 'success_count="3"')  # two children
     path.write_text(bad)
     with pytest.raises(tree_xml.TreeFileError, match="success_count"):
         tree_xml.load(path)
@@ -361,7 +360,7 @@ def test_chains_on_one_arm_run_in_a_sequence_and_parallel_ports_are_checked(tmp_
         load_robot(ROOT / "robots" / "pr2" / "pr2.yaml"),
         "interleaved",
     )
-    for edit, why in (('failure_count="1"', 'failure_count="2"'), ('success_count="-1"', 'success_count="--1"')):
+    for edit, why in (('failure_count="1"', 'failure_count="3"'), ('success_count="-1"', 'success_count="--1"')):
         path = tmp_path / "t.xml"
         path.write_text(two.replace(edit, why))
         with pytest.raises(tree_xml.TreeFileError, match=why.split("=")[0]):

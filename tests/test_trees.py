@@ -37,7 +37,7 @@ def test_btcpp_v4_structure(tree_text):
     assert bt.get("ID") == "stack"
     model = root.find("TreeNodesModel")
     declared = {el.get("ID"): {p.get("name") for p in el} for el in model}
-    used = {el.tag for el in bt.iter()} - {"BehaviorTree", "Sequence", "Retry"}
+    used = {el.tag for el in bt.iter()} - {"BehaviorTree", "Sequence", "RetryUntilSuccessful"}
     assert used <= set(declared) and set(declared) == set(NODE_TYPES)
     for name, cls in NODE_TYPES.items():
         assert declared[name] == set(cls.INPUT_PORTS)
@@ -112,11 +112,11 @@ def test_the_compiled_tree_stacks_the_blocks(baseline):
 
 
 def _blocks(text):
-    start = text.index("      <Retry")
+    start = text.index("      <RetryUntilSuccessful")
     end = text.index("    </Sequence>\n  </BehaviorTree>")
     body = text[start:end]
-    parts = body.split("      <Retry")[1:]
-    return text[:start], ["      <Retry" + p for p in parts], text[end:]
+    parts = body.split("      <RetryUntilSuccessful")[1:]
+    return text[:start], ["      <RetryUntilSuccessful" + p for p in parts], text[end:]
 
 
 def test_swapping_two_steps_swaps_what_the_robot_does(baseline, tree_text, skeleton):
@@ -172,7 +172,6 @@ def test_port_types_read_and_write_the_text_of_a_file():
     assert ports.POSE.format([0.1234567, 0, 0, 0, 0, 2]) == "0.123457 0 0 0 0 2"
     assert ports.SECONDS.format(40.0) == "40" and ports.SECONDS.parse("12.5") == 12.5
     assert ports.BOOL.parse("false") is False and ports.BOOL.format(True) == "true"
-    assert ports.COUNT.parse("3") == 3
     for kind, text, message in [
         (ports.POSE, "1 2", "port 'mean': expected 6 finite numbers, got '1 2'"),
         (ports.SPREADS, "1 1 1 1 1 0", "port 'mean': standard deviations must lie in 1e-06..1000"),
@@ -183,8 +182,11 @@ def test_port_types_read_and_write_the_text_of_a_file():
             kind.parse(text, "port 'mean'")
     with pytest.raises(ports.PortError, match="memory 'maybe': expected true or false"):
         ports.BOOL.parse("maybe", "memory")
-    with pytest.raises(ports.PortError, match="num_failures must be a whole number >= 1"):
-        ports.COUNT.parse("0", "num_failures")
+    from sparta_bt.tree import standard
+
+    assert standard.ATTEMPTS.parse("3") == 3 and standard.ATTEMPTS.parse("-1") == -1
+    with pytest.raises(ports.PortError, match=r"num_attempts: expected a whole number >= -1"):
+        standard.ATTEMPTS.parse("-2", "num_attempts")
 
 
 def test_the_model_declares_what_the_nodes_declare():
@@ -341,7 +343,7 @@ def test_two_hand_steps_compile_to_two_arm_nodes():
     skel = learn.create(box.learner, **box.learner_params).fit(box.load_demos())
     assert [s.type for s in skel.steps] == ["add", "merge", "split", "add"]
     root = ET.fromstring(compile_skeleton(skel, ROBOT, "box"))
-    move = root.find(".//Retry/Sequence")
+    move = root.find(".//RetryUntilSuccessful/Sequence")
     assert [c.tag for c in move] == ["Grasp", "Hold"] and move[0].get("arm") == "left"
     inner = move[1].find("Sequence")
     assert [(c.tag, c.get("arm")) for c in inner] == [("Grasp", "right"), ("Hold", "right"), ("Place", "left")]
@@ -356,7 +358,45 @@ def test_two_hand_steps_compile_to_two_arm_nodes():
         ("split", "right_hand"),
         ("add", "world"),
     ]
-    move = ET.fromstring(compile_skeleton(skel, ROBOT, "handover")).find(".//Retry/Sequence")
+    move = ET.fromstring(compile_skeleton(skel, ROBOT, "handover")).find(".//RetryUntilSuccessful/Sequence")
     assert [(c.tag, c.get("arm")) for c in move] == [("Grasp", "right"), ("Hold", "right"), ("Hold", "left")]
     assert [c.tag for c in move[1].find("Sequence")] == ["Grasp", "Hold"]
     assert move[2].find("Place").get("arm") == "left"
+
+
+def test_time_nodes_count_the_backends_time():
+    """Delay, Timeout and Sleep measure the backend's (simulated) seconds, not the wall clock."""
+    import py_trees
+    from py_trees.common import Status
+
+    class Clock:
+        t = 0.0
+
+        def time(self):
+            return self.t
+
+    class Context:
+        backend = Clock()
+
+    text = (
+        '<root BTCPP_format="4" main_tree_to_execute="m"><BehaviorTree ID="m"><Sequence>'
+        '<Delay delay_msec="500"><AlwaysSuccess name="after the delay"/></Delay>'
+        '<Fallback><Timeout msec="300"><Sleep name="too long" msec="1000"/></Timeout>'
+        '<Sleep name="short" msec="200"/></Fallback></Sequence></BehaviorTree></root>'
+    )
+    root = tx.loads(text)
+    ctx = Context()
+    for node in root.iterate():
+        node.setup(context=ctx)
+    statuses = []
+    for k in range(40):
+        ctx.backend.t = k * 0.05
+        root.tick_once()
+        statuses.append((round(ctx.backend.t, 2), root.status))
+        if root.status != Status.RUNNING:
+            break
+    done = {tx.short_name(n.name): n.status for n in root.iterate()}
+    # the delay ends at 0.5 s, the timeout at 0.5 + 0.3 s, the short sleep 0.2 s later
+    assert statuses[-1] == (1.0, Status.SUCCESS) and all(s == Status.RUNNING for _, s in statuses[:-1])
+    assert done["too long"] == Status.INVALID and done["short"] == Status.SUCCESS
+    assert isinstance(root, py_trees.composites.Sequence)

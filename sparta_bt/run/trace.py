@@ -1,7 +1,9 @@
 """The trace of a run: ``trace.jsonl``, one JSON line per node status change, on disk as each tick ends.
 
-:class:`TraceWriter` is a py_trees visitor: the tree visits it on every node after each tick,
-and it appends and flushes the lines of that tick, so a run that is interrupted (Ctrl-C,
+:class:`TraceWriter` is a py_trees visitor: the tree visits it on every node as the node is
+ticked (so a status that a node holds only within a tick, a failure that a retry answers in
+the same tick, is seen), and on every node after the tick (a node that was halted); it
+appends and flushes the lines of that tick, so a run that is interrupted (Ctrl-C,
 SIGTERM) or killed (SIGKILL, a crash of the simulator) keeps its trace up to its last tick.
 It also times the root's children (the task's steps) for the report. :func:`read_trace`
 reads a trace back, naming the line of anything that is not a trace record.
@@ -23,7 +25,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
     """Writes ``path`` as the tree rooted at ``root`` runs; ``clock()`` gives the run's time in seconds."""
 
     def __init__(self, path: Path, root: py_trees.behaviour.Behaviour, clock: Callable[[], float]):
-        super().__init__(full=True)
+        super().__init__(full=False)  # visited as nodes are ticked; finalise() visits the rest
         self.root, self.clock = root, clock
         self.fh = open(path, "w", encoding="utf-8")  # noqa: SIM115 - held for the run, closed by close()
         self.motion_path = Path(path).with_name("motion.jsonl")
@@ -41,7 +43,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         self.lines = []
 
     def run(self, behaviour: py_trees.behaviour.Behaviour) -> None:
-        """After a tick, for every node: a line when its status changed; a step when a root child finished."""
+        """A line when a node's status changed; a step when a root child finished."""
         status = behaviour.status.name
         if self.last.get(behaviour.name) == status:
             return
@@ -74,7 +76,10 @@ class TraceWriter(py_trees.visitors.VisitorBase):
                 )
 
     def finalise(self) -> None:
-        """After a tick: the tick's lines reach the file (flushed) before the next control period."""
+        """After a tick: every node's status as the tick left it (a halt), then the tick's lines reach the file
+        (flushed) before the next control period."""
+        for node in self.root.iterate():
+            self.run(node)
         if self.lines:
             self.fh.write("\n".join(self.lines) + "\n")
             self.fh.flush()

@@ -1,10 +1,10 @@
 """From a task skeleton to a behaviour tree (as BehaviorTree.CPP v4 XML).
 
-A memory Sequence over the task's steps. A step that adds objects to a demonstrated hand
+A Sequence over the task's steps (BT.CPP's: it resumes its running child). A step that adds objects to a demonstrated hand
 becomes a ``Grasp`` with the arm that stands in for that hand (``demo_hands`` of the robot
 YAML); the next step that returns those objects to the world becomes a ``Place`` under a
-``Hold``. Each grasp-and-place pair sits in a ``Retry`` (a drop or a failed grasp starts
-the pair again, ``retries`` times) and its nodes carry simulated-time limits. When several
+``Hold``. Each grasp-and-place pair sits in a ``RetryUntilSuccessful`` (a drop or a failed
+grasp starts the pair again, ``retries`` times) and its nodes carry simulated-time limits. When several
 objects join a hand together (a plate with a toast on it), the robot grasps the one
 furthest along the hand's approach axis (the support) and the others ride on it (the
 Hold's ``riders``, which it checks).
@@ -23,10 +23,10 @@ were not grasped together).
 Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
 relative to the hand; Place those of ``reference_T_object`` for the step's most certain
 reference object (lowest entropy). Spreads are the square roots of the covariance's
-diagonal. With ``whole_goal`` the nodes carry the whole learned goal: the correlations
-too (with the spreads they give the covariance back), in Place's ``terms`` every other
-world object the step keeps a goal to, and ``inverse="true"`` (each term's Gaussian over
-the inverse pose, derived from it).
+diagonal. With ``whole_goal`` (the default) the nodes carry the whole learned goal: the
+correlations too (with the spreads they give the covariance back), in Place's ``terms``
+every other world object the step keeps a goal to, and ``inverse="true"`` (each term's
+Gaussian over the inverse pose, derived from it).
 """
 
 from __future__ import annotations
@@ -77,10 +77,10 @@ def _grouped(skeleton, blocks: list[tuple[int, frozenset, TreeNode]]) -> list[Tr
             body = []
             for c, arms in arms_of.items():
                 label = f"{next(iter(arms)).capitalize()} arm: steps " + ", ".join(str(k + 1) for k in c)
-                body.append(element("Sequence", label, [b[2] for b in members if chain_of[b[0]][1] == c], memory=True))
+                body.append(element("Sequence", label, [b[2] for b in members if chain_of[b[0]][1] == c]))
             out.append(element("Parallel", f"Steps {first}-{end} at once", body))
         else:
-            out.append(element("Sequence", f"Steps {first}-{end} in any order", [b[2] for b in members], memory=True))
+            out.append(element("Sequence", f"Steps {first}-{end} in any order", [b[2] for b in members]))
     return out
 
 
@@ -118,11 +118,7 @@ def _held(items: list, move: _Move, outer: frozenset) -> list[TreeNode]:
         arm = max(sorted(free), key=run)
         j = run(arm)
         inner = _held(items[k:j], move, outer | {arm})
-        child = (
-            inner[0]
-            if len(inner) == 1
-            else element("Sequence", f"While {arm} arm holds {move.obj}", inner, memory=True)
-        )
+        child = inner[0] if len(inner) == 1 else element("Sequence", f"While {arm} arm holds {move.obj}", inner)
         riders = " ".join(move.riders) if not outer else ""
         out.append(element("Hold", f"Hold {move.obj} in {arm} arm", [child], object=move.obj, arm=arm, riders=riders))
         k = j
@@ -151,13 +147,13 @@ def _correlations(cov) -> np.ndarray:
 
 
 def compile_skeleton(
-    skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0, whole_goal: bool = False
+    skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0, whole_goal: bool = True
 ) -> str:
     """The XML text of the tree that executes ``skeleton`` with ``robot``.
 
-    With ``whole_goal`` each node carries the step's whole learned goal (correlations, every
-    world reference in ``terms``, the inverse terms); without, the most certain term's mean and
-    spreads, which is what the shipped success rates are measured with (docs/evaluation.md).
+    With ``whole_goal`` (the default) each node carries the step's whole learned goal
+    (correlations, every world reference in ``terms``, the inverse terms); without, the most
+    certain term's mean and spreads only (docs/evaluation.md has the success rates of both).
     """
     source = getattr(skeleton, "path", None) or "<skeleton>"
 
@@ -267,10 +263,14 @@ def compile_skeleton(
             first, *rest = m.items
             body = [first[0], *_held(rest, m, frozenset())]
             label = f"Move {m.obj} (steps {m.first}-{i})"
-            seq = element("Sequence", label, body, memory=True)
+            seq = element("Sequence", label, body)
             arms = frozenset(a for _, hs in m.items for a in hs)
             blocks.append(
-                (i - 1, arms, element("Retry", f"Steps {m.first}-{i}: {m.obj}", [seq], num_failures=retries + 1))
+                (
+                    i - 1,
+                    arms,
+                    element("RetryUntilSuccessful", f"Steps {m.first}-{i}: {m.obj}", [seq], num_attempts=retries + 1),
+                )
             )
             del moves[m.obj]
             for o in [o for o, p in of.items() if p == m.obj]:
@@ -278,4 +278,4 @@ def compile_skeleton(
     if moves:
         m = min(moves.values(), key=lambda m: m.first)
         refuse(m.first, f"grasps {m.obj}, which no later step puts down")
-    return write(document(name, element("Sequence", name, _grouped(skeleton, blocks), memory=True)))
+    return write(document(name, element("Sequence", name, _grouped(skeleton, blocks))))

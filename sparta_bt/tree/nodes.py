@@ -42,7 +42,6 @@ from .ports import (
     ARM,
     BOOL,
     CORRELATIONS,
-    COUNT,
     OBJECT,
     OBJECTS,
     POSE,
@@ -56,6 +55,7 @@ from .ports import (
     Vector,
     correlation_matrix,
     port,
+    read,
 )
 
 
@@ -88,7 +88,7 @@ class TypedNode(PortsMixin):
 
     def port(self, name: str) -> Any:
         """The value of port ``name``, parsed by the port's declared type."""
-        return self.PORTS[name].parse(self.get_input(name), f"{self.name}: {name}")
+        return self.PORTS[name].parse(read(self, name), f"{self.name}: {name}")
 
 
 @dataclass
@@ -437,8 +437,8 @@ class AtGoal(TypedNode, py_trees.behaviour.Behaviour):
         return Status.SUCCESS if ok else Status.FAILURE
 
 
-# The names a tree file uses, here only: sparta-bt's node types (tag -> class, whose PORTS name its ports)
-# and the control nodes py_trees' parser builds (tag -> ports).
+# sparta-bt's node types as a tree file names them (tag -> class, whose PORTS name its ports); BT.CPP's
+# standard nodes are in .standard.
 NODE_TYPES: dict[str, type[TypedNode]] = {
     "Grasp": Grasp,
     "Place": Place,
@@ -446,11 +446,4 @@ NODE_TYPES: dict[str, type[TypedNode]] = {
     "Hold": Hold,
     "IsHolding": IsHolding,
     "AtGoal": AtGoal,
-}
-BUILTIN: dict[str, dict[str, Port]] = {
-    "Sequence": {"memory": port(BOOL, default="true")},
-    "Selector": {"memory": port(BOOL, default="true")},
-    "Fallback": {"memory": port(BOOL, default="true")},
-    "Retry": {"num_failures": port(COUNT)},
-    "Parallel": {"success_count": port(TEXT, default="-1"), "failure_count": port(TEXT, default="1")},
 }

@@ -10,7 +10,6 @@ the same declarations.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -193,16 +192,6 @@ class Number(Text):
         return f"{float(value):g}"
 
 
-class Count(Text):
-    """A whole number of at least 1 (a Retry's attempts), at most six digits."""
-
-    def parse(self, text: str, what: str = "value") -> int:
-        """The number."""
-        if not re.fullmatch(r"[0-9]{1,6}", text) or int(text) < 1:
-            raise PortError(f"{what} must be a whole number >= 1")
-        return int(text)
-
-
 class Bool(Text):
     """``true`` or ``false``."""
 
@@ -233,7 +222,8 @@ class Port(PortInformation):
 
 
 def port(kind: Text, description: str = "", default: str | None = None) -> Port:
-    """A port of type ``kind``; required unless it has a ``default`` (as the file would write it)."""
+    """A port of type ``kind``; required unless it has a ``default`` (as the file would write it). Its value is
+    text in the file, or whatever a ``{key}`` reference finds on the blackboard (read by ``kind`` as text)."""
     return Port(data_type=str, required=default is None, description=description, default_value=default, kind=kind)
 
 
@@ -246,6 +236,16 @@ CORRELATIONS = Correlations()
 TERMS = Terms()
 SECONDS = Number(1e-3, 1e6, "seconds")
 TOLERANCE = Number(1e-9, 1e6, "a tolerance")
-COUNT = Count()
 BOOL = Bool()
 TEXT = Text()
+
+
+def read(node, name: str) -> str:
+    """The text of ``node``'s port ``name``: the file's, or what its ``{key}`` finds on the blackboard (any type,
+    written as text by the port's type)."""
+    try:
+        value = node.get_input(name)
+    except TypeError:  # a blackboard entry of another type than text (a number a Script wrote)
+        value = node.blackboard_client.get(name)
+    info = node.PORTS[name]
+    return value if isinstance(value, str) else info.format(value)

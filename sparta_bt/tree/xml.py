@@ -5,7 +5,7 @@ makes one node with its declared ports written by their types, :func:`document` 
 tree as ``<root BTCPP_format="4">`` with one ``<BehaviorTree>`` and a ``<TreeNodesModel>``
 that declares every custom node and its ports (so that Groot2 opens it), and
 :func:`write` is the one writer of its text. :func:`to_xml` writes a py_trees tree of
-sparta-bt nodes (and py_trees' Sequence, Selector, Parallel and Retry) the same way. :func:`load` validates a (possibly edited) file first, so that a mistake comes back as
+sparta-bt's and BT.CPP's nodes (:mod:`.standard`) the same way. :func:`load` validates a (possibly edited) file first, so that a mistake comes back as
 one :class:`TreeFileError` with its line number (malformed XML, an unknown node type, a
 missing or mistyped port, an unknown object), and then builds the tree with
 ``py_trees.parsers.behaviour_tree_xml``. Writing what was read gives the same text.
@@ -18,13 +18,15 @@ import xml.parsers.expat
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 from xml.sax.saxutils import escape, quoteattr
 
 import py_trees
 
 from ..files import LocatedError, atomic_write, brief, read_text
-from .nodes import BUILTIN, NODE_TYPES
+from .nodes import NODE_TYPES
 from .ports import ObjectName, Port, PortError
+from .standard import CHILDREN, STANDARD
 
 MAX_DEPTH = 64  # nesting of tree elements
 
@@ -47,9 +49,29 @@ class TreeNode:
     line: int | None = None
 
 
-def declared_ports(tag: str) -> dict[str, Port]:
-    """The ports of node type ``tag`` (a sparta-bt node or a control node); KeyError if none has that tag."""
-    return BUILTIN[tag] if tag in BUILTIN else NODE_TYPES[tag].PORTS
+KEY = re.compile(r"^\{[^{}]+\}$")  # a blackboard reference: the value is read when the node runs
+LEGACY = {  # what trees written before the tree file was BT.CPP's used, and what BT.CPP names it
+    "Retry": "<RetryUntilSuccessful num_attempts=...> (the same number of attempts)",
+    "Selector": "<Fallback> (or <ReactiveFallback>)",
+}
+SUBTREE = "SubTree"
+
+
+def node_class(tag: str, nodes: dict | None = None) -> Any:
+    """The class of node type ``tag``: an application's own (``nodes``), sparta-bt's or BT.CPP's; KeyError if none."""
+    for table in (nodes or {}, NODE_TYPES, STANDARD):
+        if tag in table:
+            return table[tag]
+    raise KeyError(tag)
+
+
+def declared_ports(tag: str, nodes: dict | None = None) -> dict[str, Port]:
+    """The ports of node type ``tag`` (see :func:`node_class`); KeyError if none has that tag."""
+    return node_class(tag, nodes).PORTS
+
+
+def _kind(cls) -> str:
+    return getattr(cls, "MODEL_KIND", "Action")
 
 
 def element(tag: str, name: str, children: Iterable[TreeNode] = (), **values: object) -> TreeNode:
@@ -59,7 +81,7 @@ def element(tag: str, name: str, children: Iterable[TreeNode] = (), **values: ob
     if unknown:
         raise ValueError(f"<{tag}> has no port {sorted(unknown)[0]!r}")
     attrs = {"name": name}
-    for k, info in ports.items():
+    for k, info in ports.items():  # BT.CPP's controls are written with every port they have
         if k in values:
             attrs[k] = info.format(values[k])
         elif info.has_default:
@@ -95,69 +117,90 @@ def parse(text: str, path="<tree>") -> TreeNode:
     return root[0]
 
 
-def _check_node(el: TreeNode, path, objects: set | None) -> None:
-    builtin = el.tag in BUILTIN
-    if not builtin and el.tag not in NODE_TYPES:
-        known = ", ".join(sorted(NODE_TYPES) + sorted(BUILTIN))
-        raise TreeFileError(path, el.line, f"unknown node type <{el.tag[:60]}>; known: {known}")
-    ports = declared_ports(el.tag)
+def _check_node(el: TreeNode, path, objects: set | None, trees: dict, nodes: dict | None, seen: tuple = ()) -> None:
+    if el.tag == SUBTREE:
+        _check_subtree(el, path, objects, trees, nodes, seen)
+        return
+    try:
+        cls = node_class(el.tag, nodes)
+    except KeyError:
+        hint = f"; BT.CPP names it {LEGACY[el.tag]}" if el.tag in LEGACY else ""
+        known = ", ".join(sorted({*NODE_TYPES, *(nodes or {})}) + sorted(STANDARD) + [SUBTREE])
+        raise TreeFileError(path, el.line, f"unknown node type <{el.tag[:60]}>{hint}; known: {known}") from None
+    ports = cls.PORTS
+    standard = el.tag in STANDARD and el.tag not in (nodes or {})
     for k in el.attrs:
         if k != "name" and k not in ports:
-            what = "attribute" if builtin else "port"
-            also = "" if builtin else f" (ports: {', '.join(ports)})"
-            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown {what} {brief(k)}{also}")
-    if builtin:
-        _check_control(el, path)
-    else:
-        for k, info in ports.items():
-            if info.required and k not in el.attrs:
-                raise TreeFileError(path, el.line, f"<{el.tag}>: missing port {k!r}")
+            if k == "memory" and el.tag in ("Sequence", "Fallback"):
+                raise TreeFileError(
+                    path,
+                    el.line,
+                    f"<{el.tag}>: BT.CPP's {el.tag} has no 'memory' port: it resumes its running child; "
+                    f"<Reactive{el.tag}> ticks from the first child every tick",
+                )
+            also = f" (ports: {', '.join(ports)})" if ports else " (it has no ports)"
+            raise TreeFileError(path, el.line, f"<{el.tag}>: unknown port {brief(k)}{also}")
     for k, info in ports.items():
-        if k not in el.attrs and not (builtin and info.required):
+        if info.required and k not in el.attrs:
+            raise TreeFileError(path, el.line, f"<{el.tag}>: missing port {k!r}")
+    for k, info in ports.items():
+        if k not in el.attrs:
             continue
-        value = el.attrs.get(k, "")
+        value = el.attrs[k]
+        if KEY.match(value):
+            continue  # read from the blackboard when the node runs
         try:
-            info.parse(value, k if builtin else f"port {k!r}")
+            info.parse(value, f"port {k!r}")
         except PortError as exc:
             raise TreeFileError(path, el.line, f"<{el.tag}>: {exc}") from None
         if objects is not None and isinstance(info.kind, ObjectName):
             for name in info.kind.names(value):
                 if name not in objects and name != "world":
                     raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(name)}")
-    if not builtin:
-        if NODE_TYPES[el.tag].MODEL_KIND == "Decorator" and len(el.children) != 1:
-            raise TreeFileError(path, el.line, f"<{el.tag}> must have exactly one child")
-        if NODE_TYPES[el.tag].MODEL_KIND != "Decorator" and el.children:
-            raise TreeFileError(path, el.line, f"<{el.tag}> takes no children")
+    kind, n = _kind(cls), len(el.children)
+    if el.tag in CHILDREN and standard:
+        lo, hi = CHILDREN[el.tag]
+        if not lo <= n <= hi:
+            raise TreeFileError(path, el.line, f"<{el.tag}> must have {lo} or {hi} children, not {n}")
+    elif kind == "Decorator" and n != 1:
+        raise TreeFileError(path, el.line, f"<{el.tag}> must have exactly one child")
+    elif kind == "Control" and n == 0:
+        raise TreeFileError(path, el.line, f"<{el.tag}> must have at least one child")
+    elif kind in ("Action", "Condition") and n:
+        raise TreeFileError(path, el.line, f"<{el.tag}> takes no children")
+    if el.tag == "Parallel" and standard:
+        for k in ("success_count", "failure_count"):
+            c = ports[k].parse(el.attrs.get(k, ports[k].default_value), k)
+            if not KEY.match(el.attrs.get(k, "")) and (c == 0 or abs(c) > n + (1 if c < 0 else 0)):
+                raise TreeFileError(path, el.line, f"<Parallel>: {k} {c}: expected 1..{n} or -1..-{n + 1}")
     for c in el.children:
-        _check_node(c, path, objects)
+        _check_node(c, path, objects, trees, nodes, seen)
 
 
-def _check_control(el: TreeNode, path) -> None:
-    """What py_trees' parser would build differently from BT.CPP: a Parallel's policy, a Retry's one child."""
-    if el.tag == "Parallel":
-        sc, fc = el.attrs.get("success_count", "-1"), el.attrs.get("failure_count", "1")
-        if sc not in ("-1", str(len(el.children))):
-            raise TreeFileError(
-                path,
-                el.line,
-                f"<Parallel>: success_count {sc!r}: expected -1 or the number of "
-                f"children ({len(el.children)}): every child must succeed",
-            )
-        if fc != "1":
-            raise TreeFileError(
-                path, el.line, f"<Parallel>: failure_count {fc!r}: expected 1 (one failing child fails the Parallel)"
-            )
-    if el.tag == "Retry" and len(el.children) != 1:
-        raise TreeFileError(path, el.line, "<Retry> must have exactly one child")
+def _check_subtree(el: TreeNode, path, objects, trees: dict, nodes, seen: tuple) -> None:
+    """A ``<SubTree ID=...>``: the tree it names exists and is valid; the other attributes remap its ports."""
+    sub = el.attrs.get("ID")
+    if sub is None:
+        raise TreeFileError(path, el.line, "<SubTree> needs an ID naming a <BehaviorTree>")
+    if sub not in trees:
+        raise TreeFileError(path, el.line, f"<SubTree>: no <BehaviorTree ID={brief(sub)}> in the file")
+    if sub in seen:
+        raise TreeFileError(path, el.line, f"<SubTree ID={brief(sub)}> includes itself")
+    if el.children:
+        raise TreeFileError(path, el.line, "<SubTree> takes no children")
+    auto = el.attrs.get("_autoremap", "false")
+    if auto not in ("true", "false"):
+        raise TreeFileError(path, el.line, f"<SubTree>: _autoremap {brief(auto)}: expected true or false")
+    body = trees[sub]
+    _check_node(body.children[0], path, objects, trees, nodes, (*seen, sub))
 
 
-def validate(text: str, path="<tree>", objects: set | None = None) -> str | None:
+def validate(text: str, path="<tree>", objects: set | None = None, nodes: dict | None = None) -> str | None:
     """Check a tree file; returns the main tree's ID or raises :class:`TreeFileError`."""
-    return _validated(text, path, objects)[0]
+    return _validated(text, path, objects, nodes)[0]
 
 
-def _validated(text: str, path, objects: set | None) -> tuple[str | None, TreeNode]:
+def _validated(text: str, path, objects: set | None, nodes: dict | None = None) -> tuple[str | None, TreeNode]:
     root = parse(text, path)
     if root.tag != "root" or root.attrs.get("BTCPP_format") != "4":
         raise TreeFileError(path, root.line, 'expected <root BTCPP_format="4">')
@@ -168,29 +211,32 @@ def _validated(text: str, path, objects: set | None) -> tuple[str | None, TreeNo
     tree = next((t for t in trees if t.attrs.get("ID") == main), None)
     if tree is None:
         raise TreeFileError(path, root.line, f"main_tree_to_execute names no <BehaviorTree ID={brief(main)}>")
-    if len(tree.children) != 1:
-        raise TreeFileError(path, tree.line, "a <BehaviorTree> holds exactly one root node")
-    _check_node(tree.children[0], path, objects)
+    for t in trees:
+        if len(t.children) != 1:
+            raise TreeFileError(path, t.line, "a <BehaviorTree> holds exactly one root node")
+    by_id = {t.attrs.get("ID"): t for t in trees}
+    _check_node(tree.children[0], path, objects, by_id, nodes, (main,))
     return main, tree
 
 
-def load(path, objects: set | None = None) -> py_trees.behaviour.Behaviour:
-    """Validate and build the tree of a BT.CPP v4 file (with py_trees' XML parser)."""
+def load(path, objects: set | None = None, nodes: dict | None = None) -> py_trees.behaviour.Behaviour:
+    """Validate and build the tree of a BT.CPP v4 file (with py_trees' XML parser); ``nodes`` adds an
+    application's own node types (tag -> class with ``PORTS``, as sparta-bt's nodes declare them)."""
     path = Path(path)
-    return loads(read_text(path, "tree file", TreeFileError, xml=True), path, objects)
+    return loads(read_text(path, "tree file", TreeFileError, xml=True), path, objects, nodes)
 
 
-def loads(text: str, path="<tree>", objects: set | None = None) -> py_trees.behaviour.Behaviour:
+def loads(
+    text: str, path="<tree>", objects: set | None = None, nodes: dict | None = None
+) -> py_trees.behaviour.Behaviour:
     """Validate and build the tree of BT.CPP v4 ``text`` (``path`` names it in errors and for imports)."""
     path = Path(path)
-    main, tree = _validated(text, path, objects)
-    registry = {**py_trees.ports.get_ports_registry(), **NODE_TYPES}
+    main, _ = _validated(text, path, objects, nodes)
+    registry = {**py_trees.ports.get_ports_registry(), **STANDARD, **NODE_TYPES, **(nodes or {})}
     try:
-        root = _build(text, main, registry, path.parent)
+        return _build(text, main, registry, path.parent)
     except Exception as exc:  # the parser's own errors, located as well as it can
         raise TreeFileError(path, None, f"py_trees could not build the tree: {brief(str(exc))}") from None
-    _parallel_policies(tree.children[0], root)
-    return root
 
 
 def _build(text: str, main: str | None, registry: dict, folder: Path):
@@ -208,25 +254,6 @@ def _build(text: str, main: str | None, registry: dict, folder: Path):
         return parse_behaviour_tree_xml(tmp, main_tree_id=main, node_registry=registry, search_paths=[str(folder)])
     finally:
         os.unlink(tmp)
-
-
-def _parallel_policies(el: TreeNode, node) -> None:
-    """Give every Parallel BT.CPP's meaning (succeed when all children have; fail when one fails).
-
-    py_trees' parser reads its own ``policy`` attribute, not BT.CPP's ``success_count``; the
-    validator allows only success_count = -1 or all children, which is SuccessOnAll.
-    """
-    if isinstance(node, py_trees.composites.Parallel):
-        node.policy = py_trees.common.ParallelPolicy.SuccessOnAll(synchronise=True)
-    kids = (
-        list(node.children)
-        if isinstance(node, py_trees.composites.Composite)
-        else [node.decorated]
-        if isinstance(node, py_trees.decorators.Decorator)
-        else []
-    )
-    for c_el, c in zip(el.children, kids):
-        _parallel_policies(c_el, c)
 
 
 # ---- writing ------------------------------------------------------------------------------
@@ -249,20 +276,25 @@ def _port_values(node) -> dict[str, str]:
 
 
 def model_of(node: py_trees.behaviour.Behaviour) -> TreeNode:
-    """The tree model of a py_trees tree of sparta-bt nodes and py_trees' Sequence, Selector, Parallel and Retry."""
+    """The tree model of a py_trees tree of sparta-bt's and BT.CPP's nodes (and of py_trees' own Sequence,
+    Selector, Parallel and Retry, written as the BT.CPP nodes that mean the same)."""
     name = short_name(node.name)
-    if isinstance(node, (py_trees.composites.Sequence, py_trees.composites.Selector)):
-        tag = "Sequence" if isinstance(node, py_trees.composites.Sequence) else "Selector"
-        return element(tag, name, map(model_of, node.children), memory=node.memory)
-    if isinstance(node, py_trees.composites.Parallel):
-        return element("Parallel", name, map(model_of, node.children))
-    if isinstance(node, py_trees.decorators.Retry):
-        return element("Retry", name, [model_of(node.decorated)], num_failures=node.num_failures)
+    kids = list(node.children) if isinstance(node, py_trees.composites.Composite) else []
+    if isinstance(node, py_trees.decorators.Decorator):
+        kids = [node.decorated]
     kind = type(node).__name__
-    if kind not in NODE_TYPES:
-        raise ValueError(f"cannot write node {node.name!r} of type {kind} as BT.CPP XML")
-    children = [model_of(node.decorated)] if isinstance(node, py_trees.decorators.Decorator) else []
-    return element(kind, name, children, **_port_values(node))
+    if kind in NODE_TYPES or kind in STANDARD:
+        return element(kind, name, map(model_of, kids), **_port_values(node))
+    if isinstance(node, py_trees.composites.Sequence):
+        return element("Sequence" if node.memory else "ReactiveSequence", name, map(model_of, kids))
+    if isinstance(node, py_trees.composites.Selector):
+        return element("Fallback" if node.memory else "ReactiveFallback", name, map(model_of, kids))
+    if isinstance(node, py_trees.composites.Parallel):
+        every = isinstance(node.policy, py_trees.common.ParallelPolicy.SuccessOnAll)
+        return element("Parallel", name, map(model_of, kids), success_count=-1 if every else 1, failure_count=1)
+    if isinstance(node, py_trees.decorators.Retry):
+        return element("RetryUntilSuccessful", name, map(model_of, kids), num_attempts=node.num_failures)
+    raise ValueError(f"cannot write node {node.name!r} of type {kind} as BT.CPP XML")
 
 
 def nodes_model() -> TreeNode:
@@ -298,7 +330,7 @@ def _lines(el: TreeNode, depth: int) -> list[str]:
     head = f"{pad}<{el.tag}" + "".join(f" {k}={quoteattr(v)}" for k, v in el.attrs.items())
     if el.text:
         return [f"{head}>{escape(el.text)}</{el.tag}>"]
-    if not el.children and el.tag not in BUILTIN:  # a control node is written open and closed, even empty
+    if not el.children and _kind(STANDARD.get(el.tag) or NODE_TYPES.get(el.tag)) in ("Action", "Condition"):
         return [f"{head}/>"]
     return [f"{head}>"] + [line for c in el.children for line in _lines(c, depth + 1)] + [f"{pad}</{el.tag}>"]
 
