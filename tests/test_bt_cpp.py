@@ -117,6 +117,33 @@ class Scripted(Standard, py_trees.behaviour.Behaviour):
             Scripted.log.append((Scripted.clock, tx.short_name(self.name), "halted"))
 
 
+class Leaf(Standard, py_trees.behaviour.Behaviour):
+    """A skill standing in: it succeeds, and says it ran."""
+
+    PORTS: dict = {}
+    seen: list = []
+
+    def __init__(self, name, **kw):
+        super().__init__(name=name, **kw)
+
+    def update(self):
+        Leaf.seen.append(tx.short_name(self.name))
+        return Status.SUCCESS
+
+
+class PassThrough(Standard, py_trees.decorators.Decorator):
+    """A Hold standing in: its child's status."""
+
+    PORTS: dict = {}
+    MODEL_KIND = "Decorator"
+
+    def __init__(self, name, child, **kw):
+        super().__init__(name=name, child=child, **kw)
+
+    def update(self):
+        return self.decorated.status
+
+
 def _sparta_run(xml_text: str, leaves: list[str], ticks: int = 40):
     Scripted.log, Scripted.clock, Scripted.activations = [], 0, {}
     py_trees.blackboard.Blackboard.clear()
@@ -252,27 +279,7 @@ def test_a_compiled_tree_loads_and_runs_in_behaviortree_cpp(task, tmp_path):
     tree = factory.create_tree_from_text(_for_bt_cpp(text))
     assert tree.tick_while_running() == bt.NodeStatus.SUCCESS
 
-    class Leaf(Standard, py_trees.behaviour.Behaviour):
-        PORTS: dict = {}
-        seen: list = []
-
-        def __init__(self, name, **kw):
-            super().__init__(name=name, **kw)
-
-        def update(self):
-            Leaf.seen.append(tx.short_name(self.name))
-            return Status.SUCCESS
-
-    class PassThrough(Standard, py_trees.decorators.Decorator):
-        PORTS: dict = {}
-        MODEL_KIND = "Decorator"
-
-        def __init__(self, name, child, **kw):
-            super().__init__(name=name, child=child, **kw)
-
-        def update(self):
-            return self.decorated.status
-
+    Leaf.seen = []
     ours = tx.loads(
         _for_bt_cpp(text).replace("<root", '<root BTCPP_format="4"', 0),
         nodes={"Grasp": Leaf, "Place": Leaf, "Split": Leaf, "Hold": PassThrough},
