@@ -2,6 +2,7 @@ import argparse
 import re
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import pytest
 from conftest import ROOT, boxed_scenes, requires_boxed
@@ -57,13 +58,29 @@ def test_run_in_the_simulation(tmp_path):
     report = json.loads((out / "report.json").read_text())
     frames = sorted((tmp_path / "frames").glob("frame_*.png"))
     assert abs(len(frames) - 10 * report["sim_time_s"]) <= 2  # 10 frames per simulated second
-    assert report["nodes"]["Place blue_block with right arm"]["status"] == "success"
+    places = {k: v for k, v in report["nodes"].items() if k.endswith(" / Place blue_block with right arm")}
+    assert len(places) == 1 and next(iter(places.values()))["status"] == "success"
+    assert all(k.startswith("stack / Steps ") for k in report["nodes"])  # keyed by the path from the root
     r = run("trace", "show", str(out / "trace.jsonl"))
     assert r.returncode == 0 and "Grasp green_block" in r.stdout
     r = run("tree", "show", str(out / "tree.xml"))
     assert r.returncode == 0 and "Place blue_block with right arm" in r.stdout
     r = run("tree", "render", str(out / "tree.xml"), "-o", str(tmp_path / "tree.svg"))
     assert r.returncode == 0 and (tmp_path / "tree.dot").exists()
+    dot = (tmp_path / "tree.dot").read_text()
+    boxes = [line for line in dot.splitlines() if "[label=" in line]
+    edges = [line for line in dot.splitlines() if " -> " in line]
+    assert len(boxes) == len(ET.parse(out / "tree.xml").getroot().find("BehaviorTree").findall(".//*"))
+    assert len(edges) == len(boxes) - 1  # a tree: names with ':' do not merge nodes
+
+    # an edited tree is not lost to the next run: it is kept beside the new one, and the run says so
+    edited = (out / "tree.xml").read_text().replace('num_attempts="3"', 'num_attempts="4"', 1)
+    (out / "tree.xml").write_text(edited)
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    assert r.returncode == 0 and "kept the edit as" in r.stdout, r.stdout
+    assert (out / "tree.edited.xml").read_text() == edited and (out / "tree.xml").read_text() != edited
+    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    assert "kept the edit" not in r.stdout and not (out / "tree.edited.2.xml").exists()  # what it wrote itself
 
 
 def test_bridge_serve_errors_are_one_line():

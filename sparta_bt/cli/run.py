@@ -64,6 +64,8 @@ def cmd_run(args) -> int:
     for st in report.steps:
         con.print(f"  {st['name']}: {st['status']} in {st['duration_s']:.1f} s {st['reason']}")
     verdict = "[green]task achieved[/green]" if report.success else f"[red]task not achieved[/red] {report.reason}"
+    for note in report.notes:
+        con.print(f"[yellow]note:[/yellow] {note}")
     con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {out}/")
     return 0 if report.success else 1
 

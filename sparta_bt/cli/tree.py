@@ -22,24 +22,28 @@ def cmd_tree_show(args) -> int:
 def cmd_tree_render(args) -> int:
     """Draw a tree file with Graphviz (or write its .dot file when Graphviz is absent)."""
     import shutil
+    import subprocess
 
-    import py_trees
-
+    from ..files import read_text
     from ..tree import xml as tree_xml
 
-    root = tree_xml.load(args.file)
-    dot = py_trees.display.dot_tree(root)
+    text = read_text(Path(args.file), "tree file", tree_xml.TreeFileError, xml=True)
+    dot = tree_xml.dot(text, args.file)
     out = Path(args.output)
     dot_path = out.with_suffix(".dot")
-    atomic_write(dot_path, dot.to_string())
+    atomic_write(dot_path, dot)
+    if out.suffix == ".dot":
+        print(f"wrote {dot_path}")
+        return 0
+    fmt = out.suffix[1:]
     if shutil.which("dot") is None:
         print(
-            f"Graphviz 'dot' is not installed, so no {out.suffix[1:] or 'image'} was drawn; wrote {dot_path} "
-            f"(render it with: dot -T{out.suffix[1:] or 'svg'} {dot_path} -o {out})"
+            f"Graphviz 'dot' is not installed, so no {fmt} was drawn; wrote {dot_path} "
+            f"(render it with: dot -T{fmt} {dot_path} -o {out})"
         )
         return 0
-    fmt = out.suffix[1:] or "svg"
-    atomic_write(out, dot.create(format=fmt))
+    image = subprocess.run(["dot", f"-T{fmt}", str(dot_path)], capture_output=True, check=True).stdout
+    atomic_write(out, image)
     print(f"wrote {out} and {dot_path}")
     return 0
 

@@ -48,7 +48,7 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
     import toppra  # noqa: F401
 
     task, backend, root = run.task, run.backend, run.root
-    report = Report(task=task.name, seed=run.seed)
+    report = Report(task=task.name, seed=run.seed, notes=list(run.notes))
     trace = None
     try:
         ctx = Context(

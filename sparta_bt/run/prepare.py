@@ -8,6 +8,7 @@ and the tree the run executes to ``runs/NAME/``.
 from __future__ import annotations
 
 import contextlib
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +18,7 @@ import py_trees
 
 from .. import learn
 from ..backend import Backend
-from ..files import check_output, read_text
+from ..files import atomic_write, check_output, read_text
 from ..robot import RobotModel, load_robot
 from ..skeleton import TaskSkeleton
 from ..task import Task
@@ -48,6 +49,34 @@ def bind_to_scene(skeleton: TaskSkeleton, task: Task) -> TaskSkeleton:
     return skeleton.renamed(skeleton.bind(names, feats))
 
 
+def _sha(data: bytes) -> str:
+    import hashlib
+
+    return hashlib.sha256(data).hexdigest()
+
+
+def stamp(tree: Path) -> None:
+    """Remember what sparta-bt wrote as ``tree`` (``.tree.xml.sha256`` beside it), to tell a user's edit later."""
+    atomic_write(tree.with_name("." + tree.name + ".sha256"), _sha(tree.read_bytes()) + "\n")
+
+
+def keep_edited_tree(tree: Path, new_text: str, tree_file) -> str | None:
+    """Before ``tree`` is replaced: if it was edited since sparta-bt wrote it (or nothing says who wrote it)
+    and the new text differs, move it aside to ``tree.edited.xml`` (``.2``, ...) and say so."""
+    if not tree.exists() or (tree_file is not None and Path(tree_file).resolve() == tree.resolve()):
+        return None
+    current = tree.read_bytes()
+    mark = tree.with_name("." + tree.name + ".sha256")
+    written = mark.read_text().strip() if mark.exists() else None
+    if _sha(current) == written or current == new_text.encode("utf-8"):
+        return None
+    k = 1
+    while (kept := tree.with_name(f"{tree.stem}.edited{'' if k == 1 else f'.{k}'}{tree.suffix}")).exists():
+        k += 1
+    os.replace(tree, kept)
+    return f"{tree} was edited since sparta-bt wrote it: kept the edit as {kept}"
+
+
 @dataclass
 class Prepared:
     """Everything a run needs, ready to tick; closing it closes the backend it made (not one it was given)."""
@@ -63,6 +92,8 @@ class Prepared:
     started: float = field(default_factory=time.perf_counter)
     """When the run began (``perf_counter``): its wall time includes learning and compiling."""
     _owned: contextlib.ExitStack = field(default_factory=contextlib.ExitStack, repr=False)
+    notes: list[str] = field(default_factory=list)
+    """What the preparation did that a user should hear of (an edited tree kept beside the new one)."""
 
     def close(self) -> None:
         """Release the backend if this preparation made it."""
@@ -107,12 +138,14 @@ def prepare(
         text = compile_skeleton(skeleton, robot, task.name)
         root = tree_xml.loads(text, out / "tree.xml", objects)
     out.mkdir(parents=True, exist_ok=True)
+    notes = [note] if (note := keep_edited_tree(out / "tree.xml", text, tree_file)) else []
     skeleton.save(out / "skeleton.yaml")
     tree_xml.save(text, out / "tree.xml")
+    stamp(out / "tree.xml")
     owned = contextlib.ExitStack()
     if backend is None:
         from ..sim.backend import make_sim
 
         backend = make_sim(task, robot, seed, gui=gui)
         owned.callback(backend.close)
-    return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned)
+    return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned, notes)

@@ -19,7 +19,8 @@ class Report:
 
     ``success`` is the tree's success *and* every success predicate of the task on the final
     scene; ``reason`` says why not, in one line; ``steps`` times the root's children and
-    ``nodes`` has each skill node's last result.
+    ``nodes`` has each skill node's last result, keyed by its path in the tree (``root / parent /
+    node``); ``notes`` what the run did that a user should hear of (an edited tree kept aside).
     """
 
     task: str
@@ -32,6 +33,7 @@ class Report:
     nodes: dict[str, dict] = field(default_factory=dict)
     sim_time_s: float = 0.0
     wall_time_s: float | None = None
+    notes: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict:
         """The report as the JSON object of ``report.json``."""

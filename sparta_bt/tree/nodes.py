@@ -244,7 +244,7 @@ class _Skill(TypedNode, py_trees.behaviour.Behaviour):
                 self.context.arm(self.port("arm")).releasing = False
         if self.context is not None and new_status in (Status.SUCCESS, Status.FAILURE):
             results = dict(self.context.blackboard.results)
-            results[short_name(self.name)] = {
+            results[node_path(self.name)] = {
                 "status": new_status.name.lower(),
                 "t": self.context.backend.time(),
                 "reason": self.feedback_message if new_status == Status.FAILURE else "",
@@ -255,6 +255,11 @@ class _Skill(TypedNode, py_trees.behaviour.Behaviour):
 def short_name(name: str) -> str:
     """A node's name without the prefix py_trees' parser gives it."""
     return name.rsplit(".", 1)[-1]
+
+
+def node_path(name: str) -> str:
+    """A node's unique path in its tree, ``root / parent / node`` (py_trees' parser joins the names with dots)."""
+    return " / ".join(name.split("."))
 
 
 _COMMON = {

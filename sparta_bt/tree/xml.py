@@ -353,3 +353,44 @@ def to_xml(root: py_trees.behaviour.Behaviour, tree_id: str) -> str:
 def save(text: str, path) -> Path:
     """Write a tree file as UTF-8 (whatever encoding the text was read from)."""
     return atomic_write(path, _DECL_ENCODING.sub(r'\1 encoding="UTF-8"', text, count=1))
+
+
+GOAL_PORTS = ("mean", "sd", "correlation", "terms", "inverse", "step", "timeout", "mode")  # not drawn
+
+
+def dot(text: str, path="<tree>") -> str:
+    """Graphviz DOT text of a tree file's main tree: one box per node (its type, its name, and its ports but
+    the goal's numbers), SubTrees drawn in place; node names may hold any character."""
+    main, tree = _validated(text, path, None)
+    trees = {t.attrs.get("ID"): t for t in parse(text, path).children if t.tag == "BehaviorTree"}
+    lines = [
+        "digraph tree {",
+        "  graph [rankdir=TB, ordering=out];",
+        '  node [shape=box, fontname="Helvetica", fontsize=10];',
+    ]
+    count = [0]
+
+    def q(label: str) -> str:
+        return '"' + label.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+    def add(el: TreeNode) -> str:
+        node_id = f"n{count[0]}"
+        count[0] += 1
+        if el.tag == SUBTREE:
+            body = trees[el.attrs["ID"]].children[0]
+            label = f"SubTree {el.attrs['ID']}"
+            lines.append(f"  {node_id} [label={q(label)}, style=dashed];")
+            lines.append(f"  {node_id} -> {add(body)};")
+            return node_id
+        name = el.attrs.get("name", "")
+        ports = [f"{k}={v}" for k, v in el.attrs.items() if k != "name" and k not in GOAL_PORTS and v != ""]
+        label = "\n".join([el.tag, *([name] if name and name != el.tag else []), *ports])
+        shape = "" if el.tag in NODE_TYPES else ", style=rounded"
+        lines.append(f"  {node_id} [label={q(label)}{shape}];")
+        for c in el.children:
+            lines.append(f"  {node_id} -> {add(c)};")
+        return node_id
+
+    add(tree.children[0])
+    lines.append("}")
+    return "\n".join(lines) + "\n"
