@@ -23,7 +23,7 @@ were not grasped together).
 Goal ports: Grasp takes the mean and spreads of ``object_T_hand`` from the step's goal
 relative to the hand; Place those of ``reference_T_object`` for the step's most certain
 reference object (lowest entropy). Spreads are the square roots of the covariance's
-diagonal. With ``whole_goal`` (the default) the nodes carry the whole learned goal: the
+diagonal. With ``whole_goal`` the nodes carry the whole learned goal: the
 correlations too (with the spreads they give the covariance back), in Place's ``terms``
 every other world object the step keeps a goal to, and ``inverse="true"`` (each term's
 Gaussian over the inverse pose, derived from it).
@@ -147,13 +147,13 @@ def _correlations(cov) -> np.ndarray:
 
 
 def compile_skeleton(
-    skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0, whole_goal: bool = True
+    skeleton, robot, name: str, retries: int = 2, timeout: float = 40.0, whole_goal: bool = False
 ) -> str:
     """The XML text of the tree that executes ``skeleton`` with ``robot``.
 
-    With ``whole_goal`` (the default) each node carries the step's whole learned goal
-    (correlations, every world reference in ``terms``, the inverse terms); without, the most
-    certain term's mean and spreads only (docs/evaluation.md has the success rates of both).
+    With ``whole_goal`` each node carries the step's whole learned goal (correlations, every
+    world reference in ``terms``, the inverse terms); without (the default), the most certain
+    term's mean and spreads only (docs/evaluation.md has the success rates of both).
     """
     source = getattr(skeleton, "path", None) or "<skeleton>"
 
