@@ -37,3 +37,23 @@ def holds(pred, task, poses: dict) -> bool:
 def evaluate(task, poses: dict) -> dict[str, bool]:
     """Each of the task's success predicates (as text) and whether it holds at ``poses``."""
     return {str(p): holds(p, task, poses) for p in task.success}
+
+
+def explain(pred, task, poses: dict) -> str:
+    """What was measured for ``pred`` at ``poses``, in words with numbers (why it holds or not)."""
+    objs = {o.name: o for o in task.objects}
+    a = pred.args[0]
+    Ta = poses[a]
+    if pred.name == "upright":
+        tilt = float(np.degrees(np.arccos(np.clip(Ta[2, 2], -1.0, 1.0))))
+        return f"{a} is tilted {tilt:.0f} deg from vertical (at most 15)"
+    b = pred.args[1]
+    Tb = poses[b]
+    horiz = float(np.linalg.norm(Ta[:2, 3] - Tb[:2, 3]))
+    if pred.name == "near":
+        return f"{a} is {horiz * 100:.1f} cm from {b} (at most {float(pred.args[2]) * 100:.1f})"
+    over = f"{a}'s centre is {horiz * 100:.1f} cm from {b}'s (within {objs[b].footprint * 100:.1f})"
+    above = (Ta[2, 3] - (Tb[2, 3] + objs[b].height)) * 100
+    if pred.name == "on":
+        return f"{over}; its bottom {above:+.1f} cm from {b}'s top (between {b}'s base and +3.0)"
+    return f"{over}; its bottom {above:+.1f} cm from {b}'s top (below it)"

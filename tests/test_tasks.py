@@ -174,3 +174,23 @@ def test_structural_accuracy_from_five_shipped_demonstrations(name):
     for start in (0, 3):
         sk = learn.create("sparta").fit(demos[start : start + 5])
         assert structural_accuracy(sk, task.reference) == 1, [s.describe() for s in sk.steps]
+
+
+def test_a_false_predicate_says_what_was_measured():
+    """The reason a run gives when its tree succeeded but the scene is not right: the numbers the predicate saw."""
+    from sparta_bt import predicates
+
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    red = np.eye(4)
+    green = np.eye(4)
+    green[:3, 3] = [0.05, 0.0, 0.06]  # 5 cm off the red block's centre, resting on its top
+    blue = green.copy()
+    blue[2, 3] = 0.2  # 8 cm above the green block's top
+    poses = {"red_block": red, "green_block": green, "blue_block": blue}
+    (on_red, on_green) = task.success
+    assert not predicates.holds(on_red, task, poses) and not predicates.holds(on_green, task, poses)
+    assert predicates.explain(on_red, task, poses) == (
+        "green_block's centre is 5.0 cm from red_block's (within 4.2); "
+        "its bottom +0.0 cm from red_block's top (between red_block's base and +3.0)"
+    )
+    assert "its bottom +8.0 cm from green_block's top" in predicates.explain(on_green, task, poses)

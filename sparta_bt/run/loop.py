@@ -74,7 +74,9 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
         elif root.status == Status.FAILURE:
             reason = failure_reason(root)
         else:
-            reason = ""
+            poses = backend.object_poses()
+            false = [p for p in task.success if not preds[str(p)]]
+            reason = "; ".join(f"{p} is false: {predicates.explain(p, task, poses)}" for p in false)
         report.success = bool(root.status == Status.SUCCESS and all(preds.values()))
         report.tree_status, report.reason, report.predicates = root.status.name.lower(), reason, preds
         report.nodes = dict(ctx.blackboard.results)
