@@ -9,13 +9,13 @@ from .args import console, group, out_path
 
 
 def cmd_tree_show(args) -> int:
-    """Print a tree file as a unicode tree."""
-    import py_trees
-
+    """Print a tree file as an outline: each node's type, name and ports (the goals' numbers left out)."""
+    from ..files import read_text
     from ..tree import xml as tree_xml
 
-    root = tree_xml.load(args.file)
-    print(py_trees.display.unicode_tree(root))
+    text = read_text(Path(args.file), "tree file", tree_xml.TreeFileError, xml=True)
+    tree_xml.load(args.file)  # every check of a run first
+    print(tree_xml.outline(text, args.file))
     return 0
 
 
@@ -55,14 +55,18 @@ def cmd_trace_show(args) -> int:
     from ..run import read_trace
 
     table = Table(title=str(args.file))
-    for col in ("t [s]", "node", "status", "message"):
+    for col in ("t [s]", "node", "type", "status", "message"):
         table.add_column(col)
     colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
     for r in read_trace(args.file):
         if r["status"] == "INVALID" and not args.all:
             continue
-        msg = r["message"].rsplit(": ", 1)[-1]
-        table.add_row(f"{r['t']:.2f}", r["node"], f"[{colours.get(r['status'], '')}]{r['status']}[/]", msg[:70])
+        msg = r["message"]
+        own = f"{r['node']}: "  # a node's message starts with its own dotted name: keep what it says
+        if own in msg:
+            msg = msg[msg.index(own) + len(own) :]
+        status = f"[{colours.get(r['status'], '')}]{r['status']}[/]"
+        table.add_row(f"{r['t']:.2f}", r["node"], r.get("type", ""), status, msg[:100])
     console().print(table)
     return 0
 
@@ -70,7 +74,7 @@ def cmd_trace_show(args) -> int:
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     tsub = group(sub, "tree", "inspect behaviour-tree files")
-    tshow = tsub.add_parser("show", help="the tree as unicode")
+    tshow = tsub.add_parser("show", help="the tree as an outline: each node's type, name and ports")
     tshow.add_argument("file", metavar="tree.xml")
     tshow.set_defaults(func=cmd_tree_show)
     trender = tsub.add_parser("render", help="draw the tree (Graphviz if installed, else the .dot file)")

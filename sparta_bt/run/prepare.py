@@ -56,8 +56,8 @@ def _sha(data: bytes) -> str:
 
 
 def stamp(tree: Path) -> None:
-    """Remember what sparta-bt wrote as ``tree`` (``.tree.xml.sha256`` beside it), to tell a user's edit later."""
-    atomic_write(tree.with_name("." + tree.name + ".sha256"), _sha(tree.read_bytes()) + "\n")
+    """Remember what sparta-bt wrote as ``tree`` (its SHA-256 in ``tree.sha256``), to tell a user's edit later."""
+    atomic_write(tree.with_suffix(".sha256"), _sha(tree.read_bytes()) + "\n")
 
 
 def keep_edited_tree(tree: Path, new_text: str, tree_file) -> str | None:
@@ -66,7 +66,7 @@ def keep_edited_tree(tree: Path, new_text: str, tree_file) -> str | None:
     if not tree.exists() or (tree_file is not None and Path(tree_file).resolve() == tree.resolve()):
         return None
     current = tree.read_bytes()
-    mark = tree.with_name("." + tree.name + ".sha256")
+    mark = tree.with_suffix(".sha256")
     written = mark.read_text().strip() if mark.exists() else None
     if _sha(current) == written or current == new_text.encode("utf-8"):
         return None

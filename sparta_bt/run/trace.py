@@ -107,7 +107,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
 
 
 def read_trace(path) -> list[dict]:
-    """The records of a ``trace.jsonl`` as ``{t, node, status, message}``; run events as node ``(run)``.
+    """The records of a ``trace.jsonl`` as ``{t, node, type, status, message}``; run events as node ``(run)``.
 
     A line that is not such a record is a :class:`~sparta_bt.files.LocatedError` naming it.
     """
@@ -124,6 +124,7 @@ def read_trace(path) -> list[dict]:
                 {
                     "t": float(r["t"]),
                     "node": str(r["node"]),
+                    "type": str(r.get("type") or ""),
                     "status": str(r["status"]),
                     "message": r.get("message") or "",
                 }

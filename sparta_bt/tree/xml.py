@@ -394,3 +394,27 @@ def dot(text: str, path="<tree>") -> str:
     add(tree.children[0])
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def outline(text: str, path="<tree>") -> str:
+    """The main tree of a tree file as indented text: each node's type, its own name and its ports but the
+    goal's numbers (SubTrees expanded under their line)."""
+    main, tree = _validated(text, path, None)
+    trees = {t.attrs.get("ID"): t for t in parse(text, path).children if t.tag == "BehaviorTree"}
+    out: list[str] = []
+
+    def add(el: TreeNode, lead: str, branch: str) -> None:
+        name = el.attrs.get("name", "")
+        ports = " ".join(f"{k}={v}" for k, v in el.attrs.items() if k not in ("name", *GOAL_PORTS) and v != "")
+        out.append(
+            f"{lead}{branch}{el.tag}"
+            + (f"  {name}" if name and name != el.tag else "")
+            + (f"  [{ports}]" if ports else "")
+        )
+        kids = [trees[el.attrs["ID"]].children[0]] if el.tag == SUBTREE else el.children
+        inner = lead + ("   " if branch == "└─ " else "│  " if branch else "")
+        for i, c in enumerate(kids):
+            add(c, inner, "└─ " if i == len(kids) - 1 else "├─ ")
+
+    add(tree.children[0], "", "")
+    return "\n".join(out)
