@@ -6,6 +6,7 @@ standard nodes run in sparta-bt tick for tick as they do in BT.CPP. Leaves are s
 """
 
 import re
+import time
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -144,7 +145,7 @@ class PassThrough(Standard, py_trees.decorators.Decorator):
         return self.decorated.status
 
 
-def _sparta_run(xml_text: str, leaves: list[str], ticks: int = 40):
+def _sparta_run(xml_text: str, leaves: list[str], ticks: int = 40, pause: float = 0.0):
     Scripted.log, Scripted.clock, Scripted.activations = [], 0, {}
     py_trees.blackboard.Blackboard.clear()
     root = tx.loads(xml_text, nodes={**{leaf: Scripted for leaf in leaves}, "Check": Scripted})
@@ -152,6 +153,8 @@ def _sparta_run(xml_text: str, leaves: list[str], ticks: int = 40):
     roots = []
     for k in range(ticks):
         Scripted.clock = k
+        if pause:
+            time.sleep(pause)
         root.tick_once()
         roots.append({Status.RUNNING: "R", Status.SUCCESS: "S", Status.FAILURE: "F"}[root.status])
         if root.status != Status.RUNNING:
@@ -256,7 +259,7 @@ def _for_bt_cpp(text: str) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-@pytest.mark.parametrize("task", ["toast", "bimanual_box", "two_arms"])
+@pytest.mark.parametrize("task", sorted(p.stem for p in (ROOT / "tasks").glob("*.yaml")))
 def test_a_compiled_tree_loads_and_runs_in_behaviortree_cpp(task, tmp_path):
     """Every standard node and control port sparta-bt writes is BT.CPP's; with its skills standing in as
     leaves that succeed, BT.CPP runs the tree to SUCCESS and ticks them in the order sparta-bt does; the
@@ -290,3 +293,16 @@ def test_a_compiled_tree_loads_and_runs_in_behaviortree_cpp(task, tmp_path):
         if ours.status != Status.RUNNING:
             break
     assert ours.status == Status.SUCCESS and Leaf.seen == order
+
+
+def test_time_nodes_load_and_finish_in_behaviortree_cpp():
+    """Delay, Timeout and Sleep (wall clock in BT.CPP, the backend's clock in sparta-bt) as BT.CPP reads them."""
+    text = _doc(
+        '<Sequence><Delay delay_msec="1"><Step name="d:S"/></Delay>'
+        '<Fallback><Timeout msec="20"><Sleep msec="1000"/></Timeout><Sleep msec="1"/></Fallback></Sequence>'
+    )
+    factory = bt.BehaviorTreeFactory()
+    factory.register_simple_action("Step", lambda node: bt.NodeStatus.SUCCESS)
+    assert factory.create_tree_from_text(text).tick_while_running() == bt.NodeStatus.SUCCESS
+    roots, log, _ = _sparta_run(text, ["Step"], ticks=2000, pause=0.001)  # the wall clock, without a context
+    assert roots[-1] == "S" and log[-1][1:] == ("d:S", "S")
