@@ -62,7 +62,7 @@ def test_run_in_the_simulation(tmp_path):
     assert len(places) == 1 and next(iter(places.values()))["status"] == "success"
     assert all(k.startswith("stack / Steps ") for k in report["nodes"])  # keyed by the path from the root
     r = run("trace", "show", str(out / "trace.jsonl"))
-    assert r.returncode == 0 and "Grasp green_block" in r.stdout
+    assert r.returncode == 0 and "Grasp green_block" in r.stdout and "object=green_block" in r.stdout
     r = run("tree", "show", str(out / "tree.xml"))
     assert r.returncode == 0 and "Place blue_block with right arm" in r.stdout
     r = run("tree", "render", str(out / "tree.xml"), "-o", str(tmp_path / "tree.svg"))

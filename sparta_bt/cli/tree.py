@@ -48,14 +48,36 @@ def cmd_tree_render(args) -> int:
     return 0
 
 
+def _ports_of(tree_file: Path) -> dict[str, str]:
+    """Node name -> its ports (the goals' numbers left out) in the run's ``tree.xml``, if it is there and readable."""
+    from ..tree import xml as tree_xml
+
+    try:
+        model = tree_xml.parse(tree_file.read_text(encoding="utf-8"), tree_file)
+    except (OSError, UnicodeDecodeError, tree_xml.TreeFileError):
+        return {}
+    out: dict[str, str] = {}
+    for bt in model.children:
+        stack = list(bt.children)
+        while stack:
+            el = stack.pop()
+            stack.extend(el.children)
+            shown = [f"{k}={v}" for k, v in el.attrs.items() if k not in ("name", *tree_xml.GOAL_PORTS) and v != ""]
+            if el.attrs.get("name") and shown:
+                out[el.attrs["name"]] = " ".join(shown)
+    return out
+
+
 def cmd_trace_show(args) -> int:
-    """A timeline of a run's node statuses (``trace.jsonl``), with the run's halts and resumptions."""
+    """A timeline of a run's node statuses (``trace.jsonl``), with the run's halts and resumptions; each node's
+    type, and its ports from the run's ``tree.xml`` beside the trace."""
     from rich.table import Table
 
     from ..run import read_trace
 
     table = Table(title=str(args.file))
-    for col in ("t [s]", "node", "type", "status", "message"):
+    ports = _ports_of(Path(args.file).with_name("tree.xml"))
+    for col in ("t [s]", "node", "type", "ports", "status", "message"):
         table.add_column(col)
     colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
     for r in read_trace(args.file):
@@ -66,7 +88,7 @@ def cmd_trace_show(args) -> int:
         if own in msg:
             msg = msg[msg.index(own) + len(own) :]
         status = f"[{colours.get(r['status'], '')}]{r['status']}[/]"
-        table.add_row(f"{r['t']:.2f}", r["node"], r.get("type", ""), status, msg[:100])
+        table.add_row(f"{r['t']:.2f}", r["node"], r.get("type", ""), ports.get(r["node"], ""), status, msg[:100])
     console().print(table)
     return 0
 
