@@ -182,51 +182,62 @@ class AttachedObject:
         return (To, Jo, Jtool) if with_tool else (To, Jo)
 
 
-class HeldBetween(AttachedObject):
+class _TwoTips(AttachedObject):
+    """A frame moved on a :class:`~sparta_bt.robot.chain.ChainUnion`, and the union's other tip
+    ``frame``, which :meth:`coupling` keeps at :meth:`target` within ``sd`` (m, rad)."""
+
+    def __init__(self, union, base, tool_T_o, frame: int, sd=(1e-4, 1e-3)):
+        super().__init__(union, base, tool_T_o)
+        self.other = union.frame(frame)
+        self.w = np.array([1.0 / sd[0]] * 3 + [1.0 / sd[1]] * 3)
+
+    def _world(self, chain, q) -> tuple[np.ndarray, np.ndarray]:
+        T, J = chain.fk_jacobian(q)
+        Rb = self.base[:3, :3]
+        return self.base @ T, np.vstack([Rb @ J[:3], Rb @ J[3:]])
+
+    def target(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Where the other tip must be (4x4, world) and the Jacobian of that frame's twist (6 x n)."""
+        raise NotImplementedError
+
+    def coupling(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Whitened residuals (6) of the other tip from its target, their joint Jacobian (6 x n) and the
+        other tip's world Jacobian (6 x n, for its speed limit)."""
+        TB, JB = self._world(self.other, q)
+        T, Jt = self.target(q)
+        e = np.concatenate([TB[:3, 3] - T[:3, 3], so3_log(TB[:3, :3] @ T[:3, :3].T)])
+        return self.w * e, self.w[:, None] * (JB - Jt), JB
+
+
+class HeldBetween(_TwoTips):
     """An object held by two tool frames of one :class:`~sparta_bt.robot.chain.ChainUnion`: it moves
     with the union's primary tip, and :meth:`coupling` keeps the other tip (``frame``) where it holds
     it, at ``primary_T_other`` (4x4) in the primary tool frame, within ``sd`` (m, rad)."""
 
     def __init__(self, union, base, tool_T_o, frame: int, primary_T_other, sd=(1e-4, 1e-3)):
-        super().__init__(union, base, tool_T_o)
-        self.other = union.frame(frame)
+        super().__init__(union, base, tool_T_o, frame, sd)
         self.primary_T_other = np.asarray(primary_T_other, float)
-        self.w = np.array([1.0 / sd[0]] * 3 + [1.0 / sd[1]] * 3)
 
-    def coupling(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Whitened residuals (6) of the other tip from where it holds the object, their joint
-        Jacobian (6 x n) and the other tip's world Jacobian (6 x n, for its speed limit)."""
-        TA, JA = self.chain.fk_jacobian(q)
-        TB, JB = self.other.fk_jacobian(q)
-        Rb = self.base[:3, :3]
-        TA, TB = self.base @ TA, self.base @ TB
-        JA = np.vstack([Rb @ JA[:3], Rb @ JA[3:]])
-        JB = np.vstack([Rb @ JB[:3], Rb @ JB[3:]])
-        target = TA @ self.primary_T_other
-        e = np.concatenate([TB[:3, 3] - target[:3, 3], so3_log(TB[:3, :3] @ target[:3, :3].T)])
+    def target(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """On the primary tool, at ``primary_T_other``: it moves with the primary tip."""
+        TA, JA = self._world(self.chain, q)
+        T = TA @ self.primary_T_other
         Jt = JA.copy()
-        Jt[:3] -= _skew(target[:3, 3] - TA[:3, 3]) @ JA[3:]  # the target point moves with the primary tip
-        return self.w * e, self.w[:, None] * (JB - Jt), JB
+        Jt[:3] -= _skew(T[:3, 3] - TA[:3, 3]) @ JA[3:]
+        return T, Jt
 
 
-class Pinned(AttachedObject):
+class Pinned(_TwoTips):
     """A frame moved on a :class:`~sparta_bt.robot.chain.ChainUnion` while another tip (``frame``) is kept
     at its world pose ``T`` (4x4) within ``sd`` (m, rad): one hand backs off, the other holds still."""
 
     def __init__(self, union, base, tool_T_o, frame: int, T, sd=(1e-4, 1e-3)):
-        super().__init__(union, base, tool_T_o)
-        self.other = union.frame(frame)
+        super().__init__(union, base, tool_T_o, frame, sd)
         self.T = np.asarray(T, float)
-        self.w = np.array([1.0 / sd[0]] * 3 + [1.0 / sd[1]] * 3)
 
-    def coupling(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Whitened residuals (6) of the other tip from ``T``, their Jacobian and the tip's world Jacobian."""
-        TB, JB = self.other.fk_jacobian(q)
-        Rb = self.base[:3, :3]
-        TB = self.base @ TB
-        JB = np.vstack([Rb @ JB[:3], Rb @ JB[3:]])
-        e = np.concatenate([TB[:3, 3] - self.T[:3, 3], so3_log(TB[:3, :3] @ self.T[:3, :3].T)])
-        return self.w * e, self.w[:, None] * JB, JB
+    def target(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """``T``, which does not move."""
+        return self.T, np.zeros((6, self.chain.n))
 
 
 def residuals_and_jacobian(goal: Goal, obj: AttachedObject, q, refs, with_tool: bool = False):

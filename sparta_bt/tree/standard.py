@@ -25,13 +25,14 @@ from __future__ import annotations
 
 import re
 import time
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import py_trees
 from py_trees.common import Status
 
 from ..files import brief
-from .ports import BOOL, Port, PortError, Text, port, read
+from .nodes import TypedNode
+from .ports import BOOL, Port, PortError, Text, port
 
 DONE = (Status.SUCCESS, Status.FAILURE)
 
@@ -62,19 +63,10 @@ MSEC = Milliseconds()
 CODE = Text()
 
 
-class Standard(py_trees.ports.PortsMixin):
+class Standard(TypedNode):
     """A standard node: its ports in ``PORTS`` (as sparta-bt's nodes declare theirs), its clock from the context."""
 
     PORTS: ClassVar[dict[str, Port]] = {}
-    INPUT_PORTS = {}  # noqa: RUF012 (py_trees' declaration)
-    OUTPUT_PORTS = {}  # noqa: RUF012
-    MODEL_KIND: ClassVar[str] = "Action"
-
-    def __init_subclass__(cls, **kwargs: Any) -> None:
-        if "PORTS" in vars(cls):
-            cls.INPUT_PORTS = dict(cls.PORTS)
-            cls.OUTPUT_PORTS = {}
-        super().__init_subclass__(**kwargs)
 
     def setup(self, **kwargs):
         """Take the shared context (its backend's clock)."""
@@ -84,10 +76,6 @@ class Standard(py_trees.ports.PortsMixin):
         """Seconds on the backend's clock (simulated time), or the wall clock without a context."""
         ctx = getattr(self, "context", None)
         return ctx.backend.time() if ctx is not None else time.monotonic()
-
-    def port(self, name: str) -> Any:
-        """The value of port ``name`` (a blackboard reference resolved), parsed by the port's type."""
-        return self.PORTS[name].parse(read(self, name), f"{self.name}: {name}")
 
 
 def _run(child: py_trees.behaviour.Behaviour):
