@@ -101,6 +101,7 @@ class World:
         poses = initial_poses or {o.name: o.pose for o in task.objects}
         for o in task.objects:
             self.bodies[o.name] = self._object(o, poses[o.name])
+        self.beads = {o.name: self._fill(o, poses[o.name]) for o in task.objects if o.contents}
         self.robot = None
         self.hands: dict[str, int] = {}
         self.hand_constraints: dict[str, int] = {}
@@ -182,6 +183,25 @@ class World:
         )
         p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=0.001, spinningFriction=0.001, **self.kw)
         return body
+
+    def _fill(self, o, pose) -> list[int]:
+        """The beads ``o`` holds at the start (its ``contents``): spheres stacked in rings of three about its
+        axis, from its floor up (they settle in the first steps)."""
+        p, c = self.p, o.contents
+        r = float(c["radius"])
+        col = p.createCollisionShape(p.GEOM_SPHERE, radius=r, **self.kw)
+        vis = p.createVisualShape(p.GEOM_SPHERE, radius=r, rgbaColor=(0.85, 0.55, 0.1, 1), **self.kw)
+        half = {"box": lambda s: s[2] / 2, "cylinder": lambda s: s[1] / 2, "sphere": lambda s: s[0]}
+        floor = min(pt.offset[2, 3] + half[pt.shape](pt.size) for pt in o.parts)  # the top of its lowest part
+        beads = []
+        for k in range(int(c["count"])):
+            layer, a = divmod(k, 3)
+            local = [1.2 * r * np.cos(2 * np.pi * a / 3 + layer), 1.2 * r * np.sin(2 * np.pi * a / 3 + layer)]
+            xyz = pose @ np.array([*local, floor + r * (1.1 + 2.1 * layer), 1.0])
+            b = p.createMultiBody(float(c["mass"]), col, vis, basePosition=xyz[:3].tolist(), **self.kw)
+            p.changeDynamics(b, -1, lateralFriction=0.4, rollingFriction=0.0005, restitution=0.0, **self.kw)
+            beads.append(b)
+        return beads
 
     def _add_robot(self, robot):
         from ..robot import load_robot
@@ -428,8 +448,12 @@ class World:
         return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.bodies[name], **self.kw))
 
     def object_poses(self) -> dict[str, np.ndarray]:
-        """The world poses (4x4) of all objects, by name."""
-        return {n: self.object_pose(n) for n in self.bodies}
+        """The world poses (4x4) of all objects, by name, and of each container's beads (``cup:bead0``, ...)."""
+        poses = {n: self.object_pose(n) for n in self.bodies}
+        for name, beads in self.beads.items():
+            for k, b in enumerate(beads):
+                poses[f"{name}:bead{k}"] = geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(b, **self.kw))
+        return poses
 
     def step(self, n: int = 1):
         """Advance the physics ``n`` steps of ``dt`` seconds, driving the robot's joints before each."""

@@ -18,7 +18,7 @@ from ..demo import POSITION_BOUND
 from ..files import LocatedError, brief, finite, line_of, load_yaml
 
 SHAPES = ("box", "cylinder", "sphere", "compound")
-PREDICATES = {"on": 2, "inside": 2, "near": 3, "upright": 1}
+PREDICATES = {"on": 2, "inside": 2, "near": 3, "upright": 1, "poured": 3}
 
 
 class TaskError(LocatedError):
@@ -48,6 +48,7 @@ class SceneObject:
     grasp: dict  # how a hand holds it: offset (xyz in object frame), approach axis
     distractor: bool = False
     features: tuple = ()  # the object's feature vector (as in demonstrations' sidecars); () = from its name
+    contents: dict = field(default_factory=dict)  # count, radius (m), mass (kg): beads it holds at start
 
     @property
     def footprint(self) -> float:
@@ -61,6 +62,24 @@ class SceneObject:
             else:
                 r = max(r, float(np.linalg.norm(p.offset[:2, 3])) + p.size[0])
         return r
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The corners (lowest, highest xyz in the object frame) of the box that covers the parts."""
+        pts = []
+        for p in self.parts:
+            if p.shape == "box":
+                h = np.array(p.size) / 2
+            elif p.shape == "cylinder":
+                h = np.array([p.size[0], p.size[0], p.size[1] / 2])
+            else:
+                h = np.full(3, p.size[0])
+            corners = np.array(
+                [[sx * h[0], sy * h[1], sz * h[2], 1] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+            )
+            pts.append((p.offset @ corners.T).T[:, :3])
+        allp = np.concatenate(pts)
+        return allp.min(axis=0), allp.max(axis=0)
 
     @property
     def height(self) -> float:
@@ -264,13 +283,15 @@ def _predicate(r: _Reader, text, line, names) -> Predicate:
             r.fail(
                 line, f"predicate {brief(text)}: unknown object {brief(a)}; the scene has {', '.join(sorted(names))}"
             )
-    if name == "near":
+    if name in ("near", "poured"):
         try:
             d = float(args[2])
         except ValueError:
             d = float("nan")
-        if not (np.isfinite(d) and d > 0):
+        if name == "near" and not (np.isfinite(d) and d > 0):
             r.fail(line, f"near(a, b, d): d must be a positive distance in metres, got {brief(args[2])}")
+        if name == "poured" and not (np.isfinite(d) and 0 < d <= 1):
+            r.fail(line, f"poured(a, b, f): f must be a fraction of a's contents in (0, 1], got {brief(args[2])}")
         return Predicate(name, (args[0], args[1], d), line)
     return Predicate(name, tuple(objs), line)
 
@@ -294,6 +315,7 @@ OBJECT_FIELDS = (
     "grasp",
     "distractor",
     "features",
+    "contents",
 )
 TASK_FIELDS = (
     "name",
@@ -342,9 +364,11 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
     r.only(rnd, ("x", "y", "yaw"), "'random'")
     rnd = {k: r.number(rnd, k, "a half-range >= 0", lo=0.0, hi=MAX_EXTENT) for k in rnd}
     grasp = r.mapping(o, "grasp", "a mapping with offset [x, y, z] (and half_width or hands for two hands)")
-    r.only(grasp, ("offset", "half_width", "hands"), "'grasp'")
+    r.only(grasp, ("offset", "half_width", "hands", "yaw"), "'grasp'")
     if "offset" in grasp:
         r.numbers(grasp, "offset", 3, "[x, y, z] in metres")
+    if "yaw" in grasp:
+        r.number(grasp, "yaw", "the hand's turn about the vertical for a grasp from above, in radians", lo=-7, hi=7)
     if "hands" in grasp:
         places = r.mapping(grasp, "hands", "a mapping of hand names to [x, y, z] top-grasp offsets")
         for hand in places:
@@ -359,6 +383,14 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
     feats = o.get("features", []) or []
     if not isinstance(feats, list) or not all(finite(v) for v in feats):
         r.fail(line_of(o, "features"), f"field 'features': expected a list of finite numbers, got {brief(feats)}")
+    contents = r.mapping(o, "contents", "a mapping with count, radius (m) and mass (kg) of the beads it holds")
+    r.only(contents, ("count", "radius", "mass"), "'contents'")
+    if contents:
+        contents = {
+            "count": int(r.number(contents, "count", "a whole number of beads, 1 to 100", lo=1, hi=100, integer=True)),
+            "radius": r.number(contents, "radius", "a bead radius in metres", 0.006, positive=True, hi=0.05),
+            "mass": r.number(contents, "mass", "a bead mass in kg", 0.005, positive=True, hi=1.0),
+        }
     cls = o.get("class", oname)
     if not isinstance(cls, str):
         r.fail(line_of(o, "class"), f"field 'class': expected text, got {brief(cls)}")
@@ -373,6 +405,7 @@ def _object(r: _Reader, o, objs_raw, names, table_height) -> SceneObject:
         dict(grasp),
         r.flag(o, "distractor"),
         tuple(float(v) for v in feats),
+        dict(contents),
     )
 
 
