@@ -187,7 +187,7 @@ class Demonstrator:
             side = -1.0 if hand == "right_hand" else 1.0
             return _pose([0, side * half, o.height * 0.6], rpy=[side * np.pi / 2, 0, 0])
         off = g["hands"][hand] if hand in g.get("hands", {}) else g.get("offset", [0.0, 0.0, 0.0])
-        return _pose([off[0], off[1], o.height + HAND_HEIGHT + off[2]], rpy=[np.pi, 0, 0])
+        return _pose([off[0], off[1], o.height + HAND_HEIGHT + off[2]], rpy=[np.pi, 0, -float(g.get("yaw", 0.0))])
 
     def _riders(self, obj: str) -> set[str]:
         """Objects resting on ``obj``, recursively (they will move with it)."""
@@ -273,11 +273,13 @@ class Demonstrator:
         goal = self._target(obj, step)
         T_obj = w.object_pose(obj)
         rel = {h: geometry.relative(T_obj, w.hand_pose(h)) for h in hands}
-        lift_z = max(T_obj[2, 3], goal[2, 3]) + TRANSPORT
-        up = {h: w.hand_pose(h) for h in hands}
-        for h in hands:
-            up[h][2, 3] += lift_z - T_obj[2, 3]
-        self._move(up)
+        high = T_obj[2, 3] >= goal[2, 3] + TRANSPORT  # held high already (after a pour): on over and down
+        lift_z = goal[2, 3] + TRANSPORT if high else max(T_obj[2, 3], goal[2, 3]) + TRANSPORT
+        if not high:
+            up = {h: w.hand_pose(h) for h in hands}
+            for h in hands:
+                up[h][2, 3] += lift_z - T_obj[2, 3]
+            self._move(up)
         over = {h: (goal @ rel[h]) for h in hands}
         for h in hands:
             over[h][2, 3] += lift_z - goal[2, 3]
@@ -337,9 +339,11 @@ class Demonstrator:
         self._move(away)
 
     def tilt(self, obj: str, step: dict):
-        """Tilt the held ``obj`` by the step's ``angle`` (degrees, +-10 %) about the hand's z axis and back.
+        """Tilt the held ``obj`` by the step's ``angle`` (degrees, +-10 %) about a horizontal axis through the
+        hand, its top towards the ``over`` object (or the world's x axis), and back.
 
-        With ``over``, the hands first move above that object (by ``offset``); the tilt is held for 0.5-1 s.
+        With ``over``, the hands first move above that object (by ``offset``, 15 cm above its top);
+        the tilt is held for 0.5-1 s, so what the object holds pours out.
         """
         hands = [h for h, held in self.held.items() if obj in held]
         angle = np.radians(float(step.get("angle", 100))) * self.rng.uniform(0.9, 1.1)
@@ -355,7 +359,16 @@ class Demonstrator:
                 )
             self._move(T)
         start = {h: w.hand_pose(h) for h in hands}
-        tilted = {h: start[h] @ _pose([0, 0, 0], rpy=[0, 0, angle]) for h in hands}
+        toward = np.array([1.0, 0.0])
+        if over:
+            d = w.object_pose(over)[:2, 3] - w.object_pose(obj)[:2, 3]
+            toward = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-3 else toward
+        axis = np.cross([0.0, 0.0, 1.0], [*toward, 0.0])  # turning about it takes the object's top towards ``over``
+        R = Rotation.from_rotvec(axis * angle).as_matrix()
+        tilted = {}
+        for h in hands:
+            tilted[h] = start[h].copy()
+            tilted[h][:3, :3] = R @ start[h][:3, :3]
         self._move(tilted)
         self._pause(0.5, 1.0)
         self._move(start)

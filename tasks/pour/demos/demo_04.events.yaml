@@ -1,3 +1,3 @@
 events:
-  - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 3.3}
-  - {"type": "add", "objects": ["cup"], "to": "world", "t": 14.25}
+  - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 3.35}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 11.9}

@@ -1,3 +1,3 @@
 events:
-  - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 3.6}
-  - {"type": "add", "objects": ["cup"], "to": "world", "t": 15.85}
+  - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 3.65}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 12.15}
