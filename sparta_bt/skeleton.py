@@ -127,8 +127,10 @@ class Step:
     """``objects`` join graph ``to`` (a manipulator or ``"world"``), with goals per reference.
 
     ``type`` is ``add`` (that), ``merge`` (hand ``to`` joins the grasp of ``objects``, which
-    another hand holds; goals relative to ``to``) or ``split`` (hand ``to`` lets go of
-    ``objects`` while the other hand holds on; goals relative to world objects).
+    another hand holds; goals relative to ``to``), ``split`` (hand ``to`` lets go of
+    ``objects`` while the other hand holds on; goals relative to world objects) or
+    ``waypoint`` (hand ``to`` holds ``objects`` still for ``dwell`` seconds where the goal,
+    relative to a world object, puts them; they stay in the hand).
     """
 
     objects: tuple[str, ...]
@@ -136,6 +138,7 @@ class Step:
     goals: tuple[RelativePoseGoal, ...] = ()
     support: int = 0  # how many demonstrations showed this step
     type: str = "add"
+    dwell: float = 0.0  # a waypoint: the seconds the demonstrations rested there (median)
 
     @property
     def references(self) -> tuple[str, ...]:
@@ -144,13 +147,16 @@ class Step:
 
     def to_dict(self) -> dict:
         """The step's YAML form (goals included)."""
-        return {
+        out = {
             "type": self.type,
             "objects": list(self.objects),
             "to": self.to,
             "support": self.support,
             "goals": [g.to_dict() for g in self.goals],
         }
+        if self.type == "waypoint":
+            out["dwell"] = self.dwell
+        return out
 
     def describe(self) -> str:
         """One line for people, e.g. ``grasp cup with right_hand relative to plate``."""
@@ -159,6 +165,8 @@ class Step:
             verb = f"{self.to} joins the grasp of {what}"
         elif self.type == "split":
             verb = f"{self.to} lets go of {what}"
+        elif self.type == "waypoint":
+            verb = f"hold {what} still for {self.dwell:.1f} s"
         else:
             verb = f"place {what}" if self.to == "world" else f"grasp {what} with {self.to}"
         refs = f" relative to {', '.join(self.references)}" if self.references else ""
@@ -260,6 +268,7 @@ class TaskSkeleton:
                 ),
                 s.support,
                 s.type,
+                s.dwell,
             )
             for s in self.steps
         )
@@ -437,8 +446,11 @@ def _step(s, where, names, fail) -> Step:
     if not isinstance(support, int) or isinstance(support, bool) or support < 0:
         fail(s, f"{where}.support", f"expected a whole number >= 0, got {brief(support)}", "support")
     kind = s.get("type", "add")
-    if kind not in ("add", "merge", "split"):
-        fail(s, f"{where}.type", f"expected add, merge or split, got {brief(kind)}", "type")
+    if kind not in ("add", "merge", "split", "waypoint"):
+        fail(s, f"{where}.type", f"expected add, merge, split or waypoint, got {brief(kind)}", "type")
+    dwell = s.get("dwell", 0.0)
+    if not finite(dwell) or not 0 <= dwell <= 3600:
+        fail(s, f"{where}.dwell", f"expected seconds between 0 and 3600, got {brief(dwell)}", "dwell")
     raw_goals = s.get("goals", []) or []
     if not isinstance(raw_goals, list):
         fail(s, f"{where}.goals", "expected a list of goals", "goals")
@@ -495,4 +507,4 @@ def _step(s, where, names, fail) -> Step:
                 g["object"], g["reference"], arr["mean"], arr["cov"], arr["inv_mean"], arr["inv_cov"], float(ent)
             )
         )
-    return Step(tuple(objs), to, tuple(goals), support, kind)
+    return Step(tuple(objs), to, tuple(goals), support, kind, float(dwell))

@@ -35,7 +35,7 @@ class SpartaLearner(EventLearner):
       tracking glitches (positions this many noise levels off a quadratic through their
       neighbours, not explained by the motion's curvature, and jumping back) are treated as unseen frames (0 turns it off).
     - the shared ones of :class:`~sparta_bt.learn.EventLearner`: ``matching``, ``minimize``,
-      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``.
+      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``, ``waypoints``.
     """
 
     name = "sparta"
@@ -70,6 +70,7 @@ class SpartaLearner(EventLearner):
         goal_floor_rot: float = 1e-4,
         rate: float | None = None,
         n_jobs: int | None = None,
+        waypoints: bool = True,
     ):
         super().__init__(
             alpha_A=alpha_A,
@@ -79,6 +80,7 @@ class SpartaLearner(EventLearner):
             goal_floor_rot=goal_floor_rot,
             rate=rate,
             n_jobs=n_jobs,
+            waypoints=waypoints,
         )
         self.alpha_w = alpha_w
         self.alpha_Z = alpha_Z
@@ -89,6 +91,10 @@ class SpartaLearner(EventLearner):
         self.floor_scale = floor_scale
         self.min_edge_std = min_edge_std
         self.glitch_scale = glitch_scale
+
+    def dwell_frames(self) -> int:
+        """The MI window (``alpha_w`` frames): the shortest waypoint dwell."""
+        return int(self.alpha_w)
 
     def _params(self) -> SegmentParams:
         if int(self.alpha_w) < 3:

@@ -20,7 +20,8 @@ Shared hyperparameters: ``alpha_A`` (fraction of demonstrations that must show a
 ``matching`` (k-assignment solver), ``minimize`` (keep only the lowest-entropy world
 reference), ``goal_floor_pos`` / ``goal_floor_rot`` (variance floors of the goals),
 ``rate`` (resample to this rate first), ``n_jobs`` (demonstrations segmented in parallel
-threads; None uses every core; results do not depend on it).
+threads; None uses every core; results do not depend on it), ``waypoints`` (find the
+places where a held object dwells, beyond the paper; :mod:`.extraction`, 7).
 """
 
 from __future__ import annotations
@@ -56,6 +57,7 @@ class EventLearner:
         goal_floor_rot: float = 1e-4,
         rate: float | None = None,
         n_jobs: int | None = None,
+        waypoints: bool = True,
     ):
         self.alpha_A = alpha_A
         self.matching = matching
@@ -64,6 +66,11 @@ class EventLearner:
         self.goal_floor_rot = goal_floor_rot
         self.rate = rate
         self.n_jobs = n_jobs
+        self.waypoints = waypoints
+
+    def dwell_frames(self) -> int:
+        """The fewest frames a relation the segmentation resolves spans: the shortest waypoint dwell."""
+        return 8
 
     # -- hyperparameters ------------------------------------------------------------------------
     @classmethod
@@ -135,4 +142,6 @@ class EventLearner:
             goal_floor=(self.goal_floor_pos, self.goal_floor_rot),
             learner=self.name,
             hyperparameters=self.get_params(),
+            waypoints=self.waypoints,
+            dwell_frames=self.dwell_frames(),
         )

@@ -38,7 +38,18 @@
    its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
    A step seen in no more than alpha_A of the demonstrations is dropped (when there are
    several demonstrations).
-7. Partial order: two steps are free when some demonstration shows them in the other
+7. Beyond the paper, waypoints: between a grasp step and the next step of its objects, a
+   phase where the held objects dwell (their pose speed ``v + REACH * w`` under
+   :data:`DWELL_FRACTION` of its 95th percentile over the held interval, for at least
+   ``dwell_frames`` frames, away from the interval's ends: not the rest after the grasp
+   or before the release) becomes a waypoint step when it recurs in more than alpha_A of
+   the demonstrations. The template's dwells (or, if it has another number than most, the
+   dwells of a demonstration with the median number) are matched in order with the other
+   demonstrations' by the same entropy scoring as step 5, over the world objects; the
+   step keeps the goal relative to the lowest-entropy reference and the median dwell time,
+   unless that goal's position spread exceeds DWELL_FRACTION of the distance the held
+   objects travel (pauses that recur in time but not in place).
+8. Partial order: two steps are free when some demonstration shows them in the other
    order than another does (by the frames of the events chosen for them). Template ranges
    spanned by free pairs form blocks; a block's steps fall into chains (steps that are not
    free of each other, or move a shared object, in template order), and a block of two or
@@ -54,12 +65,16 @@ from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 from scipy.stats import norm
 
 from .. import geometry
 from ..events import WORLD
 from ..skeleton import RelativePoseGoal, SkeletonObject, Step, TaskSkeleton
 from .matching import match_objects
+
+REACH = 0.1  # m: a turn of 1 rad/s counts, in a held object's pose speed, as 0.1 m/s
+DWELL_FRACTION = 0.1  # a held object dwells while its pose speed is under this fraction of its 95th percentile
 
 
 @dataclass(frozen=True)
@@ -142,8 +157,21 @@ class Extractor:
     them to the activated objects; :meth:`run` extracts the skeleton.
     """
 
-    def __init__(self, demos, events, phi, alpha_A=0.5, minimize=False, goal_floor=(1e-5, 1e-4), max_combinations=256):
+    def __init__(
+        self,
+        demos,
+        events,
+        phi,
+        alpha_A=0.5,
+        minimize=False,
+        goal_floor=(1e-5, 1e-4),
+        max_combinations=256,
+        waypoints=True,
+        dwell_frames=8,
+    ):
         self.demos = demos
+        self.waypoints = waypoints
+        self.dwell_frames = max(int(dwell_frames), 3)
         self.N = len(demos)
         self.alpha_A = alpha_A
         self.minimize = minimize
@@ -386,7 +414,162 @@ class Extractor:
         step = Step(names, gname[hand], tuple(goals), len(combo), type=e.type)
         return step, {f.demo: f.frame for f in combo}
 
-    # -- 3-7 -------------------------------------------------------------------------------------
+    # -- 7. waypoints ---------------------------------------------------------------------------
+    def _dwells(self, n: int, objs, a: int, b: int) -> list[tuple[int, int]]:
+        """The dwells ``(first, last)`` frame of held objects ``objs`` (ids) in demonstration ``n``
+        strictly inside its held interval ``a..b`` (module docstring, 7)."""
+        d = self.demos[n]
+        if b - a < 3 * self.dwell_frames:
+            return []
+        s = max(1, self.dwell_frames // 2)  # the speed over one window (less noise than frame to frame)
+        f = np.arange(a, b + 1)
+        lo, hi = np.clip(f - s, a, b), np.clip(f + s, a, b)
+        speed = np.zeros(len(f))
+        for o in objs:
+            k = int(self.phi[o, n])
+            ok = d.visible[lo, k] & d.visible[hi, k] & np.isfinite(d.poses[lo, k]).all(axis=(1, 2))
+            ok &= np.isfinite(d.poses[hi, k]).all(axis=(1, 2))
+            P0, P1 = d.poses[lo, k].copy(), d.poses[hi, k].copy()
+            P0[~ok] = P1[~ok] = np.eye(4)
+            dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
+            v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
+            dR = np.einsum("nji,njk->nik", P0[:, :3, :3], P1[:, :3, :3])
+            w = np.linalg.norm(Rotation.from_matrix(dR).as_rotvec(), axis=1) / dt
+            u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
+            speed = np.fmax(speed, u) if o != min(objs) else u
+        seen = np.isfinite(speed)
+        if seen.sum() < self.dwell_frames:
+            return []
+        rest = seen & (speed < DWELL_FRACTION * np.nanpercentile(speed, 95))
+        # how far the held objects are from where they were grasped and from where they are let go
+        away = np.zeros(len(f))
+        for o in objs:
+            k = int(self.phi[o, n])
+            T = d.poses[f, k]
+            ends = [_pose_at(d, a, k), _pose_at(d, b, k)]
+            dist = [
+                np.linalg.norm(T[:, :3, 3] - E[:3, 3], axis=1)
+                + REACH
+                * np.linalg.norm(
+                    Rotation.from_matrix(
+                        np.einsum(
+                            "ji,njk->nik",
+                            E[:3, :3],
+                            np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3),
+                        )
+                    ).as_rotvec(),
+                    axis=1,
+                )
+                for E in ends
+            ]
+            away = np.fmax(away, np.minimum(*dist))
+        out, start = [], None
+        for i in range(len(f) + 1):
+            if i < len(f) and rest[i]:
+                start = i if start is None else start
+                continue
+            if start is not None and i - start >= self.dwell_frames:
+                mid, L = (start + i - 1) // 2, 2 * self.dwell_frames
+                # slow beside the motions on either side (not the slow start of a slow motion), and
+                # not the rest at the grasp or at the release
+                before, after = speed[max(0, start - L) : start], speed[i : i + L]
+                beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
+                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside and away[mid] > DWELL_FRACTION * np.nanmax(
+                    away
+                ):
+                    out.append((int(f[start]), int(f[i - 1])))
+            start = None
+        return out
+
+    def _waypoint_steps(self, steps, frames, gname) -> tuple[list, list]:
+        """``steps`` and ``frames`` with the waypoint steps inserted after each grasp (module docstring, 7)."""
+        world = {g for g in range(len(self.phi)) if g not in self.gmanip}
+        ids = {v: k for k, v in gname.items()}
+        out_s, out_f = [], []
+        for i, step in enumerate(steps):
+            out_s.append(step)
+            out_f.append(frames[i])
+            if step.type != "add" or step.to == WORLD:
+                continue
+            objs = frozenset(ids[o] for o in step.objects)
+            j = next((k for k in range(i + 1, len(steps)) if set(steps[k].objects) & set(step.objects)), None)
+            if j is None:
+                continue
+            demos = sorted(set(frames[i]) & set(frames[j]))
+            ends = {n: (frames[i][n], self._held_until(n, objs, frames[i][n], frames[j][n])) for n in demos}
+            dwells = {n: self._dwells(n, objs, *ends[n]) for n in demos}
+            travel = {n: self._travel(n, objs, *ends[n]) for n in demos}
+            counts = sorted(len(v) for v in dwells.values())
+            if not counts or counts[len(counts) // 2] == 0:
+                continue
+            median = counts[len(counts) // 2]
+            lead = (
+                self.nminus
+                if len(dwells.get(self.nminus, ())) == median
+                else next(n for n in demos if len(dwells[n]) == median)
+            )
+            refs = world - objs
+            after = {n: -1 for n in demos}  # the last dwell used, per demonstration (they come in order)
+            K = len(dwells[lead])
+            for q, (first, last) in enumerate(dwells[lead]):
+                e = GEvent("waypoint", objs, ids[step.to], frozenset(), frozenset(refs), lead, (first + last) // 2)
+                options, spans = [], {lead: (first, last)}
+                for n in demos:
+                    if n == lead:
+                        continue
+                    # in order, leaving a dwell for each of the lead's later ones (a demonstration with
+                    # fewer dwells than that offers them to the later ones)
+                    room = len(dwells[n]) - (K - q)
+                    opts = [
+                        GEvent("waypoint", objs, e.to, frozenset(), e.graph, n, (a + b) // 2)
+                        for k, (a, b) in enumerate(dwells[n])
+                        if after[n] < k <= room
+                    ]
+                    if opts:
+                        options.append(opts)
+                if self.N > 1 and (1 + len(options)) / self.N <= self.alpha_A:
+                    continue
+                combo, ents = self._choose(e, options, objs, refs)
+                for c in combo:
+                    k = next(k for k, (a, b) in enumerate(dwells[c.demo]) if (a + b) // 2 == c.frame)
+                    after[c.demo] = k
+                    spans[c.demo] = dwells[c.demo][k]
+                if not ents:
+                    continue
+                best = min(ents.items(), key=lambda kv: 0.5 * (kv[1][0] + kv[1][1]))
+                (o, l), (_, _, rel) = best
+                goal = RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor)
+                spread = float(np.sqrt(np.linalg.eigvalsh(goal.cov[:3, :3])[-1]))
+                if spread > DWELL_FRACTION * np.median(list(travel.values())):
+                    continue  # pauses that recur in time but not in place
+                dwell = float(np.median([(b - a + 1) / self._rate(n) for n, (a, b) in spans.items()]))
+                out_s.append(Step(step.objects, step.to, (goal,), len(combo), type="waypoint", dwell=round(dwell, 3)))
+                out_f.append({c.demo: c.frame for c in combo})
+        return out_s, out_f
+
+    def _travel(self, n: int, objs, a: int, b: int) -> float:
+        """How far (m) the held objects get from where they were grasped, in frames ``a..b``."""
+        d, out = self.demos[n], 0.0
+        for o in objs:
+            k = int(self.phi[o, n])
+            p = d.poses[a : b + 1, k, :3, 3][d.visible[a : b + 1, k]]
+            if len(p):
+                out = max(out, float(np.nanmax(np.linalg.norm(p - p[0], axis=1))))
+        return out
+
+    def _held_until(self, n: int, objs, a: int, b: int) -> int:
+        """The frame, at most ``b``, of demonstration ``n``'s first event after frame ``a`` that concerns the
+        objects ``objs`` grasped there (their release, or a hand joining or leaving)."""
+        for e in self.gevents[n]:
+            if a < e.frame < b and (e.objects & objs or e.type != "add"):
+                return e.frame
+        return b
+
+    def _rate(self, n: int) -> float:
+        t = self.demos[n].t
+        return float((len(t) - 1) / (t[-1] - t[0])) if len(t) > 1 and t[-1] > t[0] else 1.0
+
+    # -- 3-8 -------------------------------------------------------------------------------------
     def run(self, learner_name="", hyper=None, template: int | None = None) -> TaskSkeleton:
         """The task skeleton (steps 3-7): the template's Adds with candidates, goals and partial order.
 
@@ -435,6 +618,8 @@ class Extractor:
             else:
                 held |= objs
                 hands.setdefault(e.to, set()).update(objs)
+        if self.waypoints:
+            steps, frames = self._waypoint_steps(steps, frames, gname)
         used_names = (
             {o for s in steps for o in s.objects}
             | {g.reference for s in steps for g in s.goals}
@@ -515,6 +700,8 @@ def fit_skeleton(
     goal_floor=(1e-5, 1e-4),
     learner: str = "",
     hyperparameters=None,
+    waypoints: bool = True,
+    dwell_frames: int = 8,
 ) -> TaskSkeleton:
     """Match objects, pick the template by consensus, set aside what disagrees, extract.
 
@@ -523,16 +710,17 @@ def fit_skeleton(
     """
     N = len(demos)
     phi = match_objects(demos, events, method=matching)
-    ex = Extractor(demos, events, phi, alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor)
+    opts = dict(
+        alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor, waypoints=waypoints, dwell_frames=dwell_frames
+    )
+    ex = Extractor(demos, events, phi, **opts)
     tpl, cover = ex.consensus()
     K = sum(ex._adds(tpl).values()) if N else 0
     aside = [n for n in range(N) if N >= 3 and cover[n] <= alpha_A and n != tpl]
     keep = [n for n in range(N) if n not in aside]
     if aside:
         kd, ke = [demos[n] for n in keep], [events[n] for n in keep]
-        ex = Extractor(
-            kd, ke, match_objects(kd, ke, method=matching), alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor
-        )
+        ex = Extractor(kd, ke, match_objects(kd, ke, method=matching), **opts)
         tpl = keep.index(tpl)
     sk = ex.run(learner, hyperparameters, template=tpl)
     report = {
