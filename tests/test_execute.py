@@ -151,7 +151,7 @@ def assert_motion_within_limits(motion, task):
 
     robot = load_robot(task.robot_config)
     records = read_motion(motion)
-    assert {r["mode"] for r in records} == {"plan", "online", "hold"}
+    assert {r["mode"] for r in records} <= {"plan", "online", "hold"}  # smoothed, all of them
     by_arm: dict = {}
     for r in records:
         by_arm.setdefault(r["arm"], []).append(r)
@@ -176,10 +176,10 @@ def assert_motion_within_limits(motion, task):
             prev = r
 
 
-def test_a_smoothed_toast_run_keeps_to_the_limits_at_every_tick(tmp_path):
-    """The tree file's ``mode`` port set to ``smooth`` (as a user edits it): every command of a whole
-    toast run, from its ``motion.jsonl``, within the PR2's velocity, acceleration and jerk limits, each phase's
-    mode in the trace."""
+def test_a_toast_run_keeps_to_the_limits_at_every_tick(tmp_path):
+    """The compiled tree as it is (every Grasp and Place in the default ``online`` mode): every command of a
+    whole toast run, from its ``motion.jsonl``, within the PR2's velocity, acceleration and jerk limits,
+    each phase's mode in the trace."""
     from sparta_bt.run import learn_task
     from sparta_bt.tree.compile import compile_skeleton
 
@@ -187,8 +187,10 @@ def test_a_smoothed_toast_run_keeps_to_the_limits_at_every_tick(tmp_path):
     skeleton = learn_task(task)
     text = compile_skeleton(skeleton, load_robot(task.robot_config), task.name)
     tree = tmp_path / "tree.xml"
-    assert text.count('mode="direct"') == 6  # three grasps, three placements
-    tree.write_text(text.replace('mode="direct"', 'mode="smooth"'))
+    assert text.count('mode="online"') == 6  # three grasps, three placements
+    tree.write_text(text)
     report = run_task(task, skeleton=skeleton, tree_file=tree, out_dir=tmp_path / "run", seed=5001)
-    assert report.tree_status in ("success", "failure") and report.sim_time_s > 10.0
+    assert report.success, report.reason
+    modes = {json.loads(line)["mode"] for line in (tmp_path / "run" / "motion.jsonl").read_text().splitlines()}
+    assert modes == {"online", "hold"}
     assert_motion_within_limits(tmp_path / "run" / "motion.jsonl", task)

@@ -8,32 +8,33 @@ command :class:`~.smoothing.Stream`). It knows nothing of behaviour trees; a nod
 ports, builds the plan (:func:`grasp_plan`, :func:`place_plan`) and ticks the run.
 
 Each motion phase runs in one of three modes; a run's mode (:data:`MODES`, a node port) is
-one of them for every phase, or ``smooth``: each phase its own smoothed mode (``Phase.mode``):
+one of them for every phase, or ``smooth``: each phase its own (``Phase.mode``):
 
-- ``direct`` (the default): each tick the QP at the measured joint positions gives the
-  Gauss-Newton step that removes the residual in one tick, and the joints are commanded one
-  tick of it ahead of where they are; the phase ends where the likelihood anneals. The
-  command's velocity jumps from tick to tick (no acceleration or jerk limit); it is
-  compliant (what resists the motion is pushed no harder) and it is what the success rates
-  in docs/evaluation.md are measured with. The smoothed modes below keep the limits, but
-  have not reached those rates yet (the figures are in docs/evaluation.md).
-
+- ``online`` (the default): each tick the QP, at the measured joint positions and the
+  reference poses sensed at that tick, gives the velocity that removes the residual over
+  :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
+  jerk limits. The command may lead the joints by up to :data:`RESYNC` in free motion (so
+  that a joint that sags under a load is still driven to the goal) and by
+  :data:`CONTACT_LEAD` in contact (the end of a grasp, a lowering) and while an action
+  waits; beyond, the stream restarts from where the joints are, so that what resists the
+  motion is not pushed harder (a gripper closing on a plate's rim does not press it into
+  the table). The phase ends where the likelihood anneals. It follows a reference that moves
+  while the arm moves (the object the fingers close in on, another arm's hand) and is
+  compliant in contact; it is what the success rates in docs/evaluation.md are measured with.
 - ``plan``: when the phase starts, the likelihood QP is iterated from the commanded state
   until it anneals (the reference poses as they are then) and toppra times the path within
   the joints' velocity and acceleration limits and the tool's (:func:`~.smoothing.retime`);
   each tick the stream follows the trajectory's next sample (its velocity, plus the
   position error over :data:`PLAN_TRACKING`), so ruckig adds the jerk limit where toppra's
-  acceleration steps. Time-optimal up to that, and on the path the QP found: for a free
-  motion to a target that stands still while the arm moves (the pre-grasp, the lift, the
-  carry, the retreat).
-- ``online``: each tick the QP, at the measured joint positions and the reference poses
-  sensed at that tick, gives the velocity that removes the residual over
-  :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
-  jerk limits. The command may lead the joints by up to :data:`RESYNC` (so that a joint
-  that sags under a load is still driven to the goal); beyond, the stream restarts from
-  where the joints are (so that what resists the motion is not pushed harder). The phase ends where the likelihood anneals. For a reference that may move while the arm moves (the
-  object the fingers close in on, another arm's hand) and for contact (lowering an object
-  onto its support).
+  acceleration steps. Time-optimal up to that, and on the path the QP found, for a free
+  motion to a target that stands still; ``smooth`` uses it for the pre-grasp, lift, carry
+  and retreat. It is slower than ``online`` in practice (each planned phase ends at rest;
+  an online via phase ends on the move) and toppra finds no timing for some paths; the
+  figures are in docs/evaluation.md.
+- ``direct``: each tick the QP at the measured joint positions gives the Gauss-Newton step
+  that removes the residual in one tick, and the joints are commanded one tick of it ahead
+  of where they are. The command's velocity jumps from tick to tick (no acceleration or
+  jerk limit): kept for comparison, and for backends that smooth commands themselves.
 
 Planned and online motion, and the braking while an action waits, go through the arm's
 stream (ruckig), which continues from wherever the last command left the joints, so the
@@ -63,6 +64,7 @@ VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
 MODES = ("direct", "smooth", "plan", "online")
 ONLINE_HORIZON = 0.3  # s: online, the QP removes the residual over this time
 RESYNC = 0.05  # rad (m): a command this far from the measured joints restarts from them
+CONTACT_LEAD = 0.01  # rad (m): the same, in contact (the end of a grasp, a lowering) and while an action waits
 PLAN_TRACKING = 0.1  # s: plan mode streams a timed trajectory's velocity plus its position error over this time
 SETTLED = 1e-3  # rad (m): a planned phase ends when the command is this close to its end (or 1 s after it)
 PLAUSIBLE = 0.999  # a pose whose squared whitened residual is within this quantile of chi-square is one the goal admits
@@ -189,7 +191,7 @@ class Arm:
 class SkillRun:
     """Runs a skill's phases on ``arm``, one control tick per :meth:`tick`; ``mode`` overrides the phases' own."""
 
-    def __init__(self, arm: Arm, phases: list[Phase], mode: str = "direct", timeout: float = 40.0, label: str = ""):
+    def __init__(self, arm: Arm, phases: list[Phase], mode: str = "online", timeout: float = 40.0, label: str = ""):
         if mode not in MODES:
             raise ValueError(f"mode {mode!r}: expected one of {', '.join(MODES)}")
         self.arm, self.phases, self.mode, self.timeout, self.label = arm, phases, mode, timeout, label
@@ -224,6 +226,9 @@ class SkillRun:
                 if self.mode != "direct":  # brake to rest while waiting (a direct command already stands still)
                     if self.active is None:
                         self.active = self._state(ph, "hold")
+                        q = self.arm.q()
+                        if np.max(np.abs(self.arm.stream.q - q)) > CONTACT_LEAD:  # push on nothing while waiting
+                            self.arm.stream.reset(q, self.arm.stream.qd, self.arm.stream.qdd)
                     self.arm.send(np.zeros(self.arm.chain.n))
                     self._note(self.active["record"])
                 return "running", self.message
@@ -342,7 +347,8 @@ class SkillRun:
                 s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
                 arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
             else:
-                if np.max(np.abs(s.q - q)) > RESYNC:  # what resists the motion is not pushed harder than this
+                lead = RESYNC if ph.via else CONTACT_LEAD  # in contact (the grasp, the lowering): push less
+                if np.max(np.abs(s.q - q)) > lead:  # what resists the motion is not pushed harder than this
                     s.reset(q, s.qd, s.qdd)
                 arm.send(qdot)
             h = a["history"]
@@ -476,12 +482,70 @@ def carry_phases(arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedO
         if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
     ]
     lift_z = max([start[2, 3] + 0.10, above_pose()[2, 3]] + [top + 0.04 for top in around])
-    lifted = start.copy()
-    lifted[2, 3] = lift_z
+    lifted: dict = {}
+
+    def lift():  # straight up from where the lift starts (after a turn back), fixed then
+        if "goal" not in lifted:
+            T = held.pose(arm.q())
+            T[2, 3] = max(lift_z, T[2, 3])
+            lifted["goal"] = world_goal(T)
+        return lifted["goal"]
+
+    turned = geometry.rotation_log(start[:3, :3].T @ implied_pose(goal, refs0)[:3, :3])
+    upright = []
+    if np.linalg.norm(turned) > np.radians(30.0):  # held turned (after a pour): turn it back where it is first
+        tool = AttachedObject(held.chain, held.base)  # the tool frame of the chain that carries it
+
+        def back():  # the tool where it is, turned as the placement will have it
+            T = tool.pose(arm.q())
+            T[:3, :3] = (implied_pose(goal, arm.refs()) @ geometry.inverse(held.tool_T_o))[:3, :3]
+            return world_goal(T)
+
+        upright = [Phase("turn back", goal=back, obj=lambda: tool, tol=(0.01, np.radians(8.0)), mode="online")]
     return [
-        Phase("lift", goal=lambda: world_goal(lifted), obj=lambda: held),
+        *upright,
+        Phase("lift", goal=lift, obj=lambda: held),
         Phase("carry", goal=lambda: world_goal(above_pose()), obj=lambda: held, tol=(0.004, np.radians(4.0))),
         Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True, mode="online"),
+    ]
+
+
+def waypoint_plan(arm: Arm, obj: str, goal: Goal, dwell: float) -> list[Phase]:
+    """Lift the held ``obj``, carry it upright to where the tool will be at the waypoint ``goal``, turn it into
+    the goal's pose there and hold it still for ``dwell`` seconds; it stays in the hand.
+
+    The lift is a placement's (:func:`carry_phases`); the carry keeps the object's orientation,
+    so that what it holds is not spilled on the way (the turn is about the tool, where the
+    fingers hold it: a cup pours over a bowl, not beside it). The turn ends where the
+    likelihood anneals and fails unless the goal admits the pose (:func:`plausible`).
+    """
+    tool = arm.tool()
+    tool_T_o = geometry.relative(arm.tool_pose(), arm.refs()[obj])
+    held = arm.tool(tool_T_o)
+    refs0 = arm.refs()
+    start = held.pose(arm.q())
+
+    def carried():  # the tool where the turn leaves it, turned as it is now
+        T = best_pose(goal, arm.refs()) @ geometry.inverse(tool_T_o)
+        T[:3, :3] = arm.tool_pose()[:3, :3]
+        return world_goal(T)
+
+    around = [
+        refs0[n][2, 3] + h
+        for n, h in arm.heights.items()
+        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
+    ]
+    lifted = start.copy()
+    lifted[2, 3] = max([start[2, 3] + 0.10] + [top + 0.04 for top in around])
+
+    def still():
+        return None
+
+    return [
+        Phase("lift", goal=lambda: world_goal(lifted), obj=lambda: held),
+        Phase("carry", goal=carried, obj=lambda: tool, tol=(0.01, np.radians(8.0))),
+        Phase("turn", goal=lambda: goal, obj=lambda: held, via=False, mode="online"),
+        Phase("dwell", action=still, wait=dwell),
     ]
 
 

@@ -237,6 +237,22 @@ def compile_skeleton(
             )
             m.items.append((node, frozenset(m.holders)))
             m.holders.remove(arm)
+        elif step.type == "waypoint":  # the held object visits a pose and stays in the hand
+            m = move_of(i, step, "moves")
+            if len(m.holders) != 1:
+                refuse(i, f"moves {m.obj} to a waypoint while {' and '.join(m.holders)} hold it")
+            arm = m.holders[0]
+            node = element(
+                "MoveTo",
+                f"Move {m.obj} with {arm} arm to the waypoint",
+                object=m.obj,
+                arm=arm,
+                **world_goals(i, step, m.obj),
+                dwell=step.dwell,
+                step=i,
+                timeout=timeout,
+            )
+            m.items.append((node, frozenset(m.holders)))
         elif step.to != "world":
             arm = arm_for(i, step.to)
             obj, node = grasp_node(i, step, arm, step.to, "")

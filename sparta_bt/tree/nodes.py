@@ -273,9 +273,9 @@ _COMMON = {
     "timeout": port(SECONDS, "seconds", default="40"),
     "mode": port(
         Choice(skills.MODES),
-        "motion: direct (QP step every tick), smooth (each phase plan or online), plan (QP path, toppra) "
-        "or online (QP every tick through ruckig)",
-        "direct",
+        "motion: online (QP every tick through ruckig), direct (QP step every tick, unsmoothed), "
+        "smooth (each phase plan or online) or plan (QP path, toppra)",
+        "online",
     ),
 }
 
@@ -320,6 +320,18 @@ class Place(_Skill):
         """:func:`sparta_bt.control.skills.place_plan` for the goal of the ports."""
         ref = self.port("reference")
         return skills.place_plan(arm, self.port("object"), ref, node_goal(self, ref))
+
+
+class MoveTo(_Skill):
+    """Move the held ``object`` to a waypoint relative to ``reference`` and hold it still there for ``dwell``
+    seconds (a pour over a bowl); the object stays in the hand."""
+
+    PORTS = {**Place.PORTS, "dwell": port(SECONDS, "seconds to hold still at the waypoint", default="0.5")}
+
+    def plan(self, arm):
+        """:func:`sparta_bt.control.skills.waypoint_plan` for the goal of the ports."""
+        ref = self.port("reference")
+        return skills.waypoint_plan(arm, self.port("object"), node_goal(self, ref), self.port("dwell"))
 
 
 class Split(_Skill):
@@ -447,6 +459,7 @@ class AtGoal(TypedNode, py_trees.behaviour.Behaviour):
 NODE_TYPES: dict[str, type[TypedNode]] = {
     "Grasp": Grasp,
     "Place": Place,
+    "MoveTo": MoveTo,
     "Split": Split,
     "Hold": Hold,
     "IsHolding": IsHolding,
