@@ -19,7 +19,9 @@ default and off by a keyword argument:
   order from demonstration to demonstration (``interleave``);
 - ``renamed``: every object's name changes per demonstration (``rename``; column order too)
   and identity lives only in a features sidecar (``features``);
-- ``one_failed``: one demonstration of the set is a failed recording (``corrupt``).
+- ``one_failed``: one demonstration of the set is a failed recording (``corrupt``);
+- ``waypoint``: the held cup dwells tipped over a bowl on its way (``recur``; without, it
+  pauses upright at a different place each time, which is no waypoint).
 
 Every scenario uses the hands ``left_hand`` and ``right_hand`` and 1-3 static distractors;
 the common switches ``noise`` (tracking noise) and ``drift`` (idle-hand wander, m/s peak)
@@ -59,6 +61,7 @@ __all__ = [
     "interleaved",
     "renamed",
     "one_failed",
+    "waypoint",
     "write_set",
     "write_all",
     "regenerate",
@@ -128,7 +131,7 @@ class _Take:
         return int(round(seconds * self.rate))
 
 
-_SALT = {"two_hands": 1, "glitchy": 2, "handover": 3, "interleaved": 4, "renamed": 5, "one_failed": 6}
+_SALT = {"two_hands": 1, "glitchy": 2, "handover": 3, "interleaved": 4, "renamed": 5, "one_failed": 6, "waypoint": 7}
 
 
 def _drift(value, default: float) -> float:
@@ -874,6 +877,75 @@ def _corrupt(demo: Demonstration, how: str, objects, rng) -> Demonstration:
 
 
 # --------------------------------------------------------------------------------------
+# g. a waypoint while holding
+
+
+def _hold_at(hand: str, obj: str, xyz, R_obj):
+    """Target of ``hand`` that holds ``obj`` at ``xyz`` turned by the rotation matrix ``R_obj``."""
+    xyz = np.asarray(xyz, float)
+
+    def target(s: Script):
+        rel = s.held[hand][obj]
+        R = R_obj @ rel[:3, :3].T
+        return (xyz - R @ rel[:3, 3], Rotation.from_matrix(R).as_rotvec())
+
+    return target
+
+
+def waypoint(seed: int, n: int = 8, recur: bool = True, drift=False, noise: bool = True) -> StressDemos:
+    """The right hand picks the cup, holds it still for 0.5-1.2 s on the way, and puts it on the coaster.
+
+    With ``recur`` the cup is held tipped over the bowl (as if pouring: 90-115 degrees, within
+    2 cm of one place relative to the bowl), a waypoint of the task. Without, it is held upright
+    wherever the hand happens to be (20-35 cm above the table, anywhere over a 50 x 60 cm
+    area): pauses that recur in time but not in place, which are no waypoint.
+    """
+    drift = _drift(drift, DRIFT)
+    demos, takes = [], []
+    for k in range(n):
+        take = _Take(seed, k, "waypoint")
+        r = take.rng
+        s = take.script(noise, drift)
+        cup0 = np.array([0.5, -0.3, TABLE_Z + 0.045]) + take.jitter(0.03)
+        bowl = np.array([0.68, 0.0, TABLE_Z + 0.03]) + take.jitter(0.04)
+        coaster = np.array([0.45, -0.05, TABLE_Z + 0.003]) + take.jitter(0.03)
+        s.add("cup", cup0).add("bowl", bowl).add("coaster", coaster)
+        distractors = _add_distractors(s, take, [cup0, bowl, coaster, HOME["left_hand"], HOME["right_hand"]])
+        homes = _add_hands(s, take)
+        s.wait(take.pause(0.3, 0.8))
+        if recur:
+            at = bowl + [0.0, -0.07, 0.2] + take.jitter(0.01, r.uniform(-0.01, 0.01))
+            R = Rotation.from_euler("x", -np.radians(r.uniform(90.0, 115.0))).as_matrix()
+        else:
+            at = np.array([r.uniform(0.35, 0.85), r.uniform(-0.4, 0.2), TABLE_Z + r.uniform(0.2, 0.35)])
+            R = np.eye(3)
+        track = [
+            ("move", _grasp_at(take, "right_hand", "cup", 0.06), take.d("right_hand", 1.0)),
+            ("wait", take.pause(0.15, 0.4)),
+            ("grasp", "cup"),
+            ("wait", take.pause(0.08, 0.2)),
+            ("move", _up("right_hand", 0.1 * r.uniform(0.8, 1.2)), take.d("right_hand", 0.5)),
+            ("move", _hold_at("right_hand", "cup", at, np.eye(3)), take.d("right_hand", 1.0)),
+            ("move", _hold_at("right_hand", "cup", at, R), take.d("right_hand", 0.8)),
+            ("wait", r.uniform(0.5, 1.2)),
+            ("move", _hold_at("right_hand", "cup", at, np.eye(3)), take.d("right_hand", 0.8)),
+            ("move", _place("right_hand", "cup", coaster + [0, 0, 0.048], 0.08), take.d("right_hand", 1.0)),
+            ("move", _place("right_hand", "cup", coaster + [0, 0, 0.048], 0.0), take.d("right_hand", 0.5)),
+            ("wait", take.pause(0.1, 0.3)),
+            ("release",),
+            ("wait", take.pause(0.08, 0.2)),
+            ("move", _up("right_hand", 0.08), take.d("right_hand", 0.45)),
+            ("move", homes["right_hand"], take.d("right_hand", 1.0)),
+        ]
+        s.parallel({"right_hand": track})
+        demo = _finish(s, take)
+        assert [e.type for e in demo.events] == ["add", "add"], demo.events
+        demos.append(demo)
+        takes.append({"rate": take.rate, "distractors": distractors})
+    return StressDemos(demos, {"takes": takes})
+
+
+# --------------------------------------------------------------------------------------
 # Set files
 
 SCENARIOS: dict[str, Callable[..., StressDemos]] = {
@@ -883,6 +955,7 @@ SCENARIOS: dict[str, Callable[..., StressDemos]] = {
     "interleaved": interleaved,
     "renamed": renamed,
     "one_failed": one_failed,
+    "waypoint": waypoint,
 }
 
 DESCRIPTIONS = {
@@ -892,6 +965,7 @@ DESCRIPTIONS = {
     "interleaved": "The left hand lays the fork left of the plate, the right the knife right of it, in varying interleavings.",
     "renamed": "The blue cup onto the saucer, then the spoon into it; names change per demonstration, identity is in the features.",
     "one_failed": "The block onto the plate, then the lid onto the block; one recording of the set failed.",
+    "waypoint": "The right hand holds the cup tipped over the bowl for a while, then puts it on the coaster.",
 }
 
 _STEP = "{{objects: [{o}], to: {to}, reference: [{ref}]}}"
@@ -947,6 +1021,14 @@ reference:
   - {_s("cup_blue", "world", "saucer")}
   - {_s("spoon", "right_hand", "right_hand")}
   - {_s("spoon", "world", "cup_blue")}
+""",
+    "waypoint": f"""\
+# The cup is held still, tipped over the bowl, between its grasp and its release: a waypoint
+# step (beyond the paper's Add steps) relative to the bowl.
+reference:
+  - {_s("cup", "right_hand", "right_hand")}
+  - {{type: waypoint, objects: [cup], to: right_hand, reference: [bowl]}}
+  - {_s("cup", "world", "coaster")}
 """,
     "one_failed": f"""\
 # What the person did in every demonstration, the corrupted one included.

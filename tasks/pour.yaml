@@ -1,6 +1,7 @@
-# Pour: tilt the cup over the bowl, then put the cup back on its coaster.
+# Pour: tip the beads in the cup into the bowl, then put the cup back on its coaster.
+# The tilt leaves no Add event: the learner finds it as a waypoint (the cup held still, tipped over the bowl).
 name: pour
-description: Tilt the cup over the bowl as if pouring, then put it back on the coaster.
+description: Pour the cup's beads into the bowl, then put the cup back on the coaster.
 table: {size: [0.8, 1.2, 0.72], center: [0.9, 0.0]}
 robot: {config: ../robots/pr2/pr2.yaml, base: [0.2, 0.05, 0.0]}
 objects:
@@ -50,5 +51,6 @@ success:
   - upright(cup)
 reference:
   - {objects: [cup], to: right_hand, reference: [right_hand]}
+  - {type: waypoint, objects: [cup], to: right_hand, reference: [bowl]}
   - {objects: [cup], to: world, reference: [coaster]}
 time_limit: 90

@@ -35,7 +35,7 @@ class SpartaLearner(EventLearner):
       tracking glitches (positions this many noise levels off a quadratic through their
       neighbours, not explained by the motion's curvature, and jumping back) are treated as unseen frames (0 turns it off).
     - the shared ones of :class:`~sparta_bt.learn.EventLearner`: ``matching``, ``minimize``,
-      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``, ``waypoints``.
+      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``, ``waypoints``, ``dwell``.
     """
 
     name = "sparta"
@@ -71,6 +71,7 @@ class SpartaLearner(EventLearner):
         rate: float | None = None,
         n_jobs: int | None = None,
         waypoints: bool = True,
+        dwell: float = 0.4,
     ):
         super().__init__(
             alpha_A=alpha_A,
@@ -81,6 +82,7 @@ class SpartaLearner(EventLearner):
             rate=rate,
             n_jobs=n_jobs,
             waypoints=waypoints,
+            dwell=dwell,
         )
         self.alpha_w = alpha_w
         self.alpha_Z = alpha_Z
@@ -91,10 +93,6 @@ class SpartaLearner(EventLearner):
         self.floor_scale = floor_scale
         self.min_edge_std = min_edge_std
         self.glitch_scale = glitch_scale
-
-    def dwell_frames(self) -> int:
-        """The MI window (``alpha_w`` frames): the shortest waypoint dwell."""
-        return int(self.alpha_w)
 
     def _params(self) -> SegmentParams:
         if int(self.alpha_w) < 3:

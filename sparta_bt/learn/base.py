@@ -21,7 +21,8 @@ Shared hyperparameters: ``alpha_A`` (fraction of demonstrations that must show a
 reference), ``goal_floor_pos`` / ``goal_floor_rot`` (variance floors of the goals),
 ``rate`` (resample to this rate first), ``n_jobs`` (demonstrations segmented in parallel
 threads; None uses every core; results do not depend on it), ``waypoints`` (find the
-places where a held object dwells, beyond the paper; :mod:`.extraction`, 7).
+places where a held object dwells, beyond the paper; :mod:`.extraction`, 7) and ``dwell``
+(the shortest dwell, seconds).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ class EventLearner:
         "goal_floor_rot": (1e-12, 10.0),
         "rate": (1e-3, 1e4),
         "n_jobs": (1, 1024),
+        "dwell": (0.01, 60.0),
     }
     PARAM_CHOICES = {"matching": ("A", "local", "exact")}
 
@@ -58,6 +60,7 @@ class EventLearner:
         rate: float | None = None,
         n_jobs: int | None = None,
         waypoints: bool = True,
+        dwell: float = 0.4,
     ):
         self.alpha_A = alpha_A
         self.matching = matching
@@ -67,10 +70,7 @@ class EventLearner:
         self.rate = rate
         self.n_jobs = n_jobs
         self.waypoints = waypoints
-
-    def dwell_frames(self) -> int:
-        """The fewest frames a relation the segmentation resolves spans: the shortest waypoint dwell."""
-        return 8
+        self.dwell = dwell
 
     # -- hyperparameters ------------------------------------------------------------------------
     @classmethod
@@ -143,5 +143,5 @@ class EventLearner:
             learner=self.name,
             hyperparameters=self.get_params(),
             waypoints=self.waypoints,
-            dwell_frames=self.dwell_frames(),
+            dwell=self.dwell,
         )

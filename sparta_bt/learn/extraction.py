@@ -40,8 +40,9 @@
    several demonstrations).
 7. Beyond the paper, waypoints: between a grasp step and the next step of its objects, a
    phase where the held objects dwell (their pose speed ``v + REACH * w`` under
-   :data:`DWELL_FRACTION` of its 95th percentile over the held interval, for at least
-   ``dwell_frames`` frames, away from the interval's ends: not the rest after the grasp
+   :data:`DWELL_FRACTION` of its 95th percentile over the held interval, measured over and
+   lasting at least ``dwell`` seconds (that many frames at the demonstration's rate), and
+   under that fraction of the motions on either side, away from the interval's ends: not the rest after the grasp
    or before the release) becomes a waypoint step when it recurs in more than alpha_A of
    the demonstrations. The template's dwells (or, if it has another number than most, the
    dwells of a demonstration with the median number) are matched in order with the other
@@ -167,11 +168,11 @@ class Extractor:
         goal_floor=(1e-5, 1e-4),
         max_combinations=256,
         waypoints=True,
-        dwell_frames=8,
+        dwell=0.4,
     ):
         self.demos = demos
         self.waypoints = waypoints
-        self.dwell_frames = max(int(dwell_frames), 3)
+        self.dwell = float(dwell)
         self.N = len(demos)
         self.alpha_A = alpha_A
         self.minimize = minimize
@@ -419,9 +420,10 @@ class Extractor:
         """The dwells ``(first, last)`` frame of held objects ``objs`` (ids) in demonstration ``n``
         strictly inside its held interval ``a..b`` (module docstring, 7)."""
         d = self.demos[n]
-        if b - a < 3 * self.dwell_frames:
+        frames = max(3, int(np.ceil(self.dwell * self._rate(n))))  # the shortest dwell, in this one's frames
+        if b - a < 3 * frames:
             return []
-        s = max(1, self.dwell_frames // 2)  # the speed over one window (less noise than frame to frame)
+        s = max(1, frames // 2)  # the speed over the shortest dwell (less noise than frame to frame)
         f = np.arange(a, b + 1)
         lo, hi = np.clip(f - s, a, b), np.clip(f + s, a, b)
         speed = np.zeros(len(f))
@@ -438,7 +440,7 @@ class Extractor:
             u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
             speed = np.fmax(speed, u) if o != min(objs) else u
         seen = np.isfinite(speed)
-        if seen.sum() < self.dwell_frames:
+        if seen.sum() < frames:
             return []
         rest = seen & (speed < DWELL_FRACTION * np.nanpercentile(speed, 95))
         # how far the held objects are from where they were grasped and from where they are let go
@@ -468,8 +470,8 @@ class Extractor:
             if i < len(f) and rest[i]:
                 start = i if start is None else start
                 continue
-            if start is not None and i - start >= self.dwell_frames:
-                mid, L = (start + i - 1) // 2, 2 * self.dwell_frames
+            if start is not None and i - start >= frames:
+                mid, L = (start + i - 1) // 2, 2 * frames
                 # slow beside the motions on either side (not the slow start of a slow motion), and
                 # not the rest at the grasp or at the release
                 before, after = speed[max(0, start - L) : start], speed[i : i + L]
@@ -701,7 +703,7 @@ def fit_skeleton(
     learner: str = "",
     hyperparameters=None,
     waypoints: bool = True,
-    dwell_frames: int = 8,
+    dwell: float = 0.4,
 ) -> TaskSkeleton:
     """Match objects, pick the template by consensus, set aside what disagrees, extract.
 
@@ -710,9 +712,7 @@ def fit_skeleton(
     """
     N = len(demos)
     phi = match_objects(demos, events, method=matching)
-    opts = dict(
-        alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor, waypoints=waypoints, dwell_frames=dwell_frames
-    )
+    opts = dict(alpha_A=alpha_A, minimize=minimize, goal_floor=goal_floor, waypoints=waypoints, dwell=dwell)
     ex = Extractor(demos, events, phi, **opts)
     tpl, cover = ex.consensus()
     K = sum(ex._adds(tpl).values()) if N else 0

@@ -541,8 +541,8 @@ def _reference(r: _Reader, steps, names, line=None) -> list:
         r.only(step, ("type", "objects", "to", "reference"), "a reference step")
         objs, refs, to = step["objects"], step.get("reference", []) or [], step["to"]
         kind = step.get("type", "add")
-        if kind not in ("add", "merge", "split"):
-            r.fail(line, f"a reference step's 'type' is add, merge or split, got {brief(kind)}")
+        if kind not in ("add", "merge", "split", "waypoint"):
+            r.fail(line, f"a reference step's 'type' is add, merge, split or waypoint, got {brief(kind)}")
         if not isinstance(objs, list) or not objs or not isinstance(refs, list):
             r.fail(line, "a reference step's 'objects' and 'reference' are lists of object names")
         for o in list(objs) + list(refs) + [to]:
