@@ -240,6 +240,7 @@ def _steps(skeleton, *picks, **changes):
             "step 2: no goal of green_block relative to left_hand",
         ),
         ((1, 2), {"step2": {"objects": ("green_block", "blue_block")}}, "step 2: puts down green_block, blue_block at"),
+        ((1, 2), {"step1": {"type": "waypoint"}}, "step 1: moves green_block, which no earlier step grasps"),
     ],
 )
 def test_the_compiler_refuses_what_it_cannot_execute(skeleton, picks, changes, message):
