@@ -15,10 +15,10 @@ one of them for every phase, or ``smooth``: each phase its own (``Phase.mode``):
   :data:`ONLINE_HORIZON` seconds, and the stream follows it within the acceleration and
   jerk limits. The command may lead the joints by up to :data:`RESYNC` in free motion (so
   that a joint that sags under a load is still driven to the goal) and by
-  :data:`CONTACT_LEAD` in contact (the end of a grasp, a lowering) and while an action
-  waits; beyond, the stream restarts from where the joints are, so that what resists the
-  motion is not pushed harder (a gripper closing on a plate's rim does not press it into
-  the table). The phase ends where the likelihood anneals. It follows a reference that moves
+  :data:`CONTACT_LEAD` while lowering an object onto its support (``Phase.contact``) and
+  while an action waits; beyond, the stream restarts from where the joints are, so that what
+  resists the motion is not pushed harder (a gripper closing on a plate's rim does not press
+  it into the table; a knife lowered onto the mat is not dragged over it). The phase ends where the likelihood anneals. It follows a reference that moves
   while the arm moves (the object the fingers close in on, another arm's hand) and is
   compliant in contact; it is what the success rates in docs/evaluation.md are measured with.
 - ``plan``: when the phase starts, the likelihood QP is iterated from the commanded state
@@ -64,7 +64,7 @@ VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
 MODES = ("direct", "smooth", "plan", "online")
 ONLINE_HORIZON = 0.3  # s: online, the QP removes the residual over this time
 RESYNC = 0.05  # rad (m): a command this far from the measured joints restarts from them
-CONTACT_LEAD = 0.01  # rad (m): the same, in contact (the end of a grasp, a lowering) and while an action waits
+CONTACT_LEAD = 0.01  # rad (m): the same, lowering onto a support and while an action waits
 PLAN_TRACKING = 0.1  # s: plan mode streams a timed trajectory's velocity plus its position error over this time
 SETTLED = 1e-3  # rad (m): a planned phase ends when the command is this close to its end (or 1 s after it)
 PLAUSIBLE = 0.999  # a pose whose squared whitened residual is within this quantile of chi-square is one the goal admits
@@ -139,6 +139,7 @@ class Phase:
     via: bool = True
     freeze: bool = False
     mode: str = "plan"
+    contact: bool = False  # it ends pressing the object on a support (online: the command leads by CONTACT_LEAD)
 
 
 @dataclass
@@ -347,7 +348,7 @@ class SkillRun:
                 s.reset(q + qdot * dt, qdot, (qdot - s.qd) / dt)
                 arm.backend.command(arm.chain.joints, positions=s.q, velocities=qdot)
             else:
-                lead = RESYNC if ph.via else CONTACT_LEAD  # in contact (the grasp, the lowering): push less
+                lead = CONTACT_LEAD if ph.contact else RESYNC  # pressing on a support (the lowering): push less
                 if np.max(np.abs(s.q - q)) > lead:  # what resists the motion is not pushed harder than this
                     s.reset(q, s.qd, s.qdd)
                 arm.send(qdot)
@@ -457,13 +458,16 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
     ]
 
 
-def carry_phases(arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedObject) -> list[Phase]:
+def carry_phases(
+    arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedObject, contact: bool = True
+) -> list[Phase]:
     """Lift ``obj`` (moved as ``held``), carry it to above the placement ``goal``, lower it there (online).
 
     The lift clears by 4 cm the tops of objects standing within 15 cm of ``obj`` (so a toast
     comes out of a toaster's slot before it moves sideways) and the point above the
     placement; the carry ends 10 cm above the placement (or 4 cm above the top of
-    ``reference``); the lowering holds the reference poses of its start.
+    ``reference``); the lowering holds the reference poses of its start and, with ``contact``,
+    ends pressing the object on its support (``Phase.contact``).
     """
     refs0 = arm.refs()
     start = held.pose(arm.q())
@@ -506,7 +510,7 @@ def carry_phases(arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedO
         *upright,
         Phase("lift", goal=lift, obj=lambda: held),
         Phase("carry", goal=lambda: world_goal(above_pose()), obj=lambda: held, tol=(0.004, np.radians(4.0))),
-        Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True, mode="online"),
+        Phase("lower", goal=lambda: goal, obj=lambda: held, via=False, freeze=True, mode="online", contact=contact),
     ]
 
 
@@ -590,7 +594,7 @@ def two_arm_carry_plan(both: Arm, obj: str, reference: str, goal: Goal, leaving:
         return retreat["tool"]
 
     return [
-        *carry_phases(both, obj, reference, goal, held),
+        *carry_phases(both, obj, reference, goal, held, contact=False),  # a handover lets go in the air
         Phase(f"{leaving.name} lets go", action=release, wait=0.4),
         Phase(f"{leaving.name} backs off", goal=lambda: (backing_off(), retreat["goal"])[1], obj=backing_off),
         Phase("check the other hand holds on", action=still_held),
