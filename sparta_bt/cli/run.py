@@ -71,25 +71,71 @@ def cmd_run(args) -> int:
 
 
 def cmd_eval_run(args) -> int:
-    """Run a task on ``--episodes`` seeds from ``--first-seed`` and report the success rate."""
+    """Run a task on ``--episodes`` seeds from ``--first-seed`` and report the success rate (and the failures)."""
     import json
 
     from ..run import learn_task, run_episodes
+    from ..skeleton import TaskSkeleton
     from ..task import load_task
+    from ..tree import xml as tree_xml
 
+    if args.resume and not args.json:
+        print("error: --resume continues the sweep written to --json FILE; give the file", file=sys.stderr)
+        return 2
     task = load_task(args.task)
-    skeleton = learn_task(task)
+    if args.tree:
+        tree_xml.load(args.tree, {o.name for o in task.objects})  # a bad tree is refused before any episode
+    skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
+    if skeleton is None and not args.tree:
+        skeleton = learn_task(task)
     seeds = [args.first_seed + k for k in range(args.episodes)]
+    episodes: dict[int, dict] = {}
+    if args.resume and Path(args.json).exists():
+        old = json.loads(Path(args.json).read_text())
+        if old.get("task") == task.name:
+            episodes = {
+                e["seed"]: e for e in old.get("episodes", []) if e["seed"] in seeds and e["tree_status"] != "error"
+            }
+
+    def write() -> None:
+        done = [episodes[s] for s in seeds if s in episodes]
+        rate = sum(e["success"] for e in done) / len(done) if done else 0.0
+        body = {"task": task.name, "seeds": [seeds[0], seeds[-1]], "success_rate": rate, "episodes": done}
+        atomic_write(args.json, json.dumps(body, indent=2))
+
+    todo = [s for s in seeds if s not in episodes]
     with progress() as bar:
-        job = bar.add_task(f"{task.name}: episodes", total=len(seeds))
-        reports = run_episodes(task, seeds, args.runs, skeleton=skeleton, on_done=lambda r: bar.advance(job, 1))
-    achieved = sum(r.success for r in reports)
-    rate = achieved / len(reports)
-    print(f"{task.name}: {achieved}/{len(reports)} episodes achieved ({rate:.0%}); seeds {seeds[0]}..{seeds[-1]}")
+        job = bar.add_task(f"{task.name}: episodes", total=len(seeds), completed=len(seeds) - len(todo))
+
+        def finished(report) -> None:
+            episodes[report.seed] = report.to_dict()
+            bar.advance(job, 1)
+            if args.json:
+                write()  # as each finishes: an interrupted sweep resumes from here
+
+        run_episodes(
+            task,
+            todo,
+            args.runs,
+            skeleton=skeleton,
+            tree_file=args.tree,
+            on_done=finished,
+            workers=args.workers,
+            scheduler=args.scheduler,
+        )
+    done = [episodes[s] for s in seeds]
+    achieved = sum(e["success"] for e in done)
+    rate = achieved / len(done)
+    print(f"{task.name}: {achieved}/{len(done)} episodes achieved ({rate:.0%}); seeds {seeds[0]}..{seeds[-1]}")
+    for e in done:
+        if not e["success"]:
+            print(f"  seed {e['seed']}: {e['reason']}")
     if args.json:
-        episodes = [r.to_dict() for r in reports]
-        atomic_write(args.json, json.dumps({"task": task.name, "success_rate": rate, "episodes": episodes}, indent=2))
+        write()
         print(f"wrote {args.json}")
+    if args.min_success is not None and rate < args.min_success:
+        print(f"below --min-success {args.min_success:g}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -129,5 +175,18 @@ def add_commands(sub) -> None:
         "--first-seed", type=int_arg(0, 2**31), default=100, help="seeds other than the demonstrations' (default 100..)"
     )
     er.add_argument("--runs", default="runs", type=out_path(folder=True), help="where each episode's run folder goes")
-    er.add_argument("--json", metavar="FILE", type=out_path(".json"))
+    er.add_argument("--json", metavar="FILE", type=out_path(".json"), help="the episodes' reports, as they finish")
+    er.add_argument("--resume", action="store_true", help="skip the seeds --json FILE already has")
+    er.add_argument("--tree", metavar="FILE", help="run this (edited) tree on every seed instead of compiling one")
+    er.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
+    er.add_argument(
+        "--workers",
+        type=int_arg(1, 1024),
+        default=None,
+        help="episodes at once, each in its own process (default: the cores)",
+    )
+    er.add_argument("--scheduler", metavar="ADDRESS", help="run the episodes on this Dask scheduler (tcp://HOST:PORT)")
+    er.add_argument(
+        "--min-success", type=float_arg(0.0, 1.0), default=None, help="exit with 1 below this success rate (0..1)"
+    )
     er.set_defaults(func=cmd_eval_run)

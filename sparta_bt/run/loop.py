@@ -10,6 +10,7 @@ written before :func:`execute` returns or raises, and the trace is on disk up to
 from __future__ import annotations
 
 import contextlib
+import threading
 import time
 from pathlib import Path
 from typing import Callable
@@ -61,7 +62,10 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
             footprints={o.name: o.footprint for o in task.objects},
         )
         tree = py_trees.trees.BehaviourTree(root)
-        tree.setup(timeout=5.0, context=ctx)
+        # py_trees times setup out with a signal, which only the main thread may use (a Dask worker
+        # runs episodes in its threads); the nodes' setup only takes the context
+        main = threading.current_thread() is threading.main_thread()
+        tree.setup(timeout=5.0 if main else py_trees.common.Duration.INFINITE, context=ctx)
         trace = TraceWriter(run.out / "trace.jsonl", root, backend.time)
         ctx.log = trace.motion
         tree.visitors.append(trace)
