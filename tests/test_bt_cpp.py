@@ -276,7 +276,7 @@ def test_a_compiled_tree_loads_and_runs_in_behaviortree_cpp(task, tmp_path):
 
     order: list[str] = []
     factory = bt.BehaviorTreeFactory()
-    for leaf in ("Grasp", "Place", "Split"):
+    for leaf in ("Grasp", "Place", "MoveTo", "Split"):
         factory.register_simple_action(leaf, lambda node: (order.append(node.name()), bt.NodeStatus.SUCCESS)[1])
     factory.register_simple_decorator("Hold", lambda status, node: status)
     tree = factory.create_tree_from_text(_for_bt_cpp(text))
@@ -285,7 +285,7 @@ def test_a_compiled_tree_loads_and_runs_in_behaviortree_cpp(task, tmp_path):
     Leaf.seen = []
     ours = tx.loads(
         _for_bt_cpp(text).replace("<root", '<root BTCPP_format="4"', 0),
-        nodes={"Grasp": Leaf, "Place": Leaf, "Split": Leaf, "Hold": PassThrough},
+        nodes={"Grasp": Leaf, "Place": Leaf, "MoveTo": Leaf, "Split": Leaf, "Hold": PassThrough},
     )
     ours.setup_with_descendants()
     for _ in range(20):

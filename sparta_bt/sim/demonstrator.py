@@ -273,13 +273,11 @@ class Demonstrator:
         goal = self._target(obj, step)
         T_obj = w.object_pose(obj)
         rel = {h: geometry.relative(T_obj, w.hand_pose(h)) for h in hands}
-        high = T_obj[2, 3] >= goal[2, 3] + TRANSPORT  # held high already (after a pour): on over and down
-        lift_z = goal[2, 3] + TRANSPORT if high else max(T_obj[2, 3], goal[2, 3]) + TRANSPORT
-        if not high:
-            up = {h: w.hand_pose(h) for h in hands}
-            for h in hands:
-                up[h][2, 3] += lift_z - T_obj[2, 3]
-            self._move(up)
+        lift_z = max(T_obj[2, 3], goal[2, 3]) + TRANSPORT
+        up = {h: w.hand_pose(h) for h in hands}
+        for h in hands:
+            up[h][2, 3] += lift_z - T_obj[2, 3]
+        self._move(up)
         over = {h: (goal @ rel[h]) for h in hands}
         for h in hands:
             over[h][2, 3] += lift_z - goal[2, 3]

@@ -1,3 +1,3 @@
 events:
   - {"type": "add", "objects": ["cup"], "to": "right_hand", "t": 4.9}
-  - {"type": "add", "objects": ["cup"], "to": "world", "t": 12.75}
+  - {"type": "add", "objects": ["cup"], "to": "world", "t": 17.25}
