@@ -178,6 +178,17 @@ def model_rows(
     return out
 
 
+def evaluate_set(job) -> tuple[list[dict], dict | None]:
+    """One ``(demo_set, learner_name, params, sizes, repeats, models)`` job of ``sparta-bt eval``: the
+    segmentation rows, and the model rows when the set has a reference (or ``models``). A module-level
+    function, so that it runs in a worker process or on a Dask cluster (:mod:`sparta_bt.run.pool`)."""
+    demo_set, name, params, sizes, repeats, models = job
+    rows = segmentation_rows(demo_set, name, learn.create(name, **params))
+    if demo_set.reference is None and not models:
+        return rows, None
+    return rows, model_rows(demo_set, name, params, sizes=sizes, repeats=repeats)
+
+
 def summary(rows: list[dict]) -> list[dict]:
     """Mean EDS / SD per (set, learner); recordings marked corrupted are left out of the means."""
     out: dict[tuple, list] = {}

@@ -77,17 +77,21 @@ def stack():
     return task, learn_task(task)
 
 
-def test_episodes_in_processes_and_on_a_dask_cluster_equal_the_serial_run(tmp_path, stack):
+@pytest.fixture(scope="module")
+def cluster():
+    """A real Dask cluster on this machine: two worker processes of one thread each, on 127.0.0.1."""
     from distributed import LocalCluster
 
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None) as c:
+        yield c
+
+
+def test_episodes_in_processes_and_on_a_dask_cluster_equal_the_serial_run(tmp_path, stack, cluster):
     task, skeleton = stack
     seeds = [5000, 5001]
     serial = run_episodes(task, seeds, tmp_path / "serial", skeleton=skeleton, workers=1)
     pooled = run_episodes(task, seeds, tmp_path / "pool", skeleton=skeleton, workers=2)
-    with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-    ) as cluster:
-        dask = run_episodes(task, seeds, tmp_path / "dask", skeleton=skeleton, scheduler=cluster.scheduler_address)
+    dask = run_episodes(task, seeds, tmp_path / "dask", skeleton=skeleton, scheduler=cluster.scheduler_address)
     assert [r.seed for r in serial] == seeds and all(r.tree_status in ("success", "failure") for r in serial)
     assert _comparable(pooled) == _comparable(serial)
     assert _comparable(dask) == _comparable(serial)
@@ -118,3 +122,19 @@ def test_eval_run_streams_resumes_and_judges(tmp_path, capsys):
     assert (
         code == 1 and "0/1 episodes achieved" in printed and "seed 5000: on(green_block, red_block) is false" in printed
     )
+
+
+def test_eval_in_processes_and_on_a_dask_cluster_equals_the_serial_run(tmp_path, cluster):
+    from sparta_bt.cli import main
+
+    sources = [str(ROOT / "tasks" / "stack.yaml"), str(ROOT / "tasks" / "stress" / "waypoint.yaml")]
+    out = {}
+    for mode, extra in [
+        ("serial", ["--workers", "1"]),
+        ("pool", ["--workers", "2"]),
+        ("dask", ["--scheduler", cluster.scheduler_address]),
+    ]:
+        assert main(["eval", *sources, "--repeats", "2", "--json", str(tmp_path / f"{mode}.json"), *extra]) == 0
+        out[mode] = json.loads((tmp_path / f"{mode}.json").read_text())
+    assert out["pool"] == out["serial"] and out["dask"] == out["serial"]
+    assert {t["task"] for t in out["serial"]["tasks"]} == {"stack", "stress_waypoint"}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from ..files import atomic_write
@@ -158,29 +159,35 @@ def cmd_eval(args) -> int:
     from rich.table import Table
 
     from .. import learn
-    from ..evaluate import model_rows, plot, segmentation_rows, summary
+    from ..evaluate import evaluate_set, plot, summary
+    from ..run.pool import Failed, run_all
 
     sets = demo_sets(args.sources)
     names = [n.strip() for n in args.learner.split(",") if n.strip()]
-    rows, models = [], []
+    jobs = []
     for dset in sets:
         for name in names:
             params = {**dset.learner_params, **settings(args.set)} if name == dset.learner else settings(args.set)
-            rows += segmentation_rows(dset, name, learn.create(name, **params))
-            if dset.reference is not None or args.models:
-                with progress() as bar:
-                    sizes = [n for n in range(2, 9) if n <= len(dset.demos)]
-                    task = bar.add_task(f"{dset.name} / {name}: fitting subsets", total=len(sizes) * args.repeats)
-                    models.append(
-                        model_rows(
-                            dset,
-                            name,
-                            params,
-                            sizes=sizes,
-                            repeats=args.repeats,
-                            progress=lambda k, job=task: bar.advance(job, k),
-                        )
-                    )
+            learn.check_params(name, params)  # a bad hyperparameter is refused before any work
+            sizes = [n for n in range(2, 9) if n <= len(dset.demos)]
+            jobs.append((dset, name, params, sizes, args.repeats, args.models))
+    rows, models = [], []
+    with progress() as bar:
+        task = bar.add_task("sets x learners: segmenting and fitting subsets", total=len(jobs))
+        results = run_all(
+            evaluate_set,
+            jobs,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            on_result=lambda i, r: bar.advance(task, 1),
+        )
+    for job, res in zip(jobs, results):
+        if isinstance(res, Failed):
+            print(f"error: {job[0].name} / {job[1]}: {res.error}", file=sys.stderr)
+            return 1
+        rows += res[0]
+        if res[1] is not None:
+            models.append(res[1])
     summ = summary(rows)
     sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
     po = {(m["task"], m["learner"]): m.get("partial_order_by_n", {}) for m in models}
@@ -277,6 +284,13 @@ def add_commands(sub) -> None:
         action="store_true",
         help="also fit models on training subsets for sets without a reference (held-out likelihood)",
     )
+    ev.add_argument(
+        "--workers",
+        type=int_arg(1, 1024),
+        default=None,
+        help="sets x learners at once, in processes (default: the cores)",
+    )
+    ev.add_argument("--scheduler", metavar="ADDRESS", help="run them on this Dask scheduler (tcp://HOST:PORT)")
     ev.add_argument(
         "--repeats", type=int_arg(1, 100000), default=10, help="random training subsets per size (default 10)"
     )
