@@ -125,7 +125,7 @@ class Stream:
         self.otg = Ruckig(n, dt)
         self.inp, self.out = InputParameter(n), OutputParameter(n)
         self.inp.control_interface = ControlInterface.Velocity
-        self.inp.synchronization = Synchronization.No
+        self.inp.synchronization = Synchronization.Phase
         self.inp.max_velocity = list(self.v_max)
         self.inp.max_acceleration = list(self.a_max)
         self.inp.max_jerk = list(self.j_max)
