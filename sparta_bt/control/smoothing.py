@@ -108,11 +108,13 @@ def _sample(traj, dt: float, f: float) -> Trajectory:
 class Stream:
     """The commanded state of a chain, moved one control period at a time by ruckig within v, a and j limits.
 
-    ``track(qd_target)`` is ruckig's velocity interface, one update per period, each joint on
-    its own (no synchronisation): the command approaches the target velocity as fast as the
-    acceleration and jerk limits allow, so every command that leaves it is continuous in
-    position, velocity and acceleration whatever the phase asking for it wants. State:
-    ``q``, ``qd``, ``qdd`` (the last command).
+    ``track(qd_target)`` is ruckig's velocity interface, one update per period, the joints
+    phase-synchronised: they reach the target velocity together, as fast as the slowest
+    allows within its acceleration and jerk limits, so the command's velocity keeps the
+    direction of the target's (the tool moves the way the QP asked, and two tools coupled by
+    one QP stay together) and every command is continuous in position, velocity and
+    acceleration whatever the phase asking for it wants. State: ``q``, ``qd``, ``qdd`` (the
+    last command).
     """
 
     def __init__(self, n: int, dt: float, v_max, a_max, j_max):
