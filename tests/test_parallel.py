@@ -138,3 +138,12 @@ def test_eval_in_processes_and_on_a_dask_cluster_equals_the_serial_run(tmp_path,
         out[mode] = json.loads((tmp_path / f"{mode}.json").read_text())
     assert out["pool"] == out["serial"] and out["dask"] == out["serial"]
     assert {t["task"] for t in out["serial"]["tasks"]} == {"stack", "stress_waypoint"}
+    # an interrupted sweep: only the first job written; --resume keeps it (a marked copy) and runs the other
+    first = out["serial"]["jobs"][0]
+    first["model"]["structural_accuracy_by_n"]["8"] = -1.0
+    part = tmp_path / "part.json"
+    part.write_text(json.dumps({"jobs": [first]}))
+    assert main(["eval", *sources, "--repeats", "2", "--json", str(part), "--resume", "--workers", "1"]) == 0
+    resumed = json.loads(part.read_text())
+    assert resumed["jobs"][0]["model"]["structural_accuracy_by_n"]["8"] == -1.0  # reused, not run again
+    assert resumed["jobs"][1] == out["serial"]["jobs"][1]

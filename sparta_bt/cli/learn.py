@@ -171,23 +171,45 @@ def cmd_eval(args) -> int:
             learn.check_params(name, params)  # a bad hyperparameter is refused before any work
             sizes = [n for n in range(2, 9) if n <= len(dset.demos)]
             jobs.append((dset, name, params, sizes, args.repeats, args.models))
-    rows, models = [], []
+    if args.resume and not args.json:
+        print("error: --resume continues the sweep written to --json FILE; give the file", file=sys.stderr)
+        return 2
+
+    def key(job) -> str:
+        dset, name, params, sizes, repeats, models = job
+        return json.dumps([dset.name, name, params, sizes, repeats, bool(models)], sort_keys=True)
+
+    finished: dict[int, dict] = {}
+    if args.resume and Path(args.json).exists():
+        old = {j["key"]: j for j in json.loads(Path(args.json).read_text()).get("jobs", [])}
+        finished = {i: old[key(job)] for i, job in enumerate(jobs) if key(job) in old}
+
+    def record(i, res) -> None:
+        if not isinstance(res, Failed):
+            finished[i] = {"key": key(jobs[i]), "rows": res[0], "model": res[1]}
+            if args.json:  # as each job finishes: an interrupted sweep resumes from here
+                atomic_write(args.json, json.dumps({"jobs": [finished[k] for k in sorted(finished)]}, indent=2))
+
+    todo = [i for i in range(len(jobs)) if i not in finished]
     with progress() as bar:
-        task = bar.add_task("sets x learners: segmenting and fitting subsets", total=len(jobs))
+        task = bar.add_task("sets x learners: segmenting and fitting subsets", total=len(jobs), completed=len(finished))
+
+        def done(k, res) -> None:
+            record(todo[k], res)
+            bar.advance(task, 1)
+
         results = run_all(
-            evaluate_set,
-            jobs,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            on_result=lambda i, r: bar.advance(task, 1),
+            evaluate_set, [jobs[i] for i in todo], workers=args.workers, scheduler=args.scheduler, on_result=done
         )
-    for job, res in zip(jobs, results):
+    for i, res in zip(todo, results):
         if isinstance(res, Failed):
-            print(f"error: {job[0].name} / {job[1]}: {res.error}", file=sys.stderr)
+            print(f"error: {jobs[i][0].name} / {jobs[i][1]}: {res.error}", file=sys.stderr)
             return 1
-        rows += res[0]
-        if res[1] is not None:
-            models.append(res[1])
+    rows, models = [], []
+    for i in range(len(jobs)):
+        rows += finished[i]["rows"]
+        if finished[i]["model"] is not None:
+            models.append(finished[i]["model"])
     summ = summary(rows)
     sa = {(m["task"], m["learner"]): m["structural_accuracy_by_n"] for m in models}
     po = {(m["task"], m["learner"]): m.get("partial_order_by_n", {}) for m in models}
@@ -242,7 +264,10 @@ def cmd_eval(args) -> int:
             )
         con.print(mt)
     if args.json:
-        atomic_write(args.json, json.dumps({"demos": rows, "summary": summ, "tasks": models}, indent=2))
+        jobs_done = [finished[i] for i in range(len(jobs))]
+        atomic_write(
+            args.json, json.dumps({"demos": rows, "summary": summ, "tasks": models, "jobs": jobs_done}, indent=2)
+        )
         print(f"wrote {args.json}")
     if args.plot:
         print(f"wrote {plot(summ, models, args.plot)}")
@@ -291,6 +316,7 @@ def add_commands(sub) -> None:
         help="sets x learners at once, in processes (default: the cores)",
     )
     ev.add_argument("--scheduler", metavar="ADDRESS", help="run them on this Dask scheduler (tcp://HOST:PORT)")
+    ev.add_argument("--resume", action="store_true", help="skip the sets x learners --json FILE already has")
     ev.add_argument(
         "--repeats", type=int_arg(1, 100000), default=10, help="random training subsets per size (default 10)"
     )
