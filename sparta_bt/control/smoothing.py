@@ -110,7 +110,9 @@ class Stream:
 
     ``track(qd_target)`` is ruckig's velocity interface, one update per period, the joints
     phase-synchronised: they reach the target velocity together, as fast as the slowest
-    allows within its acceleration and jerk limits, so the command's velocity keeps the
+    allows within its acceleration and jerk limits (a joint more than ten times slower to
+    accelerate than the fastest, the PR2's torso lift, goes on its own, so that it does not
+    slow the arm down), so the command's velocity keeps the
     direction of the target's (the tool moves the way the QP asked, and two tools coupled by
     one QP stay together) and every command is continuous in position, velocity and
     acceleration whatever the phase asking for it wants. State: ``q``, ``qd``, ``qdd`` (the
@@ -127,7 +129,12 @@ class Stream:
         self.otg = Ruckig(n, dt)
         self.inp, self.out = InputParameter(n), OutputParameter(n)
         self.inp.control_interface = ControlInterface.Velocity
+        # the joints move together (the tool keeps the QP's direction), but a joint far slower to
+        # accelerate than the rest (the PR2's torso lift) on its own, so it does not slow them all down
+        slow = self.a_max < 0.1 * float(np.max(self.a_max)) if n else np.zeros(0, bool)
         self.inp.synchronization = Synchronization.Phase
+        if slow.any():
+            self.inp.per_dof_synchronization = [Synchronization.No if s else Synchronization.Phase for s in slow]
         self.inp.max_velocity = list(self.v_max)
         self.inp.max_acceleration = list(self.a_max)
         self.inp.max_jerk = list(self.j_max)

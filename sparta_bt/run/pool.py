@@ -7,7 +7,9 @@ One example::
     results = run_all(square, range(10), workers=2)          # each item in its own process
     results = run_all(square, range(10), scheduler="tcp://10.0.0.5:8786")   # on a Dask cluster
 
-``fn`` is a module-level function (it is pickled to the processes). The results come back in
+``fn`` is a module-level function (it is pickled to the processes); a script that calls
+:func:`run_all` with ``workers`` > 1 does so under ``if __name__ == "__main__":`` (the
+processes are spawned, and import the script again). The results come back in
 item order; an item whose ``fn`` raised, or whose process died twice, is a :class:`Failed`
 in its place, never dropped. ``on_result(index, result)`` is called as each item finishes (so
 a caller can write what is done, and resume from it after an interruption).
