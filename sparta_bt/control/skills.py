@@ -404,7 +404,9 @@ def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
 
     return [
         Phase("open the gripper", action=open_, wait=0.3),
-        Phase("pre-grasp", goal=pregrasp, obj=lambda: tool),
+        # the approach along the approach axis starts turned as the grasp is: the fingers come in
+        # straight instead of turning over the table or against the object (a fork, a baton)
+        Phase("pre-grasp", goal=pregrasp, obj=lambda: tool, tol=(0.01, np.radians(3.0))),
         Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False, mode="online"),
         Phase("close the gripper", action=close, wait=0.6),
         Phase("check the grasp", action=check),
