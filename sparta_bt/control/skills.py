@@ -460,6 +460,17 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
     ]
 
 
+def lift_height(arm: Arm, obj: str, start: np.ndarray, refs: dict) -> float:
+    """How high (world z) ``obj``, at ``start``, is lifted: 10 cm up, and 4 cm above the tops of the
+    objects standing within 15 cm of it (so a toast comes out of a toaster's slot first)."""
+    around = [
+        refs[n][2, 3] + h
+        for n, h in arm.heights.items()
+        if n != obj and n in refs and np.linalg.norm(refs[n][:2, 3] - start[:2, 3]) < 0.15
+    ]
+    return max([start[2, 3] + 0.10] + [top + 0.04 for top in around])
+
+
 def carry_phases(
     arm: Arm, obj: str, reference: str, goal: Goal, held: AttachedObject, contact: bool = True
 ) -> list[Phase]:
@@ -482,12 +493,7 @@ def carry_phases(
         T[2, 3] += max(0.10, top + 0.04 - T[2, 3])
         return T
 
-    around = [
-        refs0[n][2, 3] + h
-        for n, h in arm.heights.items()  # tops of what stands around it (a toaster's slot)
-        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
-    ]
-    lift_z = max([start[2, 3] + 0.10, above_pose()[2, 3]] + [top + 0.04 for top in around])
+    lift_z = max(lift_height(arm, obj, start, refs0), above_pose()[2, 3])
     lifted: dict = {}
 
     def lift():  # straight up from where the lift starts (after a turn back), fixed then
@@ -536,13 +542,8 @@ def waypoint_plan(arm: Arm, obj: str, goal: Goal, dwell: float) -> list[Phase]:
         T[:3, :3] = arm.tool_pose()[:3, :3]
         return world_goal(T)
 
-    around = [
-        refs0[n][2, 3] + h
-        for n, h in arm.heights.items()
-        if n != obj and n in refs0 and np.linalg.norm(refs0[n][:2, 3] - start[:2, 3]) < 0.15
-    ]
     lifted = start.copy()
-    lifted[2, 3] = max([start[2, 3] + 0.10] + [top + 0.04 for top in around])
+    lifted[2, 3] = lift_height(arm, obj, start, refs0)
 
     def still():
         return None

@@ -194,6 +194,15 @@ def compile_skeleton(
         terms = [(o.reference, o.mean, _sd(o.cov), _correlations(o.cov)) for o in others]
         return dict(mean=g.mean, sd=_sd(g.cov), **_whole(whole_goal, g.cov, terms), reference=g.reference)
 
+    def held_node(i: int, step, m: _Move, tag: str, label: str, **ports) -> None:
+        """A one-arm node of ``tag`` (Place, MoveTo) on the object of move ``m``, its goal relative to world
+        objects, added to the move's items."""
+        arm = m.holders[0]
+        node = element(
+            tag, label, object=m.obj, arm=arm, **world_goals(i, step, m.obj), **ports, step=i, timeout=timeout
+        )
+        m.items.append((node, frozenset(m.holders)))
+
     def grasp_node(i: int, step, arm: str, hand: str, what: str) -> tuple[str, TreeNode]:
         goals = [g for g in step.goals if g.reference == hand and g.object in step.objects]
         if not goals:
@@ -241,18 +250,7 @@ def compile_skeleton(
             m = move_of(i, step, "moves")
             if len(m.holders) != 1:
                 refuse(i, f"moves {m.obj} to a waypoint while {' and '.join(m.holders)} hold it")
-            arm = m.holders[0]
-            node = element(
-                "MoveTo",
-                f"Move {m.obj} with {arm} arm to the waypoint",
-                object=m.obj,
-                arm=arm,
-                **world_goals(i, step, m.obj),
-                dwell=step.dwell,
-                step=i,
-                timeout=timeout,
-            )
-            m.items.append((node, frozenset(m.holders)))
+            held_node(i, step, m, "MoveTo", f"Move {m.obj} with {m.holders[0]} arm to the waypoint", dwell=step.dwell)
         elif step.to != "world":
             arm = arm_for(i, step.to)
             obj, node = grasp_node(i, step, arm, step.to, "")
@@ -265,17 +263,7 @@ def compile_skeleton(
                 refuse(i, f"puts down {', '.join(step.objects)} at once, which were not grasped together")
             if len(m.holders) != 1:
                 refuse(i, f"puts down {m.obj} while {' and '.join(m.holders)} hold it (one must let go first)")
-            arm = m.holders[0]
-            node = element(
-                "Place",
-                f"Place {m.obj} with {arm} arm",
-                object=m.obj,
-                arm=arm,
-                **world_goals(i, step, m.obj),
-                step=i,
-                timeout=timeout,
-            )
-            m.items.append((node, frozenset(m.holders)))
+            held_node(i, step, m, "Place", f"Place {m.obj} with {m.holders[0]} arm")
             first, *rest = m.items
             body = [first[0], *_held(rest, m, frozenset())]
             label = f"Move {m.obj} (steps {m.first}-{i})"
