@@ -100,6 +100,21 @@ SEED = int_arg(0, 2**32 - 1)
 IMAGE = (".png", ".svg", ".pdf", ".jpg")
 
 
+def parallel_args(parser, what: str) -> None:
+    """``--workers``, ``--scheduler`` and ``--resume`` for a command that runs many ``what`` at once
+    (:mod:`sparta_bt.run.pool`)."""
+    parser.add_argument(
+        "--workers",
+        type=int_arg(1, 1024),
+        default=None,
+        help=f"{what} at once, each in its own process (default: the cores)",
+    )
+    parser.add_argument(
+        "--scheduler", metavar="ADDRESS", help=f"run the {what} on this Dask scheduler (tcp://HOST:PORT)"
+    )
+    parser.add_argument("--resume", action="store_true", help=f"skip the {what} --json FILE already has")
+
+
 def group(sub, name: str, help: str):
     """A command whose subcommands are required (``sparta-bt demos info``, ``sparta-bt tree show``...)."""
     group = sub.add_parser(name, help=help).add_subparsers(dest=f"{name}_command", metavar="SUBCOMMAND")

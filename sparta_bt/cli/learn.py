@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..files import atomic_write
 from ..registry import PluginError
-from .args import IMAGE, console, group, int_arg, out_path, progress, settings
+from .args import IMAGE, console, group, int_arg, out_path, parallel_args, progress, settings
 
 
 def demo_sets(paths):
@@ -309,14 +309,7 @@ def add_commands(sub) -> None:
         action="store_true",
         help="also fit models on training subsets for sets without a reference (held-out likelihood)",
     )
-    ev.add_argument(
-        "--workers",
-        type=int_arg(1, 1024),
-        default=None,
-        help="sets x learners at once, in processes (default: the cores)",
-    )
-    ev.add_argument("--scheduler", metavar="ADDRESS", help="run them on this Dask scheduler (tcp://HOST:PORT)")
-    ev.add_argument("--resume", action="store_true", help="skip the sets x learners --json FILE already has")
+    parallel_args(ev, "sets x learners")
     ev.add_argument(
         "--repeats", type=int_arg(1, 100000), default=10, help="random training subsets per size (default 10)"
     )

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from ..files import atomic_write
-from .args import SEED, console, float_arg, int_arg, out_path, progress
+from .args import SEED, console, float_arg, int_arg, out_path, parallel_args, progress
 
 
 def cmd_run(args) -> int:
@@ -176,16 +176,9 @@ def add_commands(sub) -> None:
     )
     er.add_argument("--runs", default="runs", type=out_path(folder=True), help="where each episode's run folder goes")
     er.add_argument("--json", metavar="FILE", type=out_path(".json"), help="the episodes' reports, as they finish")
-    er.add_argument("--resume", action="store_true", help="skip the seeds --json FILE already has")
     er.add_argument("--tree", metavar="FILE", help="run this (edited) tree on every seed instead of compiling one")
     er.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
-    er.add_argument(
-        "--workers",
-        type=int_arg(1, 1024),
-        default=None,
-        help="episodes at once, each in its own process (default: the cores)",
-    )
-    er.add_argument("--scheduler", metavar="ADDRESS", help="run the episodes on this Dask scheduler (tcp://HOST:PORT)")
+    parallel_args(er, "episodes")
     er.add_argument(
         "--min-success", type=float_arg(0.0, 1.0), default=None, help="exit with 1 below this success rate (0..1)"
     )
