@@ -37,6 +37,10 @@ class Backend(Protocol):
     def joint_velocities(self) -> dict[str, float]:
         """Joint velocities by name (rad/s or m/s)."""
 
+    def velocity_limits(self) -> dict[str, float]:
+        """The robot's joint velocity limits by name (rad/s or m/s; inf where it has none): the executive
+        plans no joint faster than this, and a robot side clips what is faster."""
+
     def object_poses(self) -> dict[str, np.ndarray]:
         """World poses (4x4) of the tracked objects by name; an object out of sight is absent."""
 

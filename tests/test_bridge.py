@@ -545,6 +545,69 @@ def test_a_loop_faster_than_the_robot_still_keeps_its_velocity_limit():
         th.join(5)
 
 
+class LaggingAdapter(NullAdapter):
+    """One joint that follows its target as a PD loop does, 30 % of the error per period (it lags a moving
+    target), or not at all when ``blocked``."""
+
+    def __init__(self):
+        super().__init__(n=1, dt=0.01)
+        self.velocity[:] = 1.0
+        self.target = self.q.copy()
+        self.blocked = False
+
+    def apply(self, names, positions):
+        self.stopped = False
+        self.target[:] = positions
+
+    def stop(self):
+        self.target = self.q.copy()
+        self.stopped = True
+
+    def step(self):
+        if not self.blocked:
+            self.q += 0.3 * (self.target - self.q)
+        self.t += self.dt
+
+
+def test_a_lagging_joint_gets_there_at_its_velocity_limit_and_a_blocked_one_is_not_pushed_further():
+    """The target moves from the last target by the velocity limit per period, not from the measured joint
+    (which lags it: pulled back there every period, the joint crawled at a third of its limit); a joint
+    that does not follow is never led by more than MAX_LEAD seconds at the limit."""
+    from sparta_bt.bridge.server import Session
+
+    adapter = LaggingAdapter()
+    server = RobotServer(adapter, port=free_port(), realtime=False, watchdog=0.1)
+    server.owner = Session(heard=time.monotonic())
+    go = {"type": "command", "mode": "position", "names": ["j0"], "values": [1.0]}
+    try:
+        targets, ticks = [0.0], 0
+        while adapter.q[0] < 0.99 and ticks < 400:
+            server.owner.heard = time.monotonic()
+            server.pending = go
+            server.tick()
+            targets.append(float(adapter.target[0]))
+            ticks += 1
+        assert np.max(np.abs(np.diff(targets))) <= 1.0 * adapter.dt + 1e-12  # the velocity limit, per period
+        assert ticks <= 120, ticks  # 1 rad at 1 rad/s in 0.01 s periods: 100, plus the lag
+        adapter.blocked = True
+        server.pending = {**go, "values": [-1.0]}
+        for _ in range(100):
+            server.owner.heard = time.monotonic()
+            server.tick()
+            assert adapter.q[0] - adapter.target[0] <= 1.0 * server.MAX_LEAD + 1e-12
+        assert adapter.q[0] - adapter.target[0] == pytest.approx(server.MAX_LEAD)
+        server.owner.heard -= 0.5  # silent past the watchdog, not the lease: stopped, the next target starts there
+        server.tick()
+        assert adapter.stopped and adapter.target[0] == adapter.q[0]
+        adapter.blocked = False
+        server.owner.heard = time.monotonic()
+        server.pending = {**go, "values": [0.0]}
+        server.tick()
+        assert abs(adapter.target[0] - adapter.q[0]) <= 1.0 * adapter.dt + 1e-12
+    finally:
+        server.close()
+
+
 def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
     server, port = robot.server, robot.port
     code = (
@@ -810,3 +873,29 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert ad.state()["held"]["right"] is None
     ad.stop()
     assert ad.stopped
+
+
+def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():
+    """A simulated torso is faster than the URDF's (``sim_velocity_scale``): the served simulation says so, and
+    the executive plans with what its backend says (a real PR2's URDF limits through ROS: no scaling)."""
+    from sparta_bt.bridge.server import SimAdapter
+    from sparta_bt.robot import load_robot
+    from sparta_bt.run import controller_config
+    from sparta_bt.sim.backend import make_sim
+    from sparta_bt.task import load_task
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    robot = load_robot(task.robot_config)
+    sim = make_sim(task, robot)
+    try:
+        torso = robot.joints["torso_lift_joint"].velocity
+        assert sim.velocity_limits()["torso_lift_joint"] == pytest.approx(4.0 * torso)
+        assert controller_config(robot, sim).velocity_scale == {"torso_lift_joint": pytest.approx(4.0)}
+        adapter = SimAdapter(sim, robot)
+        assert adapter.velocity[adapter.names.index("torso_lift_joint")] == pytest.approx(4.0 * torso)
+        urdf = types.SimpleNamespace(
+            control_dt=0.01, velocity_limits=lambda: {n: j.velocity for n, j in robot.joints.items()}
+        )
+        assert controller_config(robot, urdf).velocity_scale == {}
+    finally:
+        sim.close()

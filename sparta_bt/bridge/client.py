@@ -88,6 +88,8 @@ class BridgeBackend:
         self._hello(takeover)
         d = self.request("describe")
         self.base = np.array(d["base"], float).reshape(4, 4)
+        j = d["joints"]
+        self.limits = {n: float("inf") if v is None else float(v) for n, v in zip(j["names"], j["velocity"])}
         self.control_dt = float(d["dt"])
 
     def _hello(self, takeover: bool = False):
@@ -154,6 +156,10 @@ class BridgeBackend:
     def joint_velocities(self):
         """Joint velocities by name, from the latest state."""
         return dict(self.state.get("qd", {}))
+
+    def velocity_limits(self):
+        """The velocity limits the robot side described (and clips every command to)."""
+        return dict(self.limits)
 
     def object_poses(self):
         """World poses (4x4) of the objects the robot side sees now."""

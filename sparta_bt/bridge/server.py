@@ -15,8 +15,11 @@ sent, steps the adapter and publishes the state. Safety does not depend on the c
   a stop until the owner asks ``mode`` ``run`` or ``resume``, an e-stop until it asks
   ``resume`` (``mode`` ``idle`` latches a stop too);
 - the owner's commands must carry increasing sequence numbers, at most ``MAX_JUMP`` apart;
-- position targets are clipped to the joint limits and to what the velocity limits allow in
-  one period; velocity commands are clipped to the velocity limits;
+- the target sent to the robot moves at most the velocity limit's worth per period from the
+  last one sent (from where the joints are after a stop), never leads the measured joints by
+  more than ``MAX_LEAD`` seconds at the velocity limit (a blocked joint is not pushed ever
+  harder) and stays within the joint limits; velocity commands are clipped to the velocity
+  limits and integrated the same way;
 - malformed messages are counted and dropped; every request gets exactly one reply (an
   ``error`` for a malformed or refused one), whatever its frames;
 - a peer that does not finish the ZeroMQ handshake within ``handshake`` seconds (default 1)
@@ -49,7 +52,8 @@ class SimAdapter:
         names = [n for n in robot.movable_joints if n in simulated]
         self.names = names
         self.lower, self.upper = robot.limits(names, soft=False)
-        self.velocity = robot.velocity_limits(names)
+        limits = backend.velocity_limits()  # the simulation's, which may be faster than the URDF's
+        self.velocity = np.array([limits.get(n, np.inf) for n in names])
         self.dt = backend.control_dt
         self.stopped = False
 
@@ -181,6 +185,7 @@ class RobotServer:
     """
 
     BUDGET = 256  # messages read per socket per tick: a flood cannot stall the loop
+    MAX_LEAD = 0.2  # s at the velocity limit: how far a target may lead the measured joints
 
     def __init__(
         self,
@@ -223,6 +228,7 @@ class RobotServer:
         self.lo = np.where(np.isfinite(adapter.lower), adapter.lower, -np.inf)
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
         self.index = {n: k for k, n in enumerate(adapter.names)}
+        self.sent = np.full(len(adapter.names), np.nan)  # the last target of each joint (NaN: none since a stop)
 
     def _bind(self, kind, host, port, secure):
         """A bound socket that drops peers which do not finish the handshake in time.
@@ -249,6 +255,7 @@ class RobotServer:
     def _hold(self):
         """Hold the arms where they are and forget the pending command."""
         self.pending = None
+        self.sent[:] = np.nan
         self.adapter.stop()
 
     def _owner_sent(self, m) -> Session:
@@ -375,11 +382,17 @@ class RobotServer:
         # the shorter of the robot's period and the loop's: a faster loop than the robot
         # (a real robot is not stepped) must not move a joint more than its limit allows
         dt = min(self.adapter.dt, self.period)
+        # from the last target, not from the measured joints: a joint tracking its target lags it
+        # (by more than one period's motion at speed, or under gravity), and a target pulled back
+        # to the measured position every period would never be reached
+        last = np.where(np.isfinite(self.sent[k]), self.sent[k], q)
         if m["mode"] == "velocity":
-            target = q + np.clip(vals, -vmax, vmax) * dt
+            target = last + np.clip(vals, -vmax, vmax) * dt
         else:
-            target = q + np.clip(vals - q, -vmax * dt, vmax * dt)
-        target = np.clip(target, self.lo[k], self.hi[k])
+            target = last + np.clip(vals - last, -vmax * dt, vmax * dt)
+        lead = vmax * self.MAX_LEAD
+        target = np.clip(np.clip(target, q - lead, q + lead), self.lo[k], self.hi[k])
+        self.sent[k] = target
         self.adapter.apply(names, target.tolist())
 
     def tick(self):
@@ -397,6 +410,7 @@ class RobotServer:
             if not self.adapter.stopped:
                 self.adapter.stop()
             self.pending = None
+            self.sent[:] = np.nan
         elif not (self.estop or self.stop_latched):
             self._apply()
         self.adapter.step()

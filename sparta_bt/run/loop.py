@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 from typing import Callable
 
+import numpy as np
 import py_trees
 from py_trees.common import Status
 
@@ -29,11 +30,18 @@ from .trace import TraceWriter
 FRAME_RATE = 10  # frames per simulated second that --record writes
 
 
-def controller_config(robot, dt: float) -> ControllerConfig:
-    """The QP controller's settings for ``robot`` ticked every ``dt`` seconds."""
+def controller_config(robot, backend) -> ControllerConfig:
+    """The QP controller's settings for ``robot`` on ``backend``: ticked every control period, each joint's
+    velocity limit the backend's (a simulated torso may be faster than the URDF's, a robot side's may be slower)."""
+    limits = backend.velocity_limits()
+    scale = {}
+    for n, v in limits.items():
+        urdf = robot.joints[n].velocity if n in robot.joints else np.inf
+        if np.isfinite(urdf) and urdf > 0 and np.isfinite(v) and v != urdf:
+            scale[n] = float(v / urdf)
     return ControllerConfig(
-        dt=dt,
-        velocity_scale=dict(robot.sim_velocity_scale),
+        dt=backend.control_dt,
+        velocity_scale=scale,
         anneal_window=30,
         tool_linear_speed=0.3,
         tool_angular_speed=1.2,
@@ -57,7 +65,7 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
             run.robot,
             {o.name for o in task.objects},
             run.robot.demo_hand_in_tool,
-            config=controller_config(run.robot, backend.control_dt),
+            config=controller_config(run.robot, backend),
             heights={o.name: o.height for o in task.objects},
             footprints={o.name: o.footprint for o in task.objects},
         )

@@ -50,6 +50,11 @@ class SimBackend:
         """Joint velocities of the simulated robot by name."""
         return self.world.joint_state()[1]
 
+    def velocity_limits(self) -> dict[str, float]:
+        """The URDF's velocity limits, times the robot YAML's ``sim_velocity_scale`` (a faster simulated torso)."""
+        m = self.world.model
+        return {n: m.joints[n].velocity * m.sim_velocity_scale.get(n, 1.0) for n in self.joint_state() if n in m.joints}
+
     def object_poses(self) -> dict[str, np.ndarray]:
         """World poses (4x4) of every task object (the simulation sees them all)."""
         return self.world.object_poses()
