@@ -66,3 +66,12 @@ def test_batch_shapes():
     xyz, q = g.to_xyz_quat(T)
     assert xyz.shape == (2, 3, 3) and q.shape == (2, 3, 4)
     assert np.allclose(q[..., 3], 1.0)
+
+
+def test_one_pose_from_xyz_quat_is_scipys_bit_for_bit():
+    """The one-pose fast path gives exactly what scipy gives (demonstrations regenerate bit-identically)."""
+    rng = np.random.default_rng(11)
+    for q, x in zip(rng.normal(size=(500, 4)), rng.normal(size=(500, 3))):
+        T = g.from_xyz_quat(tuple(x), tuple(q))
+        assert np.array_equal(T[:3, :3], Rotation.from_quat(q).as_matrix()) and np.array_equal(T[:3, 3], x)
+    assert np.array_equal(g.from_xyz_quat(x[None], q[None])[0], T)

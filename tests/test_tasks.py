@@ -194,3 +194,30 @@ def test_a_false_predicate_says_what_was_measured():
         "its bottom +0.0 cm from red_block's top (between red_block's base and +3.0)"
     )
     assert "its bottom +8.0 cm from green_block's top" in predicates.explain(on_green, task, poses)
+
+
+def test_the_simulated_robot_has_the_driven_joints_only_and_its_frames_where_the_urdf_puts_them():
+    """The simulation fixes the joints no skill drives and PyBullet merges fixed links; a merged frame (the tool
+    frames), a kept link (the finger tips) and the base are where the model's kinematics puts them."""
+    from sparta_bt.sim.world import World, driven_joints
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    rng = np.random.default_rng(5)
+    with World(task) as w:
+        assert set(w.movable_names) == driven_joints(w.model)
+        assert {"torso_lift_joint", "r_wrist_roll_joint", "l_gripper_r_finger_tip_joint"} <= set(w.movable_names)
+        assert not {"head_pan_joint", "fl_caster_rotation_joint"} & set(w.movable_names)
+        assert np.allclose(w.base_pose[:3, 3], [*task.robot["base"][:2], 0.0], atol=1e-9)
+        for side, group in (("r", "right_arm"), ("l", "left_arm")):
+            fingers = [f"{side}_gripper_l_finger_joint", f"{side}_gripper_l_finger_tip_joint"]
+            joints = ["torso_lift_joint", *w.model.groups[group], *fingers]
+            q = w.model.home_vector(joints) + rng.uniform(-0.5, 0.5, len(joints))
+            q[-2:] = [0.3, 0.3]
+            w.reset_joints(dict(zip(joints, q)))
+            for frame, n in (
+                (f"{side}_gripper_tool_frame", 8),
+                (f"{side}_gripper_palm_link", 8),
+                (f"{side}_gripper_l_finger_tip_link", 10),
+            ):
+                T = w.base_pose @ w.model.chain(joints[:n], frame).fk(q[:n])
+                assert np.allclose(w.link_pose(frame), T, atol=1e-6), frame

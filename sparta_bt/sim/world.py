@@ -13,6 +13,13 @@ acceleration, recomputed every step). The counterbalance is thus not taken out o
 URDF's effort: what the motors have for motion is exactly that effort. ``set_joint_targets``
 sets the targets.
 
+**Only the joints that skills drive move.** The simulation loads the URDF with every other
+joint fixed (the PR2's casters and wheels, head, laser tilt and gripper motor screws) and
+PyBullet merges the links that fixed joints carry into their parents (:func:`sim_urdf`): 23
+joints instead of 45, 23 links instead of 87, and a physics step of the PR2 costs a fifth of
+what it did (docs/performance.md). Frames of merged links (the tool frames) are their
+parent's pose times the fixed joints' offsets (:meth:`World.link_pose`).
+
 **Grasping never happens through thin air.** ``close_gripper`` closes the fingers and
 attaches an object by a fixed constraint only if that object is between the fingers: within
 ``grasp_margin`` (default 5 mm) of both finger tips, or touching them. ``open_gripper``
@@ -22,7 +29,10 @@ releases it.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
+import tempfile
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +57,38 @@ def _quiet():
         libc.fflush(None)
         os.dup2(fd, 1)
         os.close(fd)
+
+
+def driven_joints(model) -> set[str]:
+    """The joints a skill or the bridge commands: each arm's chain to its tool frame (the torso
+    included) and each gripper's joint and mimics."""
+    joints = {j.name for arm in model.arms.values() for j in model.path_to(arm.tool_frame) if j.movable}
+    for g in model.grippers.values():
+        joints |= {g.joint, *g.mimics}
+    return joints
+
+
+def sim_urdf(model) -> Path:
+    """``model``'s URDF with every movable joint outside :func:`driven_joints` fixed, as the simulation loads it.
+
+    Written once per distinct text under the temporary folder (atomically: parallel workers share it);
+    the URDF has no mesh files (``robots/pr2/build_urdf.py`` makes it of primitives), so it loads from anywhere.
+    """
+    keep = driven_joints(model)
+    tree = ET.parse(model.urdf_path)
+    for j in tree.getroot().iter("joint"):
+        if j.get("type") in ("revolute", "continuous", "prismatic") and j.get("name") not in keep:
+            j.set("type", "fixed")
+            for child in [c for c in j if c.tag in ("axis", "limit", "mimic", "safety_controller", "calibration")]:
+                j.remove(child)
+    text = ET.tostring(tree.getroot(), encoding="unicode")
+    path = Path(tempfile.gettempdir()) / f"sparta-bt-sim-{hashlib.sha1(text.encode()).hexdigest()[:16]}.urdf"
+    if not path.exists():
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".urdf")
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    return path
 
 
 def _pb():
@@ -211,11 +253,11 @@ class World:
         base = self.task.robot.get("base", [0.0, 0.0, 0.0])
         with _quiet():
             self.robot = p.loadURDF(
-                str(self.model.urdf_path),
+                str(sim_urdf(self.model)),
                 basePosition=[base[0], base[1], 0.0],
                 baseOrientation=p.getQuaternionFromEuler([0, 0, base[2] if len(base) > 2 else 0.0]),
                 useFixedBase=True,
-                flags=p.URDF_USE_INERTIA_FROM_FILE,
+                flags=p.URDF_USE_INERTIA_FROM_FILE | p.URDF_MERGE_FIXED_LINKS,
                 **self.kw,
             )
         n = p.getNumJoints(self.robot, **self.kw)
@@ -224,6 +266,14 @@ class World:
             info = p.getJointInfo(self.robot, i, **self.kw)
             self.joint_index[info[1].decode()] = i
             self.link_index[info[12].decode()] = i
+        # every URDF link: the simulated link it is part of (-1: the base) and its frame in that link's frame
+        self.frames: dict[str, tuple[int, np.ndarray]] = {}
+        for link in self.model.links:
+            offset, at = np.eye(4), link
+            while at not in self.link_index and at in self.model.parent_joint:
+                j = self.model.parent_joint[at]
+                offset, at = j.origin @ offset, j.parent
+            self.frames[link] = (self.link_index.get(at, -1), offset)
         self.movable = [i for i in range(n) if p.getJointInfo(self.robot, i, **self.kw)[2] != p.JOINT_FIXED]
         self.movable_names = [p.getJointInfo(self.robot, i, **self.kw)[1].decode() for i in self.movable]
         # torque mode: switch the default velocity motors off
@@ -236,7 +286,10 @@ class World:
             for j in [g.joint, *g.mimics]:
                 home[j] = g.open
         self.reset_joints(home)
-        self.base_pose = geometry.from_xyz_quat(*p.getBasePositionAndOrientation(self.robot, **self.kw))
+        # the base link's frame: PyBullet reports the base's centre of mass, which merging moved
+        com = geometry.from_xyz_quat(*p.getBasePositionAndOrientation(self.robot, **self.kw))
+        info = p.getDynamicsInfo(self.robot, -1, **self.kw)
+        self.base_pose = com @ geometry.inverse(geometry.from_xyz_quat(info[3], info[4]))
         self.effort = np.array(
             [self.model.joints[nm].effort if nm in self.model.joints else 30.0 for nm in self.movable_names]
         )
@@ -308,9 +361,20 @@ class World:
         )
 
     def link_pose(self, link: str) -> np.ndarray:
-        """The world pose (4x4) of the robot's link ``link``."""
-        s = self.p.getLinkState(self.robot, self.link_index[link], computeForwardKinematics=True, **self.kw)
-        return geometry.from_xyz_quat(s[4], s[5])
+        """The world pose (4x4) of the robot's link ``link`` (a URDF link, merged into another or not)."""
+        index, offset = self.frames[link]
+        if index < 0:
+            return self.base_pose @ offset
+        s = self.p.getLinkState(self.robot, index, computeForwardKinematics=True, **self.kw)
+        return geometry.from_xyz_quat(s[4], s[5]) @ offset
+
+    def _link_com(self, link: str) -> tuple[int, np.ndarray]:
+        """The simulated link that ``link`` is part of and the world pose of its centre of mass (constraints' frame)."""
+        index, _ = self.frames[link]
+        if index < 0:
+            return index, geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.robot, **self.kw))
+        s = self.p.getLinkState(self.robot, index, computeForwardKinematics=True, **self.kw)
+        return index, geometry.from_xyz_quat(s[0], s[1])
 
     # ---- grippers ----------------------------------------------------------------------------
     def gripper_of(self, side):
@@ -322,7 +386,7 @@ class World:
         """The object between the fingers of ``side``'s gripper (within ``margin`` of both tips)."""
         p = self.p
         _, g = self.gripper_of(side)
-        tips = [self.link_index[f] for f in g.fingers]
+        tips = [self.frames[f][0] for f in g.fingers]
         for name, body in self.bodies.items():
             if all(p.getClosestPoints(self.robot, body, margin, linkIndexA=t, **self.kw) for t in tips):
                 return name
@@ -343,10 +407,11 @@ class World:
         T_tool = self.link_pose(frame)
         T_obj = self.object_pose(obj)
         rel = geometry.relative(T_tool, T_obj)
-        xyz, q = geometry.to_xyz_quat(rel)
+        index, T_com = self._link_com(frame)  # a constraint's parent frame is given in the link's centre of mass
+        xyz, q = geometry.to_xyz_quat(geometry.relative(T_com, T_obj))
         c = p.createConstraint(
             self.robot,
-            self.link_index[frame],
+            index,
             self.bodies[obj],
             -1,
             p.JOINT_FIXED,
