@@ -1,7 +1,11 @@
-"""Benchmarks behind ``sparta-bt bench NAME``: each prints its figures and the ratios it claims.
+"""Benchmarks behind ``sparta-bt bench [NAME]``: each prints its figures and the ratios it claims.
 
-``--small`` runs a reduced size (what CI runs, to keep the code path alive); the default is
-the full size that the figures in ``docs/performance.md`` come from.
+Every benchmark returns its details and ``figures``: one :func:`figure` per claim, with its
+value, its unit, its target where it has one (and whether the run met it) and the
+reference measured in the same run where one exists; ``sparta-bt bench`` without a name
+runs them all and ends with the table of every figure. ``--small`` runs a reduced size
+(what CI runs, to keep the code path alive); the default is the full size that the figures
+in ``docs/performance.md`` come from (targets are stated at the full size).
 """
 
 from __future__ import annotations
@@ -16,6 +20,15 @@ import numpy as np
 
 from .files import atomic_write
 from .testing import free_port, random_demo
+
+
+def figure(name: str, value: float, unit: str, target: str | None = None, reference: float | None = None) -> dict:
+    """One figure: ``target`` is ``"<= X"`` or ``">= X"`` (in ``unit``); ``met`` says whether ``value`` keeps it."""
+    f = {"name": name, "value": float(value), "unit": unit, "target": target, "met": None, "reference": reference}
+    if target is not None:
+        op, bound = target.split()
+        f["met"] = bool(value <= float(bound)) if op == "<=" else bool(value >= float(bound))
+    return f
 
 
 def _median_time(fn, repeats: int) -> float:
@@ -38,7 +51,7 @@ def bench_demo_io(small: bool) -> dict:
         write_csv(demo, csv_path, sidecars=False)
         write_npz(demo, npz_path)
         reps = 5
-        r = {
+        r: dict = {
             "objects": n_objects,
             "frames": n_frames,
             "rows": n_objects * n_frames,
@@ -57,6 +70,10 @@ def bench_demo_io(small: bool) -> dict:
     )
     print(f"  write CSV  {r['write_csv_s'] * 1e3:8.1f} ms")
     print(f"  read NPZ   {r['read_npz_s'] * 1e3:8.1f} ms   (CSV/NPZ read ratio {r['csv_over_npz_read']:.1f}x)")
+    r["figures"] = [
+        figure("read a CSV demonstration", r["read_csv_s"] * 1e3, "ms", "<= 1000"),
+        figure("read it as NPZ", r["read_npz_s"] * 1e3, "ms"),
+    ]
     return r
 
 
@@ -134,10 +151,15 @@ def bench_learn(small: bool) -> dict:
         "mi_pruned_us_per_window": pruned_s / windows * 1e6,
         "vectorised_over_naive": naive_s / exact_s,
         "pruned_over_naive": naive_s / pruned_s,
+        "figures": [
+            figure("SparTa fit", fit_s, "s", "<= 0.5"),
+            figure("SparTa fit, serial", serial_s, "s"),
+            figure("windowed MI, pruned", pruned_s / windows * 1e6, "us/window", reference=naive_s / windows * 1e6),
+        ],
     }
     print(
         f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
-        f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 2 s at 8 x 20 x 3000),"
+        f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 0.5 s at 8 x 20 x 3000),"
         f" {serial_s:.2f} s serial (n_jobs=1); EDS on them {found:.2f}"
     )
     print(f"  windowed MI on {windows} windows ({len(pairs)} pairs x {cut - 7} windows):")
@@ -166,22 +188,29 @@ def _timed(fn, n):
 
 
 def bench_robot(small: bool) -> dict:
-    """FK plus Jacobian of the PR2 right arm and torso: median and p99 microseconds per call."""
+    """FK plus Jacobian of the PR2 right arm and torso (median and p99 us per call): the chain as it runs
+    (Pinocchio where installed) and the numpy chain, the reference, in the same run."""
     from .robot import load_robot
 
     robot = load_robot("pr2")
     joints = ["torso_lift_joint", *robot.groups["right_arm"]]
     chain = robot.chain(joints, "r_gripper_tool_frame")
+    numpy_chain = robot.chain(joints, "r_gripper_tool_frame", engine="numpy")
     rng = np.random.default_rng(0)
     Q = robot.home_vector(joints) + rng.uniform(-0.3, 0.3, (64, 8))
     n = 500 if small else 5000
     k = iter(range(10**9))
     r = _stats(_timed(lambda: chain.fk_jacobian(Q[next(k) % 64]), n))
-    r["target_median_us"] = 100.0
+    r["engine"] = "pinocchio" if chain.engine is not None else "numpy"
+    r["numpy"] = _stats(_timed(lambda: numpy_chain.fk_jacobian(Q[next(k) % 64]), n))
     print(
-        f"robot: FK + 6x8 Jacobian, PR2 right arm + torso, {n} calls: median {r['median_us']:.1f} us "
-        f"(target <= 100 us), p99 {r['p99_us']:.1f} us"
+        f"robot: FK + 6x8 Jacobian, PR2 right arm + torso, {n} calls ({r['engine']}): median {r['median_us']:.1f} us "
+        f"(target <= 10 us), p99 {r['p99_us']:.1f} us; the numpy chain (reference, same run): median "
+        f"{r['numpy']['median_us']:.1f} us"
     )
+    r["figures"] = [
+        figure("FK + 6x8 Jacobian, median", r["median_us"], "us", "<= 10", reference=r["numpy"]["median_us"])
+    ]
     return r
 
 
@@ -216,7 +245,6 @@ def bench_control(small: bool) -> dict:
         print(
             f"  {solver:12s} median {out['ticks'][solver]['median_us']:7.1f} us   p99 {out['ticks'][solver]['p99_us']:7.1f} us"
         )
-    out["target_median_us"] = 150.0
     ctl = LikelihoodQP(chain, ControllerConfig(velocity_scale={"torso_lift_joint": 5.0}))
     path = ctl.run(home, goal, obj, refs).path
     a_max = np.full(8, 1.5)
@@ -230,6 +258,14 @@ def bench_control(small: bool) -> dict:
     print(
         f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us"
     )
+    out["figures"] = [
+        figure(f"control tick, {s}, median", t["median_us"], "us", "<= 100" if s == "piqp-dense" else None)
+        for s, t in out["ticks"].items()
+    ] + [
+        figure("toppra retiming of a path", out["toppra_ms_per_path"], "ms"),
+        figure("ruckig update, median", out["ruckig_update"]["median_us"], "us"),
+    ]
+    print("  (target: the piqp-dense tick <= 100 us median)")
     return out
 
 
@@ -252,7 +288,7 @@ def bench_bridge(small: bool) -> dict:
     from .bridge import protocol as P
 
     seconds = 1.0 if small else 10.0
-    out = {}
+    out: dict = {}
     print(f"bridge: command -> state round trip on loopback, {seconds:.0f} s per rate (server in a subprocess)")
     for rate in (500.0, 1000.0):
         port = free_port()
@@ -304,7 +340,72 @@ def bench_bridge(small: bool) -> dict:
                 s.close(0)
             ctx.term()
             proc.wait(timeout=seconds + 10)
+    out["figures"] = [
+        f
+        for rate, r in out.items()
+        for f in (
+            figure(f"bridge round trip at {rate}, median", r["median_us"] / 1e3, "ms", "<= 0.3"),
+            figure(f"bridge round trip at {rate}, p99", r["p99_us"] / 1e3, "ms", "<= 1"),
+            figure(f"bridge states lost at {rate}", r["states_lost"], "states", "<= 0"),
+        )
+    ]
+    print("  (targets: median <= 0.3 ms, p99 <= 1 ms, 0 lost)")
     return out
+
+
+def _step_ms(world, n: int) -> float:
+    """Median milliseconds of one physics step of ``world`` (after one simulated second to settle)."""
+    world.step(int(round(1.0 / world.dt)))
+    return float(np.median(_timed(lambda: world.p.stepSimulation(**world.kw), n))) * 1e3
+
+
+def bench_sim(small: bool) -> dict:
+    """A headless toast run's execution (learned beforehand) in simulated seconds per second, and the cost of a
+    physics step of its scene, against the same scene with the robot's URDF as it is (every joint and link)."""
+    from unittest import mock
+
+    from .robot.model import ROBOTS_DIR
+    from .run import learn_task, run_task
+    from .sim import world as W
+    from .task import load_task
+
+    task = load_task(ROBOTS_DIR.parent / "tasks" / "toast.yaml")
+    skeleton = learn_task(task)
+    seeds = [5000] if small else [5000, 5001, 5002]
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for seed in seeds:
+            t0 = time.perf_counter()
+            rep = run_task(task, seed=seed, skeleton=skeleton, out_dir=Path(tmp) / str(seed))
+            runs.append(
+                {"seed": seed, "success": rep.success, "sim_s": rep.sim_time_s, "wall_s": time.perf_counter() - t0}
+            )
+    sim_s, wall_s = sum(r["sim_s"] for r in runs), sum(r["wall_s"] for r in runs)
+    n = 200 if small else 2000
+    with W.World(task) as w:
+        step = _step_ms(w, n)
+    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task) as w:
+        full = _step_ms(w, n)  # the reference: the URDF's 45 joints and 87 links, as PyBullet loads it
+    r: dict = {
+        "runs": runs,
+        "realtime_factor": sim_s / wall_s,
+        "step_ms": step,
+        "step_ms_full_urdf": full,
+        "succeeded": sum(r["success"] for r in runs),
+    }
+    r["figures"] = [
+        figure("toast run, simulated over execution time", sim_s / wall_s, "x real time", ">= 10"),
+        figure("physics step of the toast scene", step, "ms", reference=full),
+    ]
+    print(
+        f"sim: toast, seeds {seeds[0]}..{seeds[-1]}, learned beforehand: {sim_s:.1f} s simulated in {wall_s:.1f} s "
+        f"of execution = {r['realtime_factor']:.1f}x real time (target >= 10x); {r['succeeded']}/{len(runs)} achieved"
+    )
+    print(
+        f"  one physics step of the toast scene: median {step:.3f} ms; with the URDF as it is "
+        f"(45 joints, 87 links; the reference, same run): {full:.3f} ms"
+    )
+    return r
 
 
 BENCHES = {
@@ -313,13 +414,24 @@ BENCHES = {
     "robot": bench_robot,
     "control": bench_control,
     "bridge": bench_bridge,
+    "sim": bench_sim,
 }
 
 
 def main(args) -> int:
-    """Run benchmark ``args.name`` (reduced with ``args.small``), write its figures as JSON to ``args.json`` if given."""
-    result = BENCHES[args.name](args.small)
+    """Run benchmark ``args.name`` (every one without a name; reduced with ``args.small``), write the figures as JSON
+    to ``args.json`` if given (by benchmark name)."""
+    names = [args.name] if args.name else list(BENCHES)
+    results = {}
+    for name in names:
+        results[name] = BENCHES[name](args.small)
+    print(f"\n{'figure':58s} {'value':>12s}  {'target':>12s}  met  reference (same run)")
+    for name in names:
+        for f in results[name]["figures"]:
+            met = {True: "yes", False: "NO", None: ""}[f["met"]]
+            ref = "" if f["reference"] is None else f"{f['reference']:.3g} {f['unit']}"
+            print(f"{name + ': ' + f['name']:58s} {f['value']:12.3g}  {f['target'] or '':>12s}  {met:3s}  {ref}")
     if args.json:
-        atomic_write(args.json, json.dumps({args.name: result}, indent=2))
+        atomic_write(args.json, json.dumps(results, indent=2))
         print(f"wrote {args.json}")
     return 0

@@ -4,7 +4,6 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-import pytest
 from conftest import ROOT, boxed_scenes, requires_boxed
 
 from sparta_bt import cli
@@ -106,24 +105,41 @@ def test_bad_file_is_one_located_error_line(tmp_path):
     assert "Traceback" not in r.stderr
 
 
-@pytest.mark.parametrize(
-    "name,expect",
-    [
-        ("demo-io", "CSV/NPZ read ratio"),
-        ("learn", "x faster"),
-        ("robot", "Jacobian"),
-        ("control", "ruckig update"),
-        ("bridge", "0 lost"),
-    ],
-)
-def test_benchmarks_run_small(tmp_path, name, expect):
+def test_every_benchmark_runs_small_and_reports_every_figure_with_its_target(tmp_path):
+    """``sparta-bt bench --small``: every benchmark, each figure in the JSON with its value, unit, target and whether
+    it was met, and in the printed table (the values are the machine's; the names and targets are the claims)."""
     import json
 
+    from sparta_bt.bench import BENCHES
+
     out = tmp_path / "b.json"
-    r = run("bench", name, "--small", "--json", str(out))
+    r = run("bench", "--small", "--json", str(out))
     assert r.returncode == 0, r.stderr
-    assert expect in r.stdout
-    assert name in json.loads(out.read_text())
+    got = json.loads(out.read_text())
+    assert set(got) == set(BENCHES)
+    bridge = {}
+    for rate in ("500Hz", "1000Hz"):
+        bridge[f"bridge round trip at {rate}, median"] = "<= 0.3"
+        bridge[f"bridge round trip at {rate}, p99"] = "<= 1"
+        bridge[f"bridge states lost at {rate}"] = "<= 0"
+    targets = {
+        "demo-io": {"read a CSV demonstration": "<= 1000"},
+        "learn": {"SparTa fit": "<= 0.5"},
+        "robot": {"FK + 6x8 Jacobian, median": "<= 10"},
+        "control": {"control tick, piqp-dense, median": "<= 100"},
+        "bridge": bridge,
+        "sim": {"toast run, simulated over execution time": ">= 10"},
+    }
+    table = r.stdout[r.stdout.index("reference (same run)") :]
+    for name, result in got.items():
+        by_name = {f["name"]: f for f in result["figures"]}
+        for f in result["figures"]:
+            assert isinstance(f["value"], float) and f["unit"], f
+            assert (f["met"] is None) == (f["target"] is None), f
+            assert f"{name}: {f['name']}" in table, f
+        for fig, target in targets[name].items():
+            assert by_name[fig]["target"] == target, (name, fig)
+    assert got["sim"]["succeeded"] == 1
 
 
 @requires_boxed

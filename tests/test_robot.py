@@ -168,3 +168,26 @@ def test_bad_config_is_named(tmp_path):
     cfg.write_text(f"urdf: {ROBOT.urdf_path}\ngroups:\n  arm: [no_such_joint]\n")
     with pytest.raises(RobotConfigError, match="groups.arm: unknown joint 'no_such_joint'"):
         load_robot(cfg)
+
+
+def test_the_pinocchio_kinematics_are_the_numpy_chain_s():
+    """With Pinocchio installed, chains run on it; FK and Jacobian equal the numpy chain's (the reference) to 1e-12,
+    for the arms with and without the torso, a reversed joint order and a chain with a mimic (numpy only)."""
+    pytest.importorskip("pinocchio")
+    rng = np.random.default_rng(8)
+    cases = [
+        (["torso_lift_joint", *ROBOT.groups["right_arm"]], "r_gripper_tool_frame"),
+        (list(ROBOT.groups["left_arm"]), "l_gripper_tool_frame"),
+        (list(ROBOT.groups["right_arm"])[::-1], "r_gripper_tool_frame"),
+        (["torso_lift_joint", *ROBOT.groups["right_arm"], "r_gripper_l_finger_joint"], "r_gripper_l_finger_tip_link"),
+    ]
+    for joints, tip in cases:
+        fast, ref = ROBOT.chain(joints, tip), ROBOT.chain(joints, tip, engine="numpy")
+        assert (fast.engine is not None) == (tip != "r_gripper_l_finger_tip_link")
+        for _ in range(30):
+            q = rng.uniform(-1.0, 1.0, len(joints))
+            (T, J), (T0, J0) = fast.fk_jacobian(q), ref.fk_jacobian(q)
+            assert np.allclose(T, T0, atol=1e-12) and np.allclose(J, J0, atol=1e-12)
+            assert np.allclose(fast.fk(q), ref.fk(q), atol=1e-12)
+    with pytest.raises(ValueError, match="cannot run on Pinocchio"):
+        ROBOT.chain(cases[-1][0], cases[-1][1], engine="pinocchio")

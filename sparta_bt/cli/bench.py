@@ -15,7 +15,12 @@ def cmd_bench(args) -> int:
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     bench = sub.add_parser("bench", help="benchmarks that print their figures")
-    bench.add_argument("name", choices=["demo-io", "learn", "robot", "control", "bridge"], help="what to measure")
+    bench.add_argument(
+        "name",
+        nargs="?",
+        choices=["demo-io", "learn", "robot", "control", "bridge", "sim"],
+        help="what to measure (all if none)",
+    )
     bench.add_argument("--small", action="store_true", help="a small size (as CI runs it)")
     bench.add_argument("--json", metavar="FILE", type=out_path(".json"), help="also write the figures as JSON")
     bench.set_defaults(func=cmd_bench)

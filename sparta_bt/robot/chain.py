@@ -4,6 +4,9 @@ Built once from the robot model for a tuple of joints (a group, possibly with th
 a tip frame. Fixed joints on the way are folded into constant transforms; joints of the path
 that are not in the chain's joints hold fixed values (``fixed``, default 0 or the home pose);
 mimic joints follow their source. Everything is expressed in the robot's base frame.
+With Pinocchio installed (``pip install sparta-bt[fast]``) ``fk`` and ``fk_jacobian`` run
+through it (:mod:`.pinocchio_chain`, some 20x faster); ``engine="numpy"`` keeps this module's
+own, the reference the Pinocchio path is tested against.
 
     chain = robot.chain(["torso_lift_joint", *robot.groups["right_arm"]], "r_gripper_tool_frame")
     T = chain.fk(q)              # 4x4
@@ -27,10 +30,12 @@ class KinematicChain:
     """Forward kinematics and the Jacobian of frame ``tip`` over ``joints`` (names) of a robot model.
 
     Joints on the path that are not in ``joints`` hold their ``fixed`` values (default the
-    model's home pose, else 0); limits are the model's, in chain order.
+    model's home pose, else 0); limits are the model's, in chain order. ``engine`` is
+    ``"auto"`` (Pinocchio where it is installed and can express the chain), ``"numpy"`` or
+    ``"pinocchio"`` (an error where it cannot).
     """
 
-    def __init__(self, model, joints, tip: str, fixed: dict | None = None):
+    def __init__(self, model, joints, tip: str, fixed: dict | None = None, engine: str = "auto"):
         self.model = model
         self.joints = tuple(joints)
         self.tip = tip
@@ -78,6 +83,17 @@ class KinematicChain:
         self.soft_lower, self.soft_upper = model.limits(self.joints, soft=True)
         self.velocity = model.velocity_limits(self.joints)
         self.continuous = np.array([model.joints[n].type == "continuous" for n in self.joints])
+        if engine not in ("auto", "numpy", "pinocchio"):
+            raise ValueError(f"engine {engine!r}: expected auto, numpy or pinocchio")
+        self.engine = None
+        if engine != "numpy":
+            from . import pinocchio_chain
+
+            self.engine = pinocchio_chain.build(self)
+            if self.engine is None and engine == "pinocchio":
+                raise ValueError(f"the chain to {tip!r} cannot run on Pinocchio (not installed, or mimic joints)")
+        if self.engine is not None:
+            self.fk, self.fk_jacobian = self.engine.fk, self.engine.fk_jacobian  # type: ignore[method-assign]
 
     def _motion(self, seg, qv):
         _, kind, axis, K, K2, *_ = seg

@@ -232,15 +232,16 @@ class RobotModel:
         """The home pose's values of ``joints`` (names), 0 for joints it does not name."""
         return np.array([self.home.get(n, 0.0) for n in joints])
 
-    def chain(self, group_or_joints, tip: str, fixed: dict | None = None):
+    def chain(self, group_or_joints, tip: str, fixed: dict | None = None, engine: str = "auto"):
         """A :class:`~.chain.KinematicChain` of a group (by name) or of joints (names) to link ``tip``.
 
-        Joints on the path that are not in the chain hold ``fixed`` values (default the home pose, else 0).
+        Joints on the path that are not in the chain hold ``fixed`` values (default the home pose, else 0);
+        ``engine`` picks the chain's kinematics (Pinocchio where installed, or numpy).
         """
         from .chain import KinematicChain
 
         joints = self.groups[group_or_joints] if isinstance(group_or_joints, str) else tuple(group_or_joints)
-        return KinematicChain(self, joints, tip, fixed)
+        return KinematicChain(self, joints, tip, fixed, engine)
 
 
 def load_robot(path="pr2") -> RobotModel:
