@@ -31,14 +31,27 @@ def _skew(a):
 
 
 def so3_left_jacobian_inv(phi: np.ndarray) -> np.ndarray:
-    """J_l^-1(phi): maps a left perturbation of R = exp(phi) to the change of phi."""
-    th = float(np.linalg.norm(phi))
-    K = _skew(phi)
-    if th < 1e-6:
-        return np.eye(3) - 0.5 * K + K @ K / 12.0
-    half = 0.5 * th
-    c = (1.0 - half / np.tan(half)) / th**2
-    return np.eye(3) - 0.5 * K + c * (K @ K)
+    """J_l^-1(phi): maps a left perturbation of R = exp(phi) to the change of phi.
+
+    ``I - K/2 + c K^2`` with ``K = [phi]x``, ``K^2 = phi phi^T - |phi|^2 I`` and
+    ``c = (1 - (th/2) cot(th/2)) / th^2`` (1/12 near zero), in floats: a control tick needs
+    one per goal term, and numpy's small-array calls cost more than the arithmetic.
+    """
+    x, y, z = float(phi[0]), float(phi[1]), float(phi[2])
+    t2 = x * x + y * y + z * z
+    if t2 < 1e-12:
+        c = 1.0 / 12.0
+    else:
+        half = 0.5 * math.sqrt(t2)
+        c = (1.0 - half / math.tan(half)) / t2
+    d = 1.0 - c * t2
+    return np.array(
+        [
+            [d + c * x * x, 0.5 * z + c * x * y, -0.5 * y + c * x * z],
+            [-0.5 * z + c * x * y, d + c * y * y, 0.5 * x + c * y * z],
+            [0.5 * y + c * x * z, -0.5 * x + c * y * z, d + c * z * z],
+        ]
+    )
 
 
 def so3_log(R: np.ndarray) -> np.ndarray:
@@ -66,6 +79,7 @@ class Term:
         self.mean = np.asarray(self.mean, float)
         self.cov = np.asarray(self.cov, float)
         self.M = geometry.from_6d(self.mean)
+        self.RmT, self.pm = self.M[:3, :3].T.copy(), self.M[:3, 3].copy()
         L = np.linalg.cholesky(0.5 * (self.cov + self.cov.T))
         self.Linv = np.linalg.inv(L)
         self.const = float(np.sum(np.log(np.diag(L))) + 3 * np.log(2 * np.pi))
@@ -132,28 +146,35 @@ class Goal:
         """Whitened residuals and their Jacobian with respect to the object's world twist (v_o, w)."""
         m = len(self.terms)
         r = np.empty(6 * m)
-        J = np.zeros((6 * m, 6))
+        J = np.empty((6 * m, 6))
         Ro, po = T_o[:3, :3], T_o[:3, 3]
+        rk = np.empty(6)
         for k, t in enumerate(self.terms):
             Tl = refs[t.reference]
             Rl, pl = Tl[:3, :3], Tl[:3, 3]
-            Rm = t.M[:3, :3]
-            rk = np.empty(6)
-            Jk = np.zeros((6, 6))
+            L = t.Linv
             if not t.inverse:
-                phi = so3_log(Rm.T @ (Rl.T @ Ro))
-                rk[:3] = Rl.T @ (po - pl) - t.M[:3, 3]
-                Jk[:3, :3] = Rl.T
-                Jk[3:, 3:] = so3_left_jacobian_inv(phi) @ (Rm.T @ Rl.T)
+                A = t.RmT @ Rl.T
+                phi = so3_log(A @ Ro)
+                rk[:3] = Rl.T @ (po - pl) - t.pm
+                lin = Rl.T
+                rot = so3_left_jacobian_inv(phi) @ A
+                J[6 * k : 6 * k + 6, :3] = L[:, :3] @ lin
             else:
-                phi = so3_log(Rm.T @ (Ro.T @ Rl))
-                rk[:3] = Ro.T @ (pl - po) - t.M[:3, 3]
-                Jk[:3, :3] = -Ro.T
-                Jk[:3, 3:] = Ro.T @ _skew(pl - po)
-                Jk[3:, 3:] = -so3_left_jacobian_inv(phi) @ (Rm.T @ Ro.T)
+                A = t.RmT @ Ro.T
+                phi = so3_log(A @ Rl)
+                rk[:3] = Ro.T @ (pl - po) - t.pm
+                rot = -so3_left_jacobian_inv(phi) @ A
+                J[6 * k : 6 * k + 6, :3] = L[:, :3] @ -Ro.T
+                J[6 * k : 6 * k + 6, 3:] = L[:, :3] @ (Ro.T @ _skew(pl - po))
             rk[3:] = phi
-            r[6 * k : 6 * k + 6] = t.Linv @ rk
-            J[6 * k : 6 * k + 6] = t.Linv @ Jk
+            r[6 * k : 6 * k + 6] = L @ rk
+            # Linv is lower triangular and the Jacobian is block-wise [[lin, x], [0, rot]]: its rotation
+            # columns take the rotation block through Linv's last three columns
+            if t.inverse:
+                J[6 * k : 6 * k + 6, 3:] += L[:, 3:] @ rot
+            else:
+                J[6 * k : 6 * k + 6, 3:] = L[:, 3:] @ rot
         return r, J
 
 
@@ -174,11 +195,16 @@ class AttachedObject:
         (and, with ``with_tool``, the tool frame's own world Jacobian)."""
         T, J = self.chain.fk_jacobian(q)
         Rb = self.base[:3, :3]
-        Jtool = np.vstack([Rb @ J[:3], Rb @ J[3:]])
+        Jtool = np.empty_like(J)
+        Jtool[:3], Jtool[3:] = Rb @ J[:3], Rb @ J[3:]
         Tw = self.base @ T
         To = Tw @ self.tool_T_o
         Jo = Jtool.copy()
-        Jo[:3] -= _skew(To[:3, 3] - Tw[:3, 3]) @ Jtool[3:]
+        d = To[:3, 3] - Tw[:3, 3]
+        w = Jtool[3:]
+        Jo[0] -= d[1] * w[2] - d[2] * w[1]  # v_o = v - d x w, row by row ([d]x @ w costs more)
+        Jo[1] -= d[2] * w[0] - d[0] * w[2]
+        Jo[2] -= d[0] * w[1] - d[1] * w[0]
         return (To, Jo, Jtool) if with_tool else (To, Jo)
 
 

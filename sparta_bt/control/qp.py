@@ -112,6 +112,7 @@ class LikelihoodQP:
         self.hi = chain.soft_upper
         self._dense = None
         self._dense_shape: tuple = ()
+        self._h: dict[int, np.ndarray] = {}
         if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
@@ -148,20 +149,27 @@ class LikelihoodQP:
             r, J, Jtool = np.concatenate([r, rc]), np.vstack([J, Jc]), np.vstack([Jtool, Jtool2])
         n = len(q)
         dt = max(cfg.dt, horizon or 0.0)
-        P = dt * dt * (J.T @ J) + 2 * cfg.damping * np.eye(n)
+        P = dt * dt * (J.T @ J)
+        P.flat[:: n + 1] += 2 * cfg.damping
         c = dt * (J.T @ r)
         if cfg.posture_weight and posture is not None:
-            P += 2 * cfg.posture_weight * np.eye(n)
+            P.flat[:: n + 1] += 2 * cfg.posture_weight
             c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
-        G = np.vstack([Jtool, -Jtool])
-        lin = np.tile(np.repeat([True, False], 3), 2 * (len(Jtool) // 6))
-        h = np.where(lin, cfg.tool_linear_speed, cfg.tool_angular_speed)
+        G = np.concatenate([Jtool, -Jtool])
+        h = self._speed_limits(len(G))
         lb, ub = self.bounds(q, braking)
         if cfg.solver == FAST_PIQP:
             qdot = self._piqp(P, c, G, h, lb, ub)
         else:
             qdot = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver=cfg.solver)
         return qdot, float(0.5 * r @ r + goal.const), To
+
+    def _speed_limits(self, rows: int) -> np.ndarray:
+        """The tool speed limits of ``rows`` rows of [J_tool; -J_tool] (linear, angular, per tool), made once per size."""
+        if rows not in self._h:
+            lin = np.tile(np.repeat([True, False], 3), rows // 6)
+            self._h[rows] = np.where(lin, self.cfg.tool_linear_speed, self.cfg.tool_angular_speed)
+        return self._h[rows]
 
     def _piqp(self, P, c, G, h, lb, ub):
         """piqp's dense solver called directly, set up once and updated every tick."""
