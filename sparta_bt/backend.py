@@ -12,6 +12,11 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+SOMETHING = ""
+"""What :meth:`Backend.holding` says when the fingers hold an object the robot cannot name: a real
+gripper senses that it closed on something, not what (the executive names it: it knows what it
+grasped and sees where that is, :func:`sparta_bt.control.skills.holds`)."""
+
 
 class BackendLost(RuntimeError):
     """The backend can no longer be driven, so the run halts at once (no more commands).
@@ -54,7 +59,7 @@ class Backend(Protocol):
         """``"open"`` or ``"close"`` the gripper of arm ``side``; returns the object released, if known."""
 
     def holding(self, side: str) -> str | None:
-        """The object held by arm ``side``, if any (``None`` also when the robot cannot tell)."""
+        """The object held by arm ``side``, :data:`SOMETHING` for an object it cannot name, or ``None``."""
 
     def time(self) -> float:
         """Seconds since the start of the run (simulated or wall-clock)."""

@@ -810,9 +810,12 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
             published.append((self.topic, msg))
 
     subscribers = {}
+    first = {"state": None}  # the joint state the robot publishes as soon as the adapter subscribes
 
     def Subscriber(topic, kind, cb):
         subscribers[topic] = cb
+        if first["state"] is not None and topic == "/js":
+            cb(first["state"])
 
     rospy = types.SimpleNamespace(
         init_node=lambda *a, **k: None,
@@ -832,11 +835,18 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
         mods[mod.split(".")[0]] = types.SimpleNamespace()
     for k, v in mods.items():
         monkeypatch.setitem(sys.modules, k, v)
-    from sparta_bt.bridge.ros import RosAdapter
+    from sparta_bt.backend import SOMETHING
+    from sparta_bt.bridge.ros import RosAdapter, RosUnavailable
     from sparta_bt.robot import load_robot
 
     robot = load_robot("pr2")
-    ad = RosAdapter(robot, topics={"joint_states": "/js"})
+    # no joint state: the adapter waits for one, commands nothing, and says which topic is silent
+    with pytest.raises(RosUnavailable, match="/js: no joint state for .* within 0.05 s"):
+        RosAdapter(robot, topics={"joint_states": "/js"}, first_state_s=0.05)
+    assert published == []
+    names = ["torso_lift_joint", *robot.groups["right_arm"], *robot.groups["left_arm"]]
+    first["state"] = Msg(name=names, position=[0.1] * len(names), velocity=[0.0] * len(names))
+    ad = RosAdapter(robot, topics={"joint_states": "/js"}, horizon=0.25)
     assert set(subscribers) == {"/js", "/sparta_bt/object_poses"}
     subscribers["/js"](Msg(name=["r_elbow_flex_joint", "x"], position=[-1.0, 3.0], velocity=[0.1, 0.0]))
     assert ad.state()["q"]["r_elbow_flex_joint"] == -1.0
@@ -849,24 +859,18 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     topic, msg = published[-1]
     assert topic == "/r_arm_controller/command" and msg.joint_names == list(robot.groups["right_arm"])
     assert msg.points[0].positions[0] == 0.3 and msg.points[0].positions[3] == -1.0
+    assert msg.points[0].time_from_start == 0.25  # the horizon: reached that long from now
     ad.gripper("left", "close")
     assert published[-1][0] == "/l_gripper_controller/command" and published[-1][1].position == 0.0
     ad.apply(["torso_lift_joint", "r_shoulder_pan_joint"], [0.25, 0.3])  # the QP moves the torso: so does the PR2
     torso = [m for t, m in published if t == "/torso_controller/command"]
     assert torso and torso[-1].joint_names == ["torso_lift_joint"] and torso[-1].points[0].positions == [0.25]
-    # holding, sensed from the gripper: a cup at the right tool frame, the fingers closed on it (4 cm, 20 N)
-    chain = ad.chains["right"]
-    tool = chain.fk(np.array([ad.q[j] for j in chain.joints]))
-    at_tool = Msg(
-        header=Msg(frame_id="cup"),
-        pose=Msg(position=Msg(x=tool[0, 3], y=tool[1, 3], z=tool[2, 3]), orientation=Msg(x=0, y=0, z=0, w=1)),
-    )
-    subscribers["/sparta_bt/object_poses"](at_tool)
+    # holding, sensed from the gripper: the fingers closed on something (4 cm apart, pushing with 20 N)
     fingers = lambda gap, effort: Msg(name=["r_gripper_joint"], position=[gap], velocity=[0.0], effort=[effort])
     subscribers["/js"](fingers(0.04, -20.0))
     assert ad.state()["held"]["right"] is None  # no close was commanded: the gripper is only touching
     ad.gripper("right", "close")
-    assert ad.state()["held"] == {"right": "cup", "left": None}
+    assert ad.state()["held"] == {"right": SOMETHING, "left": None}  # something: the executive names it
     subscribers["/js"](fingers(0.0005, -20.0))  # closed on nothing: the cup slipped out
     assert ad.state()["held"]["right"] is None
     subscribers["/js"](fingers(0.04, -1.0))  # open wide but not pushing

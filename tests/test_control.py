@@ -364,3 +364,33 @@ def test_two_arms_carry_an_object_rigid_between_their_tools():
     assert worst < 0.004  # the right hand stayed where it held the box, within 4 mm, all the way
     assert backend.opened == [("right", "open")]
     assert np.linalg.norm(geometry.relative(start_grip, grip())[:3, 3]) > 0.05  # then it backed off
+
+
+def test_an_object_the_robot_cannot_name_is_held_while_it_stays_where_the_grasp_had_it():
+    """A real gripper senses a grip, not what it grips (``SOMETHING``): the executive names it from its grasp,
+    and a Hold sees it dropped once it slid more than SLIP in the hand or the grip is gone."""
+    import types
+
+    from sparta_bt.backend import SOMETHING
+    from sparta_bt.control import skills
+
+    q = CHAIN.clip(ROBOT.home_vector(CHAIN.joints))
+    tool = CHAIN.fk(q)
+    state = {"held": SOMETHING, "plate": tool @ geometry.from_6d([0.05, 0, 0, 0, 0, 0])}
+    backend = types.SimpleNamespace(
+        holding=lambda side: state["held"],
+        object_poses=lambda: {"plate": state["plate"]},
+        base_pose=lambda: np.eye(4),
+        joint_state=lambda: dict(zip(CHAIN.joints, q)),
+    )
+    arm = skills.Arm("right", backend, types.SimpleNamespace(chain=CHAIN), None, np.eye(4))
+    assert not skills.holds(arm, "right", "plate")  # something, but nothing was grasped: not named
+    check = skills.grasp_plan(arm, "plate", None)[-1].action
+    assert check() is None and skills.holds(arm, "right", "plate")  # grasped at the plate's grasp: it is the plate
+    assert not skills.holds(arm, "right", "toast")
+    state["plate"] = state["plate"] @ geometry.from_6d([0.0, 0.02, 0, 0, 0, 0])
+    assert skills.holds(arm, "right", "plate")  # slid 2 cm: still in the hand
+    state["plate"] = state["plate"] @ geometry.from_6d([0.0, 0.02, 0, 0, 0, 0])
+    assert not skills.holds(arm, "right", "plate")  # 4 cm from where the grasp had it: dropped
+    state["held"] = None
+    assert not skills.holds(arm, "right", "plate") and "not grasped" in check()

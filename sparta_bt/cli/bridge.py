@@ -22,13 +22,18 @@ def cmd_bridge_serve(args) -> int:
         robot = load_robot(task.robot_config)
         adapter = SimAdapter(make_sim(task, robot, args.seed), robot)
     elif args.ros:
-        from ..bridge.ros import RosAdapter
         from ..robot import load_robot
 
         try:
-            adapter = RosAdapter(load_robot("pr2"))
+            from ..bridge.ros import RosAdapter, RosUnavailable, check_master
+
+            check_master()
+            adapter = RosAdapter(load_robot("pr2"), horizon=args.horizon)
         except ImportError as exc:
-            print(f"error: --ros needs ROS 1 with rospy and the PR2 messages on this machine ({exc})", file=sys.stderr)
+            print(f"error: --ros needs ROS 1 with rospy on this machine ({exc})", file=sys.stderr)
+            return 2
+        except RosUnavailable as exc:
+            print(f"error: {exc}", file=sys.stderr)
             return 2
     else:
         print("error: serve what? --sim TASK.yaml or --ros", file=sys.stderr)
@@ -44,6 +49,27 @@ def cmd_bridge_serve(args) -> int:
         return 2
     print(f"serving on tcp://{args.host}:{args.port} (commands {args.port + 1}, requests {args.port + 2})", flush=True)
     server.serve()
+    return 0
+
+
+def cmd_bridge_standin(args) -> int:
+    """Run the PR2 stand-in: a simulated PR2 behind the PR2 controllers' ROS topics."""
+    from ..task import load_task
+
+    try:
+        from ..bridge.ros import RosUnavailable, check_master
+        from ..bridge.standin import Pr2StandIn
+
+        check_master()
+    except ImportError as exc:
+        print(f"error: the stand-in needs ROS 1 with rospy on this machine ({exc})", file=sys.stderr)
+        return 2
+    except RosUnavailable as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    standin = Pr2StandIn(load_task(args.task), seed=args.seed)
+    print(f"PR2 stand-in for {args.task} (seed {args.seed}) on ROS", flush=True)
+    standin.serve()
     return 0
 
 
@@ -80,7 +106,17 @@ def add_commands(sub) -> None:
         default=1.0,
         help="seconds of silence after which the owning client loses the robot (default 1)",
     )
+    serve.add_argument(
+        "--horizon",
+        type=float_arg(0.0, 1.0, low_open=True),
+        default=None,
+        help="--ros: seconds from now at which each one-point trajectory is reached (default two control periods)",
+    )
     serve.set_defaults(func=cmd_bridge_serve)
+    si = bsub.add_parser("pr2-standin", help="a simulated PR2 behind the PR2 controllers' ROS 1 topics (needs rospy)")
+    si.add_argument("task", metavar="TASK.yaml", help="the task whose PyBullet world it simulates")
+    si.add_argument("--seed", type=SEED, default=0)
+    si.set_defaults(func=cmd_bridge_standin)
     kg = bsub.add_parser("keygen", help="make CURVE keys for a server and a client")
     kg.add_argument("folder", metavar="DIR", type=out_path(folder=True))
     kg.set_defaults(func=cmd_bridge_keygen)

@@ -56,6 +56,7 @@ from scipy.spatial.transform import Rotation
 from scipy.stats import chi2
 
 from .. import geometry
+from ..backend import SOMETHING
 from .likelihood import AttachedObject, Goal, Term
 from .qp import LikelihoodQP, goal_errors
 from .smoothing import Stream, Trajectory, retime
@@ -64,6 +65,7 @@ VIA_COV = np.diag([1e-4] * 3 + [np.radians(5.0) ** 2] * 3)  # 1 cm, 5 degrees
 MODES = ("direct", "smooth", "plan", "online")
 ONLINE_HORIZON = 0.3  # s: online, the QP removes the residual over this time
 RESYNC = 0.05  # rad (m): a command this far from the measured joints restarts from them
+SLIP = 0.03  # m: an object the robot cannot name stays held while within this of where the grasp had it
 CONTACT_LEAD = 0.01  # rad (m): the same, lowering onto a support and while an action waits
 PLAN_TRACKING = 0.1  # s: plan mode streams a timed trajectory's velocity plus its position error over this time
 SETTLED = 1e-3  # rad (m): a planned phase ends when the command is this close to its end (or 1 s after it)
@@ -154,6 +156,7 @@ class Arm:
     heights: dict = field(default_factory=dict)  # object -> height of its top above its origin (m)
     log: Callable[[dict], None] | None = None
     releasing: bool = False  # a Place has opened the fingers on purpose
+    grips: dict = field(default_factory=dict)  # (side, object) -> its pose in the tool frame when grasped (shared)
 
     @property
     def chain(self):
@@ -378,6 +381,25 @@ class SkillRun:
         return "running", self.message
 
 
+def holds(arm: Arm, side: str, obj: str) -> bool:
+    """Whether arm ``side`` holds ``obj``, seen through ``arm`` (its view, or a union whose primary tool is ``side``'s).
+
+    The backend may name what the fingers hold; a real gripper only senses that it holds
+    something (:data:`~sparta_bt.backend.SOMETHING`): then it is ``obj`` while ``obj`` is
+    within :data:`SLIP` of where the grasp had it in the hand (or out of sight).
+    """
+    held = arm.backend.holding(side)
+    if held == obj:
+        return True
+    if held != SOMETHING:
+        return False
+    grip, poses = arm.grips.get((side, obj)), arm.backend.object_poses()
+    if grip is None or obj not in poses:
+        return grip is not None
+    now = geometry.relative(arm.tool_pose(), poses[obj])
+    return float(np.linalg.norm(now[:3, 3] - grip[:3, 3])) <= SLIP
+
+
 def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
     """Open, to :data:`GRASP_OFFSET` behind the grasp along the approach axis (plan), in to the grasp
     (online: the object may move as the fingers reach it), close, check that the fingers hold ``obj``.
@@ -398,7 +420,10 @@ def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
         arm.backend.gripper(arm.name, "close")
 
     def check():
-        if arm.backend.holding(arm.name) != obj:
+        poses = arm.backend.object_poses()
+        if arm.backend.holding(arm.name) == SOMETHING and obj in poses:  # it closed on something at obj's grasp
+            arm.grips[(arm.name, obj)] = geometry.relative(arm.tool_pose(), poses[obj])
+        if not holds(arm, arm.name, obj):
             return f"nothing between the fingers after closing ({obj} not grasped)"
         return None
 
@@ -583,7 +608,7 @@ def two_arm_carry_plan(both: Arm, obj: str, reference: str, goal: Goal, leaving:
         both.backend.gripper(leaving.name, "open")
 
     def still_held():
-        if both.backend.holding(holder) != obj:
+        if not holds(both, holder, obj):
             return f"{obj} is not in the {holder} hand after the {leaving.name} hand let go"
         return None
 

@@ -103,6 +103,7 @@ class Context:
     heights: dict = field(default_factory=dict)  # object name -> height of its top above its origin
     footprints: dict = field(default_factory=dict)  # object name -> radius of its footprint (m)
     log: Callable[[dict], None] | None = None  # where the skills report their motion records (the trace)
+    grips: dict = field(default_factory=dict)  # (arm, object) -> its pose in the tool frame when grasped (skills.holds)
     _chains: dict = field(default_factory=dict)
     _controllers: dict = field(default_factory=dict)
     _arms: dict = field(default_factory=dict)
@@ -152,7 +153,9 @@ class Context:
                 self.robot.jerk_limits(joints),
             )
             stream.reset(np.full(len(joints), np.nan))  # synced to the measured joints on first use
-            self._arms[arm] = skills.Arm(arm, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log)
+            self._arms[arm] = skills.Arm(
+                arm, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log, grips=self.grips
+            )
         return self._arms[arm]
 
     def both(self, holder: str, other: str) -> skills.Arm:
@@ -172,7 +175,9 @@ class Context:
                 self.robot.jerk_limits(union.joints),
             )
             stream.reset(np.full(union.n, np.nan))
-            self._arms[key] = skills.Arm(key, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log)
+            self._arms[key] = skills.Arm(
+                key, self.backend, ctl, stream, self.hand_in_tool, self.heights, self.log, grips=self.grips
+            )
         return self._arms[key]
 
     def q(self, arm: str) -> np.ndarray:
@@ -398,7 +403,7 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
         if ctx.arm(arm).releasing:
             self.feedback_message = self.decorated.feedback_message
             return self.decorated.status
-        if ctx.backend.holding(arm) != obj:
+        if not skills.holds(ctx.arm(arm), arm, obj):
             self.feedback_message = f"{self.name}: {obj} dropped"
             return Status.FAILURE
         refs = ctx.refs()
@@ -425,8 +430,8 @@ class IsHolding(TypedNode, py_trees.behaviour.Behaviour):
 
     def update(self):
         """SUCCESS if the arm holds the object, else FAILURE."""
-        held = self.context.backend.holding(self.port("arm"))
-        return Status.SUCCESS if held == self.port("object") else Status.FAILURE
+        arm = self.port("arm")
+        return Status.SUCCESS if skills.holds(self.context.arm(arm), arm, self.port("object")) else Status.FAILURE
 
 
 class AtGoal(TypedNode, py_trees.behaviour.Behaviour):
