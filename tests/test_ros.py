@@ -111,7 +111,7 @@ def test_toast_through_real_ros_and_killing_the_executive_stops_the_arms_within_
                 str(TOAST),
                 "--bridge",
                 f"tcp://127.0.0.1:{port}",
-                "--out",
+                "--output",
                 str(out),
             ],
             env=master,
@@ -137,7 +137,7 @@ def test_toast_through_real_ros_and_killing_the_executive_stops_the_arms_within_
         rospy.Subscriber("/r_arm_controller/command", JointTrajectory, on_command)
         rospy.Subscriber("/joint_states", JointState, on_state)
         run = cli(
-            "run", str(TOAST), "--bridge", f"tcp://127.0.0.1:{port}", "--out", str(tmp_path / "killed"), env=master
+            "run", str(TOAST), "--bridge", f"tcp://127.0.0.1:{port}", "--output", str(tmp_path / "killed"), env=master
         )
         end = time.monotonic() + 120
         while time.monotonic() < end:  # until the arm is being driven

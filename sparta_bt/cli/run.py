@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from ..files import atomic_write
-from .args import SEED, console, float_arg, int_arg, out_path, parallel_args, progress
+from .args import SEED, bridge_port, console, float_arg, int_arg, out_path, parallel_args, progress
 
 
 def cmd_run(args) -> int:
@@ -58,6 +58,7 @@ def cmd_run(args) -> int:
         on_tick=show,
         backend=backend,
         resume_wait=args.resume_wait,
+        groot2=args.groot2,
     )
     for pred, ok in report.predicates.items():
         con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
@@ -165,6 +166,14 @@ def add_commands(sub) -> None:
         "--takeover",
         action="store_true",
         help="take the robot from another client that holds it (the robot first stops)",
+    )
+    run.add_argument(
+        "--groot2",
+        nargs="?",
+        const=1667,
+        type=bridge_port,
+        metavar="PORT",
+        help="let Groot2 watch the tree live on 127.0.0.1:PORT and PORT+1 (default 1667)",
     )
     run.set_defaults(func=cmd_run)
 

@@ -36,12 +36,14 @@ def run_task(
     on_tick=None,
     backend: Backend | None = None,
     resume_wait: float = 0.0,
+    groot2: int | None = None,
 ) -> Report:
     """Run ``task`` once: :func:`prepare` it, then :func:`execute` it; in simulation unless a ``backend`` is given.
 
     Through a bridge, a lost robot side halts the tree at once (no more ticks, so the robot
     side's watchdog stops the arms); with ``resume_wait`` the run waits that long for it to
-    come back and then goes on ticking where it stopped.
+    come back and then goes on ticking where it stopped. With ``groot2`` (a port) Groot2 can
+    watch the tree live (:class:`~.groot2.Groot2Publisher`).
     """
     with prepare(
         task,
@@ -53,7 +55,7 @@ def run_task(
         gui=gui,
         record_dir=record_dir,
     ) as run:
-        return execute(run, on_tick=on_tick, resume_wait=resume_wait)
+        return execute(run, on_tick=on_tick, resume_wait=resume_wait, groot2=groot2)
 
 
 __all__ = [

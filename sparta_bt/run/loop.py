@@ -48,17 +48,20 @@ def controller_config(robot, backend) -> ControllerConfig:
     )
 
 
-def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float = 0.0) -> Report:
+def execute(
+    run: Prepared, on_tick: Callable | None = None, resume_wait: float = 0.0, groot2: int | None = None
+) -> Report:
     """Tick ``run``'s tree to its end and return the :class:`Report` (also in ``run.out/report.json``).
 
-    ``on_tick(t, tip)`` is called after every tick with the run's time and the tree's tip.
+    ``on_tick(t, tip)`` is called after every tick with the run's time and the tree's tip; with
+    ``groot2`` (a port on 127.0.0.1) the tree's statuses are served to Groot2 as the run ticks.
     """
     import ruckig  # noqa: F401  loaded before the first tick: a robot is not left waiting on an import (toppra: seconds)
     import toppra  # noqa: F401
 
     task, backend, root = run.task, run.backend, run.root
     report = Report(task=task.name, seed=run.seed, notes=list(run.notes))
-    trace = None
+    trace = publisher = None
     try:
         ctx = Context(
             backend,
@@ -77,6 +80,11 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
         trace = TraceWriter(run.out / "trace.jsonl", root, backend.time)
         ctx.log = trace.motion
         tree.visitors.append(trace)
+        if groot2 is not None:
+            from .groot2 import Groot2Publisher
+
+            publisher = Groot2Publisher(root, port=groot2, tree_id=task.name)
+            tree.add_post_tick_handler(publisher.update)
         lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait)
         preds = predicates.evaluate(task, backend.object_poses())
         if lost:
@@ -98,6 +106,9 @@ def execute(run: Prepared, on_tick: Callable | None = None, resume_wait: float =
         with contextlib.suppress(Exception):  # the first error matters more than a second one
             _finish(report, run, trace)
         raise
+    finally:
+        if publisher is not None:
+            publisher.close()
     _finish(report, run, trace)
     return report
 
