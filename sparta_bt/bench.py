@@ -281,6 +281,40 @@ def null_server(port: int, rate: float, duration: float):
     return subprocess.Popen([sys.executable, "-c", code])
 
 
+def echo(port: int, duration: float) -> None:
+    """The reference for the bridge's round trip: bare pyzmq on the same sockets and messages, no robot.
+
+    It answers ``hello`` and publishes, for every command, a state that echoes it.
+    """
+    import zmq
+
+    from .bridge import protocol as P
+
+    ctx = zmq.Context()
+    pub, pull, rep = ctx.socket(zmq.PUB), ctx.socket(zmq.PULL), ctx.socket(zmq.REP)
+    for s, p in ((pub, port), (pull, port + 1), (rep, port + 2)):
+        s.setsockopt(zmq.LINGER, 0)
+        s.bind(f"tcp://127.0.0.1:{p}")
+    poller = zmq.Poller()
+    poller.register(pull, zmq.POLLIN)
+    poller.register(rep, zmq.POLLIN)
+    state: dict = {"q": {}, "qd": {}, "held": {}, "objects": {}, "owner": None, "stopped": False}
+    seq, end = 0, time.monotonic() + duration
+    while time.monotonic() < end:
+        ready = dict(poller.poll(10))
+        if not ready:  # a state now and then, as a robot side's stream (a client waits for one before hello)
+            seq += 1
+            pub.send(P.encode("state", seq, last_cmd=-1, tick=seq, estop=False, stop_latched=False, **state))
+        if rep in ready:
+            rep.recv()
+            rep.send(P.encode("reply", 0, session="echo"))
+        if pull in ready:
+            m = P.decode(pull.recv())
+            seq += 1
+            pub.send(P.encode("state", seq, last_cmd=m["seq"], tick=seq, estop=False, stop_latched=False, **state))
+    ctx.destroy(linger=0)
+
+
 def bench_bridge(small: bool) -> dict:
     """Command-to-state round trips through a bridge server on loopback at 500 and 1000 Hz (us), and states lost."""
     import zmq
@@ -290,9 +324,16 @@ def bench_bridge(small: bool) -> dict:
     seconds = 1.0 if small else 10.0
     out: dict = {}
     print(f"bridge: command -> state round trip on loopback, {seconds:.0f} s per rate (server in a subprocess)")
-    for rate in (500.0, 1000.0):
+    import subprocess
+    import sys
+
+    for rate, label in ((500.0, "500Hz"), (1000.0, "1000Hz"), (1000.0, "echo")):
         port = free_port()
-        proc = null_server(port, rate, seconds + 3.0)
+        if label == "echo":  # the reference: bare pyzmq, same messages
+            code = f"from sparta_bt.bench import echo; echo({port}, {seconds + 3.0})"
+            proc = subprocess.Popen([sys.executable, "-c", code])
+        else:
+            proc = null_server(port, rate, seconds + 3.0)
         ctx = zmq.Context()
         push, sub, req = ctx.socket(zmq.PUSH), ctx.socket(zmq.SUB), ctx.socket(zmq.REQ)
         sub.setsockopt(zmq.SUBSCRIBE, b"")
@@ -330,9 +371,9 @@ def bench_bridge(small: bool) -> dict:
             received = np.array(seqs)
             lost = int(np.sum(np.diff(received) - 1)) if len(received) > 1 else 0
             r = {**_stats(rtt), "commands": k, "states": int(len(received)), "states_lost": lost}
-            out[f"{rate:.0f}Hz"] = r
+            out[label] = r
             print(
-                f"  {rate:5.0f} Hz: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
+                f"  {label:>6s}: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
                 f"{r['states']} states received, {lost} lost"
             )
         finally:
@@ -340,16 +381,20 @@ def bench_bridge(small: bool) -> dict:
                 s.close(0)
             ctx.term()
             proc.wait(timeout=seconds + 10)
+    ref = out["echo"]
     out["figures"] = [
         f
         for rate, r in out.items()
+        if rate != "echo"
         for f in (
-            figure(f"bridge round trip at {rate}, median", r["median_us"] / 1e3, "ms", "<= 0.3"),
-            figure(f"bridge round trip at {rate}, p99", r["p99_us"] / 1e3, "ms", "<= 1"),
+            figure(
+                f"bridge round trip at {rate}, median", r["median_us"] / 1e3, "ms", "<= 0.3", ref["median_us"] / 1e3
+            ),
+            figure(f"bridge round trip at {rate}, p99", r["p99_us"] / 1e3, "ms", "<= 1", ref["p99_us"] / 1e3),
             figure(f"bridge states lost at {rate}", r["states_lost"], "states", "<= 0"),
         )
     ]
-    print("  (targets: median <= 0.3 ms, p99 <= 1 ms, 0 lost)")
+    print("  (targets: median <= 0.3 ms, p99 <= 1 ms, 0 lost; echo: bare pyzmq, the same messages, the reference)")
     return out
 
 

@@ -42,6 +42,7 @@ VALID = [
         stopped=False,
         estop=False,
         stop_latched=True,
+        tick=4,
         objects={"cup": {"pose": EYE, "stamp": 1.0, "valid": True}},
     ),
 ]
@@ -111,8 +112,8 @@ class Robot:
 
     def ticks(self, n: int = 3):
         """Wait for ``n`` more loop iterations."""
-        end = self.server.seq + n
-        while self.server.seq < end and self.thread.is_alive():
+        end = self.server.ticks + n
+        while self.server.ticks < end and self.thread.is_alive():
             time.sleep(0.001)
 
     def stop(self):
@@ -903,3 +904,32 @@ def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():
         assert controller_config(robot, urdf).velocity_scale == {}
     finally:
         sim.close()
+
+
+def test_a_command_is_applied_when_it_arrives_and_many_in_one_period_move_no_more_than_one():
+    """Between two periods the server applies an owner's command at once and publishes the state after it (the
+    same tick): the round trip does not wait for the next period. Ten commands within one period move a joint
+    no further than the velocity limit allows in one period."""
+    port = free_port()
+    adapter = NullAdapter(dt=0.2)  # a slow robot: 5 periods a second
+    adapter.velocity[:] = 1.0
+    server = RobotServer(adapter, port=port, watchdog=1.0, lease=5.0)
+    th = threading.Thread(target=server.serve, kwargs={"duration": 20.0}, daemon=True)
+    th.start()
+    client = BridgeBackend(f"tcp://127.0.0.1:{port}")
+    try:
+        client.step()  # just after a period began
+        tick = client.state["tick"]
+        for k in range(10):
+            client.command(["j0"], positions=[1.0 + k])
+        end = time.monotonic() + 0.15
+        while client.state["last_cmd"] < client.seq and time.monotonic() < end:
+            client._wait_state(end, 0.15)
+        assert client.state["last_cmd"] == client.seq and client.state["tick"] == tick  # applied within the period
+        assert 0.0 < client.joint_state()["j0"] <= 1.0 * 0.2 + 1e-9  # one period's motion at most
+        client.step()
+        assert client.joint_state()["j0"] <= 2 * 0.2 + 1e-9
+    finally:
+        client.close()
+        server.running = False
+        th.join(5)

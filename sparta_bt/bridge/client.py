@@ -199,9 +199,9 @@ class BridgeBackend:
         if not getattr(self, "sent", False):
             self._send("heartbeat")  # a waiting tree is still here: keep the watchdog fed
         self.sent = False
-        last = self.state["seq"]
+        last = self.state["tick"]  # a period: states between two (a command applied at once) do not count
         end = time.monotonic() + self.timeout
-        while self.state["seq"] == last:
+        while self.state["tick"] == last:
             self._wait_state(end, self.timeout)
         owner = self.state["owner"]
         if owner is not None and owner != self.owner:

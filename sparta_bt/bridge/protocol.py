@@ -7,7 +7,7 @@ owner's token, except ``stop`` and ``estop``, which it obeys from anyone.
 
 | channel | pattern | types |
 |---|---|---|
-| state (robot -> executive) | PUB / SUB, latest wins | ``state``: ``q``, ``qd`` (joint name -> value), ``held`` (arm -> object or None), ``objects`` (name -> ``{pose: 16 floats row-major, stamp, valid}``), ``last_cmd`` (the owner's last accepted seq; -1 without an owner), ``owner`` (the public id of the session that holds the robot, or None), ``stopped`` (the arms are held still), ``estop`` (an e-stop is latched), ``stop_latched`` (a stop is latched) |
+| state (robot -> executive) | PUB / SUB, latest wins | ``state``: ``q``, ``qd`` (joint name -> value), ``held`` (arm -> object or None), ``objects`` (name -> ``{pose: 16 floats row-major, stamp, valid}``), ``last_cmd`` (the owner's last accepted seq; -1 without an owner), ``owner`` (the public id of the session that holds the robot, or None), ``stopped`` (the arms are held still), ``estop`` (an e-stop is latched), ``stop_latched`` (a stop is latched), ``tick`` (the robot periods stepped: a state published when a command is applied between two periods has the period's) |
 | commands (executive -> robot) | PUSH / PULL | ``command`` (``mode``: position or velocity, ``names``, ``values``), ``gripper`` (``side``, ``action``: open or close, ``effort``), ``heartbeat``: each with the owner's ``session`` and a ``seq`` above the session's last accepted one by at most 2**16 (``MAX_JUMP``); ``stop``, ``estop``: from anyone, ``session`` and ``seq`` not checked |
 | requests | REQ (or DEALER) / ROUTER, one frame each way | ``hello`` (``takeover``: bool, optional; ``session``: the one this client holds, to keep it) -> ``reply`` with ``version``, ``server``, ``session`` (the secret token), ``owner`` (its public id), ``last_seq`` (the session's last accepted seq: its commands go on above it), ``watchdog`` and ``lease`` (seconds); ``describe`` -> ``reply`` with ``joints`` (names, lower, upper, velocity), ``base`` (16 floats) and ``dt``; ``mode`` (``mode``: run clears a stop, idle latches one, resume clears a stop and an e-stop; the owner's ``session``) -> ``reply`` with ``mode``, ``estop``, ``stop_latched``; a reply's ``seq`` is its request's; anything malformed or refused -> ``error`` (``seq`` 0) with ``reason`` |
 
@@ -23,7 +23,7 @@ import time
 
 import msgpack
 
-VERSION = 2
+VERSION = 3
 MAX_BYTES = 1 << 20
 MAX_SEQ = 1 << 53  # sequence numbers stay exact as doubles on every side
 MAX_JUMP = 1 << 16  # how far past the last accepted seq a command may jump
@@ -102,6 +102,10 @@ def _check_state(m):
     _need(m.get("owner") is None or isinstance(m["owner"], str), "state.owner: expected a session id or nil")
     for k in ("stopped", "estop", "stop_latched"):
         _need(isinstance(m.get(k), bool), f"state.{k}: expected true or false")
+    _need(
+        isinstance(m.get("tick"), int) and not isinstance(m["tick"], bool) and m["tick"] >= 0,
+        "state.tick: expected a count of periods",
+    )
 
 
 def _check_command(m):

@@ -2,7 +2,11 @@
 
 :class:`RobotServer` runs one loop at ``rate`` Hz: it drains the command socket, answers
 requests, applies the owner's newest command within the robot's limits whatever the client
-sent, steps the adapter and publishes the state. Safety does not depend on the client:
+sent, steps the adapter and publishes the state (``tick``: the periods stepped). Between two
+periods it does not sleep: it waits on its sockets, answers a request at once, and applies
+an owner's command as soon as it arrives, publishing the state that follows (the same
+``tick``), so a command reaches the robot without waiting for the next period. Safety does
+not depend on the client:
 
 - **one owner**: ``hello`` gives the robot to a session (a secret token) when nobody holds
   it; commands, heartbeats and ``mode`` requests from any other client are refused. A second
@@ -113,6 +117,7 @@ class NullAdapter:
         self.velocity = np.full(n, 1e3)
         self.q = np.zeros(n)
         self.qd = np.zeros(n)
+        self.q_period = np.zeros(n)  # where the joints were when this period began
         self.dt = dt
         self.stopped = False
         self.t = 0.0
@@ -141,11 +146,11 @@ class NullAdapter:
         }
 
     def apply(self, names, positions):
-        """Jump the named joints to ``positions``; their velocities become what that jump takes in one period."""
+        """Jump the named joints to ``positions``; their velocities become this period's motion over the period."""
         self.stopped = False
         idx = [self.names.index(n) for n in names]
         new = np.array(positions, float)
-        self.qd[idx] = (new - self.q[idx]) / self.dt
+        self.qd[idx] = (new - self.q_period[idx]) / self.dt
         self.q[idx] = new
 
     def gripper(self, side, action):
@@ -155,11 +160,13 @@ class NullAdapter:
     def stop(self):
         """Zero the joint velocities (the joints stay where they are)."""
         self.qd[:] = 0.0
+        self.q_period = self.q.copy()
         self.stopped = True
 
     def step(self):
         """Advance its clock by one period ``dt``."""
         self.t += self.dt
+        self.q_period = self.q.copy()
 
 
 class Refused(Exception):
@@ -218,8 +225,9 @@ class RobotServer:
         self.pull = self._bind(zmq.PULL, host, port + 1, secure)
         self.router = self._bind(zmq.ROUTER, host, port + 2, secure)
         self.seq = 0
+        self.ticks = 0  # robot periods stepped
         self.owner: Session | None = None
-        self.pending = None
+        self.pending: dict | None = None
         self.estop = False
         self.stop_latched = False
         self.rejected = 0  # malformed messages
@@ -228,7 +236,7 @@ class RobotServer:
         self.lo = np.where(np.isfinite(adapter.lower), adapter.lower, -np.inf)
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
         self.index = {n: k for k, n in enumerate(adapter.names)}
-        self.sent = np.full(len(adapter.names), np.nan)  # the last target of each joint (NaN: none since a stop)
+        self.sent = np.full(len(adapter.names), np.nan)  # each joint's target at the last period (NaN: a stop since)
 
     def _bind(self, kind, host, port, secure):
         """A bound socket that drops peers which do not finish the handshake in time.
@@ -266,12 +274,14 @@ class RobotServer:
             raise Refused("this client does not hold the robot (say hello first)")
         return s
 
-    def _commands(self):
+    def _commands(self) -> bool:
+        """Read the commands waiting; whether one of the owner's was accepted (to apply at once)."""
+        accepted = False
         for _ in range(self.BUDGET):
             try:
                 raw = self.pull.recv(zmq.NOBLOCK)
             except zmq.Again:
-                return
+                return accepted
             try:
                 m = P.decode(raw, expect=P.COMMANDS)
             except P.ProtocolError:
@@ -300,6 +310,8 @@ class RobotServer:
                 self.adapter.gripper(m["side"], m["action"])
             else:
                 self.pending = m
+            accepted = True
+        return accepted
 
     def _requests(self):
         for _ in range(self.BUDGET):
@@ -369,7 +381,12 @@ class RobotServer:
         self.owner = Session(heard=now)
         return self.owner
 
-    def _apply(self):
+    def _apply(self, period_end: bool = True):
+        """Send the pending command to the robot, within its limits; ``period_end``: as this period's target.
+
+        Applied at once (between periods) or at a period's end, a target is within one period's motion
+        of the last period's: commands arriving faster than the robot's period never add up to more.
+        """
         m = self.pending
         if m is None:
             return
@@ -386,13 +403,15 @@ class RobotServer:
         # (by more than one period's motion at speed, or under gravity), and a target pulled back
         # to the measured position every period would never be reached
         last = np.where(np.isfinite(self.sent[k]), self.sent[k], q)
+        self.sent[k] = last  # after a stop: where the joints were when the first command came
         if m["mode"] == "velocity":
             target = last + np.clip(vals, -vmax, vmax) * dt
         else:
             target = last + np.clip(vals - last, -vmax * dt, vmax * dt)
         lead = vmax * self.MAX_LEAD
         target = np.clip(np.clip(target, q - lead, q + lead), self.lo[k], self.hi[k])
-        self.sent[k] = target
+        if period_end:
+            self.sent[k] = target
         self.adapter.apply(names, target.tolist())
 
     def tick(self):
@@ -414,12 +433,19 @@ class RobotServer:
         elif not (self.estop or self.stop_latched):
             self._apply()
         self.adapter.step()
+        self.ticks += 1
+        self._publish()
+
+    def _publish(self):
+        """Publish the robot's state now."""
+        s = self.owner
         self.seq += 1
         st = self.adapter.state()
         self.pub.send(
             P.encode(
                 "state",
                 self.seq,
+                tick=self.ticks,
                 last_cmd=s.seq if s else -1,
                 owner=s.id if s else None,
                 stopped=self.adapter.stopped,
@@ -429,18 +455,37 @@ class RobotServer:
             )
         )
 
+    def _between(self, until: float) -> None:
+        """Until ``until`` (monotonic s): answer requests at once, and apply each command of the owner as it
+        arrives (publishing the state that follows it)."""
+        poller = self._poller
+        while self.running:
+            left = until - time.monotonic()
+            if left <= 0:
+                return
+            ready = dict(poller.poll(int(left * 1000)))  # whole ms: the last one spins, never oversleeps
+            if self.router in ready:
+                self._requests()
+            if self.pull in ready and self._commands():
+                s = self.owner
+                if s is not None and not (self.estop or self.stop_latched):
+                    self._apply(period_end=False)
+                    self._publish()
+
     def serve(self, duration: float | None = None):
         """Run :meth:`tick` every period until ``running`` is cleared or ``duration`` seconds passed, then close."""
         start = time.monotonic()
         nxt = start
+        self._poller = zmq.Poller()
+        self._poller.register(self.pull, zmq.POLLIN)
+        self._poller.register(self.router, zmq.POLLIN)
         try:
             while self.running and (duration is None or time.monotonic() - start < duration):
                 self.tick()
                 if self.realtime:
                     nxt += self.period
-                    delay = nxt - time.monotonic()
-                    if delay > 0:
-                        time.sleep(delay)
+                    if nxt > time.monotonic():
+                        self._between(nxt)
                     else:
                         nxt = time.monotonic()
         finally:
