@@ -59,6 +59,7 @@ def cmd_run(args) -> int:
         backend=backend,
         resume_wait=args.resume_wait,
         groot2=args.groot2,
+        monitor=(lambda url: con.print(f"monitor: {url}")) if args.monitor == 0 else args.monitor,
     )
     for pred, ok in report.predicates.items():
         con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
@@ -174,6 +175,14 @@ def add_commands(sub) -> None:
         type=bridge_port,
         metavar="PORT",
         help="let Groot2 watch the tree live on 127.0.0.1:PORT and PORT+1 (default 1667)",
+    )
+    run.add_argument(
+        "--monitor",
+        nargs="?",
+        const=0,
+        type=int_arg(0, 65535),
+        metavar="PORT",
+        help="watch the tree live in a browser: a page on 127.0.0.1:PORT (a free port if none)",
     )
     run.set_defaults(func=cmd_run)
 

@@ -1,11 +1,12 @@
-"""``sparta-bt tree show|render`` and ``trace show``: look at trees and at what a run did."""
+"""``sparta-bt tree show|render`` and ``trace show|replay``: look at trees and at what a run did."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from ..files import atomic_write
-from .args import console, group, out_path
+from .args import console, group, int_arg, out_path
 
 
 def cmd_tree_show(args) -> int:
@@ -68,6 +69,29 @@ def _ports_of(tree_file: Path) -> dict[str, str]:
     return out
 
 
+def cmd_trace_replay(args) -> int:
+    """Serve the monitor page over a recorded run (its ``trace.jsonl`` and ``tree.xml``) until interrupted."""
+    import time
+
+    from ..run import read_trace
+    from ..run.monitor import Monitor, frames_of
+    from ..tree import xml as tree_xml
+
+    folder = Path(args.folder)
+    root = tree_xml.load(folder / "tree.xml")
+    frames = frames_of(read_trace(folder / "trace.jsonl"))
+    if not frames:
+        print(f"error: {folder / 'trace.jsonl'}: no node statuses with uids (older than the monitor?)", file=sys.stderr)
+        return 2
+    page = Monitor(root, port=args.port, frames=frames)
+    print(f"replay of {folder} ({len(frames)} frames): {page.url}  (Ctrl-C to stop)", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    finally:
+        page.close()
+
+
 def cmd_trace_show(args) -> int:
     """A timeline of a run's node statuses (``trace.jsonl``), with the run's halts and resumptions; each node's
     type, and its ports from the run's ``tree.xml`` beside the trace."""
@@ -111,3 +135,7 @@ def add_commands(sub) -> None:
     trshow.add_argument("file", metavar="trace.jsonl")
     trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
     trshow.set_defaults(func=cmd_trace_show)
+    trrep = trsub.add_parser("replay", help="a run's tree in the browser, with a time slider over its trace")
+    trrep.add_argument("folder", metavar="runs/NAME", help="a run's folder (trace.jsonl and tree.xml)")
+    trrep.add_argument("--port", type=int_arg(0, 65535), default=0, help="127.0.0.1:PORT (default: a free one)")
+    trrep.set_defaults(func=cmd_trace_replay)

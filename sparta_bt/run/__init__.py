@@ -37,13 +37,16 @@ def run_task(
     backend: Backend | None = None,
     resume_wait: float = 0.0,
     groot2: int | None = None,
+    monitor=None,
 ) -> Report:
     """Run ``task`` once: :func:`prepare` it, then :func:`execute` it; in simulation unless a ``backend`` is given.
 
     Through a bridge, a lost robot side halts the tree at once (no more ticks, so the robot
     side's watchdog stops the arms); with ``resume_wait`` the run waits that long for it to
     come back and then goes on ticking where it stopped. With ``groot2`` (a port) Groot2 can
-    watch the tree live (:class:`~.groot2.Groot2Publisher`).
+    watch the tree live (:class:`~.groot2.Groot2Publisher`); ``monitor`` (a port, or a
+    ``callable(url)`` told where the page is, served on a free port) serves the live web view
+    (:class:`~.monitor.Monitor`).
     """
     with prepare(
         task,
@@ -55,7 +58,7 @@ def run_task(
         gui=gui,
         record_dir=record_dir,
     ) as run:
-        return execute(run, on_tick=on_tick, resume_wait=resume_wait, groot2=groot2)
+        return execute(run, on_tick=on_tick, resume_wait=resume_wait, groot2=groot2, monitor=monitor)
 
 
 __all__ = [

@@ -28,17 +28,11 @@ import py_trees
 import zmq
 from py_trees.common import Status
 
-from ..tree.xml import document, model_of, write
+from ..tree.xml import children_of, document, model_of, write
 
 PROTOCOL = 2
 HEADER = struct.Struct("<BBI")
 STATUS = {Status.INVALID: 0, Status.RUNNING: 1, Status.SUCCESS: 2, Status.FAILURE: 3}
-
-
-def _children(node) -> list:
-    if isinstance(node, py_trees.decorators.Decorator):
-        return [node.decorated]
-    return list(node.children) if isinstance(node, py_trees.composites.Composite) else []
 
 
 class Groot2Publisher:
@@ -78,7 +72,7 @@ class Groot2Publisher:
         """Give ``node`` and its model element ``el`` the next uid, then their children (depth first)."""
         self.nodes.append(node)
         el.attrs["_uid"] = str(len(self.nodes))
-        for child, child_el in zip(_children(node), el.children):
+        for child, child_el in zip(children_of(node), el.children):
             self._number(child, child_el)
 
     def update(self, tree=None) -> None:

@@ -49,19 +49,24 @@ def controller_config(robot, backend) -> ControllerConfig:
 
 
 def execute(
-    run: Prepared, on_tick: Callable | None = None, resume_wait: float = 0.0, groot2: int | None = None
+    run: Prepared,
+    on_tick: Callable | None = None,
+    resume_wait: float = 0.0,
+    groot2: int | None = None,
+    monitor=None,
 ) -> Report:
     """Tick ``run``'s tree to its end and return the :class:`Report` (also in ``run.out/report.json``).
 
     ``on_tick(t, tip)`` is called after every tick with the run's time and the tree's tip; with
-    ``groot2`` (a port on 127.0.0.1) the tree's statuses are served to Groot2 as the run ticks.
+    ``groot2`` (a port on 127.0.0.1) the tree's statuses are served to Groot2 as the run ticks; with
+    ``monitor`` (a port, or ``callable(url)`` for a free one) to a web page (:mod:`.monitor`).
     """
     import ruckig  # noqa: F401  loaded before the first tick: a robot is not left waiting on an import (toppra: seconds)
     import toppra  # noqa: F401
 
     task, backend, root = run.task, run.backend, run.root
     report = Report(task=task.name, seed=run.seed, notes=list(run.notes))
-    trace = publisher = None
+    trace = publisher = page = None
     try:
         ctx = Context(
             backend,
@@ -85,6 +90,13 @@ def execute(
 
             publisher = Groot2Publisher(root, port=groot2, tree_id=task.name)
             tree.add_post_tick_handler(publisher.update)
+        if monitor is not None:
+            from .monitor import Monitor
+
+            page = Monitor(root, port=0 if callable(monitor) else int(monitor), clock=backend.time)
+            tree.add_post_tick_handler(page.update)
+            if callable(monitor):
+                monitor(page.url)
         lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait)
         preds = predicates.evaluate(task, backend.object_poses())
         if lost:
@@ -109,6 +121,9 @@ def execute(
     finally:
         if publisher is not None:
             publisher.close()
+        if page is not None:
+            page.update(done=True)
+            page.close()
     _finish(report, run, trace)
     return report
 

@@ -18,7 +18,7 @@ from typing import Any, Callable
 import py_trees
 
 from ..files import LocatedError, read_text
-from ..tree.xml import short_name
+from ..tree.xml import preorder, short_name
 
 
 class TraceWriter(py_trees.visitors.VisitorBase):
@@ -32,6 +32,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         self.motion_path.unlink(missing_ok=True)  # a previous run's, in a reused folder
         self.motion_fh: Any = None  # opened with the first motion record
         self.last: dict[str, str] = {}
+        self.uids = {id(n): k + 1 for k, n in enumerate(preorder(root))}  # as Groot2 and the monitor number them
         self.starts: dict[str, float] = {}
         self.steps: list[dict] = []
         self.now = 0.0
@@ -53,6 +54,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
             json.dumps(
                 {
                     "t": round(t, 3),
+                    "uid": self.uids.get(id(behaviour)),
                     "node": short_name(behaviour.name),
                     "type": type(behaviour).__name__,
                     "status": status,
@@ -107,7 +109,8 @@ class TraceWriter(py_trees.visitors.VisitorBase):
 
 
 def read_trace(path) -> list[dict]:
-    """The records of a ``trace.jsonl`` as ``{t, node, type, status, message}``; run events as node ``(run)``.
+    """The records of a ``trace.jsonl`` as ``{t, uid, node, type, status, message}`` (``uid``: the node's number,
+    1 for the root, parents first; None in older traces and for run events, node ``(run)``).
 
     A line that is not such a record is a :class:`~sparta_bt.files.LocatedError` naming it.
     """
@@ -123,6 +126,7 @@ def read_trace(path) -> list[dict]:
             records.append(
                 {
                     "t": float(r["t"]),
+                    "uid": int(r["uid"]) if isinstance(r.get("uid"), int) else None,
                     "node": str(r["node"]),
                     "type": str(r.get("type") or ""),
                     "status": str(r["status"]),

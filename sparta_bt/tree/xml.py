@@ -275,6 +275,22 @@ def _port_values(node) -> dict[str, str]:
     return out
 
 
+def children_of(node: py_trees.behaviour.Behaviour) -> list:
+    """A node's children as the tree file has them: a composite's in order, a decorator's one."""
+    if isinstance(node, py_trees.decorators.Decorator):
+        return [node.decorated]
+    return list(node.children) if isinstance(node, py_trees.composites.Composite) else []
+
+
+def preorder(root: py_trees.behaviour.Behaviour) -> list:
+    """Every node, parents before their children, in file order: node ``k`` of it has uid ``k + 1``, as
+    BehaviorTree.CPP numbers a tree's nodes (Groot2, the trace and the monitor all use it)."""
+    out = [root]
+    for child in children_of(root):
+        out += preorder(child)
+    return out
+
+
 def model_of(node: py_trees.behaviour.Behaviour) -> TreeNode:
     """The tree model of a py_trees tree of sparta-bt's and BT.CPP's nodes (and of py_trees' own Sequence,
     Selector, Parallel and Retry, written as the BT.CPP nodes that mean the same)."""
