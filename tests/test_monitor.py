@@ -1,9 +1,11 @@
 """The web monitor in a real browser: Debian's chromium driven by Playwright (which downloads nothing here).
 
 A toast run with the monitor: the page shows nodes turning RUNNING, then SUCCESS; the replay of the
-run's trace: the slider moves through it. The screenshot goes to docs/monitor.png.
+run's trace: the slider moves through it. With SPARTA_BT_DOCS_PICTURES=1 the screenshot is the README's
+(docs/monitor.png).
 """
 
+import os
 import shutil
 import subprocess
 import sys
@@ -62,8 +64,10 @@ def test_a_run_is_watched_live_and_replayed_with_a_slider(browser, tmp_path):
         assert page.locator("#step").inner_text() != "-"
         sync_api.expect(grasp).to_have_attribute("data-status", "SUCCESS", timeout=120000)
         assert float(page.locator("#clock").inner_text()) > 0
-        (ROOT / "docs").mkdir(exist_ok=True)
-        page.screenshot(path=str(ROOT / "docs" / "monitor.png"), full_page=True)
+        # the README's picture: written into docs/ when asked (SPARTA_BT_DOCS_PICTURES=1), else beside the run
+        shot = ROOT / "docs" / "monitor.png" if os.environ.get("SPARTA_BT_DOCS_PICTURES") else tmp_path / "monitor.png"
+        page.screenshot(path=str(shot), full_page=True)
+        assert shot.stat().st_size > 10000
     finally:
         th.join(300)
     assert out["report"].success
