@@ -161,3 +161,31 @@ def test_readme_commands_are_what_ci_runs():
         assert f"<!-- {marker} -->" in readme
         assert marker in ci
     assert "set -euo pipefail" in ci
+
+
+def test_every_table_command_writes_its_rows_as_json(tmp_path):
+    """``--json FILE`` on demos info, learners, skeleton show and trace show: the table's rows, as JSON."""
+    import json
+
+    from sparta_bt.run import learn_task, run_task
+    from sparta_bt.task import load_task
+
+    task = load_task(ROOT / "tasks" / "tray_carry.yaml")
+    skeleton = learn_task(task)
+    skeleton.save(tmp_path / "sk.yaml")
+    run_task(task, seed=5000, skeleton=skeleton, out_dir=tmp_path / "run")
+    demos = ROOT / "tasks" / "tray_carry" / "demos"
+    cases = {
+        ("demos", "info", str(demos)): lambda j: len(j["demonstrations"]) == 8 and j["demonstrations"][0]["frames"] > 0,
+        ("learners",): lambda j: {"sparta", "merlo"} <= set(j["learners"]) and "alpha_MI" in j["learners"]["sparta"],
+        ("skeleton", "show", str(tmp_path / "sk.yaml")): lambda j: j["steps"] and "goals" in j["steps"][0],
+        ("trace", "show", str(tmp_path / "run" / "trace.jsonl")): lambda j: (
+            {1} <= {r["uid"] for r in j["records"]} and all(isinstance(r["uid"], int) for r in j["records"])
+        ),
+    }
+    for k, (argv, check) in enumerate(cases.items()):
+        out = tmp_path / f"t{k}.json"
+        r = run(*argv, "--json", str(out))
+        assert r.returncode == 0, (argv, r.stderr)
+        assert f"wrote {out}" in r.stdout
+        assert check(json.loads(out.read_text())), argv

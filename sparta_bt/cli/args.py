@@ -77,6 +77,21 @@ def float_arg(lo: float, hi: float, low_open: bool = False):
     return parse
 
 
+def write_json(path, data) -> None:
+    """Write ``data`` as JSON to ``path`` (a table command's ``--json``), atomically, and say so."""
+    import json
+
+    from ..files import atomic_write
+
+    atomic_write(path, json.dumps(data, indent=2, default=str))
+    print(f"wrote {path}")
+
+
+def json_arg(parser) -> None:
+    """Add ``--json FILE`` to a command that prints a table: the same rows, as JSON."""
+    parser.add_argument("--json", metavar="FILE", type=out_path(".json"), help="also write the table as JSON")
+
+
 def out_path(*suffixes: str, folder: bool = False):
     """An argparse type: a path to write (a file with one of ``suffixes``, or a folder), checked now."""
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..files import LocatedError, check_output
 from ..registry import PluginError
-from .args import IMAGE, SEED, console, float_arg, group, int_arg, out_path, progress
+from .args import IMAGE, SEED, console, float_arg, group, int_arg, json_arg, out_path, progress, write_json
 
 
 def cmd_demos_info(args) -> int:
@@ -27,8 +27,21 @@ def cmd_demos_info(args) -> int:
     table = Table(title="demonstrations")
     for col in ("file", "objects", "manipulators", "frames", "rate Hz", "duration s", "visible", "labels"):
         table.add_column(col, justify="left" if col in ("file", "manipulators") else "right")
+    rows = []
     for f in files:
         d = load(f)
+        rows.append(
+            {
+                "file": str(f),
+                "objects": d.n_objects,
+                "manipulators": list(d.manipulators),
+                "frames": d.n_frames,
+                "rate_hz": float(d.rate),
+                "duration_s": float(d.duration),
+                "visible_fraction": float(d.visible.mean()),
+                "labels": len(d.events),
+            }
+        )
         table.add_row(
             f.name,
             str(d.n_objects),
@@ -40,6 +53,8 @@ def cmd_demos_info(args) -> int:
             str(len(d.events)),
         )
     console().print(table)
+    if args.json:
+        write_json(args.json, {"demonstrations": rows})
     return 0
 
 
@@ -100,6 +115,7 @@ def add_commands(sub) -> None:
     dsub = group(sub, "demos", "inspect, plot and import demonstrations")
     info = dsub.add_parser("info", help="a table of demonstrations: objects, frames, rate, visibility")
     info.add_argument("paths", nargs="+", metavar="FILE|DIR")
+    json_arg(info)
     info.set_defaults(func=cmd_demos_info)
     plot = dsub.add_parser("plot", help="per-object speed over time, visibility and labels, as an image")
     plot.add_argument("file", metavar="FILE")

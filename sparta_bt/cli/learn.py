@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..files import atomic_write
 from ..registry import PluginError
-from .args import IMAGE, console, group, int_arg, out_path, parallel_args, progress, settings
+from .args import IMAGE, console, group, int_arg, json_arg, out_path, parallel_args, progress, settings, write_json
 
 
 def demo_sets(paths):
@@ -50,6 +50,8 @@ def cmd_learners(args) -> int:
         for k, (hp, default) in enumerate(learn.hyperparameters(name).items()):
             table.add_row(name if k == 0 else "", hp, repr(default))
     console().print(table)
+    if args.json:
+        write_json(args.json, {"learners": {name: learn.hyperparameters(name) for name in learn.available()}})
     return 0
 
 
@@ -125,7 +127,10 @@ def cmd_skeleton_show(args) -> int:
         "spread rot [deg]",
     ):
         table.add_column(col)
+    rows: list[dict] = []
     for i, s in enumerate(sk.steps, 1):
+        goals: list[dict] = []
+        rows.append({"step": i, "what": s.describe(), "seen": s.support, "of": sk.n_demos, "goals": goals})
         first = True
         for g in s.goals or [None]:
             row = [str(i), s.describe().split(" relative")[0], f"{s.support}/{sk.n_demos}"] if first else ["", "", ""]
@@ -135,6 +140,15 @@ def cmd_skeleton_show(args) -> int:
                 continue
             rpy = Rotation.from_rotvec(g.mean[3:]).as_euler("xyz", degrees=True)
             sd = np.sqrt(np.diag(g.cov))
+            goals.append(
+                {
+                    "reference": g.reference,
+                    "mean_xyz_m": [float(v) for v in g.mean[:3]],
+                    "mean_rpy_deg": [float(v) for v in rpy],
+                    "spread_xyz_m": [float(v) for v in sd[:3]],
+                    "spread_rot_deg": [float(np.degrees(v)) for v in sd[3:]],
+                }
+            )
             table.add_row(
                 *row,
                 g.reference,
@@ -144,6 +158,8 @@ def cmd_skeleton_show(args) -> int:
                 " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]),
             )
     con.print(table)
+    if args.json:
+        write_json(args.json, {"file": str(args.file), "learner": sk.learner, "steps": rows})
     for gi, g in enumerate(sk.unordered, 1):
         chains = " | ".join(", ".join(str(k + 1) for k in c) for c in g)
         con.print(f"unordered group {gi}: chains of steps {chains} may run in any order")
@@ -277,6 +293,7 @@ def cmd_eval(args) -> int:
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     lp = sub.add_parser("learners", help="the installed learner plugins and their hyperparameters")
+    json_arg(lp)
     lp.set_defaults(func=cmd_learners)
 
     learn = sub.add_parser("learn", help="learn a task skeleton from demonstrations")
@@ -296,6 +313,7 @@ def add_commands(sub) -> None:
     ssub = group(sub, "skeleton", "inspect task skeletons")
     show = ssub.add_parser("show", help="steps, reference objects, goal means and spreads")
     show.add_argument("file", metavar="skeleton.yaml")
+    json_arg(show)
     show.set_defaults(func=cmd_skeleton_show)
 
     ev = sub.add_parser("eval", help="EDS / SD on labelled demonstrations; structural accuracy on tasks")

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from ..files import atomic_write
-from .args import console, group, int_arg, out_path
+from .args import console, group, int_arg, json_arg, out_path, write_json
 
 
 def cmd_tree_show(args) -> int:
@@ -104,7 +104,8 @@ def cmd_trace_show(args) -> int:
     for col in ("t [s]", "node", "type", "ports", "status", "message"):
         table.add_column(col)
     colours = {"RUNNING": "yellow", "SUCCESS": "green", "FAILURE": "red", "INVALID": "dim"}
-    for r in read_trace(args.file):
+    records = read_trace(args.file)
+    for r in records:
         if r["status"] == "INVALID" and not args.all:
             continue
         msg = r["message"]
@@ -114,6 +115,9 @@ def cmd_trace_show(args) -> int:
         status = f"[{colours.get(r['status'], '')}]{r['status']}[/]"
         table.add_row(f"{r['t']:.2f}", r["node"], r.get("type", ""), ports.get(r["node"], ""), status, msg[:100])
     console().print(table)
+    if args.json:
+        shown = [r for r in records if args.all or r["status"] != "INVALID"]
+        write_json(args.json, {"trace": str(args.file), "records": shown})
     return 0
 
 
@@ -134,6 +138,7 @@ def add_commands(sub) -> None:
     trshow = trsub.add_parser("show", help="a timeline of node statuses")
     trshow.add_argument("file", metavar="trace.jsonl")
     trshow.add_argument("--all", action="store_true", help="also show INVALID (reset) entries")
+    json_arg(trshow)
     trshow.set_defaults(func=cmd_trace_show)
     trrep = trsub.add_parser("replay", help="a run's tree in the browser, with a time slider over its trace")
     trrep.add_argument("folder", metavar="runs/NAME", help="a run's folder (trace.jsonl and tree.xml)")
