@@ -42,21 +42,24 @@ from .. import geometry
 
 @contextlib.contextmanager
 def _quiet():
-    """Silence PyBullet's C-level prints (URDF warnings, build time)."""
+    """Silence PyBullet's C-level prints (URDF warnings on stdout, its build banner on stderr)."""
     import ctypes
     import sys
 
     libc = ctypes.CDLL(None)
     sys.stdout.flush()
-    fd = os.dup(1)
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
     try:
         with open(os.devnull, "w") as null:
             os.dup2(null.fileno(), 1)
+            os.dup2(null.fileno(), 2)
         yield
     finally:
         libc.fflush(None)
-        os.dup2(fd, 1)
-        os.close(fd)
+        for fd, copy in zip((1, 2), saved):
+            os.dup2(copy, fd)
+            os.close(copy)
 
 
 def driven_joints(model) -> set[str]:
