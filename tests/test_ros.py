@@ -92,6 +92,7 @@ def test_toast_through_real_ros_and_killing_the_executive_stops_the_arms_within_
                 "bridge",
                 "serve",
                 "--ros",
+                "--sim-speeds",  # the stand-in is a simulated PR2: its torso as fast as every simulation's
                 "--port",
                 str(port),
                 env=master,

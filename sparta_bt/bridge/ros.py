@@ -4,8 +4,11 @@ Joint states come in on ``joint_states``; arm and torso commands go out as one-p
 ``trajectory_msgs/JointTrajectory`` messages to the PR2's arm controllers and its torso
 controller: the header's stamp is zero, which the PR2's trajectory controllers read as
 "start now", and the point is reached ``horizon`` seconds later (``time_from_start``;
-default two control periods), so each command is a short straight segment from where the
-joints are, and a command that stops coming leaves the arm at its last target. Gripper
+default one control period: the target is where the joints should be at the next one), so
+each command is a short straight segment from where the joints are, and a command that
+stops coming leaves the arm at its last target. (With two periods the joints lagged their
+commands by a period's motion, which the lowering onto a support reads as contact: the
+plate's lowering through ROS stopped 4 cm short in one run of two.) Gripper
 commands go out as ``pr2_controllers_msgs/Pr2GripperCommand`` (generated with genpy from
 ``msg/Pr2GripperCommand.msg`` where the PR2's own package is not installed); object poses
 come from a marker tracker as ``geometry_msgs/PoseStamped`` in the robot's base frame,
@@ -98,8 +101,9 @@ class RosAdapter:
 
     Subscribes to joint states and object poses, publishes arm trajectories and gripper commands (topics:
     :data:`TOPICS`, overridden by ``topics``); ``rate`` Hz is the control rate, ``stale_s`` seconds how old an object
-    pose may be and still count as seen, ``horizon`` seconds each command's ``time_from_start`` (default two
-    periods), ``first_state_s`` how long to wait for the first joint state.
+    pose may be and still count as seen, ``horizon`` seconds each command's ``time_from_start`` (default one
+    period), ``first_state_s`` how long to wait for the first joint state; ``sim_speeds`` describes the
+    simulation's velocity limits (``sim_velocity_scale``), for a simulated PR2 such as the stand-in.
     """
 
     def __init__(
@@ -111,6 +115,7 @@ class RosAdapter:
         node: str = "sparta_bt_bridge",
         horizon: float | None = None,
         first_state_s: float = 10.0,
+        sim_speeds: bool = False,
     ):
         import rospy
         from geometry_msgs.msg import PoseStamped
@@ -128,12 +133,14 @@ class RosAdapter:
         self.robot = robot
         self.topics = {**TOPICS, **(topics or {})}
         self.dt = 1.0 / rate
-        self.horizon = 2 * self.dt if horizon is None else float(horizon)
+        self.horizon = self.dt if horizon is None else float(horizon)
         self.stale_s = stale_s
         self.arm_joints = {side: list(robot.groups[arm.group]) for side, arm in robot.arms.items()}
         self.names = ["torso_lift_joint"] + [n for side in self.arm_joints for n in self.arm_joints[side]]
         self.lower, self.upper = robot.limits(self.names, soft=True)
         self.velocity = robot.velocity_limits(self.names)
+        if sim_speeds:  # a simulated PR2 behind ROS (the stand-in): its faster torso, as every simulation has it
+            self.velocity = self.velocity * [robot.sim_velocity_scale.get(n, 1.0) for n in self.names]
         self.q = {n: 0.0 for n in self.names}
         self.qd = {n: 0.0 for n in self.names}
         self.known: set[str] = set()  # the joints a joint state has named: nothing is commanded before all are

@@ -11,8 +11,9 @@ interfaces do:
 - ``JointTrajectory`` on ``/r_arm_controller/command``, ``/l_arm_controller/command`` and
   ``/torso_controller/command``, followed as the PR2's trajectory controllers follow a
   trajectory stamped zero: from where the joints are, straight to each point by its
-  ``time_from_start``, no faster than the URDF's velocity limits (the real PR2's, not the
-  faster simulated torso of ``sim_velocity_scale``); a new trajectory replaces the old one;
+  ``time_from_start``, no faster than the simulation's velocity limits (the torso four times
+  the real one's, ``sim_velocity_scale``, as in every sparta-bt simulation; ``real_speed``:
+  the URDF's); a new trajectory replaces the old one;
 - ``pr2_controllers_msgs/Pr2GripperCommand`` on ``/r_gripper_controller/command`` and
   ``/l_gripper_controller/command``: a position under 1 cm closes the fingers, a larger one
   opens them (the simulation grasps only what is between the fingers);
@@ -34,9 +35,10 @@ from .ros import GAP_JOINTS, TOPICS, gripper_message
 
 
 class Pr2StandIn:
-    """The stand-in's state: the simulation of ``task`` (seed ``seed``), the trajectories being followed."""
+    """The stand-in's state: the simulation of ``task`` (seed ``seed``), the trajectories being followed;
+    ``real_speed``: the URDF's velocity limits instead of the simulation's."""
 
-    def __init__(self, task, seed: int = 0, topics: dict | None = None):
+    def __init__(self, task, seed: int = 0, topics: dict | None = None, real_speed: bool = False):
         import rospy
         from geometry_msgs.msg import PoseStamped
         from sensor_msgs.msg import JointState
@@ -52,7 +54,10 @@ class Pr2StandIn:
         self.joints = ["torso_lift_joint"] + [
             n for arm in self.robot.arms.values() for n in self.robot.groups[arm.group]
         ]
-        self.vmax = dict(zip(self.joints, self.robot.velocity_limits(self.joints)))
+        if real_speed:
+            self.vmax = dict(zip(self.joints, map(float, self.robot.velocity_limits(self.joints))))
+        else:
+            self.vmax = {n: self.sim.velocity_limits()[n] for n in self.joints}
         q = self.sim.joint_state()
         self.target = {n: q[n] for n in self.joints}
         self.segments: dict[str, tuple[float, float, float, float]] = {}  # joint -> (t0, q0, t1, q1)

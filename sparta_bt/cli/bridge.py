@@ -28,7 +28,7 @@ def cmd_bridge_serve(args) -> int:
             from ..bridge.ros import RosAdapter, RosUnavailable, check_master
 
             check_master()
-            adapter = RosAdapter(load_robot("pr2"), horizon=args.horizon)
+            adapter = RosAdapter(load_robot("pr2"), horizon=args.horizon, sim_speeds=args.sim_speeds)
         except ImportError as exc:
             print(f"error: --ros needs ROS 1 with rospy on this machine ({exc})", file=sys.stderr)
             return 2
@@ -67,7 +67,7 @@ def cmd_bridge_standin(args) -> int:
     except RosUnavailable as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    standin = Pr2StandIn(load_task(args.task), seed=args.seed)
+    standin = Pr2StandIn(load_task(args.task), seed=args.seed, real_speed=args.real_speed)
     print(f"PR2 stand-in for {args.task} (seed {args.seed}) on ROS", flush=True)
     standin.serve()
     return 0
@@ -110,12 +110,20 @@ def add_commands(sub) -> None:
         "--horizon",
         type=float_arg(0.0, 1.0, low_open=True),
         default=None,
-        help="--ros: seconds from now at which each one-point trajectory is reached (default two control periods)",
+        help="--ros: seconds from now at which each one-point trajectory is reached (default one control period)",
+    )
+    serve.add_argument(
+        "--sim-speeds",
+        action="store_true",
+        help="--ros: the robot is simulated (the PR2 stand-in): plan with the simulation's velocity limits",
     )
     serve.set_defaults(func=cmd_bridge_serve)
     si = bsub.add_parser("pr2-standin", help="a simulated PR2 behind the PR2 controllers' ROS 1 topics (needs rospy)")
     si.add_argument("task", metavar="TASK.yaml", help="the task whose PyBullet world it simulates")
     si.add_argument("--seed", type=SEED, default=0)
+    si.add_argument(
+        "--real-speed", action="store_true", help="the URDF's velocity limits (the real torso), not the simulation's"
+    )
     si.set_defaults(func=cmd_bridge_standin)
     kg = bsub.add_parser("keygen", help="make CURVE keys for a server and a client")
     kg.add_argument("folder", metavar="DIR", type=out_path(folder=True))
