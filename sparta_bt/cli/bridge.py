@@ -24,16 +24,13 @@ def cmd_bridge_serve(args) -> int:
     elif args.ros:
         from ..robot import load_robot
 
-        try:
-            from ..bridge.ros import RosAdapter, RosUnavailable, check_master
+        try:  # no master, or no joint states: a located error line (RosUnavailable)
+            from ..bridge.ros import RosAdapter, check_master
 
             check_master()
             adapter = RosAdapter(load_robot("pr2"), horizon=args.horizon, sim_speeds=args.sim_speeds)
         except ImportError as exc:
             print(f"error: --ros needs ROS 1 with rospy on this machine ({exc})", file=sys.stderr)
-            return 2
-        except RosUnavailable as exc:
-            print(f"error: {exc}", file=sys.stderr)
             return 2
     else:
         print("error: serve what? --sim TASK.yaml or --ros", file=sys.stderr)
@@ -56,16 +53,13 @@ def cmd_bridge_standin(args) -> int:
     """Run the PR2 stand-in: a simulated PR2 behind the PR2 controllers' ROS topics."""
     from ..task import load_task
 
-    try:
-        from ..bridge.ros import RosUnavailable, check_master
+    try:  # no master: a located error line (RosUnavailable)
+        from ..bridge.ros import check_master
         from ..bridge.standin import Pr2StandIn
 
         check_master()
     except ImportError as exc:
         print(f"error: the stand-in needs ROS 1 with rospy on this machine ({exc})", file=sys.stderr)
-        return 2
-    except RosUnavailable as exc:
-        print(f"error: {exc}", file=sys.stderr)
         return 2
     standin = Pr2StandIn(load_task(args.task), seed=args.seed, real_speed=args.real_speed)
     print(f"PR2 stand-in for {args.task} (seed {args.seed}) on ROS", flush=True)
