@@ -166,6 +166,7 @@ def test_readme_commands_are_what_ci_runs():
 def test_every_table_command_writes_its_rows_as_json(tmp_path):
     """``--json FILE`` on demos info, learners, skeleton show and trace show: the table's rows, as JSON."""
     import json
+    from unittest.mock import ANY
 
     from sparta_bt.run import learn_task, run_task
     from sparta_bt.task import load_task
@@ -177,7 +178,11 @@ def test_every_table_command_writes_its_rows_as_json(tmp_path):
     demos = ROOT / "tasks" / "tray_carry" / "demos"
     cases = {
         ("demos", "info", str(demos)): lambda j: len(j["demonstrations"]) == 8 and j["demonstrations"][0]["frames"] > 0,
-        ("learners",): lambda j: {"sparta", "merlo"} <= set(j["learners"]) and "alpha_MI" in j["learners"]["sparta"],
+        ("learners",): lambda j: (
+            {"sparta", "merlo"} <= set(j["learners"])
+            and j["learners"]["sparta"]["alpha_MI"] == {"default": 0.18, "unit": "nats", "meaning": ANY}
+            and all(p["meaning"] and p["unit"] for learner in j["learners"].values() for p in learner.values())
+        ),
         ("skeleton", "show", str(tmp_path / "sk.yaml")): lambda j: j["steps"] and "goals" in j["steps"][0],
         ("trace", "show", str(tmp_path / "run" / "trace.jsonl")): lambda j: (
             {1} <= {r["uid"] for r in j["records"]} and all(isinstance(r["uid"], int) for r in j["records"])

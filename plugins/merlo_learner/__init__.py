@@ -95,6 +95,16 @@ class MerloLearner(EventLearner):
         "min_frames": (1, 100000),
     }
 
+    PARAM_DOCS = {
+        **EventLearner.PARAM_DOCS,
+        "window": ("observations in the sliding window of the histogram MI", "frames"),
+        "mi_threshold": ("motion MI from which two things interact", "nats"),
+        "manipulator_distance": ("a hand interacts with an object only nearer than this", "m"),
+        "object_distance": ("two objects interact only nearer than this", "m"),
+        "speed_bins": ("edges of the speed quantisation", "m/s"),
+        "min_frames": ("interactions shorter than this are dropped", "frames"),
+    }
+
     def __init__(
         self,
         window: int = 40,

@@ -40,6 +40,24 @@ class SpartaLearner(EventLearner):
 
     name = "sparta"
 
+    PARAM_DOCS = {
+        **EventLearner.PARAM_DOCS,
+        "alpha_w": ("window of the windowed-Gaussian MI (the paper's alpha_w)", "frames"),
+        "alpha_Z": ("high-MI observations before an edge's connectivity model forms (alpha_Z)", "observations"),
+        "alpha_MI": ("MI that triggers an edge (alpha_MI)", "nats"),
+        "alpha_e": ("connectivity likelihood below which an edge ends (alpha_e)", "likelihood"),
+        "alpha_rest": ("p-value of the resting distribution below which an object counts as moving", "p-value"),
+        "positions_only": ("segment on positions only (for recordings with noisy rotations)", "true/false"),
+        "floor_scale": (
+            "the MI's observation-noise floor, as a multiple of the estimated noise variance",
+            "x variance",
+        ),
+        "min_edge_std": ("smallest spread of a connectivity model", "m"),
+        "glitch_scale": (
+            "positions this many noise levels off their neighbours are unseen frames (0: off)",
+            "noise levels",
+        ),
+    }
     PARAM_RANGES = {
         **EventLearner.PARAM_RANGES,
         "alpha_w": (3, 100000),

@@ -44,14 +44,20 @@ def cmd_learners(args) -> int:
     from .. import learn
 
     table = Table(title="installed learners")
-    for col in ("learner", "hyperparameter", "default"):
+    for col in ("learner", "hyperparameter", "default", "unit", "meaning"):
         table.add_column(col)
+    out: dict = {}
     for name in learn.available():
+        docs = getattr(learn.learner_class(name), "PARAM_DOCS", {})
+        out[name] = {}
         for k, (hp, default) in enumerate(learn.hyperparameters(name).items()):
-            table.add_row(name if k == 0 else "", hp, repr(default))
+            meaning, unit = docs.get(hp, ("", ""))
+            out[name][hp] = {"default": default, "unit": unit, "meaning": meaning}
+            shown = "none" if default is None else str(default).lower() if isinstance(default, bool) else str(default)
+            table.add_row(name if k == 0 else "", hp, shown, unit, meaning)
     console().print(table)
     if args.json:
-        write_json(args.json, {"learners": {name: learn.hyperparameters(name) for name in learn.available()}})
+        write_json(args.json, {"learners": out})
     return 0
 
 

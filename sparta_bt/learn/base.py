@@ -49,6 +49,17 @@ class EventLearner:
         "dwell": (0.01, 60.0),
     }
     PARAM_CHOICES = {"matching": ("A", "local", "exact")}
+    PARAM_DOCS = {  # name -> (what it means, unit): ``sparta-bt learners`` prints them
+        "alpha_A": ("fraction of demonstrations in which a step must be seen (an object grasped)", "fraction"),
+        "matching": ("the k-assignment solver that matches objects across demonstrations", "A, local or exact"),
+        "minimize": ("keep only the lowest-entropy reference of each goal", "true/false"),
+        "goal_floor_pos": ("variance floor of a goal's position spread", "m^2"),
+        "goal_floor_rot": ("variance floor of a goal's rotation spread", "rad^2"),
+        "rate": ("resample every demonstration to this rate first (none: as recorded)", "Hz"),
+        "n_jobs": ("demonstrations segmented in parallel threads (none: every core; results do not change)", "threads"),
+        "waypoints": ("find where a held object dwells on its way (a waypoint step, beyond the paper)", "true/false"),
+        "dwell": ("the shortest dwell that makes a waypoint", "s"),
+    }
 
     def __init__(
         self,
