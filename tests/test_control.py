@@ -367,12 +367,13 @@ def test_two_arms_carry_an_object_rigid_between_their_tools():
 
 
 def test_an_object_the_robot_cannot_name_is_held_while_it_stays_where_the_grasp_had_it():
-    """A real gripper senses a grip, not what it grips (``SOMETHING``): the executive names it from its grasp,
-    and a Hold sees it dropped once it slid more than SLIP in the hand or the grip is gone."""
+    """A real gripper senses a grip, not what it grips (``SOMETHING``): the executive names it when the hand closed
+    at that object's grasp, and a Hold sees it dropped once the fingers slid more than SLIP on it, or opened."""
     import types
 
     from sparta_bt.backend import SOMETHING
     from sparta_bt.control import skills
+    from sparta_bt.control.likelihood import Goal, Term
 
     q = CHAIN.clip(ROBOT.home_vector(CHAIN.joints))
     tool = CHAIN.fk(q)
@@ -382,15 +383,27 @@ def test_an_object_the_robot_cannot_name_is_held_while_it_stays_where_the_grasp_
         object_poses=lambda: {"plate": state["plate"]},
         base_pose=lambda: np.eye(4),
         joint_state=lambda: dict(zip(CHAIN.joints, q)),
+        gripper=lambda side, action: None,
     )
     arm = skills.Arm("right", backend, types.SimpleNamespace(chain=CHAIN), None, np.eye(4))
+    at_grasp = Goal([Term("plate", geometry.to_6d(geometry.relative(state["plate"], tool)), np.eye(6) * 1e-4)])
     assert not skills.holds(arm, "right", "plate")  # something, but nothing was grasped: not named
-    check = skills.grasp_plan(arm, "plate", None)[-1].action
-    assert check() is None and skills.holds(arm, "right", "plate")  # grasped at the plate's grasp: it is the plate
+    plan = skills.grasp_plan(arm, "plate", at_grasp)
+    open_, check = plan[0].action, plan[-1].action
+    far = state["plate"]
+    state["plate"] = far @ geometry.from_6d([0.3, 0, 0, 0, 0, 0])  # closed on something, 30 cm from the plate's grasp
+    assert "not grasped" in check()
+    state["plate"] = far
+    assert check() is None and skills.holds(arm, "right", "plate")  # at the plate's grasp: it is the plate
     assert not skills.holds(arm, "right", "toast")
-    state["plate"] = state["plate"] @ geometry.from_6d([0.0, 0.02, 0, 0, 0, 0])
+    state["plate"] = far @ geometry.from_6d([0, 0, 0, 0, 0, 0.3])  # turned 17 deg about its centre, 5 cm away
+    assert skills.holds(arm, "right", "plate")  # the fingers are still where they held it
+    state["plate"] = far @ geometry.from_6d([0.0, 0.02, 0, 0, 0, 0])
     assert skills.holds(arm, "right", "plate")  # slid 2 cm: still in the hand
-    state["plate"] = state["plate"] @ geometry.from_6d([0.0, 0.02, 0, 0, 0, 0])
+    state["plate"] = far @ geometry.from_6d([0.0, 0.04, 0, 0, 0, 0])
     assert not skills.holds(arm, "right", "plate")  # 4 cm from where the grasp had it: dropped
+    state["plate"] = far
+    open_()
+    assert not skills.holds(arm, "right", "plate")  # opened: what it grasped is forgotten
     state["held"] = None
-    assert not skills.holds(arm, "right", "plate") and "not grasped" in check()
+    assert "not grasped" in check()

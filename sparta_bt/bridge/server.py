@@ -237,6 +237,7 @@ class RobotServer:
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
         self.index = {n: k for k, n in enumerate(adapter.names)}
         self.sent = np.full(len(adapter.names), np.nan)  # each joint's target at the last period (NaN: a stop since)
+        self.applied = np.full(len(adapter.names), np.nan)  # the last target sent at all (a period's or between)
 
     def _bind(self, kind, host, port, secure):
         """A bound socket that drops peers which do not finish the handshake in time.
@@ -263,7 +264,7 @@ class RobotServer:
     def _hold(self):
         """Hold the arms where they are and forget the pending command."""
         self.pending = None
-        self.sent[:] = np.nan
+        self.sent[:] = self.applied[:] = np.nan
         self.adapter.stop()
 
     def _owner_sent(self, m) -> Session:
@@ -404,12 +405,15 @@ class RobotServer:
         # to the measured position every period would never be reached
         last = np.where(np.isfinite(self.sent[k]), self.sent[k], q)
         self.sent[k] = last  # after a stop: where the joints were when the first command came
+        prev = np.where(np.isfinite(self.applied[k]), self.applied[k], last)
         if m["mode"] == "velocity":
             target = last + np.clip(vals, -vmax, vmax) * dt
         else:
             target = last + np.clip(vals - last, -vmax * dt, vmax * dt)
+        target = np.clip(target, prev - vmax * dt, prev + vmax * dt)  # a reversal within a period: no faster either
         lead = vmax * self.MAX_LEAD
         target = np.clip(np.clip(target, q - lead, q + lead), self.lo[k], self.hi[k])
+        self.applied[k] = target
         if period_end:
             self.sent[k] = target
         self.adapter.apply(names, target.tolist())
@@ -429,7 +433,7 @@ class RobotServer:
             if not self.adapter.stopped:
                 self.adapter.stop()
             self.pending = None
-            self.sent[:] = np.nan
+            self.sent[:] = self.applied[:] = np.nan
         elif not (self.estop or self.stop_latched):
             self._apply()
         self.adapter.step()

@@ -385,8 +385,10 @@ def holds(arm: Arm, side: str, obj: str) -> bool:
     """Whether arm ``side`` holds ``obj``, seen through ``arm`` (its view, or a union whose primary tool is ``side``'s).
 
     The backend may name what the fingers hold; a real gripper only senses that it holds
-    something (:data:`~sparta_bt.backend.SOMETHING`): then it is ``obj`` while ``obj`` is
-    within :data:`SLIP` of where the grasp had it in the hand (or out of sight).
+    something (:data:`~sparta_bt.backend.SOMETHING`): then it is ``obj`` while the fingers are
+    within :data:`SLIP` of where the grasp had them on ``obj`` (or ``obj`` is out of sight). The
+    fingers' place on the object is compared, not the object's centre, which a small turn in
+    the hand moves far on a large object.
     """
     held = arm.backend.holding(side)
     if held == obj:
@@ -396,8 +398,14 @@ def holds(arm: Arm, side: str, obj: str) -> bool:
     grip, poses = arm.grips.get((side, obj)), arm.backend.object_poses()
     if grip is None or obj not in poses:
         return grip is not None
-    now = geometry.relative(arm.tool_pose(), poses[obj])
-    return float(np.linalg.norm(now[:3, 3] - grip[:3, 3])) <= SLIP
+    fingers_on_obj = geometry.relative(poses[obj], arm.tool_pose())[:3, 3]
+    return float(np.linalg.norm(fingers_on_obj - geometry.inverse(grip)[:3, 3])) <= SLIP
+
+
+def forget_grips(arm: Arm, side: str) -> None:
+    """The fingers of ``side`` opened: they hold nothing they grasped before."""
+    for key in [k for k in arm.grips if k[0] == side]:
+        del arm.grips[key]
 
 
 def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
@@ -414,15 +422,17 @@ def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
         return world_goal(T)
 
     def open_():
+        forget_grips(arm, arm.name)
         arm.backend.gripper(arm.name, "open")
 
     def close():
         arm.backend.gripper(arm.name, "close")
 
     def check():
-        poses = arm.backend.object_poses()
-        if arm.backend.holding(arm.name) == SOMETHING and obj in poses:  # it closed on something at obj's grasp
-            arm.grips[(arm.name, obj)] = geometry.relative(arm.tool_pose(), poses[obj])
+        refs = arm.refs()
+        # closed on something where the hand is at obj's grasp (the goal admits it): that is obj
+        if arm.backend.holding(arm.name) == SOMETHING and obj in refs and plausible(goal, hand.pose(arm.q()), refs)[0]:
+            arm.grips[(arm.name, obj)] = geometry.relative(arm.tool_pose(), refs[obj])
         if not holds(arm, arm.name, obj):
             return f"nothing between the fingers after closing ({obj} not grasped)"
         return None
@@ -454,6 +464,7 @@ def place_plan(arm: Arm, obj: str, reference: str, goal: Goal) -> list[Phase]:
 
     def release():
         arm.releasing = True
+        forget_grips(arm, arm.name)
         arm.backend.gripper(arm.name, "open")
 
     def back():
@@ -605,6 +616,7 @@ def two_arm_carry_plan(both: Arm, obj: str, reference: str, goal: Goal, leaving:
 
     def release():
         leaving.releasing = True
+        forget_grips(leaving, leaving.name)
         both.backend.gripper(leaving.name, "open")
 
     def still_held():

@@ -100,7 +100,7 @@ class Groot2Publisher:
         if kind == ord("B"):
             if len(frames) != 2:
                 return [b"error", b"must be 2 parts message"]
-            bb = py_trees.blackboard.Blackboard.storage
+            bb = dict(py_trees.blackboard.Blackboard.storage)  # the run's thread may add keys meanwhile
             names = [n for n in frames[1].decode(errors="replace").split(";") if n]
             dump = {n: {k.lstrip("/"): str(v) for k, v in bb.items()} for n in names}
             return [head, msgpack.packb(dump)]
@@ -114,7 +114,14 @@ class Groot2Publisher:
                 if not poller.poll(100):
                     continue
                 frames = self.server.recv_multipart()
-                self.server.send_multipart(self._reply(frames) if frames else [b"error", b"empty request"])
+            except zmq.ZMQError:
+                break
+            try:
+                reply = self._reply(frames) if frames else [b"error", b"empty request"]
+            except Exception as exc:  # a REP socket owes its reply whatever went wrong
+                reply = [b"error", str(exc).encode()]
+            try:
+                self.server.send_multipart(reply)
             except zmq.ZMQError:
                 break
 

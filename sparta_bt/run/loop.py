@@ -122,7 +122,8 @@ def execute(
         if publisher is not None:
             publisher.close()
         if page is not None:
-            page.update(done=True)
+            with contextlib.suppress(Exception):  # a lost backend's clock: the page keeps its last state
+                page.update(done=True)
             page.close()
     _finish(report, run, trace)
     return report
