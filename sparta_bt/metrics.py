@@ -22,6 +22,35 @@ def eds(labelled: Sequence, generated: Sequence) -> int:
     return int(all(any(g == want for g in it) for want in (e.key() for e in labelled)))
 
 
+def event_matching(labelled: Sequence, generated: Sequence) -> list[int | None]:
+    """For each labelled event, the index of the generated event it is matched with, or None (a miss).
+
+    The matching EDS judges: labelled and generated events paired in order (the same
+    :meth:`~sparta_bt.events.Event.key`), as many labelled events as an in-order pairing can
+    hold (a longest common subsequence; among equal ones, the earliest generated events).
+    EDS is 1 exactly when no labelled event is missed; generated events no labelled one is
+    paired with are the extra ones SD counts.
+    """
+    a = [e.key() for e in labelled]
+    b = [e.key() for e in generated]
+    n, m = len(a), len(b)
+    best = [[0] * (m + 1) for _ in range(n + 1)]  # best[i][j]: pairs within a[i:], b[j:]
+    for i in range(n - 1, -1, -1):
+        for j in range(m - 1, -1, -1):
+            best[i][j] = best[i + 1][j + 1] + 1 if a[i] == b[j] else max(best[i + 1][j], best[i][j + 1])
+    out: list[int | None] = [None] * n
+    i = j = 0
+    while i < n and j < m:
+        if a[i] == b[j] and best[i][j] == best[i + 1][j + 1] + 1:
+            out[i] = j
+            i, j = i + 1, j + 1
+        elif best[i][j + 1] >= best[i + 1][j]:
+            j += 1
+        else:
+            i += 1
+    return out
+
+
 def sd(labelled: Sequence, generated: Sequence) -> float:
     """Segmentation Divergence ``(generated - labelled) / labelled`` in event counts; 0 is ideal."""
     if not labelled:
