@@ -209,37 +209,9 @@ def summary(rows: list[dict]) -> list[dict]:
 
 
 def plot(summ: list[dict], models: list[dict], out) -> Path:
-    """Bar charts of EDS and SD per set and learner (from the summary rows ``summ``) and, with ``models``,
-    structural accuracy by the number of training demonstrations; written to ``out``, which is returned."""
-    from .plots import pyplot
+    """Draw the evaluation (:func:`sparta_bt.plots.eval_figure`: EDS and SD per set and learner from the
+    summary rows ``summ`` and, with ``models``, structural accuracy and held-out log-likelihood by the
+    number of training demonstrations) to ``out``, which is returned."""
+    from .plots import eval_figure, save
 
-    plt = pyplot()
-    out = Path(out)
-    fig, axes = plt.subplots(1, 3 if models else 2, figsize=(13 if models else 9, 3.8))
-    sets = sorted({r["set"] for r in summ})
-    lrn = sorted({r["learner"] for r in summ})
-    w = 0.8 / max(len(lrn), 1)
-    for k, name in enumerate(lrn):
-        vals = {r["set"]: r for r in summ if r["learner"] == name}
-        x = np.arange(len(sets)) + k * w
-        axes[0].bar(x, [vals[s]["eds"] if s in vals else 0 for s in sets], w, label=name)
-        axes[1].bar(x, [vals[s]["sd"] if s in vals else 0 for s in sets], w, label=name)
-    for ax, title in zip(axes[:2], ("event detection success", "segmentation divergence")):
-        ax.set_xticks(np.arange(len(sets)) + 0.4 - w / 2)
-        ax.set_xticklabels(sets, rotation=30, ha="right", fontsize=7)
-        ax.set_title(title)
-    axes[0].set_ylim(0, 1.05)
-    axes[0].legend(fontsize=7)
-    if models:
-        for m in models:
-            sa = m["structural_accuracy_by_n"]
-            if sa:
-                axes[2].plot(list(map(int, sa)), list(sa.values()), marker="o", label=f"{m['task']} ({m['learner']})")
-        axes[2].set_title("structural accuracy by training demos")
-        axes[2].set_ylim(-0.05, 1.05)
-        axes[2].legend(fontsize=6)
-    fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return save(eval_figure(summ, models), out)
