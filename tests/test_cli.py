@@ -164,7 +164,8 @@ def test_readme_commands_are_what_ci_runs():
 
 
 def test_every_table_command_writes_its_rows_as_json(tmp_path):
-    """``--json FILE`` on demos info, learners, skeleton show and trace show: the table's rows, as JSON."""
+    """``--json FILE`` on every command that prints rows (demos info, learners, skeleton show, trace show,
+    segment, check, eval, eval-run): the rows, as JSON."""
     import json
     from unittest.mock import ANY
 
@@ -187,6 +188,28 @@ def test_every_table_command_writes_its_rows_as_json(tmp_path):
         ("trace", "show", str(tmp_path / "run" / "trace.jsonl")): lambda j: (
             {1} <= {r["uid"] for r in j["records"]} and all(isinstance(r["uid"], int) for r in j["records"])
         ),
+        ("segment", str(demos / "demo_05.csv"), "-o", str(tmp_path / "seg.png")): lambda j: (
+            set(j) >= {"labelled", "generated", "pairing", "eds", "sd"}
+            and len(j["pairing"]) == len(j["labelled"]) == 4
+            and None in j["pairing"]  # this recording's labels say "cup, tray" where the learner sees two grasps
+            and j["eds"] == 0
+        ),
+        ("check", str(ROOT / "tasks" / "tray_carry.yaml"), str(demos / "demo_00.csv")): lambda j: (
+            [f["ok"] for f in j["files"]] == [True, True] and "what" in j["files"][1]
+        ),
+        ("eval", str(ROOT / "tasks" / "tray_carry.yaml"), "--repeats", "1", "--workers", "1"): lambda j: (
+            set(j) >= {"demos", "summary", "tasks"}
+            and len(j["demos"]) == 8
+            and set(j["summary"][0]) >= {"set", "learner", "eds", "sd"}
+            and j["tasks"][0]["structural_accuracy_by_n"]
+            and all(isinstance(v, float) for v in j["tasks"][0]["heldout_loglik_by_n"].values())
+        ),
+        (
+            "eval-run",
+            str(ROOT / "tasks" / "tray_carry.yaml"),
+            *("--episodes", "1", "--first-seed", "5000", "--workers", "1"),
+            *("--skeleton", str(tmp_path / "sk.yaml"), "--runs", str(tmp_path / "runs")),
+        ): lambda j: set(j) >= {"task", "seeds", "success_rate", "episodes"} and len(j["episodes"]) == 1,
     }
     for k, (argv, check) in enumerate(cases.items()):
         out = tmp_path / f"t{k}.json"
@@ -194,3 +217,37 @@ def test_every_table_command_writes_its_rows_as_json(tmp_path):
         assert r.returncode == 0, (argv, r.stderr)
         assert f"wrote {out}" in r.stdout
         assert check(json.loads(out.read_text())), argv
+
+
+def test_plot_commands_write_images(tmp_path):
+    """``demos plot``, ``segment`` and ``eval --plot`` each write a PNG."""
+    demo = ROOT / "tasks" / "tray_carry" / "demos" / "demo_05.csv"
+    cases = {
+        "demo.png": ("demos", "plot", str(demo), "--window", "0.4"),
+        "seg.png": ("segment", str(demo)),
+        "eval.png": ("eval", str(ROOT / "tasks" / "tray_carry.yaml"), "--repeats", "1", "--workers", "1", "--plot"),
+    }
+    for name, argv in cases.items():
+        out = tmp_path / name
+        r = run(*argv, *([] if argv[-1] == "--plot" else ["-o"]), str(out))
+        assert r.returncode == 0, (argv, r.stderr)
+        assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 20_000, argv
+    r = run("segment", str(demo), "-o", str(tmp_path / "s.png"))
+    assert "missed label 3: add(cup, tray -> right_hand) @ 17.15s" in r.stdout and "EDS 0, SD +0.25" in r.stdout
+
+
+def test_quiet_and_verbose(tmp_path):
+    """``-q`` leaves out progress (bars, learning lines), ``-v`` adds debug lines; before or after the command."""
+    task = str(ROOT / "tasks" / "tray_carry.yaml")
+    normal = run("learn", task, "-o", str(tmp_path / "a.yaml"))
+    quiet = run("-q", "learn", task, "-o", str(tmp_path / "b.yaml"))
+    after = run("learn", task, "-o", str(tmp_path / "c.yaml"), "--quiet")
+    verbose = run("-v", "learn", task, "-o", str(tmp_path / "d.yaml"))
+    for r in (normal, quiet, after, verbose):
+        assert r.returncode == 0, r.stderr
+        assert "wrote" in r.stdout and "1. grasp" in r.stdout  # the results, always
+    assert "segmenting 8 demonstrations" in normal.stdout
+    assert "segmenting" not in quiet.stdout and "segmenting" not in after.stdout
+    assert "debug:" in verbose.stdout and "debug:" not in normal.stdout
+    r = run("-q", "-v", "learners")
+    assert r.returncode == 2 and ("give one" in r.stderr or "not allowed" in r.stderr)

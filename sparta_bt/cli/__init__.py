@@ -14,6 +14,7 @@ import sys
 from .. import __version__
 from ..files import LocatedError
 from . import bench, bridge, check, demos, learn, run, sim, tree
+from .args import set_verbosity
 
 GROUPS = (demos, learn, sim, run, bridge, tree, check, bench)
 
@@ -25,11 +26,31 @@ def build_parser() -> argparse.ArgumentParser:
         description=("Learn what a demonstrated manipulation task achieves and run it as a behaviour tree."),
     )
     p.add_argument("--version", action="version", version=f"sparta-bt {__version__}")
+    _verbosity_args(p, None)
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for module in GROUPS:
         module.add_commands(sub)
+    for command in _subparsers(p):  # also after the command: sparta-bt eval ... -q
+        _verbosity_args(command, argparse.SUPPRESS)
     return p
+
+
+def _verbosity_args(parser, default) -> None:
+    """``-v/--verbose`` and ``-q/--quiet`` (the top level's defaults; a command's leave the top level's be)."""
+    g = parser.add_mutually_exclusive_group()
+    kw = {} if default is None else {"default": default}
+    g.add_argument("-v", "--verbose", action="store_true", help="also print progress details and debug lines", **kw)
+    g.add_argument("-q", "--quiet", action="store_true", help="print only results and errors", **kw)
+
+
+def _subparsers(parser):
+    """Every command and command group below ``parser``."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sp in action.choices.values():
+                yield sp
+                yield from _subparsers(sp)
 
 
 def _interrupt(signum, frame):
@@ -44,6 +65,9 @@ def main(argv=None) -> int:
         signal.signal(signal.SIGTERM, _interrupt)  # a terminated run still writes its report
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.verbose and args.quiet:
+        parser.error("-v/--verbose and -q/--quiet: give one")
+    set_verbosity(1 if args.verbose else -1 if args.quiet else 0)
     try:
         return int(args.func(args) or 0)
     except LocatedError as exc:

@@ -8,9 +8,40 @@ from pathlib import Path
 from ..files import LocatedError, check_output
 from ..registry import PluginError
 
+VERBOSITY = 0  # -1 with -q (results and errors only), 0 by default, 1 with -v (progress and debug lines too)
+
+
+def set_verbosity(level: int) -> None:
+    """Set how much the commands print (``sparta-bt -q`` -1, default 0, ``-v`` 1), and Python logging's
+    level for ``sparta_bt`` to match (ERROR, WARNING, DEBUG; with -q, Python warnings go through it too)."""
+    import logging
+
+    global VERBOSITY
+    VERBOSITY = level
+    log = logging.getLogger("sparta_bt")
+    log.setLevel({-1: logging.ERROR, 0: logging.WARNING}.get(level, logging.DEBUG))
+    if not log.handlers:
+        handler = logging.StreamHandler()
+        handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+        log.addHandler(handler)
+    logging.captureWarnings(level < 0)
+    logging.getLogger("py.warnings").setLevel(logging.ERROR if level < 0 else logging.WARNING)
+
+
+def say(*parts) -> None:
+    """Print a progress line (what a command is doing), unless ``-q``."""
+    if VERBOSITY >= 0:
+        print(*parts, flush=True)
+
+
+def debug(*parts) -> None:
+    """Print a debug line (files read, parameters used, timings) with ``-v`` only."""
+    if VERBOSITY > 0:
+        print("debug:", *parts, flush=True)
+
 
 def progress():
-    """A progress bar on the console for loops over demonstrations, subsets or episodes."""
+    """A progress bar on the console for loops over demonstrations, subsets or episodes (none with ``-q``)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     return Progress(
@@ -20,6 +51,7 @@ def progress():
         TimeElapsedColumn(),
         console=console(),
         transient=False,
+        disable=VERBOSITY < 0,
     )
 
 

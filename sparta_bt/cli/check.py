@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..files import LocatedError
+from .args import json_arg, write_json
 
 
 def check_file(path) -> str:
@@ -52,12 +53,18 @@ def check_file(path) -> str:
 def cmd_check(args) -> int:
     """Check each file as sparta-bt would read it; exit 2 if any is unusable."""
     bad = 0
+    rows = []
     for f in args.files:
         try:
-            print(f"ok     {f}: {check_file(f)}")
+            what = check_file(f)
+            print(f"ok     {f}: {what}")
+            rows.append({"file": str(f), "ok": True, "what": what})
         except LocatedError as exc:
             bad += 1
             print(f"error: {exc}", file=sys.stderr)
+            rows.append({"file": str(f), "ok": False, "error": str(exc)})
+    if args.json:
+        write_json(args.json, {"files": rows})
     return 2 if bad else 0
 
 
@@ -70,4 +77,5 @@ def add_commands(sub) -> None:
         metavar="FILE",
         help="task / set / skeleton YAML, tree XML, demonstration CSV / NPZ or a folder of them",
     )
+    json_arg(chk)
     chk.set_defaults(func=cmd_check)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 from ..files import LocatedError, check_output
 from ..registry import PluginError
-from .args import IMAGE, SEED, console, float_arg, group, int_arg, json_arg, out_path, progress, write_json
+from .args import IMAGE, SEED, console, debug, float_arg, group, int_arg, json_arg, out_path, progress, write_json
 
 
 def cmd_demos_info(args) -> int:
@@ -63,7 +63,9 @@ def cmd_demos_plot(args) -> int:
     from ..demo import load
     from ..plots import plot_demo
 
-    out = plot_demo(load(args.file), args.output)
+    demo = load(args.file)
+    debug(f"{args.file}: {demo.n_objects} objects, {demo.n_frames} frames; speeds smoothed over {args.window:g} s")
+    out = plot_demo(demo, args.output, window_s=args.window)
     print(f"wrote {out}")
     return 0
 
@@ -120,6 +122,13 @@ def add_commands(sub) -> None:
     plot = dsub.add_parser("plot", help="per-object speed over time, visibility and labels, as an image")
     plot.add_argument("file", metavar="FILE")
     plot.add_argument("-o", "--output", required=True, metavar="OUT.png", type=out_path(*IMAGE))
+    plot.add_argument(
+        "--window",
+        type=float_arg(0.0, 60.0),
+        default=0.5,
+        metavar="S",
+        help="smooth the speeds over a centred window of S seconds (default 0.5; 0: frame to frame)",
+    )
     plot.set_defaults(func=cmd_demos_plot)
     imp = dsub.add_parser("import", help="convert recordings of another format into demonstrations")
     imp.add_argument("source", choices=["boxed"], help="the recording format")

@@ -7,7 +7,19 @@ from pathlib import Path
 
 from ..files import atomic_write
 from ..registry import PluginError
-from .args import IMAGE, console, group, int_arg, json_arg, out_path, parallel_args, progress, settings, write_json
+from .args import (
+    IMAGE,
+    console,
+    debug,
+    group,
+    int_arg,
+    json_arg,
+    out_path,
+    parallel_args,
+    progress,
+    settings,
+    write_json,
+)
 
 
 def demo_sets(paths):
@@ -17,6 +29,7 @@ def demo_sets(paths):
 
     sets = []
     for p in map(Path, paths):
+        debug(f"reading {p}")
         if p.suffix in (".yaml", ".yml"):
             from ..task import load_any_task
 
@@ -74,6 +87,7 @@ def cmd_learn(args) -> int:
     name = args.learner or default
     params = {**(defaults if name == default else {}), **settings(args.set)}
     learner = learn.create(name, **params)  # refused before any demonstration is read
+    debug(f"learner {name}: {learner.get_params()}")
     (dset,) = demo_sets([args.source])
     with progress() as bar:
         task = bar.add_task(f"segmenting {len(dset.demos)} demonstrations", total=len(dset.demos))
@@ -90,20 +104,44 @@ def cmd_learn(args) -> int:
 
 
 def cmd_segment(args) -> int:
-    """Segment one demonstration and draw its MI, edges, resting spans and events."""
-    from .. import learn
+    """Segment one demonstration; list its events beside the labels, as EDS pairs them; draw MI, edges,
+    resting spans and both kinds of event."""
+    from .. import learn, metrics
     from ..demo import load
     from ..plots import plot_segmentation
 
     learner = learn.create(args.learner, **settings(args.set))
     if not hasattr(learner, "segmentation"):
         raise PluginError(f"learner {args.learner!r} does not expose its segmentation for plotting")
+    debug(f"learner {args.learner}: {learner.get_params()}")
     demo = load(args.file)
     seg = learner.segmentation(demo)
-    for e in seg.events:
-        print(f"  {e}")
+    labelled = list(demo.events)
+    pairing = metrics.event_matching(labelled, seg.events)
+    paired = {j: i for i, j in enumerate(pairing) if j is not None}
+    for j, e in enumerate(seg.events):
+        note = "" if not labelled else f"  = label {paired[j] + 1}" if j in paired else "  (no label: extra)"
+        print(f"  {e}{note}")
+    for i, e in enumerate(labelled):
+        if pairing[i] is None:
+            print(f"  missed label {i + 1}: {e}")
+    if labelled:
+        print(f"EDS {metrics.eds(labelled, seg.events)}, SD {metrics.sd(labelled, seg.events):+.2f}")
     out = plot_segmentation(seg, args.output)
     print(f"wrote {out}: {len(seg.events)} events, {len(seg.edges)} edges")
+    if args.json:
+        write_json(
+            args.json,
+            {
+                "file": str(args.file),
+                "learner": args.learner,
+                "labelled": [e.to_dict() for e in labelled],
+                "generated": [e.to_dict() for e in seg.events],
+                "pairing": pairing,
+                "eds": metrics.eds(labelled, seg.events) if labelled else None,
+                "sd": metrics.sd(labelled, seg.events) if labelled else None,
+            },
+        )
     return 0
 
 
@@ -219,6 +257,7 @@ def cmd_eval(args) -> int:
         def done(k, res) -> None:
             record(todo[k], res)
             bar.advance(task, 1)
+            debug(f"{jobs[todo[k]][0].name} / {jobs[todo[k]][1]}: {'failed' if isinstance(res, Failed) else 'done'}")
 
         results = run_all(
             evaluate_set, [jobs[i] for i in todo], workers=args.workers, scheduler=args.scheduler, on_result=done
@@ -314,6 +353,9 @@ def add_commands(sub) -> None:
     seg.add_argument("-o", "--output", required=True, metavar="seg.png", type=out_path(*IMAGE))
     seg.add_argument("--learner", default="sparta")
     seg.add_argument("--set", action="append", metavar="KEY=VALUE", help="a hyperparameter (repeatable)")
+    seg.add_argument(
+        "--json", metavar="FILE", type=out_path(".json"), help="also write the events, labels and their pairing"
+    )
     seg.set_defaults(func=cmd_segment)
 
     ssub = group(sub, "skeleton", "inspect task skeletons")

@@ -6,7 +6,8 @@ import sys
 from pathlib import Path
 
 from ..files import atomic_write
-from .args import SEED, bridge_port, console, float_arg, int_arg, out_path, parallel_args, progress
+from . import args as _args
+from .args import SEED, bridge_port, console, float_arg, int_arg, out_path, parallel_args, progress, say
 
 
 def cmd_run(args) -> int:
@@ -30,8 +31,7 @@ def cmd_run(args) -> int:
 
         parse_endpoint(args.bridge)  # a malformed address is refused before learning
         if skeleton is None and args.tree is None:  # learn first: a session idle while learning would lapse
-            con = console()
-            con.print(f"learning {task.name} from {task.demo_dir} ...")
+            say(f"learning {task.name} from {task.demo_dir} ...")
             skeleton = learn_task(task)
         backend = BridgeBackend(args.bridge, keys=args.keys, takeover=args.takeover)
     out = Path(args.output) if args.output else Path("runs") / task.name
@@ -39,14 +39,14 @@ def cmd_run(args) -> int:
     state = {"last": -1.0}
 
     def show(t, tip):
-        if t - state["last"] >= 1.0:
+        if t - state["last"] >= 1.0 and _args.VERBOSITY >= 0:
             state["last"] = t
             node = tip.name.rsplit(".", 1)[-1] if tip is not None else "-"
             msg = tip.feedback_message if tip is not None and tip.feedback_message else ""
             con.print(f"[dim]t={t:6.1f} s[/dim]  {node}  [dim]{msg.rsplit(': ', 1)[-1][:60]}[/dim]")
 
     if skeleton is None and args.tree is None:
-        con.print(f"learning {task.name} from {task.demo_dir} ...")
+        say(f"learning {task.name} from {task.demo_dir} ...")
     report = run_task(
         task,
         seed=args.seed,
