@@ -1,3 +1,5 @@
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pytest
 from conftest import ROOT, SHARED
@@ -107,7 +109,12 @@ def test_every_joint_keeps_the_official_figures():
         if link.inertial is not None:
             mine = ours_urdf.link_map[name].inertial
             assert np.isclose(mine.mass, link.inertial.mass) and np.allclose(mine.inertia, link.inertial.inertia)
-    assert "<mesh" not in ROBOT.urdf_path.read_text()
+    # collision geometry is primitive; what is drawn is the derived visual meshes, shipped beside the URDF
+    text = ET.parse(ROBOT.urdf_path).getroot()
+    assert not text.findall(".//collision//mesh")
+    meshes = {m.get("filename") for m in text.findall(".//visual//mesh")}
+    assert len(meshes) >= 15 and all((ROBOT.urdf_path.parent / m).is_file() for m in meshes)
+    assert (ROBOT.urdf_path.parent / "meshes" / "LICENSE").read_text().count("BSD") >= 1
 
 
 def test_jacobian_matches_pybullet():

@@ -3,12 +3,19 @@
     python robots/pr2/build_urdf.py PATH/TO/pr2_description/pr2.urdf -o robots/pr2/pr2.urdf
 
 Keeps every link and joint of the official description with its kinematics and dynamics
-(origins, axes, limits, velocity limits, safety controllers, mimic relations, inertials)
-and replaces every mesh by a primitive of our own: the axis-aligned bounding box of the
-collision mesh in the link frame (a cylinder for the wheels, whose meshes are COLLADA).
+(origins, axes, limits, velocity limits, safety controllers, mimic relations, inertials).
+
+- **Collision geometry** is a primitive of our own: the axis-aligned bounding box of the
+  collision mesh in the link frame (a cylinder for the wheels, whose meshes are COLLADA).
+- **Visual geometry** is the official visual mesh, derived into a compact binary STL beside
+  the URDF (``meshes/``, with the BSD notice of the description it comes from): COLLADA read
+  with trimesh in the link frame, near-coincident vertices merged on a 1.5 mm grid (vertex
+  clustering), degenerate and repeated triangles dropped. Colours are our own PR2-like
+  palette (the official colour textures are not part of the description's mesh set).
+
 Gazebo, transmission and sensor elements are dropped. Links without an inertial (pure
 frames such as the tool frames) get a negligible one (0.1 g), because PyBullet would give
-them 1 kg. The output needs no mesh files.
+them 1 kg.
 """
 
 from __future__ import annotations
@@ -19,21 +26,106 @@ from pathlib import Path
 
 import numpy as np
 
-COLOURS = {
-    "l_": "0.75 0.75 0.78 1",
-    "r_": "0.75 0.75 0.78 1",
-    "base": "0.25 0.25 0.28 1",
-    "torso": "0.55 0.55 0.6 1",
-    "head": "0.3 0.3 0.35 1",
+COLOURS = {  # first match of the link's name (after its l_/r_ side) wins
+    "gripper_l_finger_tip": "0.2 0.2 0.22 1",
+    "gripper_r_finger_tip": "0.2 0.2 0.22 1",
+    "gripper": "0.32 0.32 0.35 1",
+    "wrist": "0.32 0.32 0.35 1",
+    "forearm_roll": "0.32 0.32 0.35 1",
+    "upper_arm_roll": "0.32 0.32 0.35 1",
+    "forearm": "0.86 0.86 0.88 1",
+    "elbow": "0.55 0.55 0.6 1",
+    "upper_arm": "0.86 0.86 0.88 1",
+    "shoulder_lift": "0.55 0.55 0.6 1",
+    "shoulder_pan": "0.86 0.86 0.88 1",
+    "base": "0.86 0.86 0.88 1",
+    "caster": "0.25 0.25 0.28 1",
+    "torso": "0.75 0.75 0.78 1",
+    "head_tilt": "0.2 0.2 0.22 1",
+    "head": "0.86 0.86 0.88 1",
+    "laser": "0.2 0.2 0.22 1",
 }
+GRID = 0.0015  # m: vertices closer than this merge in the derived visual meshes
+NOTICE = """The visual meshes in this folder are derived by robots/pr2/build_urdf.py from the meshes of
+the PR2 robot description (package pr2_description 1.13.1 of github.com/PR2/pr2_common):
+read from COLLADA/STL, near-coincident vertices merged on a 1.5 mm grid, written as binary STL.
+
+Software License Agreement (BSD License)
+
+Copyright (c) 2008-2010, Willow Garage, Inc.
+All rights reserved.
+
+Redistribution and use in source and binary forms, with or without modification, are
+permitted provided that the following conditions are met:
+
+ * Redistributions of source code must retain the above copyright notice, this list of
+   conditions and the following disclaimer.
+ * Redistributions in binary form must reproduce the above copyright notice, this list of
+   conditions and the following disclaimer in the documentation and/or other materials
+   provided with the distribution.
+ * Neither the name of Willow Garage, Inc. nor the names of its contributors may be used to
+   endorse or promote products derived from this software without specific prior written
+   permission.
+
+THIS SOFTWARE IS PROVIDED BY THE COPYRIGHT HOLDERS AND CONTRIBUTORS "AS IS" AND ANY EXPRESS
+OR IMPLIED WARRANTIES, INCLUDING, BUT NOT LIMITED TO, THE IMPLIED WARRANTIES OF
+MERCHANTABILITY AND FITNESS FOR A PARTICULAR PURPOSE ARE DISCLAIMED. IN NO EVENT SHALL THE
+COPYRIGHT OWNER OR CONTRIBUTORS BE LIABLE FOR ANY DIRECT, INDIRECT, INCIDENTAL, SPECIAL,
+EXEMPLARY, OR CONSEQUENTIAL DAMAGES (INCLUDING, BUT NOT LIMITED TO, PROCUREMENT OF SUBSTITUTE
+GOODS OR SERVICES; LOSS OF USE, DATA, OR PROFITS; OR BUSINESS INTERRUPTION) HOWEVER CAUSED AND
+ON ANY THEORY OF LIABILITY, WHETHER IN CONTRACT, STRICT LIABILITY, OR TORT (INCLUDING
+NEGLIGENCE OR OTHERWISE) ARISING IN ANY WAY OUT OF THE USE OF THIS SOFTWARE, EVEN IF ADVISED
+OF THE POSSIBILITY OF SUCH DAMAGE.
+"""
 WHEEL = (0.079, 0.034)  # radius, length (m): the PR2 caster wheels
 
 
 def _colour(link: str) -> str:
+    name = link[2:] if link[:2] in ("l_", "r_") else link
     for k, v in COLOURS.items():
-        if link.startswith(k):
+        if name.startswith(k) or (k == "caster" and "caster" in name):
             return v
     return "0.5 0.5 0.5 1"
+
+
+def compact_mesh(mesh_path: Path, grid: float = GRID):
+    """The mesh at ``mesh_path`` (COLLADA or STL, in its link frame) with vertices merged on a ``grid`` (m)
+    and the triangles that collapse or repeat dropped: a trimesh.Trimesh."""
+    import logging
+
+    import trimesh
+
+    logging.getLogger("trimesh").setLevel(logging.CRITICAL)  # the COLLADA files name textures not shipped with them
+    m = trimesh.load(mesh_path, force="mesh", process=False)
+    cell = np.round(np.asarray(m.vertices) / grid).astype(np.int64)
+    _, first, inverse = np.unique(cell, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    counts = np.bincount(inverse)
+    vertices = np.zeros((len(first), 3))
+    np.add.at(vertices, inverse, np.asarray(m.vertices))
+    vertices /= counts[:, None]
+    faces = inverse[np.asarray(m.faces)]
+    ok = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
+    faces = faces[ok]
+    _, keep = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
+    return trimesh.Trimesh(vertices, faces[np.sort(keep)], process=False)
+
+
+def _visual_mesh(elem: ET.Element, src_dir: Path, out_dir: Path) -> bool:
+    """Point the <visual> ``elem``'s mesh at a compact copy under ``out_dir`` (written once); False if it has none."""
+    mesh = elem.find("geometry/mesh")
+    if mesh is None:
+        return False
+    fname = mesh.get("filename", "")
+    path = src_dir / fname
+    if not path.exists():
+        return False
+    target = out_dir / (Path(fname).stem + ".stl")
+    if not target.exists():
+        out_dir.mkdir(parents=True, exist_ok=True)
+        compact_mesh(path).export(target, file_type="stl")
+    mesh.set("filename", f"{out_dir.name}/{target.name}")
+    return True
 
 
 def _box_for(mesh_path: Path, scale) -> tuple[list[float], list[float]] | None:
@@ -85,8 +177,9 @@ def _geometry(elem: ET.Element, src_dir: Path, link: str) -> None:
     ET.SubElement(geom, "box", size=_fmt(size))
 
 
-def build(src: Path) -> ET.ElementTree:
-    """The compact PR2 URDF derived from the official one at ``src`` (kinematics kept, primitive geometry)."""
+def build(src: Path, meshes: Path | None = None) -> ET.ElementTree:
+    """The compact PR2 URDF derived from the official one at ``src``: kinematics kept, primitive collision geometry,
+    and, when ``meshes`` names a folder (beside the output URDF), visual meshes derived into it."""
     tree = ET.parse(src)
     root = tree.getroot()
     for child in list(root):
@@ -97,7 +190,8 @@ def build(src: Path) -> ET.ElementTree:
         name = link.get("name")
         for tag in ("visual", "collision"):
             for elem in link.findall(tag):
-                _geometry(elem, src.parent, name)
+                if not (tag == "visual" and meshes is not None and _visual_mesh(elem, src.parent, meshes)):
+                    _geometry(elem, src.parent, name)
                 if tag == "visual":
                     mat = elem.find("material")
                     if mat is not None:
@@ -122,8 +216,9 @@ def build(src: Path) -> ET.ElementTree:
     root.insert(
         0,
         ET.Comment(
-            " sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1) with primitive "
-            "geometry of our own; made by robots/pr2/build_urdf.py "
+            " sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1), primitive collision "
+            "geometry of our own, visual meshes derived from the official ones (meshes/, BSD: meshes/LICENSE); "
+            "made by robots/pr2/build_urdf.py "
         ),
     )
     return tree
@@ -134,8 +229,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("source", type=Path, help="an official PR2 URDF with its meshes beside it")
     ap.add_argument("-o", "--output", type=Path, default=Path(__file__).with_name("pr2.urdf"))
+    ap.add_argument("--no-meshes", action="store_true", help="primitive visual geometry too (no mesh files)")
     args = ap.parse_args()
-    tree = build(args.source)
+    meshes = None if args.no_meshes else args.output.parent / "meshes"
+    if meshes is not None:
+        for old in meshes.glob("*.stl"):  # derived afresh
+            old.unlink()
+    tree = build(args.source, meshes)
+    if meshes is not None:
+        (meshes / "LICENSE").write_text(NOTICE)
     ET.indent(tree, space="  ")
     tree.write(args.output, encoding="unicode", xml_declaration=True)
     print(f"wrote {args.output}")

@@ -1,11 +1,14 @@
 <?xml version='1.0' encoding='utf-8'?>
 <robot name="pr2">
-  <!-- sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1) with primitive geometry of our own; made by robots/pr2/build_urdf.py -->
+  <!-- sparta-bt's PR2: the official kinematics and dynamics (pr2_description 1.13.1), primitive collision geometry of our own, visual meshes derived from the official ones (meshes/, BSD: meshes/LICENSE); made by robots/pr2/build_urdf.py -->
   <material name="c025_025_028_1">
     <color rgba="0.25 0.25 0.28 1" />
   </material>
-  <material name="c03_03_035_1">
-    <color rgba="0.3 0.3 0.35 1" />
+  <material name="c02_02_022_1">
+    <color rgba="0.2 0.2 0.22 1" />
+  </material>
+  <material name="c032_032_035_1">
+    <color rgba="0.32 0.32 0.35 1" />
   </material>
   <material name="c055_055_06_1">
     <color rgba="0.55 0.55 0.6 1" />
@@ -16,6 +19,9 @@
   <material name="c075_075_078_1">
     <color rgba="0.75 0.75 0.78 1" />
   </material>
+  <material name="c086_086_088_1">
+    <color rgba="0.86 0.86 0.88 1" />
+  </material>
   <link name="base_link">
     <inertial>
       <mass value="116.0" />
@@ -25,9 +31,9 @@
     <visual>
       <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <sphere radius="0.02" />
+        <mesh filename="meshes/base.stl" />
       </geometry>
-      <material name="c025_025_028_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.328088" />
@@ -47,7 +53,7 @@
       <geometry>
         <box size="0.01 0.01 0.01" />
       </geometry>
-      <material name="c025_025_028_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.071" />
@@ -72,7 +78,7 @@
       <geometry>
         <box size="0.05 0.37 0.3" />
       </geometry>
-      <material name="c025_025_028_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0" />
@@ -116,11 +122,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.000132702 4.80562e-07 0.0679896" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.186837 0.173001 0.199521" />
+        <mesh filename="meshes/caster.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.0679901" />
@@ -145,11 +151,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -174,11 +180,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -204,11 +210,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.000132702 4.80562e-07 0.0679896" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.186837 0.173001 0.199521" />
+        <mesh filename="meshes/caster.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.0679901" />
@@ -233,11 +239,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -262,11 +268,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -292,11 +298,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.000132702 4.80562e-07 0.0679896" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.186837 0.173001 0.199521" />
+        <mesh filename="meshes/caster.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.0679901" />
@@ -321,11 +327,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -350,11 +356,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -380,11 +386,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.000132702 4.80562e-07 0.0679896" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.186837 0.173001 0.199521" />
+        <mesh filename="meshes/caster.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0.0679901" />
@@ -409,11 +415,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -438,11 +444,11 @@
       <inertia ixx="0.012411765597" ixy="-0.000711733678" ixz="0.00050272983" iyy="0.015218160428" iyz="-0.000004273467" izz="0.011763977943" />
     </inertial>
     <visual>
-      <origin rpy="1.5707963 0 0" xyz="0 0 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <cylinder radius="0.079" length="0.034" />
+        <mesh filename="meshes/wheel.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c025_025_028_1" />
     </visual>
     <collision>
       <origin rpy="1.57079632679 0 0" xyz="0 0 0" />
@@ -470,9 +476,9 @@
     <visual>
       <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <sphere radius="0.02" />
+        <mesh filename="meshes/torso_lift.stl" />
       </geometry>
-      <material name="c055_055_06_1" />
+      <material name="c075_075_078_1" />
     </visual>
     <collision name="torso_lift_collision">
       <origin rpy="0 0 0" xyz="-0.0880482 0 -0.0959832" />
@@ -551,9 +557,9 @@
     <visual>
       <origin rpy="0 0 0 " xyz="0 0 0.0" />
       <geometry>
-        <sphere radius="0.02" />
+        <mesh filename="meshes/head_pan.stl" />
       </geometry>
-      <material name="c03_03_035_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin xyz="0.0158574 0.000756919 0.00675571" rpy="0 0 0" />
@@ -581,9 +587,9 @@
     <visual>
       <origin rpy="0.0 0.0 0.0" xyz="0 0 0" />
       <geometry>
-        <sphere radius="0.02" />
+        <mesh filename="meshes/head_tilt.stl" />
       </geometry>
-      <material name="c03_03_035_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="0.0 0.0 0.0" xyz="-0.050771 0 0.100621" />
@@ -608,7 +614,7 @@
       <geometry>
         <box size="0.01 0.01 0.01" />
       </geometry>
-      <material name="c03_03_035_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0" />
@@ -866,9 +872,9 @@
     <visual>
       <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <sphere radius="0.02" />
+        <mesh filename="meshes/tilting_hokuyo.stl" />
       </geometry>
-      <material name="c05_05_05_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="-0.00291613 0 0.00363988" />
@@ -907,11 +913,11 @@
       <inertia ixx="0.866179142480" ixy="-0.06086507933" ixz="-0.12118061183" iyy="0.87421714893" iyz="-0.05886609911" izz="0.27353821674" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.050851 8.37445e-05 -0.174658" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.355688 0.253906 0.633227" />
+        <mesh filename="meshes/shoulder_pan.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.050851 8.37445e-05 -0.174658" />
@@ -937,11 +943,11 @@
       <inertia ixx="0.02105584615" ixy="0.00496704022" ixz="-0.00194808955" iyy="0.02127223737" iyz="0.00110425490" izz="0.01975753814" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="-0.00269686 -0.000306897 0.000370689" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.248494 0.152778 0.254009" />
+        <mesh filename="meshes/shoulder_lift.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c055_055_06_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="-0.00269686 -0.000306897 0.000370689" />
@@ -967,11 +973,11 @@
       <inertia ixx="0.01" ixy="0.00" ixz="0.00" iyy="0.01" iyz="0.00" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.128869 0.00303917 -2.04183e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0230018 0.138138 0.144132" />
+        <mesh filename="meshes/upper_arm_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.12962 0 0" />
@@ -992,11 +998,11 @@
       <inertia ixx="0.01537748957" ixy="0.00375711247" ixz="-0.00070852914" iyy="0.0747367044" iyz="-0.0001793645" izz="0.07608763307" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.215734 -0.000666808 -0.00172791" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.535958 0.152559 0.168549" />
+        <mesh filename="meshes/upper_arm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.215734 -0.000666808 -0.00172791" />
@@ -1022,11 +1028,11 @@
       <inertia ixx="0.01" ixy="0.00" ixz="0.00" iyy="0.01" iyz="0.00" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0410027 -0.000129864 0.00075" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.131005 0.0827729 0.0841" />
+        <mesh filename="meshes/forearm_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.041 -4.12576e-05 -1.08127e-05" />
@@ -1052,11 +1058,11 @@
       <inertia ixx="0.00346541989" ixy="0.00004066825" ixz="0.00043171614" iyy="0.00441606455" iyz="-0.00003968914" izz="0.00359156824" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.00610502 -0.000552073 8.45715e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.172802 0.0928278 0.16015" />
+        <mesh filename="meshes/elbow_flex.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c055_055_06_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.00610502 -0.000552073 8.45715e-05" />
@@ -1077,11 +1083,11 @@
       <inertia ixx="0.00364857222" ixy="0.00005215877" ixz="0.00071534842" iyy="0.01507736897" iyz="-0.00001310770" izz="0.01659310749" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.225858 0.000191908 0.00598748" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.262629 0.119593 0.119801" />
+        <mesh filename="meshes/forearm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.225858 0.000191908 0.00598748" />
@@ -1107,11 +1113,11 @@
       <inertia ixx="0.00065165722" ixy="0.00000028864" ixz="0.00000303477" iyy="0.00019824443" iyz="-0.00000022645" izz="0.00064450498" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="-0.00473254 -4.35989e-05 -0.00154191" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0645527 0.0425711 0.0779264" />
+        <mesh filename="meshes/wrist_flex.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="-0.00473254 -4.35989e-05 -0.00154191" />
@@ -1137,11 +1143,11 @@
       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.03325 -3.35276e-06 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0169002 0.0378067 0.0378" />
+        <mesh filename="meshes/wrist_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0332499 0 -9.34657e-05" />
@@ -1162,11 +1168,11 @@
       <inertia ixx="0.00035223921" ixy="-0.00001580476" ixz="-0.00000091750" iyy="0.00067741312" iyz="-0.00000059554" izz="0.00086563316" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0774239 0.000188969 4.88106e-06" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0959528 0.100908 0.0484792" />
+        <mesh filename="meshes/gripper_palm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0774239 0.000188969 4.88106e-06" />
@@ -1203,7 +1209,7 @@
       <geometry>
         <box size="0.001 0.001 0.001" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0" />
@@ -1267,11 +1273,11 @@
       <inertia ixx="0.00007756198" ixy="0.00000149095" ixz="-0.00000983385" iyy="0.00019708305" iyz="-0.00000306125" izz="0.00018105446" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0430909 0.0184247 -4.80879e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.104056 0.0543614 0.0550997" />
+        <mesh filename="meshes/l_finger.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0430909 0.0184247 -4.80879e-05" />
@@ -1296,11 +1302,11 @@
       <inertia ixx="0.00007738410" ixy="-0.00000209309" ixz="-0.00000836228" iyy="0.00019847383" iyz="0.00000246110" izz="0.00018106988" />
     </inertial>
     <visual>
-      <origin rpy="3.14159265359 0 0" xyz="0.0430909 -0.0184247 4.80879e-05" />
+      <origin rpy="3.14159265359 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.104056 0.0543614 0.0550997" />
+        <mesh filename="meshes/l_finger.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="3.14159265359 0 0" xyz="0.0430909 -0.0184247 4.80879e-05" />
@@ -1325,11 +1331,11 @@
       <inertia ixx="0.00000837047" ixy="0.00000583632" ixz="0.0" iyy="0.00000987067" iyz="0.0" izz="0.00001541768" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.00252555 0.00651645 2.05114e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0569631 0.0446754 0.0224376" />
+        <mesh filename="meshes/l_finger_tip.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.00252555 0.00651645 2.05114e-05" />
@@ -1354,11 +1360,11 @@
       <inertia ixx="0.00000837047" ixy="-0.00000583632" ixz="0.0" iyy="0.00000987067" iyz="0.0" izz="0.00001541768" />
     </inertial>
     <visual>
-      <origin rpy="3.14159265359 0 0" xyz="0.00252555 -0.00651645 -2.05114e-05" />
+      <origin rpy="3.14159265359 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0569631 0.0446754 0.0224376" />
+        <mesh filename="meshes/l_finger_tip.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="3.14159265359 0 0" xyz="0.00252555 -0.00651645 -2.05114e-05" />
@@ -1399,11 +1405,11 @@
       <inertia ixx="0.866179142480" ixy="-0.06086507933" ixz="-0.12118061183" iyy="0.87421714893" iyz="-0.05886609911" izz="0.27353821674" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.050851 8.37445e-05 -0.174658" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.355688 0.253906 0.633227" />
+        <mesh filename="meshes/shoulder_pan.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.050851 8.37445e-05 -0.174658" />
@@ -1429,11 +1435,11 @@
       <inertia ixx="0.02105584615" ixy="0.00496704022" ixz="-0.00194808955" iyy="0.02127223737" iyz="0.00110425490" izz="0.01975753814" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="-0.00269686 -0.000306897 0.000370689" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.248494 0.152778 0.254009" />
+        <mesh filename="meshes/shoulder_lift.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c055_055_06_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="-0.00269686 -0.000306897 0.000370689" />
@@ -1459,11 +1465,11 @@
       <inertia ixx="0.01" ixy="0.00" ixz="0.00" iyy="0.01" iyz="0.00" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.128869 0.00303917 -2.04183e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0230018 0.138138 0.144132" />
+        <mesh filename="meshes/upper_arm_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.12962 0 0" />
@@ -1484,11 +1490,11 @@
       <inertia ixx="0.01530603856" ixy="-0.00339324862" ixz="0.00060765455" iyy="0.07473694455" iyz="-0.00019953729" izz="0.07601594191" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.215734 -0.000666808 -0.00172791" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.535958 0.152559 0.168549" />
+        <mesh filename="meshes/upper_arm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.215734 -0.000666808 -0.00172791" />
@@ -1514,11 +1520,11 @@
       <inertia ixx="0.01" ixy="0.00" ixz="0.00" iyy="0.01" iyz="0.00" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0410027 -0.000129864 0.00075" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.131005 0.0827729 0.0841" />
+        <mesh filename="meshes/forearm_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.041 -4.12576e-05 -1.08127e-05" />
@@ -1544,11 +1550,11 @@
       <inertia ixx="0.00346541989" ixy="0.00004066825" ixz="0.00043171614" iyy="0.00441606455" iyz="-0.00003968914" izz="0.00359156824" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.00610502 -0.000552073 8.45715e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.172802 0.0928278 0.16015" />
+        <mesh filename="meshes/elbow_flex.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c055_055_06_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.00610502 -0.000552073 8.45715e-05" />
@@ -1569,11 +1575,11 @@
       <inertia ixx="0.00364857222" ixy="0.00005215877" ixz="0.00071534842" iyy="0.01507736897" iyz="-0.00001310770" izz="0.01659310749" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.225858 0.000191908 0.00598748" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.262629 0.119593 0.119801" />
+        <mesh filename="meshes/forearm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c086_086_088_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.225858 0.000191908 0.00598748" />
@@ -1599,11 +1605,11 @@
       <inertia ixx="0.00065165722" ixy="0.00000028864" ixz="0.00000303477" iyy="0.00019824443" iyz="-0.00000022645" izz="0.00064450498" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="-0.00473254 -4.35989e-05 -0.00154191" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0645527 0.0425711 0.0779264" />
+        <mesh filename="meshes/wrist_flex.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="-0.00473254 -4.35989e-05 -0.00154191" />
@@ -1629,11 +1635,11 @@
       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.03325 -3.35276e-06 0" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0169002 0.0378067 0.0378" />
+        <mesh filename="meshes/wrist_roll.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0332499 0 -9.34657e-05" />
@@ -1654,11 +1660,11 @@
       <inertia ixx="0.00035223921" ixy="-0.00001580476" ixz="-0.00000091750" iyy="0.00067741312" iyz="-0.00000059554" izz="0.00086563316" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0774239 0.000188969 4.88106e-06" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0959528 0.100908 0.0484792" />
+        <mesh filename="meshes/gripper_palm.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0774239 0.000188969 4.88106e-06" />
@@ -1695,7 +1701,7 @@
       <geometry>
         <box size="0.001 0.001 0.001" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0 0 0" />
@@ -1759,11 +1765,11 @@
       <inertia ixx="0.00007756198" ixy="0.00000149095" ixz="-0.00000983385" iyy="0.00019708305" iyz="-0.00000306125" izz="0.00018105446" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.0430909 0.0184247 -4.80879e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.104056 0.0543614 0.0550997" />
+        <mesh filename="meshes/l_finger.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.0430909 0.0184247 -4.80879e-05" />
@@ -1788,11 +1794,11 @@
       <inertia ixx="0.00007738410" ixy="-0.00000209309" ixz="-0.00000836228" iyy="0.00019847383" iyz="0.00000246110" izz="0.00018106988" />
     </inertial>
     <visual>
-      <origin rpy="3.14159265359 0 0" xyz="0.0430909 -0.0184247 4.80879e-05" />
+      <origin rpy="3.14159265359 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.104056 0.0543614 0.0550997" />
+        <mesh filename="meshes/l_finger.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c032_032_035_1" />
     </visual>
     <collision>
       <origin rpy="3.14159265359 0 0" xyz="0.0430909 -0.0184247 4.80879e-05" />
@@ -1817,11 +1823,11 @@
       <inertia ixx="0.00000837047" ixy="0.00000583632" ixz="0.0" iyy="0.00000987067" iyz="0.0" izz="0.00001541768" />
     </inertial>
     <visual>
-      <origin rpy="0 0 0" xyz="0.00252555 0.00651645 2.05114e-05" />
+      <origin rpy="0 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0569631 0.0446754 0.0224376" />
+        <mesh filename="meshes/l_finger_tip.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="0 0 0" xyz="0.00252555 0.00651645 2.05114e-05" />
@@ -1846,11 +1852,11 @@
       <inertia ixx="0.00000837047" ixy="-0.00000583632" ixz="0.0" iyy="0.00000987067" iyz="0.0" izz="0.00001541768" />
     </inertial>
     <visual>
-      <origin rpy="3.14159265359 0 0" xyz="0.00252555 -0.00651645 -2.05114e-05" />
+      <origin rpy="3.14159265359 0 0" xyz="0 0 0" />
       <geometry>
-        <box size="0.0569631 0.0446754 0.0224376" />
+        <mesh filename="meshes/l_finger_tip.stl" />
       </geometry>
-      <material name="c075_075_078_1" />
+      <material name="c02_02_022_1" />
     </visual>
     <collision>
       <origin rpy="3.14159265359 0 0" xyz="0.00252555 -0.00651645 -2.05114e-05" />
