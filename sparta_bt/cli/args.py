@@ -181,3 +181,23 @@ def bridge_port(text: str) -> int:
         return check_port(int(text))
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc).removeprefix("port: ")) from None
+
+
+def add_camera_options(parser) -> None:
+    """``--azimuth``, ``--elevation``, ``--distance`` (the task's framing when left out) and ``--no-labels``."""
+    parser.add_argument(
+        "--azimuth",
+        type=float_arg(-360.0, 360.0),
+        metavar="DEG",
+        help="camera direction about the scene (default: from the robot's front left)",
+    )
+    parser.add_argument(
+        "--elevation", type=float_arg(-89.0, 89.0), metavar="DEG", help="camera height angle (default 28)"
+    )
+    parser.add_argument(
+        "--distance",
+        type=float_arg(0.2, 50.0),
+        metavar="M",
+        help="camera distance (default: what fits the table and robot)",
+    )
+    parser.add_argument("--no-labels", action="store_true", help="draw no object names")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .args import group, int_arg, out_path
+from .args import add_camera_options, group, int_arg, out_path
 
 
 def cmd_sim_show(args) -> int:
@@ -13,7 +13,10 @@ def cmd_sim_show(args) -> int:
     task = load_task(args.task)
     with World(task) as world:
         world.settle(0.3)
-        out = world.save_image(args.output, width=args.width, height=args.height)
+        camera = world.camera(args.width, args.height).with_(
+            azimuth=args.azimuth, elevation=args.elevation, distance=args.distance
+        )
+        out = world.save_image(args.output, camera=camera, labels=not args.no_labels)
     print(f"wrote {out}")
     return 0
 
@@ -26,4 +29,5 @@ def add_commands(sub) -> None:
     sshow.add_argument("-o", "--output", required=True, metavar="scene.png", type=out_path(".png", ".jpg"))
     sshow.add_argument("--width", type=int_arg(16, 8192), default=800, help="pixels (16..8192, default 800)")
     sshow.add_argument("--height", type=int_arg(16, 8192), default=600, help="pixels (16..8192, default 600)")
+    add_camera_options(sshow)
     sshow.set_defaults(func=cmd_sim_show)

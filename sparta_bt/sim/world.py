@@ -1,6 +1,7 @@
 """The PyBullet world of a task: table, objects, the PR2 and (for demonstrations) free hands.
 
-``World(task)`` builds the scene in a private PyBullet client (DIRECT unless ``gui=True``).
+``World(task)`` builds the scene in a private, headless PyBullet client; ``gui=True`` adds a
+window onto it, drawn in a process of its own (:mod:`.viewer`: drawing never slows the physics).
 Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
 table and the floor are static. Physics runs at ``dt`` (default 1/240 s).
 
@@ -38,6 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from .. import geometry
+from . import camera as _camera
+from .camera import Camera
 
 
 @contextlib.contextmanager
@@ -74,11 +77,15 @@ def driven_joints(model) -> set[str]:
 def sim_urdf(model) -> Path:
     """``model``'s URDF with every movable joint outside :func:`driven_joints` fixed, as the simulation loads it.
 
-    Written once per distinct text under the temporary folder (atomically: parallel workers share it);
-    the URDF has no mesh files (``robots/pr2/build_urdf.py`` makes it of primitives), so it loads from anywhere.
+    Written once per distinct text under the temporary folder (atomically: parallel workers share it),
+    with mesh file names made absolute (the visual meshes lie beside the model's URDF).
     """
     keep = driven_joints(model)
     tree = ET.parse(model.urdf_path)
+    for mesh in tree.getroot().iter("mesh"):
+        name = mesh.get("filename", "")
+        if name and "://" not in name and not Path(name).is_absolute():
+            mesh.set("filename", str((Path(model.urdf_path).parent / name).resolve()))
     for j in tree.getroot().iter("joint"):
         if j.get("type") in ("revolute", "continuous", "prismatic") and j.get("name") not in keep:
             j.set("type", "fixed")
@@ -118,13 +125,20 @@ class World:
         hands: tuple[str, ...] = (),
         with_robot: bool = True,
         initial_poses: dict | None = None,
+        connection: str = "direct",
     ):
         self.p = p = _pb()
         self.task = task
         self.dt = dt
+        self.window = connection == "window"
         with _quiet():
-            self.cid = p.connect(p.GUI if gui else p.DIRECT)
+            self.cid = p.connect(p.GUI if self.window else p.DIRECT)
         self.kw = {"physicsClientId": self.cid}
+        self._status_id = -1
+        self.status_text = ""
+        self.viewer = None
+        if self.window:
+            p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0, **self.kw)  # no redraw per body while building
         p.setGravity(0, 0, -9.81, **self.kw)
         p.setTimeStep(dt, **self.kw)
         p.setPhysicsEngineParameter(numSolverIterations=60, **self.kw)
@@ -156,6 +170,22 @@ class World:
             self._add_robot(robot)
         for h in hands:
             self._add_hand(h)
+        if self.window:
+            self._open_window()
+        elif gui:
+            from .viewer import Viewer
+
+            try:
+                self.viewer = Viewer(
+                    task,
+                    robot=self.model if self.robot is not None else None,
+                    poses=poses,
+                    hands=hands,
+                    with_robot=with_robot,
+                )
+            except BaseException:
+                self.close()
+                raise
 
     # ---- building ---------------------------------------------------------------------------
     def _box_body(self, size, pos, mass, colour):
@@ -530,46 +560,136 @@ class World:
                 self._drive_joints()
             self.p.stepSimulation(**self.kw)
             self.t += self.dt
+        if self.viewer is not None and self.viewer.due(self.t):
+            self._show()
 
     def settle(self, seconds: float = 0.5):
         """Run the physics for ``seconds`` simulated seconds (whole steps), e.g. to let objects come to rest."""
         self.step(int(round(seconds / self.dt)))
 
-    def render(self, width=640, height=480, eye=(2.2, -1.6, 1.8), target=None, shadow=True) -> np.ndarray:
-        """An RGB image ``(height, width, 3)`` through PyBullet's TinyRenderer."""
+    # ---- the window (connection="window": this client is PyBullet's window, as a viewer's is) ----
+    def _open_window(self) -> None:
+        """The GUI as a viewer: PyBullet's side panels, camera previews and shadows off (shadows make every call
+        into a windowed PyBullet wait for a redraw: 20 times slower under a software GL), the camera on the
+        workspace, each object's name over it."""
         p = self.p
-        cx, cy = self.task.table["center"]
-        target = target or (cx * 0.7, cy, self.task.table["height"])
-        view = p.computeViewMatrix(list(eye), list(target), [0, 0, 1], **self.kw)
-        proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, **self.kw)
+        with _quiet():  # the GL driver's banner
+            for flag in (
+                p.COV_ENABLE_GUI,
+                p.COV_ENABLE_SHADOWS,
+                p.COV_ENABLE_RGB_BUFFER_PREVIEW,
+                p.COV_ENABLE_DEPTH_BUFFER_PREVIEW,
+                p.COV_ENABLE_SEGMENTATION_MARK_PREVIEW,
+            ):
+                p.configureDebugVisualizer(flag, 0, **self.kw)
+            width, height, _, proj = p.getDebugVisualizerCamera(**self.kw)[:4]
+            fov = float(np.degrees(2 * np.arctan(1.0 / proj[5]))) if proj[5] > 0 else 45.0
+            self.window_camera = cam = self.camera(width or 1024, height or 768, fov=fov)
+            # the viewer's yaw is measured from the world's -y axis (yaw 0 looks along +y), its pitch below the horizon
+            p.resetDebugVisualizerCamera(cam.distance, cam.azimuth + 90.0, -cam.elevation, list(cam.target), **self.kw)
+            p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, **self.kw)
+            for name, body in self.bodies.items():
+                p.addUserDebugText(
+                    name,
+                    [0, 0, 0.07],
+                    textColorRGB=[0.05, 0.05, 0.05],
+                    textSize=1.3,
+                    parentObjectUniqueId=body,
+                    **self.kw,
+                )
+
+    def status(self, text: str) -> None:
+        """Show ``text`` as the window's status line, at the top left of the view (nothing without a window)."""
+        self.status_text = text
+        if not self.window or self.cid is None:
+            return
+        cam = self.window_camera
+        at = cam.ray_point(0.04 * cam.width, 0.06 * cam.height, 1.0)
+        self._status_id = self.p.addUserDebugText(
+            text,
+            at.tolist(),
+            textColorRGB=[0.05, 0.05, 0.3],
+            textSize=1.2,
+            replaceItemUniqueId=self._status_id,
+            **self.kw,
+        )
+
+    def window_open(self) -> bool:
+        """Whether the GUI window is still open (False without one, or once the user closed it)."""
+        if self.viewer is not None:
+            return self.viewer.open()
+        if not self.window or self.cid is None:
+            return False
+        return bool(self.p.getConnectionInfo(**self.kw)["isConnected"])
+
+    def _show(self) -> None:
+        """Send the viewer the scene as it is now."""
+        p, kw = self.p, self.kw
+        q = None
+        if self.robot is not None:
+            q = [s[0] for s in p.getJointStates(self.robot, self.movable, **kw)]
+        bodies = {n: p.getBasePositionAndOrientation(b, **kw) for n, b in {**self.bodies, **self.hands}.items()}
+        beads = {n: [p.getBasePositionAndOrientation(b, **kw) for b in bs] for n, bs in self.beads.items()}
+        assert self.viewer is not None
+        self.viewer.show(self.t, {"q": q, "bodies": bodies, "beads": beads, "status": self.status_text})
+
+    def hold_window(self) -> None:
+        """Wait until the user closes the viewer's window (nothing without one)."""
+        if self.viewer is not None and self.viewer.open():
+            self.viewer.hold()
+
+    def camera(self, width: int = 800, height: int = 600, fov: float = 45.0) -> Camera:
+        """The task's default :class:`~sparta_bt.sim.camera.Camera` (table and robot in the picture)."""
+        points: list[tuple[float, float, float]] = []
+        if self.robot is not None:
+            p = self.p
+            for i in range(-1, p.getNumJoints(self.robot, **self.kw)):
+                lo, hi = p.getAABB(self.robot, i, **self.kw)
+                points += [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        return Camera.for_task(self.task, width=width, height=height, robot_points=points or None, fov=fov)
+
+    def render(
+        self, camera: Camera | None = None, labels: bool = True, caption: list[str] | None = None, shadow: bool = True
+    ) -> np.ndarray:
+        """An RGB image ``(height, width, 3)`` of the scene through PyBullet's TinyRenderer, seen by ``camera`` (the
+        task's default when None), each object's name beside it unless ``labels`` is False, ``caption`` lines on top."""
+        p = self.p
+        camera = camera or self.camera()
         _, _, rgb, _, _ = p.getCameraImage(
-            width,
-            height,
-            view,
-            proj,
+            camera.width,
+            camera.height,
+            camera.view_matrix().T.ravel().tolist(),
+            camera.projection_matrix().T.ravel().tolist(),
             renderer=p.ER_TINY_RENDERER,
             shadow=int(shadow),
+            lightDirection=[0.4, 0.6, 1.0],
             flags=p.ER_NO_SEGMENTATION_MASK,
             **self.kw,
         )
-        return np.reshape(np.asarray(rgb, dtype=np.uint8), (height, width, 4))[:, :, :3]
+        image = np.reshape(np.asarray(rgb, dtype=np.uint8), (camera.height, camera.width, 4))[:, :, :3]
+        if labels:
+            image = _camera.label(image, camera, {n: self.object_pose(n)[:3, 3] for n in self.bodies})
+        if caption:
+            image = _camera.caption(image, caption)
+        return image
 
     def save_image(self, path, **kw) -> Path:
-        """Write :meth:`render`'s image (``kw`` passed on) to ``path``, creating its folder; returns the path."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        """Write :meth:`render`'s image (``kw`` passed on) to ``path`` (PNG or JPEG), creating its folder."""
+        from PIL import Image
 
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        plt.imsave(path, self.render(**kw))
+        Image.fromarray(self.render(**kw)).save(path)
         return path
 
     def close(self):
         """Disconnect the PyBullet client (a second call does nothing)."""
+        if self.viewer is not None:
+            self.viewer.close()
+            self.viewer = None
         if self.cid is not None:
-            self.p.disconnect(**self.kw)
+            with _quiet():  # a window's threads say goodbye on stdout
+                self.p.disconnect(**self.kw)
             self.cid = None
 
     def __enter__(self):
