@@ -55,8 +55,17 @@ def test_run_in_the_simulation(tmp_path):
     import json
 
     report = json.loads((out / "report.json").read_text())
-    frames = sorted((tmp_path / "frames").glob("frame_*.png"))
-    assert abs(len(frames) - 10 * report["sim_time_s"]) <= 2  # 10 frames per simulated second
+    import imageio.v2 as imageio
+
+    video = tmp_path / "frames" / "run.mp4"
+    assert f"recorded {video}" in r.stdout and report["video"] == str(video)
+    with imageio.get_reader(video) as reader:
+        meta = reader.get_meta_data()
+        frames = reader.count_frames()
+        first = reader.get_data(0)
+    assert meta["fps"] == 10 and abs(frames - 10 * report["sim_time_s"]) <= 2  # 10 frames per simulated second
+    assert first.shape == (480, 640, 3)
+    assert (tmp_path / "frames" / "last.png").is_file()
     places = {k: v for k, v in report["nodes"].items() if k.endswith(" / Place blue_block with right arm")}
     assert len(places) == 1 and next(iter(places.values()))["status"] == "success"
     assert all(k.startswith("stack / Steps ") for k in report["nodes"])  # keyed by the path from the root

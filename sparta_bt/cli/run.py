@@ -22,6 +22,9 @@ def cmd_run(args) -> int:
             file=sys.stderr,
         )
         return 2
+    if args.bridge and (args.gui or args.gui_hold or args.record):
+        print("error: --gui, --gui-hold and --record show the simulation: use them with --sim", file=sys.stderr)
+        return 2
     task = load_task(args.task)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     backend = None
@@ -53,7 +56,8 @@ def cmd_run(args) -> int:
         skeleton=skeleton,
         tree_file=args.tree,
         out_dir=out,
-        gui=args.gui,
+        gui=args.gui or args.gui_hold,
+        gui_hold=args.gui_hold,
         record_dir=args.record,
         on_tick=show,
         backend=backend,
@@ -68,6 +72,10 @@ def cmd_run(args) -> int:
     verdict = "[green]task achieved[/green]" if report.success else f"[red]task not achieved[/red] {report.reason}"
     for note in report.notes:
         con.print(f"[yellow]note:[/yellow] {note}")
+    if report.video:
+        con.print(f"recorded {report.video} (and the last frame, {Path(report.video).parent / 'last.png'})")
+    elif args.record:
+        con.print(f"[yellow]note:[/yellow] nothing recorded in {args.record}: the robot side draws no pictures")
     con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {out}/")
     return 0 if report.success else 1
 
@@ -146,12 +154,16 @@ def add_commands(sub) -> None:
     run = sub.add_parser("run", help="learn a task, compile its tree and execute it on the PR2")
     run.add_argument("task", metavar="TASK.yaml")
     run.add_argument("--sim", action="store_true", help="run in the PyBullet simulation")
-    run.add_argument("--gui", action="store_true", help="show the PyBullet window")
+    run.add_argument("--gui", action="store_true", help="show the simulation in PyBullet's window, at real time")
+    run.add_argument("--gui-hold", action="store_true", help="--gui, and keep the window open after the run")
     run.add_argument("--seed", type=SEED, default=0, help="randomises the initial scene (default 0)")
     run.add_argument("--tree", metavar="FILE", help="run this (edited) tree instead of compiling one")
     run.add_argument("--skeleton", metavar="FILE", help="use this skeleton instead of learning one")
     run.add_argument(
-        "--record", metavar="DIR", type=out_path(folder=True), help="save 10 frames per simulated second here"
+        "--record",
+        metavar="DIR",
+        type=out_path(folder=True),
+        help="film the simulated run: DIR/run.mp4 (a GIF without an MP4 encoder), time and active node on it",
     )
     run.add_argument("-o", "--output", metavar="DIR", type=out_path(folder=True), help="default: runs/TASK")
     run.add_argument("--bridge", metavar="tcp://HOST:PORT", help="run through a robot-side bridge server")

@@ -34,6 +34,7 @@ def run_task(
     gui: bool = False,
     record_dir=None,
     on_tick=None,
+    gui_hold: bool = False,
     backend: Backend | None = None,
     resume_wait: float = 0.0,
     groot2: int | None = None,
@@ -46,7 +47,8 @@ def run_task(
     come back and then goes on ticking where it stopped. With ``groot2`` (a port) Groot2 can
     watch the tree live (:class:`~.groot2.Groot2Publisher`); ``monitor`` (a port, or a
     ``callable(url)`` told where the page is, served on a free port) serves the live web view
-    (:class:`~.monitor.Monitor`).
+    (:class:`~.monitor.Monitor`). ``gui`` shows the simulation in PyBullet's window at real time,
+    and ``gui_hold`` keeps that window open after the run until the user closes it.
     """
     with prepare(
         task,
@@ -56,6 +58,7 @@ def run_task(
         out_dir=out_dir,
         backend=backend,
         gui=gui,
+        gui_hold=gui_hold,
         record_dir=record_dir,
     ) as run:
         return execute(run, on_tick=on_tick, resume_wait=resume_wait, groot2=groot2, monitor=monitor)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import contextlib
 import threading
 import time
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -27,7 +26,13 @@ from .prepare import Prepared
 from .report import INTERRUPTED, Report, failure_reason
 from .trace import TraceWriter
 
-FRAME_RATE = 10  # frames per simulated second that --record writes
+STATUS_S = 0.25  # simulated seconds between updates of a window's status line
+
+
+def _status_line(t: float, tip) -> str:
+    """``t = 12.3 s   grasp_toast (running)``: the run's time and its active node."""
+    node = tip.name.rsplit(".", 1)[-1] if tip is not None else "-"
+    return f"t = {t:5.1f} s   {node} ({tip.status.name.lower() if tip is not None else ''})"
 
 
 def controller_config(robot, backend) -> ControllerConfig:
@@ -66,8 +71,12 @@ def execute(
 
     task, backend, root = run.task, run.backend, run.root
     report = Report(task=task.name, seed=run.seed, notes=list(run.notes))
-    trace = publisher = page = None
+    trace = publisher = page = recording = None
     try:
+        if run.record_dir is not None and hasattr(backend, "render"):
+            from .recording import Recording
+
+            recording = Recording(run.record_dir, backend, title=f"{task.name}  seed {run.seed}")
         ctx = Context(
             backend,
             run.robot,
@@ -97,7 +106,7 @@ def execute(
             tree.add_post_tick_handler(page.update)
             if callable(monitor):
                 monitor(page.url)
-        lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait)
+        lost = _tick_until_done(run, tree, ctx, trace, on_tick, resume_wait, recording)
         preds = predicates.evaluate(task, backend.object_poses())
         if lost:
             reason = f"halted: {lost}"
@@ -119,6 +128,10 @@ def execute(
             _finish(report, run, trace)
         raise
     finally:
+        if recording is not None:
+            with contextlib.suppress(Exception):  # a video cut short still leaves the run's report
+                video = recording.close()
+                report.video = str(video) if video is not None else None
         if publisher is not None:
             publisher.close()
         if page is not None:
@@ -129,18 +142,23 @@ def execute(
     return report
 
 
-def _tick_until_done(run: Prepared, tree, ctx: Context, trace: TraceWriter, on_tick, resume_wait: float) -> str:
+def _tick_until_done(
+    run: Prepared, tree, ctx: Context, trace: TraceWriter, on_tick, resume_wait: float, recording=None
+) -> str:
     """Tick until the root ends or time runs out; the reason the backend was lost, or ``""``."""
-    backend, frames = run.backend, 0
+    backend = run.backend
+    status, shown = getattr(backend, "status", None), -1.0
     while True:
         ctx.publish_poses()
         tree.tick()
         t = backend.time()
         if on_tick:
             on_tick(t, tree.tip())
-        if run.record_dir is not None and hasattr(backend, "save_image") and int(t * FRAME_RATE) > frames:
-            frames += 1
-            backend.save_image(Path(run.record_dir) / f"frame_{frames:05d}.png")
+        if recording is not None:
+            recording.tick(t, tree.tip())
+        if status is not None and t - shown >= STATUS_S:
+            shown = t
+            status(_status_line(t, tree.tip()))
         if run.root.status != Status.RUNNING or t > run.task.time_limit:
             return ""
         try:
@@ -176,6 +194,9 @@ def _finish(report: Report, run: Prepared, trace: TraceWriter | None) -> None:
     except Exception:  # a lost backend may have no clock left
         report.sim_time_s = 0.0
     report.wall_time_s = round(time.perf_counter() - run.started, 3)
+    if getattr(run.backend, "realtime", False):
+        behind = getattr(run.backend, "behind_s", 0.0)
+        report.notes.append(f"the window showed the run at real time, at worst {behind:.2f} s behind the wall clock")
     report.write(run.out)
 
 

@@ -115,11 +115,12 @@ def prepare(
     backend: Backend | None = None,
     gui: bool = False,
     record_dir=None,
+    gui_hold: bool = False,
 ) -> Prepared:
     """A run of ``task`` made ready: learned (unless ``skeleton``), compiled (unless ``tree_file``), on a backend.
 
     Without a ``backend`` the run is simulated: the scene of ``seed`` in PyBullet (``gui``
-    opens a window). Writes ``out_dir`` (default ``runs/TASK``) ``/skeleton.yaml`` and
+    opens a window, ``gui_hold`` keeps it after the run). Writes ``out_dir`` (default ``runs/TASK``) ``/skeleton.yaml`` and
     ``/tree.xml``; every input is checked first, so an error leaves that folder as it was.
     """
     started = time.perf_counter()
@@ -146,6 +147,6 @@ def prepare(
     if backend is None:
         from ..sim.backend import make_sim
 
-        backend = make_sim(task, robot, seed, gui=gui)
+        backend = make_sim(task, robot, seed, gui=gui, hold=gui_hold)
         owned.callback(backend.close)
     return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned, notes)

@@ -34,6 +34,7 @@ class Report:
     sim_time_s: float = 0.0
     wall_time_s: float | None = None
     notes: list[str] = field(default_factory=list)
+    video: str | None = None
 
     def to_dict(self) -> dict:
         """The report as the JSON object of ``report.json``."""

@@ -9,8 +9,6 @@ simulated robot side of the bridge (``sparta-bt bridge serve --sim``) alike::
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..task import Task, sample_layout
@@ -20,23 +18,33 @@ SETTLE_S = 0.3  # simulated seconds the scene settles before the run starts
 SEAT_S = 0.3  # seconds an object settles in the fingers after they take hold, before slips count
 
 
-def make_sim(task: Task, robot, seed: int = 0, gui: bool = False, control_dt: float = 1.0 / 60.0) -> SimBackend:
-    """A settled simulation of ``task`` with ``robot``, its objects where seed ``seed`` puts them."""
+def make_sim(
+    task: Task, robot, seed: int = 0, gui: bool = False, control_dt: float = 1.0 / 60.0, hold: bool = False
+) -> SimBackend:
+    """A settled simulation of ``task`` with ``robot``, its objects where seed ``seed`` puts them.
+
+    ``gui`` opens PyBullet's window, and the simulation then keeps to real time (it never runs ahead of the wall
+    clock, so what the window shows is the robot's own pace); ``hold`` keeps that window open after
+    :meth:`SimBackend.close` until the user closes it (or presses Ctrl-C)."""
     world = World(task, gui=gui, robot=robot, initial_poses=sample_layout(task, np.random.default_rng(seed)))
     try:
         world.settle(SETTLE_S)
     except BaseException:
         world.close()
         raise
-    return SimBackend(world, control_dt)
+    return SimBackend(world, control_dt, realtime=gui, hold=hold and gui)
 
 
 class SimBackend:
     """A PyBullet :class:`~sparta_bt.sim.world.World` advanced in control periods of ``control_dt`` seconds."""
 
-    def __init__(self, world: World, control_dt: float = 1.0 / 60.0):
+    def __init__(self, world: World, control_dt: float = 1.0 / 60.0, realtime: bool = False, hold: bool = False):
         self.world = world
         self.control_dt = control_dt
+        self.realtime = realtime
+        self.hold = hold
+        self.behind_s = 0.0  # realtime: how far the simulation fell behind the wall clock at worst (s)
+        self._wall0: float | None = None
         self.substeps = max(1, int(round(control_dt / world.dt)))
         self._t = 0.0
         self.closing: set[str] = set()
@@ -105,6 +113,8 @@ class SimBackend:
         """
         self.world.step(self.substeps)
         self._t += self.control_dt
+        if self.realtime:
+            self._keep_pace()
         for side in list(self.world.attached):
             if self._t - self.grasped_at.get(side, -1.0) < SEAT_S:
                 self.world.reseat(side)  # the object settles between the stalled fingers
@@ -125,14 +135,40 @@ class SimBackend:
                     self.world.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
                     self.grasped_at[side] = self._t
 
+    def _keep_pace(self) -> None:
+        """Wait until the wall clock catches up with the simulated time (a window shows the robot's own pace)."""
+        import time
+
+        now = time.perf_counter()
+        if self._wall0 is None:
+            self._wall0 = now - self._t
+        ahead = self._t - (now - self._wall0)
+        if ahead > 0:
+            time.sleep(ahead)
+        else:
+            self.behind_s = max(self.behind_s, -ahead)
+
+    def status(self, text: str) -> None:
+        """The window's status line (nothing headless)."""
+        self.world.status(text)
+
     def reconnect(self, wait: float) -> bool:
         """A simulation is never lost, so there is nothing to reconnect to."""
         return False
 
-    def save_image(self, path, width: int = 320, height: int = 240) -> Path:
-        """Write the scene as it is now to the PNG ``path`` (PyBullet's software renderer)."""
-        return self.world.save_image(path, width=width, height=height, shadow=False)
+    def camera(self, width: int = 640, height: int = 480):
+        """The scene's default camera (:meth:`World.camera`)."""
+        return self.world.camera(width, height)
+
+    def render(self, camera=None, caption: list[str] | None = None, labels: bool = True) -> np.ndarray:
+        """The scene as it is now, an RGB image (PyBullet's software renderer, no shadows: it is twice as fast)."""
+        return self.world.render(camera, labels=labels, caption=caption, shadow=False)
 
     def close(self) -> None:
-        """Disconnect the simulation."""
+        """Disconnect the simulation; with ``hold``, first wait until the user closes the window (or Ctrl-C)."""
+        import sys
+
+        if self.hold and self.world.window_open():
+            print("the window stays open: close it (or press Ctrl-C) to end", file=sys.stderr, flush=True)
+            self.world.hold_window()
         self.world.close()
