@@ -1,0 +1,179 @@
+"""Pictures of the simulation: the PR2 drawn with its meshes, the camera, tags, videos and the window."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import ROOT
+from PIL import Image
+from xwd import read_xwd
+
+from sparta_bt.sim import video as video_mod
+from sparta_bt.sim.camera import Camera, place_tags
+from sparta_bt.sim.world import World
+from sparta_bt.task import load_task
+
+DOCS = os.environ.get("SPARTA_BT_DOCS_PICTURES") == "1"  # also write docs/*.png
+
+
+def cli(*args, env=None, **kw):
+    return subprocess.run(
+        [sys.executable, "-m", "sparta_bt.cli", *args], capture_output=True, text=True, env=env, timeout=600, **kw
+    )
+
+
+def test_sim_show_draws_the_pr2_with_its_own_meshes(tmp_path):
+    out = tmp_path / "scene.png"
+    r = cli("sim", "show", str(ROOT / "tasks" / "toast.yaml"), "-o", str(out), "--width", "400", "--height", "300")
+    assert r.returncode == 0 and f"wrote {out}" in r.stdout, r.stderr
+    assert r.stderr == ""  # no PyBullet or GL banner
+    image = np.asarray(Image.open(out))
+    assert image.shape == (300, 400, 3) and image.std() > 20
+    with World(load_task(ROOT / "tasks" / "toast.yaml")) as world:
+        p = world.p
+        shapes = p.getVisualShapeData(world.robot, **world.kw)
+        files = {s[4].decode() for s in shapes if s[2] == p.GEOM_MESH}
+        meshes = ROOT / "robots" / "pr2" / "meshes"
+        assert len(files) >= 15 and all(Path(f).parent == meshes for f in files)  # the shipped meshes, all found
+        for i in range(-1, p.getNumJoints(world.robot, **world.kw)):  # the physics sees primitives only
+            # (PyBullet turns the wheels' cylinders into hulls of its own, with no file)
+            assert all(not c[4].endswith(b".stl") for c in p.getCollisionShapeData(world.robot, i, **world.kw))
+    if DOCS:
+        cli("sim", "show", str(ROOT / "tasks" / "toast.yaml"), "-o", str(ROOT / "docs" / "scene.png"))
+
+
+def test_the_camera_sees_each_object_where_it_says_it_does():
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    with World(task) as world:
+        world.settle(0.2)
+        cam = world.camera(640, 480)
+        image = world.render(cam, labels=False, shadow=False)
+        for o in task.objects:
+            top = world.object_pose(o.name) @ np.array([0, 0, o.height / 2 - 0.005, 1.0])
+            x, y = np.round(cam.project(top[:3])[0]).astype(int)
+            assert 0 <= x < 640 and 0 <= y < 480
+            patch = image[y - 1 : y + 2, x - 1 : x + 2].reshape(-1, 3).mean(axis=0) / 255
+            others = [np.linalg.norm(np.asarray(q.colour[:3]) - patch) for q in task.objects]
+            assert int(np.argmin(others)) == task.objects.index(o), (o.name, patch)
+        # a point the camera is told lies in front of it projects back where it was asked for
+        at = cam.ray_point(100, 50, 2.0)
+        assert np.allclose(cam.project(at)[0], [100, 50], atol=1e-6)
+    labelled = World(task)
+    try:
+        assert not np.array_equal(labelled.render(cam, shadow=False), labelled.render(cam, labels=False, shadow=False))
+    finally:
+        labelled.close()
+
+
+def test_tags_never_cover_each_other_even_when_their_objects_do():
+    rng = np.random.default_rng(3)
+    anchors = np.r_[np.full((6, 2), 200.0), rng.uniform(0, 400, (20, 2)), [[-5, 10], [np.nan, 3]]]
+    sizes = [(float(rng.uniform(30, 90)), 14.0) for _ in anchors]
+    boxes = place_tags(anchors, sizes, 400, 300)
+    assert boxes[-1] is None and boxes[-2] is None  # outside the picture, or not seen
+    placed = [b for b in boxes if b is not None]
+    assert len(placed) >= 20
+    for i, a in enumerate(placed):
+        assert 0 <= a[0] and a[2] <= 400 and 0 <= a[1] and a[3] <= 300
+        for b in placed[i + 1 :]:
+            assert not (a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3])
+
+
+def test_a_video_is_an_mp4_or_where_no_encoder_is_installed_a_gif(tmp_path, monkeypatch):
+    import imageio.v2 as imageio
+
+    frames = [np.full((48, 64, 3), k * 20, np.uint8) for k in range(8)]
+    mp4 = video_mod.Video(tmp_path / "a.mp4", fps=10)
+    for f in frames:
+        mp4.add(f)
+    assert mp4.close() == tmp_path / "a.mp4" and mp4.note == ""
+    with imageio.get_reader(tmp_path / "a.mp4") as r:
+        assert r.count_frames() == 8 and r.get_meta_data()["fps"] == 10
+    monkeypatch.setattr(video_mod, "mp4_available", lambda: False)
+    gif = video_mod.Video(tmp_path / "b.mp4", fps=10)
+    for f in frames:
+        gif.add(f)
+    assert gif.close() == tmp_path / "b.gif" and "GIF" in gif.note
+    assert Image.open(tmp_path / "b.gif").n_frames == 8
+    assert video_mod.Video(tmp_path / "c.mp4").close() is None and not (tmp_path / "c.mp4").exists()
+
+
+def test_camera_fits_what_it_must_show():
+    cam = Camera(target=(0.0, 0.0, 0.0), azimuth=30, elevation=20, width=320, height=240)
+    pts = np.array([[1.0, 1.0, 0.0], [-1.0, -1.0, 0.5], [0.0, 1.5, 1.0]])
+    fitted = cam.fitted(pts, margin=0.1)
+    px = fitted.project(pts)
+    assert px[:, 0].min() >= 0.1 * 320 - 1 and px[:, 0].max() <= 0.9 * 320 + 1
+    assert px[:, 1].min() >= 0.1 * 240 - 1 and px[:, 1].max() <= 0.9 * 240 + 1
+    closer = fitted.with_(distance=fitted.distance * 0.9).project(pts)  # the nearest that fits
+    assert (
+        closer[:, 0].min() < 0.1 * 320
+        or closer[:, 0].max() > 0.9 * 320
+        or closer[:, 1].min() < 0.1 * 240
+        or (closer[:, 1].max() > 0.9 * 240)
+    )
+
+
+@pytest.fixture
+def display(tmp_path):
+    """A virtual X server whose screen is kept as a file (``Xvfb -fbdir``)."""
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb is not installed (apt-get install xvfb)")
+    fb = tmp_path / "fb"
+    fb.mkdir()
+    for n in range(91, 120):
+        if not Path(f"/tmp/.X11-unix/X{n}").exists() and not Path(f"/tmp/.X{n}-lock").exists():
+            break
+    proc = subprocess.Popen(
+        ["Xvfb", f":{n}", "-screen", "0", "1024x768x24", "-fbdir", str(fb), "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 10
+    while not (fb / "Xvfb_screen0").exists() and time.time() < deadline:
+        time.sleep(0.1)
+    yield f":{n}", fb / "Xvfb_screen0"
+    proc.terminate()
+    proc.wait(5)
+
+
+def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
+    name, screen = display
+    env = {**os.environ, "DISPLAY": name}
+    out = tmp_path / "run"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--gui-hold"]
+        + ["--seed", "2", "-o", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    try:
+        assert proc.stderr is not None
+        line = proc.stderr.readline()  # the run is done when the window is held
+        assert "the window stays open" in line, line + proc.stderr.read()
+        time.sleep(1.0)  # a frame or two after the last
+        shot = read_xwd(screen)[:768, :1024]
+        assert shot.std() > 20  # a scene, not an empty window
+        red = (shot[..., 0] > 150) & (shot[..., 1] < 60) & (shot[..., 2] < 60)
+        assert red.sum() > 20  # the red block, where the run put it
+        assert proc.poll() is None  # still open
+        if DOCS:
+            Image.fromarray(shot).save(ROOT / "docs" / "gui.png")
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0 and "task achieved" in stdout, stdout + stderr
+    assert "the window showed the run at real time" in stdout
+    assert "ven = " not in stdout + stderr and "pybullet build time" not in stdout + stderr  # no GL/PyBullet banner
