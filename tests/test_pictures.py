@@ -177,3 +177,58 @@ def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
     assert proc.returncode == 0 and "task achieved" in stdout, stdout + stderr
     assert "the window showed the run at real time" in stdout
     assert "ven = " not in stdout + stderr and "pybullet build time" not in stdout + stderr  # no GL/PyBullet banner
+
+
+def test_a_demonstration_plays_back_as_a_video_with_both_kinds_of_event(tmp_path):
+    import imageio.v2 as imageio
+
+    from sparta_bt.demo import load
+
+    demo_file = ROOT / "tasks" / "toast" / "demos" / "demo_00.csv"
+    out = tmp_path / "play.mp4"
+    r = cli("demos", "play", str(demo_file), "-o", str(out), "--fps", "4", "--speed", "4", "--width", "320")
+    assert r.returncode == 0, r.stderr
+    demo = load(demo_file)
+    expected = int(np.floor((demo.t[-1] - demo.t[0]) / 1.0)) + 1  # a frame per second of the recording
+    assert f"wrote {out}: {expected} frames" in r.stdout
+    with imageio.get_reader(out) as reader:
+        assert reader.count_frames() == expected and reader.get_data(0).shape == (480, 320, 3)
+    if DOCS:
+        with imageio.get_reader(out) as reader:
+            Image.fromarray(reader.get_data(expected // 3)).save(ROOT / "docs" / "play.png")
+
+
+def test_playback_poses_the_recording_and_marks_misses_and_extras():
+    from sparta_bt.demo import load
+    from sparta_bt.events import Event
+    from sparta_bt.sim.playback import Playback, task_beside
+
+    demo_file = ROOT / "tasks" / "toast" / "demos" / "demo_00.csv"
+    demo = load(demo_file)
+    assert task_beside(demo_file) == ROOT / "tasks" / "toast.yaml"
+    first = demo.events[0]
+    extra = Event("add", frozenset({"cup"}), "right_hand", t=float(first.t) + 0.1)
+    playback = Playback(demo, None, generated=[extra])  # no task: boxes on a table laid under them
+    try:
+        k = demo.n_frames // 2
+        playback.pose_at(float(demo.t[k]))
+        for i, name in enumerate(demo.names):
+            if demo.visible[k, i] and name in playback.world.bodies:
+                assert np.allclose(playback.world.object_pose(name)[:3, 3], demo.poses[k, i, :3, 3], atol=1e-6)
+        before = playback.lines(float(first.t) - 0.01)
+        assert before[1].endswith("-") and before[2].endswith("-")  # nothing has happened yet
+        lines = playback.lines(float(first.t) + 0.2)
+        assert str(first) in lines[1] and "(missed)" in lines[1]  # the label has no generated partner
+        assert str(extra) in lines[2] and "(extra)" in lines[2]  # and the generated event no labelled one
+        image = playback.frame(float(demo.t[k]), playback.camera(320, 240))
+        assert image.shape == (240, 320, 3)
+    finally:
+        playback.close()
+
+
+def test_a_demonstration_plays_in_the_window(display):
+    name, screen = display
+    demo_file = ROOT / "tasks" / "toast" / "demos" / "demo_00.csv"
+    r = cli("demos", "play", str(demo_file), "--speed", "10", "--learner", "none", env={**os.environ, "DISPLAY": name})
+    assert r.returncode == 0 and "played" in r.stdout, r.stdout + r.stderr
+    assert "ven = " not in r.stdout + r.stderr

@@ -6,7 +6,22 @@ from pathlib import Path
 
 from ..files import LocatedError, check_output
 from ..registry import PluginError
-from .args import IMAGE, SEED, console, debug, float_arg, group, int_arg, json_arg, out_path, progress, write_json
+from .args import (
+    IMAGE,
+    SEED,
+    add_camera_options,
+    console,
+    debug,
+    float_arg,
+    group,
+    int_arg,
+    json_arg,
+    out_path,
+    progress,
+    say,
+    settings,
+    write_json,
+)
 
 
 def cmd_demos_info(args) -> int:
@@ -112,6 +127,51 @@ def cmd_demos_generate(args) -> int:
     return 0
 
 
+def cmd_demos_play(args) -> int:
+    """Play a demonstration back in PyBullet, its labelled and generated events shown as they happen."""
+    from .. import learn
+    from ..demo import load
+    from ..sim.playback import Playback, task_beside
+    from ..task import load_task
+
+    demo = load(args.file)
+    task_file = args.task or task_beside(args.file)
+    task = load_task(task_file) if task_file else None
+    debug(f"shapes from {task_file}" if task_file else "no task file: objects drawn as boxes")
+    generated = ()
+    if args.learner != "none":
+        learner = learn.create(args.learner, **settings(args.set))
+        if hasattr(learner, "segmentation"):
+            generated = tuple(learner.segmentation(demo).events)
+        else:
+            raise PluginError(f"learner {args.learner!r} does not expose its segmentation (use --learner none)")
+    playback = Playback(demo, task, generated, gui=args.output is None)
+    try:
+        if args.output is None:
+            playback.play_window(speed=args.speed)
+            say(f"played {args.file} ({demo.duration:.1f} s at {args.speed:g}x)")
+            return 0
+        from ..sim.video import Video
+
+        camera = playback.camera(args.width, args.height).with_(
+            azimuth=args.azimuth, elevation=args.elevation, distance=args.distance
+        )
+        video = Video(args.output, fps=args.fps)
+        times = playback.times(args.fps, args.speed)
+        with progress() as bar:
+            job = bar.add_task("frames", total=len(times))
+            for t in times:
+                video.add(playback.frame(float(t), camera, labels=not args.no_labels))
+                bar.advance(job)
+        out = video.close()
+        if video.note:
+            say(f"note: {video.note}")
+        print(f"wrote {out}: {video.frames} frames at {args.fps:g} fps ({demo.duration:.1f} s at {args.speed:g}x)")
+        return 0
+    finally:
+        playback.close()
+
+
 def add_commands(sub) -> None:
     """Add this module's commands to the ``sparta-bt`` subparsers ``sub``."""
     dsub = group(sub, "demos", "inspect, plot and import demonstrations")
@@ -130,6 +190,26 @@ def add_commands(sub) -> None:
         help="smooth the speeds over a centred window of S seconds (default 0.5; 0: frame to frame)",
     )
     plot.set_defaults(func=cmd_demos_plot)
+    play = dsub.add_parser(
+        "play", help="watch a demonstration in PyBullet, its labelled and generated events as they happen"
+    )
+    play.add_argument("file", metavar="DEMO")
+    play.add_argument(
+        "-o", "--output", metavar="OUT.mp4", type=out_path(".mp4", ".gif"), help="write a video (default: a window)"
+    )
+    play.add_argument("--task", metavar="TASK.yaml", help="object shapes from this task (default: the one beside it)")
+    play.add_argument(
+        "--learner", default="sparta", help="whose segmentation gives the generated events ('none': labels only)"
+    )
+    play.add_argument("--set", action="append", default=[], metavar="PARAM=VALUE", help="a learner hyperparameter")
+    play.add_argument("--fps", type=float_arg(1.0, 60.0), default=10.0, help="video frames per second (default 10)")
+    play.add_argument(
+        "--speed", type=float_arg(0.05, 100.0), default=1.0, help="times the recording's pace (default 1)"
+    )
+    play.add_argument("--width", type=int_arg(16, 4096), default=640, help="video pixels (default 640)")
+    play.add_argument("--height", type=int_arg(16, 4096), default=480, help="video pixels (default 480)")
+    add_camera_options(play)
+    play.set_defaults(func=cmd_demos_play)
     imp = dsub.add_parser("import", help="convert recordings of another format into demonstrations")
     imp.add_argument("source", choices=["boxed"], help="the recording format")
     imp.add_argument("scenes", nargs="+", metavar="SCENE_DIR")

@@ -87,11 +87,18 @@ class Camera:
 
     @classmethod
     def for_task(
-        cls, task, width: int = 800, height: int = 600, margin: float = 0.06, robot_points=None, fov: float = 45.0
+        cls,
+        task,
+        width: int = 800,
+        height: int = 600,
+        margin: float = 0.06,
+        robot_points=None,
+        fov: float = 45.0,
+        top: float | None = None,
     ) -> Camera:
         """The camera that frames ``task``'s table and robot, from the robot's front left (see the module);
         ``robot_points`` (world xyz, e.g. the corners of its links' bounding boxes) replace the robot's footprint
-        and head height as what must be in the picture."""
+        and head height as what must be in the picture; ``top`` leaves room for a caption."""
         cx, cy = task.table["center"]
         tx, ty, th = task.table["size"]
         base = list(task.robot.get("base", [0.0, 0.0, 0.0])) + [0.0] * 3
@@ -111,11 +118,12 @@ class Camera:
             width=width,
             height=height,
         )
-        return cam.fitted(pts, margin)
+        return cam.fitted(pts, margin, top)
 
-    def fitted(self, points, margin: float = 0.06) -> Camera:
+    def fitted(self, points, margin: float = 0.06, top: float | None = None) -> Camera:
         """This camera moved along its line of sight to the nearest distance at which every one of ``points`` is in
-        the picture with ``margin`` (fraction of the picture) to spare."""
+        the picture with ``margin`` (fraction of the picture) to spare, ``top`` (default ``margin``) at the top."""
+        top = margin if top is None else top
         pts = np.asarray(points, dtype=float)
         lo, hi = 0.3, 50.0
         for _ in range(40):
@@ -125,7 +133,7 @@ class Camera:
                 np.all(np.isfinite(px))
                 and px[:, 0].min() >= margin * self.width
                 and px[:, 0].max() <= (1 - margin) * self.width
-                and px[:, 1].min() >= margin * self.height
+                and px[:, 1].min() >= top * self.height
                 and px[:, 1].max() <= (1 - margin) * self.height
             )
             lo, hi = (lo, mid) if inside else (mid, hi)

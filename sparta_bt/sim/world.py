@@ -668,7 +668,10 @@ class World:
         )
         image = np.reshape(np.asarray(rgb, dtype=np.uint8), (camera.height, camera.width, 4))[:, :, :3]
         if labels:
-            image = _camera.label(image, camera, {n: self.object_pose(n)[:3, 3] for n in self.bodies})
+            points = {n: self.object_pose(n)[:3, 3] for n in self.bodies}
+            for n, b in self.hands.items():
+                points[n] = np.asarray(self.p.getBasePositionAndOrientation(b, **self.kw)[0])
+            image = _camera.label(image, camera, points)
         if caption:
             image = _camera.caption(image, caption)
         return image
