@@ -119,6 +119,9 @@ def execute(
             false = [p for p in task.success if not preds[str(p)]]
             reason = "; ".join(f"{p} is false: {predicates.explain(p, task, poses)}" for p in false)
         report.success = bool(root.status == Status.SUCCESS and all(preds.values()))
+        if hasattr(backend, "status"):  # the window's last word
+            verdict = "task achieved" if report.success else "task not achieved"
+            backend.status(f"t = {backend.time():5.1f} s   finished: {verdict}")
         report.tree_status, report.reason, report.predicates = root.status.name.lower(), reason, preds
         report.nodes = dict(ctx.blackboard.results)
     except BaseException as exc:
