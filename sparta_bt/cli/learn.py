@@ -148,6 +148,8 @@ def cmd_segment(args) -> int:
 def cmd_skeleton_show(args) -> int:
     """A skeleton's steps, reference objects, goal means and spreads, as a table."""
     import numpy as np
+    from rich import box
+    from rich.markup import escape
     from rich.table import Table
     from scipy.spatial.transform import Rotation
 
@@ -159,7 +161,7 @@ def cmd_skeleton_show(args) -> int:
         f"[bold]{args.file}[/bold]: learner {sk.learner or '?'}, {sk.n_demos} demonstrations, "
         f"{len(sk.steps)} steps; objects: " + ", ".join(f"{o.name} ({o.role})" for o in sk.objects)
     )
-    table = Table()
+    table = Table(box=box.SIMPLE_HEAD, pad_edge=False)
     for col in (
         "step",
         "what",
@@ -170,7 +172,7 @@ def cmd_skeleton_show(args) -> int:
         "spread xyz [mm]",
         "spread rot [deg]",
     ):
-        table.add_column(col)
+        table.add_column(escape(col), justify="left" if col in ("what", "reference") else "right")
     rows: list[dict] = []
     for i, s in enumerate(sk.steps, 1):
         goals: list[dict] = []
@@ -198,7 +200,7 @@ def cmd_skeleton_show(args) -> int:
                 g.reference,
                 " ".join(f"{v:+.3f}" for v in g.mean[:3]),
                 " ".join(f"{v:+.0f}" for v in rpy),
-                " ".join(f"{v * 1e3:.1f}" for v in sd[:3]),
+                " ".join(f"{v * 1e3:.0f}" for v in sd[:3]),
                 " ".join(f"{np.degrees(v):.1f}" for v in sd[3:]),
             )
     con.print(table)
