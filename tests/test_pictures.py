@@ -232,3 +232,11 @@ def test_a_demonstration_plays_in_the_window(display):
     r = cli("demos", "play", str(demo_file), "--speed", "10", "--learner", "none", env={**os.environ, "DISPLAY": name})
     assert r.returncode == 0 and "played" in r.stdout, r.stdout + r.stderr
     assert "ven = " not in r.stdout + r.stderr
+
+
+def test_without_a_display_the_window_fails_with_one_line(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    r = cli("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--gui", "-o", str(tmp_path / "r"), env=env)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith("error: cannot open PyBullet's window")
+    assert "xvfb-run" in r.stderr

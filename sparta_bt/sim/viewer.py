@@ -27,12 +27,17 @@ import time
 from multiprocessing.connection import Client, Listener
 from pathlib import Path
 
+from ..files import LocatedError
+
 FPS = 30.0  # frames per simulated second sent to the window at most
 START_S = 60.0  # how long the window may take to open
 
 
-class ViewerError(RuntimeError):
+class ViewerError(LocatedError):
     """The window could not be opened (no display, no OpenGL): what PyBullet said."""
+
+    def __init__(self, reason: str):
+        super().__init__(None, None, reason)
 
 
 def _serve(conn) -> None:
@@ -91,11 +96,12 @@ class Viewer:
         key = secrets.token_bytes(16)
         folder = tempfile.mkdtemp(prefix="sparta-bt-viewer-")
         listener = Listener(str(Path(folder) / "socket"), family="AF_UNIX", authkey=key)
+        log = tempfile.TemporaryFile()  # the GL driver's and PyBullet's banners, and why a window failed
         self._proc = subprocess.Popen(
             [sys.executable, "-m", "sparta_bt.sim.viewer", listener.address],
             stdin=subprocess.PIPE,
-            stdout=subprocess.DEVNULL,  # the GL driver's and PyBullet's banners
-            stderr=subprocess.DEVNULL,
+            stdout=log,
+            stderr=log,
             env={**os.environ, "LP_NUM_THREADS": os.environ.get("LP_NUM_THREADS", "1")},  # software GL: one core
         )
         assert self._proc.stdin is not None
@@ -107,9 +113,13 @@ class Viewer:
                 {"task": task, "robot": robot, "initial_poses": poses, "hands": tuple(hands), "with_robot": with_robot}
             )
             reply = self._conn.recv() if self._conn.poll(START_S) else f"no window after {START_S:.0f} s"
-        except (EOFError, OSError) as exc:
-            reply = f"the window's process ended ({exc or 'no reply'})"
+        except (EOFError, OSError):
+            self._proc.wait(5.0)
+            log.seek(0)
+            said = [line.strip() for line in log.read().decode(errors="replace").splitlines() if line.strip()]
+            reply = said[-1] if said else f"the window's process ended with status {self._proc.returncode}"
         finally:
+            log.close()
             listener.close()
             with contextlib.suppress(OSError):
                 os.rmdir(folder)

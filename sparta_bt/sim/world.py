@@ -131,8 +131,11 @@ class World:
         self.task = task
         self.dt = dt
         self.window = connection == "window"
-        with _quiet():
-            self.cid = p.connect(p.GUI if self.window else p.DIRECT)
+        if self.window:  # a viewer's process: its output goes to a log that says why a window failed
+            self.cid = p.connect(p.GUI)
+        else:
+            with _quiet():
+                self.cid = p.connect(p.DIRECT)
         self.kw = {"physicsClientId": self.cid}
         self._status_id = -1
         self.status_text = ""
