@@ -90,6 +90,9 @@ def test_tags_never_cover_each_other_even_when_their_objects_do():
 def test_a_video_is_an_mp4_or_where_no_encoder_is_installed_a_gif(tmp_path, monkeypatch):
     import imageio.v2 as imageio
 
+    if not video_mod.mp4_available():
+        pytest.skip("imageio-ffmpeg is not installed (pip install 'sparta-bt[video]')")
+
     frames = [np.full((48, 64, 3), k * 20, np.uint8) for k in range(8)]
     mp4 = video_mod.Video(tmp_path / "a.mp4", fps=10)
     for f in frames:
@@ -104,6 +107,13 @@ def test_a_video_is_an_mp4_or_where_no_encoder_is_installed_a_gif(tmp_path, monk
     assert gif.close() == tmp_path / "b.gif" and "GIF" in gif.note
     assert Image.open(tmp_path / "b.gif").n_frames == 8
     assert video_mod.Video(tmp_path / "c.mp4").close() is None and not (tmp_path / "c.mp4").exists()
+    monkeypatch.undo()
+    odd = video_mod.Video(tmp_path / "odd.mp4", fps=10)  # H.264 wants even sides: an odd one is padded
+    for _ in range(3):
+        odd.add(np.zeros((241, 321, 3), np.uint8))
+    odd.close()
+    with imageio.get_reader(tmp_path / "odd.mp4") as r:
+        assert r.count_frames() == 3 and r.get_data(0).shape == (242, 322, 3)
 
 
 def test_camera_fits_what_it_must_show():
@@ -124,25 +134,44 @@ def test_camera_fits_what_it_must_show():
 
 @pytest.fixture
 def display(tmp_path):
-    """A virtual X server whose screen is kept as a file (``Xvfb -fbdir``)."""
+    """A virtual X server of its own (the number it chose, ``-displayfd``) whose screen is kept as a file."""
     if shutil.which("Xvfb") is None:
         pytest.skip("Xvfb is not installed (apt-get install xvfb)")
     fb = tmp_path / "fb"
     fb.mkdir()
-    for n in range(91, 120):
-        if not Path(f"/tmp/.X11-unix/X{n}").exists() and not Path(f"/tmp/.X{n}-lock").exists():
-            break
+    r, w = os.pipe()
     proc = subprocess.Popen(
-        ["Xvfb", f":{n}", "-screen", "0", "1024x768x24", "-fbdir", str(fb), "-nolisten", "tcp"],
+        ["Xvfb", "-displayfd", str(w), "-screen", "0", "1024x768x24", "-fbdir", str(fb), "-nolisten", "tcp"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        pass_fds=(w,),
     )
-    deadline = time.time() + 10
-    while not (fb / "Xvfb_screen0").exists() and time.time() < deadline:
-        time.sleep(0.1)
-    yield f":{n}", fb / "Xvfb_screen0"
+    os.close(w)
+    with os.fdopen(r) as f:
+        number = f.readline().strip()
+    assert number.isdigit(), "Xvfb did not start"
+    yield f":{number}", fb / "Xvfb_screen0"
     proc.terminate()
     proc.wait(5)
+
+
+def _lines_until(stream, text: str, seconds: float) -> list[str]:
+    """Lines read from ``stream`` until one holds ``text`` (the last), or ``seconds`` pass (AssertionError)."""
+    import selectors
+
+    sel = selectors.DefaultSelector()
+    sel.register(stream, selectors.EVENT_READ)
+    lines: list[str] = []
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        if sel.select(timeout=max(0.0, deadline - time.time())):
+            line = stream.readline()
+            if not line:
+                break
+            lines.append(line)
+            if text in line:
+                return lines
+    raise AssertionError(f"no {text!r} within {seconds} s: " + "".join(lines))
 
 
 def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
@@ -159,8 +188,7 @@ def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
     )
     try:
         assert proc.stderr is not None
-        line = proc.stderr.readline()  # the run is done when the window is held
-        assert "the window stays open" in line, line + proc.stderr.read()
+        _lines_until(proc.stderr, "the window stays open", 400)  # the run is done when the window is held
         time.sleep(1.0)  # a frame or two after the last
         shot = read_xwd(screen)[:768, :1024]
         assert shot.std() > 20  # a scene, not an empty window
@@ -240,3 +268,41 @@ def test_without_a_display_the_window_fails_with_one_line(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines()[-1].startswith("error: cannot open PyBullet's window")
     assert "xvfb-run" in r.stderr
+
+
+def test_an_interrupted_run_closes_its_window_and_a_finished_one_says_so(display, tmp_path):
+    name, _ = display
+    env = {**os.environ, "DISPLAY": name}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--gui-hold"]
+        + ["-o", str(tmp_path / "run")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+    )
+    try:
+        assert proc.stdout is not None
+        _lines_until(proc.stdout, "t=   2.", 400)  # running
+        proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=30)  # an interrupted run does not hold its window
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert "the window stays open" not in stderr
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    os.environ["DISPLAY"], before = name, os.environ.get("DISPLAY")
+    try:
+        from sparta_bt.robot import load_robot
+        from sparta_bt.sim.backend import make_sim
+
+        sim = make_sim(task, load_robot(task.robot_config), gui=True, hold=True)
+        sim.finish("t = 1.0 s   finished: task achieved")
+        assert sim.world.viewer.shown["status"].endswith("finished: task achieved")  # sent to the window at once
+        sim.hold = False
+        sim.close()
+    finally:
+        if before is None:
+            del os.environ["DISPLAY"]
+        else:
+            os.environ["DISPLAY"] = before

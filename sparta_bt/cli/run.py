@@ -74,8 +74,6 @@ def cmd_run(args) -> int:
         con.print(f"[yellow]note:[/yellow] {note}")
     if report.video:
         con.print(f"recorded {report.video} (and the last frame, {Path(report.video).parent / 'last.png'})")
-    elif args.record:
-        con.print(f"[yellow]note:[/yellow] nothing recorded in {args.record}: the robot side draws no pictures")
     con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {out}/")
     return 0 if report.success else 1
 

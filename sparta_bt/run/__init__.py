@@ -34,11 +34,11 @@ def run_task(
     gui: bool = False,
     record_dir=None,
     on_tick=None,
-    gui_hold: bool = False,
     backend: Backend | None = None,
     resume_wait: float = 0.0,
     groot2: int | None = None,
     monitor=None,
+    gui_hold: bool = False,
 ) -> Report:
     """Run ``task`` once: :func:`prepare` it, then :func:`execute` it; in simulation unless a ``backend`` is given.
 

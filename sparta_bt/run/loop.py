@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import threading
 import time
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -119,22 +120,21 @@ def execute(
             false = [p for p in task.success if not preds[str(p)]]
             reason = "; ".join(f"{p} is false: {predicates.explain(p, task, poses)}" for p in false)
         report.success = bool(root.status == Status.SUCCESS and all(preds.values()))
-        if hasattr(backend, "status"):  # the window's last word
+        if hasattr(backend, "finish"):  # the window's last word (and a held window may now be held)
             verdict = "task achieved" if report.success else "task not achieved"
-            backend.status(f"t = {backend.time():5.1f} s   finished: {verdict}")
+            backend.finish(f"t = {backend.time():5.1f} s   finished: {verdict}")
         report.tree_status, report.reason, report.predicates = root.status.name.lower(), reason, preds
         report.nodes = dict(ctx.blackboard.results)
     except BaseException as exc:
         if not isinstance(exc, KeyboardInterrupt):
             report.reason = f"stopped by an error: {type(exc).__name__}: {exc}"
+        _close_recording(recording, report)
+        recording = None
         with contextlib.suppress(Exception):  # the first error matters more than a second one
             _finish(report, run, trace)
         raise
     finally:
-        if recording is not None:
-            with contextlib.suppress(Exception):  # a video cut short still leaves the run's report
-                video = recording.close()
-                report.video = str(video) if video is not None else None
+        _close_recording(recording, report)
         if publisher is not None:
             publisher.close()
         if page is not None:
@@ -187,6 +187,17 @@ def _tick_until_done(
             return str(exc)
 
 
+def _close_recording(recording, report: Report) -> None:
+    """Finish ``recording``'s video (if any) and put its absolute path in ``report``; a failure becomes a note."""
+    if recording is None:
+        return
+    try:
+        video = recording.close()
+        report.video = str(Path(video).resolve()) if video is not None else None
+    except Exception as exc:  # a video cut short still leaves the run's report
+        report.notes.append(f"the recording failed: {type(exc).__name__}: {exc}")
+
+
 def _finish(report: Report, run: Prepared, trace: TraceWriter | None) -> None:
     """Close the trace, add the steps and the times to ``report`` and write ``report.json``."""
     if trace is not None:
@@ -199,7 +210,7 @@ def _finish(report: Report, run: Prepared, trace: TraceWriter | None) -> None:
     report.wall_time_s = round(time.perf_counter() - run.started, 3)
     if getattr(run.backend, "realtime", False):
         behind = getattr(run.backend, "behind_s", 0.0)
-        report.notes.append(f"the window showed the run at real time, at worst {behind:.2f} s behind the wall clock")
+        report.notes.append(f"the window showed the run at real time; it fell behind the wall clock by {behind:.2f} s")
     report.write(run.out)
 
 

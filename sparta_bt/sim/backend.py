@@ -16,6 +16,7 @@ from .world import World
 
 SETTLE_S = 0.3  # simulated seconds the scene settles before the run starts
 SEAT_S = 0.3  # seconds an object settles in the fingers after they take hold, before slips count
+CATCH_UP_S = 0.1  # realtime: a lag longer than this is let go of rather than caught up
 
 
 def make_sim(
@@ -43,8 +44,9 @@ class SimBackend:
         self.control_dt = control_dt
         self.realtime = realtime
         self.hold = hold
-        self.behind_s = 0.0  # realtime: how far the simulation fell behind the wall clock at worst (s)
+        self.behind_s = 0.0  # realtime: how far the simulation fell behind the wall clock, in all (s)
         self._wall0: float | None = None
+        self._finished = False
         self.substeps = max(1, int(round(control_dt / world.dt)))
         self._t = 0.0
         self.closing: set[str] = set()
@@ -145,12 +147,19 @@ class SimBackend:
         ahead = self._t - (now - self._wall0)
         if ahead > 0:
             time.sleep(ahead)
-        else:
-            self.behind_s = max(self.behind_s, -ahead)
+        elif ahead < -CATCH_UP_S:  # fell behind: go on at the pace from here, not fast-forward to catch up
+            self.behind_s += -ahead
+            self._wall0 = now - self._t
 
     def status(self, text: str) -> None:
         """The window's status line (nothing headless)."""
         self.world.status(text)
+
+    def finish(self, text: str) -> None:
+        """The run ended as it should (not by an error or an interrupt): show ``text`` as the window's last status,
+        and let :meth:`close` hold the window if asked to."""
+        self.world.status(text)
+        self._finished = True
 
     def reconnect(self, wait: float) -> bool:
         """A simulation is never lost, so there is nothing to reconnect to."""
@@ -165,10 +174,13 @@ class SimBackend:
         return self.world.render(camera, labels=labels, caption=caption, shadow=False)
 
     def close(self) -> None:
-        """Disconnect the simulation; with ``hold``, first wait until the user closes the window (or Ctrl-C)."""
+        """Disconnect the simulation; with ``hold`` and after a run that :meth:`finish` ed, first wait until the user
+        closes the window (or presses Ctrl-C). A run ended by an error or an interrupt never waits."""
         import sys
 
-        if self.hold and self.world.window_open():
-            print("the window stays open: close it (or press Ctrl-C) to end", file=sys.stderr, flush=True)
-            self.world.hold_window()
-        self.world.close()
+        try:
+            if self.hold and self._finished and self.world.window_open():
+                print("the window stays open: close it (or press Ctrl-C) to end", file=sys.stderr, flush=True)
+                self.world.hold_window()
+        finally:
+            self.world.close()

@@ -98,15 +98,16 @@ class Camera:
     ) -> Camera:
         """The camera that frames ``task``'s table and robot, from the robot's front left (see the module);
         ``robot_points`` (world xyz, e.g. the corners of its links' bounding boxes) replace the robot's footprint
-        and head height as what must be in the picture; ``top`` leaves room for a caption."""
+        and head height as what must be in the picture (an empty list: there is no robot); ``top`` leaves room for
+        a caption."""
         cx, cy = task.table["center"]
         tx, ty, th = task.table["size"]
         base = list(task.robot.get("base", [0.0, 0.0, 0.0])) + [0.0] * 3
         bx, by, heading = float(base[0]), float(base[1]), float(base[2])
         corners = [(cx + sx * tx / 2, cy + sy * ty / 2, th) for sx in (-1, 1) for sy in (-1, 1)]
         robot = [(bx + sx * 0.33, by + sy * 0.33, z) for sx in (-1, 1) for sy in (-1, 1) for z in (0.0, ROBOT_HEIGHT)]
-        if robot_points is not None and len(robot_points):
-            robot = [(float(q[0]), float(q[1]), float(q[2])) for q in np.asarray(robot_points)]
+        if robot_points is not None:  # what the robot's links cover (none: a scene without a robot)
+            robot = [(float(q[0]), float(q[1]), float(q[2])) for q in np.asarray(robot_points).reshape(-1, 3)]
         pts = np.array(corners + robot)
         target = (pts.min(axis=0) + pts.max(axis=0)) / 2
         target[2] = th * 0.85

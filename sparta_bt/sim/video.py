@@ -43,18 +43,20 @@ class Video:
         """Append one picture."""
         frame = np.ascontiguousarray(frame[:, :, :3], dtype=np.uint8)
         if self.path.suffix.lower() == ".mp4":
+            h, w = frame.shape[:2]  # H.264 in yuv420p needs even sides: the edge row or column repeats
+            if h % 2 or w % 2:
+                frame = np.pad(frame, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
             if self._writer is None:
                 import imageio.v2 as imageio
 
                 self.path.parent.mkdir(parents=True, exist_ok=True)
-                h, w = frame.shape[:2]
                 self._writer = imageio.get_writer(
                     self.path,
                     fps=self.fps,
                     codec="libx264",
                     quality=7,
                     pixelformat="yuv420p",
-                    macro_block_size=2 if h % 2 == 0 and w % 2 == 0 else 1,
+                    macro_block_size=2,
                     ffmpeg_log_level="error",
                 )
             self._writer.append_data(frame)
@@ -72,7 +74,11 @@ class Video:
         elif self._gif:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._gif[0].save(
-                self.path, save_all=True, append_images=self._gif[1:], duration=int(round(1000 / self.fps)), loop=0
+                self.path,
+                save_all=True,
+                append_images=self._gif[1:],
+                duration=max(20, int(round(1000 / self.fps))),  # viewers play shorter delays at 100 ms
+                loop=0,
             )
             self._gif = []
         return self.path if self.frames else None

@@ -2,8 +2,8 @@
 
 PyBullet's own window (``connect(GUI)``) processes every command of its client between two
 redraws: under a software OpenGL (a laptop without a GPU driver, Xvfb) each call then
-waits for a frame, and a control period that takes 2 ms headless takes 60 ms. So the
-physics always runs headless, and a :class:`Viewer` keeps a second copy of the scene in
+waits for a frame, and a control period takes 55 ms (10 ms with shadows off). So the
+physics always runs headless (a control period takes about 4 ms), and a :class:`Viewer` keeps a second copy of the scene in
 a child process, connected to PyBullet's window, to which the simulation sends the robot's
 joints and the objects' poses at most ``fps`` times per simulated second. When the window
 falls behind, frames are dropped, not queued: the run keeps its pace.
@@ -26,6 +26,7 @@ import threading
 import time
 from multiprocessing.connection import Client, Listener
 from pathlib import Path
+from typing import Any
 
 from ..files import LocatedError
 
@@ -89,6 +90,7 @@ class Viewer:
 
     def __init__(self, task, robot=None, poses=None, hands=(), with_robot: bool = True, fps: float = FPS):
         self.fps = fps
+        self.shown: dict | None = None  # the last frame handed to the window
         self._last = -1.0
         self._latest: dict | None = None
         self._wake = threading.Condition()
@@ -96,43 +98,65 @@ class Viewer:
         key = secrets.token_bytes(16)
         folder = tempfile.mkdtemp(prefix="sparta-bt-viewer-")
         listener = Listener(str(Path(folder) / "socket"), family="AF_UNIX", authkey=key)
+        package_root = str(Path(__file__).resolve().parents[2])  # the child imports this very sparta_bt
+        path = os.pathsep.join(p for p in (package_root, os.environ.get("PYTHONPATH", "")) if p)
         log = tempfile.TemporaryFile()  # the GL driver's and PyBullet's banners, and why a window failed
         self._proc = subprocess.Popen(
             [sys.executable, "-m", "sparta_bt.sim.viewer", listener.address],
             stdin=subprocess.PIPE,
             stdout=log,
             stderr=log,
-            env={**os.environ, "LP_NUM_THREADS": os.environ.get("LP_NUM_THREADS", "1")},  # software GL: one core
+            # software GL on one core; the child finds the package the parent runs
+            env={**os.environ, "LP_NUM_THREADS": os.environ.get("LP_NUM_THREADS", "1"), "PYTHONPATH": path},
         )
-        assert self._proc.stdin is not None
-        self._proc.stdin.write(key.hex().encode() + b"\n")
-        self._proc.stdin.close()
+        self._conn: Any = None
+        reply = ""
         try:
+            assert self._proc.stdin is not None
+            self._proc.stdin.write(key.hex().encode() + b"\n")
+            self._proc.stdin.close()
             self._conn = _accept(listener, self._proc, START_S)
             self._conn.send(
                 {"task": task, "robot": robot, "initial_poses": poses, "hands": tuple(hands), "with_robot": with_robot}
             )
             reply = self._conn.recv() if self._conn.poll(START_S) else f"no window after {START_S:.0f} s"
         except (EOFError, OSError):
-            self._proc.wait(5.0)
-            log.seek(0)
-            said = [line.strip() for line in log.read().decode(errors="replace").splitlines() if line.strip()]
-            reply = said[-1] if said else f"the window's process ended with status {self._proc.returncode}"
+            reply = ""
+        except BaseException:
+            self._stop_child()
+            raise
         finally:
-            log.close()
             listener.close()
             with contextlib.suppress(OSError):
                 os.rmdir(folder)
         if reply != "ready":
-            self._proc.kill()
+            self._stop_child()
+            if not reply:
+                log.seek(0)
+                said = [line.strip() for line in log.read().decode(errors="replace").splitlines() if line.strip()]
+                errors = [line for line in said if "rror" in line or "annot" in line] or said
+                reply = errors[-1] if errors else f"the window's process ended with status {self._proc.returncode}"
+            log.close()
             raise ViewerError(
                 f"cannot open PyBullet's window ({reply}); is there a display? (headless: run under xvfb-run)"
             )
+        log.close()
         self._sender = threading.Thread(target=self._send_loop, name="sparta-bt viewer", daemon=True)
         self._sender.start()
 
+    def _stop_child(self) -> None:
+        """Kill the window's process (it failed) and release the connection to it."""
+        if self._proc.poll() is None:
+            self._proc.kill()
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self._proc.wait(5.0)
+        if self._conn is not None:
+            with contextlib.suppress(OSError):
+                self._conn.close()
+
     def _send_loop(self) -> None:
-        """Send the newest frame whenever the window has taken the one before (frames in between are dropped)."""
+        """Send the newest frame whenever the socket takes it; frames that arrive meanwhile replace it (the window's
+        process, too, draws only the newest of what it has received)."""
         while True:
             with self._wake:
                 while self._latest is None and not self._closing:
@@ -160,6 +184,7 @@ class Viewer:
         """Send the window ``frame`` (``q``: the robot's movable joints in order, ``bodies``/``beads``: name ->
         (xyz, quaternion), ``status``: a line of text) for simulated time ``t``; dropped when the window lags."""
         self._last = t
+        self.shown = frame
         with self._wake:
             self._latest = frame
             self._wake.notify()

@@ -604,6 +604,9 @@ class World:
     def status(self, text: str) -> None:
         """Show ``text`` as the window's status line, at the top left of the view (nothing without a window)."""
         self.status_text = text
+        if self.viewer is not None:
+            self._show()
+            return
         if not self.window or self.cid is None:
             return
         cam = self.window_camera
@@ -649,7 +652,7 @@ class World:
             for i in range(-1, p.getNumJoints(self.robot, **self.kw)):
                 lo, hi = p.getAABB(self.robot, i, **self.kw)
                 points += [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-        return Camera.for_task(self.task, width=width, height=height, robot_points=points or None, fov=fov)
+        return Camera.for_task(self.task, width=width, height=height, robot_points=points, fov=fov)
 
     def render(
         self, camera: Camera | None = None, labels: bool = True, caption: list[str] | None = None, shadow: bool = True
