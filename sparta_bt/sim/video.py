@@ -17,7 +17,8 @@ import numpy as np
 def mp4_available() -> bool:
     """Whether an MP4 encoder is installed (imageio's ffmpeg plugin and its binary)."""
     try:
-        import imageio_ffmpeg
+        import imageio  # noqa: F401  the writer
+        import imageio_ffmpeg  # its ffmpeg binary
 
         return Path(imageio_ffmpeg.get_ffmpeg_exe()).exists()
     except Exception:  # not installed, or its binary is missing for this platform
