@@ -47,8 +47,9 @@ def _verbosity_args(parser, default) -> None:
 def _subparsers(parser):
     """Every command and command group below ``parser``."""
     for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for sp in action.choices.values():
+        choices = action.choices if isinstance(action.choices, dict) else {}
+        for sp in choices.values():  # a subparsers action: its choices are the commands' parsers
+            if isinstance(sp, argparse.ArgumentParser):
                 yield sp
                 yield from _subparsers(sp)
 
