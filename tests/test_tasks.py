@@ -160,7 +160,7 @@ def test_render_image():
     from sparta_bt.sim.world import World
 
     with World(load_task(ROOT / "tasks" / "toast.yaml")) as w:
-        img = w.render(160, 120)
+        img = w.render(w.camera(160, 120))
     assert img.shape == (120, 160, 3) and img.std() > 10
 
 
