@@ -128,6 +128,39 @@ def test_a_rider_that_falls_off_fails_the_hold(tmp_path):
     assert not report.success
 
 
+def test_a_grasp_approach_stops_where_pushing_on_would_tip_the_object(tmp_path):
+    """set_table, seed 5004: the knife (1 cm thick) lies near the edge of the right arm's reach, and the learned
+    grasp puts the hand frame lower than the PR2's fingertips can go: they land on the knife's top. An
+    approach that pressed on rolled the knife about its long axis (15 degrees and more), its likelihood
+    annealed outside the goal's spread and the grasp failed on all three tries. The approach ends where
+    pushing on makes the likelihood worse by moving the knife, the goal admitting the pose there."""
+    state = {"tilt": 0.0, "grasped": False}
+
+    def watch(sim):
+        if sim.holding("right") == "knife":
+            state["grasped"] = True
+        if not state["grasped"]:  # until the knife is first in the hand
+            up = sim.world.object_pose("knife")[2, 2]
+            state["tilt"] = max(state["tilt"], float(np.degrees(np.arccos(np.clip(up, -1.0, 1.0)))))
+
+    report, trace = _run(tmp_path, "set_table.yaml", watch, seed=5004)
+    grasps = [(s, m) for s, m in _statuses(trace, "Grasp knife") if s in ("SUCCESS", "FAILURE")]
+    assert [s for s, _ in grasps] == ["SUCCESS"], grasps  # the first try
+    assert state["tilt"] < 10.0, f"the approach tipped the knife by {state['tilt']:.1f} deg"
+    assert report.success, report.reason
+
+
+def test_a_grasp_approach_held_off_by_something_else_goes_on(tmp_path):
+    """toast, seed 5015: as the hand comes down to the plate's rim the forearm meets the toast on the plate and
+    the likelihood gets worse, but the plate stays where it was (1 mm, 0.2 degrees). The approach goes on to
+    the rim; an approach that stopped at the first rise closed 3 mm above it, on nothing, and the next grasp
+    lost the plate in the lift."""
+    report, trace = _run(tmp_path, "toast.yaml", lambda sim: None, seed=5015)
+    grasps = [s for s, _ in _statuses(trace, "Grasp plate") if s in ("SUCCESS", "FAILURE")]
+    assert grasps == ["SUCCESS"], grasps
+    assert report.success, report.reason
+
+
 @pytest.mark.parametrize("task_file", ["toast.yaml", "tray_carry.yaml"])
 def test_objects_grasped_together_ride_on_the_support(task_file):
     from sparta_bt.run import bind_to_scene

@@ -18,7 +18,12 @@ one of them for every phase, or ``smooth``: each phase its own (``Phase.mode``):
   :data:`CONTACT_LEAD` while lowering an object onto its support (``Phase.contact``) and
   while an action waits; beyond, the stream restarts from where the joints are, so that what
   resists the motion is not pushed harder (a gripper closing on a plate's rim does not press
-  it into the table; a knife lowered onto the mat is not dragged over it). The phase ends where the likelihood anneals. It follows a reference that moves
+  it into the table; a knife lowered onto the mat is not dragged over it). The phase ends where the likelihood anneals,
+  or, guarded (``Phase.guarded``: the approach to a grasp), as soon as its NLL has risen
+  :data:`PUSHED` above the best it reached, the references' own motion since the phase began
+  costs as much, and the goal admits the pose (:func:`plausible`): the fingers met the object
+  and pushing on would shove or tip it (a knife 1 cm thick rolls onto its edge under fingertips
+  that land on its top). An arm held off by something else goes on. It follows a reference that moves
   while the arm moves (the object the fingers close in on, another arm's hand) and is
   compliant in contact; it is what the success rates in docs/evaluation.md are measured with.
 - ``plan``: when the phase starts, the likelihood QP is iterated from the commanded state
@@ -72,6 +77,7 @@ SETTLED = 1e-3  # rad (m): a planned phase ends when the command is this close t
 PLAUSIBLE = 0.999  # a pose whose squared whitened residual is within this quantile of chi-square is one the goal admits
 GRASP_OFFSET = 0.10  # m behind the grasp, along the approach axis, where the approach starts
 RETREAT = 0.08  # m the tool backs off along its approach axis after a release
+PUSHED = 2.0  # nats: a guarded phase ends once its NLL is this far above its best by the references' motion
 
 
 def traj_dt(traj: Trajectory) -> float:
@@ -127,7 +133,8 @@ class Phase:
 
     An action returns a failure reason, or None. A motion with ``via`` ends within ``tol``
     (m, rad) of its goal; one without ends where the likelihood anneals, and fails there
-    unless the goal admits the pose (:func:`plausible`). ``freeze`` holds the reference
+    unless the goal admits the pose (:func:`plausible`); a ``guarded`` one also ends, admitted, where
+    moving on makes its likelihood worse by moving the references (:data:`PUSHED`). ``freeze`` holds the reference
     poses of the phase's start (do not chase an object the motion bumps); ``mode`` is the
     phase's own (see the module docstring).
     """
@@ -142,6 +149,7 @@ class Phase:
     freeze: bool = False
     mode: str = "plan"
     contact: bool = False  # it ends pressing the object on a support (online: the command leads by CONTACT_LEAD)
+    guarded: bool = False  # online: it ends where moving on pushes the references (the goal admitting the pose)
 
 
 @dataclass
@@ -266,6 +274,7 @@ class SkillRun:
         return {
             "mode": mode,
             "refs": refs if ph.freeze else None,
+            "start": refs,  # the reference poses where the phase started
             "ticks": 0,
             "history": [],
             "record": {
@@ -359,6 +368,10 @@ class SkillRun:
             h.append(nll)
             w = arm.controller.cfg.anneal_window
             finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
+            if not finished and ph.guarded and nll > min(h) + PUSHED:
+                # worse by what the references' own motion since the start costs: the motion pushes what it met
+                pushed = nll - ph.goal().nll(To, a["start"]) > PUSHED
+                finished = pushed and plausible(ph.goal(), To, self._refs(a))[0]
         a["ticks"] += 1
         self._note(a["record"])
         assert ph.goal is not None and ph.obj is not None
@@ -410,7 +423,8 @@ def forget_grips(arm: Arm, side: str) -> None:
 
 def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
     """Open, to :data:`GRASP_OFFSET` behind the grasp along the approach axis (plan), in to the grasp
-    (online: the object may move as the fingers reach it), close, check that the fingers hold ``obj``.
+    (online: the object may move as the fingers reach it; guarded: it stops where the fingers would
+    push the object on), close, check that the fingers hold ``obj``.
 
     ``goal`` is over the pose of the demonstrated hand frame (``Arm.hand_in_tool``) relative to ``obj``.
     """
@@ -442,7 +456,7 @@ def grasp_plan(arm: Arm, obj: str, goal: Goal) -> list[Phase]:
         # the approach along the approach axis starts turned as the grasp is: the fingers come in
         # straight instead of turning over the table or against the object (a fork, a baton)
         Phase("pre-grasp", goal=pregrasp, obj=lambda: tool, tol=(0.01, np.radians(3.0))),
-        Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False, mode="online"),
+        Phase("in to the grasp", goal=lambda: goal, obj=lambda: hand, via=False, mode="online", guarded=True),
         Phase("close the gripper", action=close, wait=0.6),
         Phase("check the grasp", action=check),
     ]
