@@ -69,3 +69,25 @@ def test_class_names():
     assert boxed.class_of("004 sugar box(Clone)-8620") == "004 sugar box"
     assert boxed.class_of("004 sugar box-23852") == "004 sugar box"
     assert boxed.slug("004 sugar box") == "004_sugar_box"
+
+
+@requires_boxed
+def test_a_real_scene_plays_back_on_a_table_laid_under_it():
+    from sparta_bt.sim.playback import Playback
+
+    d = boxed.read_scene(boxed_scenes()[0])
+    playback = Playback(d, None)  # no task: a box per object, a table under their lowest start
+    try:
+        top = playback.scene.table["height"]
+        starts = [playback.scene.object(n).pose[2, 3] for n in d.names if n in playback.world.bodies]
+        assert abs(top - min(starts)) < 1e-9 and len(starts) == (~d.manipulator).sum()
+        g = d.events[0]  # mid-carry, the carried object is where the recording has it
+        t = float((g.t + d.events[1].t) / 2)
+        playback.pose_at(t)
+        k = np.searchsorted(d.t, t, side="right") - 1
+        o = next(iter(g.objects))
+        assert np.allclose(playback.world.object_pose(o)[:3, 3], d.poses[k, d.index(o), :3, 3], atol=1e-6)
+        image = playback.frame(t, playback.camera(320, 240))
+        assert image.shape == (240, 320, 3) and image.std() > 10
+    finally:
+        playback.close()
