@@ -185,6 +185,8 @@ def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         env=env,
+        # Ctrl-C as from a terminal: a test session started in the background inherits SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         assert proc.stderr is not None
@@ -280,6 +282,8 @@ def test_an_interrupted_run_closes_its_window_and_a_finished_one_says_so(display
         stderr=subprocess.PIPE,
         text=True,
         env=env,
+        # Ctrl-C as from a terminal: a test session started in the background inherits SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         assert proc.stdout is not None
