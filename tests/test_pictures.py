@@ -174,20 +174,23 @@ def _lines_until(stream, text: str, seconds: float) -> list[str]:
     raise AssertionError(f"no {text!r} within {seconds} s: " + "".join(lines))
 
 
-def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
-    name, screen = display
-    env = {**os.environ, "DISPLAY": name}
-    out = tmp_path / "run"
-    proc = subprocess.Popen(
+def _held_stack_run(display_name: str, out: Path, *extra: str) -> subprocess.Popen:
+    """``sparta-bt run tasks/stack.yaml --sim --gui-hold`` on ``display_name``, its output piped."""
+    return subprocess.Popen(
         [sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--gui-hold"]
-        + ["--seed", "2", "-o", str(out)],
+        + [*extra, "-o", str(out)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env=env,
+        env={**os.environ, "DISPLAY": display_name},
         # Ctrl-C as from a terminal: a test session started in the background inherits SIGINT ignored
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
+
+
+def test_the_window_shows_the_run_and_stays_open_after_it(display, tmp_path):
+    name, screen = display
+    proc = _held_stack_run(name, tmp_path / "run", "--seed", "2")
     try:
         assert proc.stderr is not None
         _lines_until(proc.stderr, "the window stays open", 400)  # the run is done when the window is held
@@ -272,19 +275,9 @@ def test_without_a_display_the_window_fails_with_one_line(tmp_path):
     assert "xvfb-run" in r.stderr
 
 
-def test_an_interrupted_run_closes_its_window_and_a_finished_one_says_so(display, tmp_path):
+def test_an_interrupted_run_closes_its_window_and_a_finished_one_says_so(display, tmp_path, monkeypatch):
     name, _ = display
-    env = {**os.environ, "DISPLAY": name}
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "sparta_bt.cli", "run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--gui-hold"]
-        + ["-o", str(tmp_path / "run")],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env=env,
-        # Ctrl-C as from a terminal: a test session started in the background inherits SIGINT ignored
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )
+    proc = _held_stack_run(name, tmp_path / "run")
     try:
         assert proc.stdout is not None
         _lines_until(proc.stdout, "t=   2.", 400)  # running
@@ -294,19 +287,13 @@ def test_an_interrupted_run_closes_its_window_and_a_finished_one_says_so(display
         if proc.poll() is None:
             proc.kill()
     assert "the window stays open" not in stderr
-    task = load_task(ROOT / "tasks" / "stack.yaml")
-    os.environ["DISPLAY"], before = name, os.environ.get("DISPLAY")
-    try:
-        from sparta_bt.robot import load_robot
-        from sparta_bt.sim.backend import make_sim
+    from sparta_bt.robot import load_robot
+    from sparta_bt.sim.backend import make_sim
 
-        sim = make_sim(task, load_robot(task.robot_config), gui=True, hold=True)
-        sim.finish("t = 1.0 s   finished: task achieved")
-        assert sim.world.viewer.shown["status"].endswith("finished: task achieved")  # sent to the window at once
-        sim.hold = False
-        sim.close()
-    finally:
-        if before is None:
-            del os.environ["DISPLAY"]
-        else:
-            os.environ["DISPLAY"] = before
+    task = load_task(ROOT / "tasks" / "stack.yaml")
+    monkeypatch.setenv("DISPLAY", name)
+    sim = make_sim(task, load_robot(task.robot_config), gui=True, hold=True)
+    sim.finish("t = 1.0 s   finished: task achieved")
+    assert sim.world.viewer.shown["status"].endswith("finished: task achieved")  # sent to the window at once
+    sim.hold = False
+    sim.close()
