@@ -72,16 +72,54 @@ def from_xyz_quat(xyz, quat) -> np.ndarray:
 def to_xyz_quat(poses) -> tuple[np.ndarray, np.ndarray]:
     """Positions ``(..., 3)`` and unit quaternions ``(..., 4)`` (x, y, z, w, with w >= 0)."""
     poses = np.asarray(poses, dtype=float)
+    if poses.shape == (4, 4):
+        quat = np.array(_quat_of(poses[:3, :3]))
+        if quat[3] == 0.0:  # canonical: the first non-zero component positive
+            quat *= np.sign(quat[np.flatnonzero(quat)[0]])
+        return poses[:3, 3].copy(), quat
     lead = poses.shape[:-2]
     quat = _rotations(poses[..., :3, :3]).as_quat(canonical=True).reshape(lead + (4,))
     return poses[..., :3, 3].copy(), quat
 
 
 def rotation_log(rotations) -> np.ndarray:
-    """Rotation vectors ``(..., 3)`` (axis times angle, angle in [0, pi]) of ``(..., 3, 3)`` matrices."""
+    """Rotation vectors ``(..., 3)`` (axis times angle, angle in [0, pi]) of ``(..., 3, 3)`` matrices.
+
+    One matrix (what a control tick asks for) takes :func:`_quat_of` and scipy's series in
+    plain floats; batches go through scipy, which also makes non-orthogonal input orthogonal.
+    """
     rotations = np.asarray(rotations, dtype=float)
+    if rotations.shape == (3, 3):
+        x, y, z, w = _quat_of(rotations)
+        s = math.sqrt(x * x + y * y + z * z)
+        angle = 2.0 * math.atan2(s, w)
+        a2 = angle * angle
+        scale = 2.0 + a2 / 12.0 + 7.0 * a2 * a2 / 2880.0 if angle <= 1e-3 else angle / math.sin(angle / 2.0)
+        return np.array([scale * x, scale * y, scale * z])
     lead = rotations.shape[:-2]
     return _rotations(rotations).as_rotvec().reshape(lead + (3,))
+
+
+def _quat_of(m: np.ndarray) -> tuple[float, float, float, float]:
+    """The unit quaternion (x, y, z, w), w >= 0, of one rotation matrix, in plain floats.
+
+    Shepperd's method, as scipy uses it: the largest of the trace and the diagonal picks the
+    component computed from it, which keeps every division well conditioned (near pi too).
+    """
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = m.tolist()
+    trace = m00 + m11 + m22
+    if trace >= m00 and trace >= m11 and trace >= m22:
+        x, y, z, w = m21 - m12, m02 - m20, m10 - m01, 1.0 + trace
+    elif m00 >= m11 and m00 >= m22:
+        x, y, z, w = 1.0 - trace + 2.0 * m00, m10 + m01, m20 + m02, m21 - m12
+    elif m11 >= m22:
+        x, y, z, w = m10 + m01, 1.0 - trace + 2.0 * m11, m21 + m12, m02 - m20
+    else:
+        x, y, z, w = m20 + m02, m21 + m12, 1.0 - trace + 2.0 * m22, m10 - m01
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if w < 0.0:
+        n = -n
+    return x / n, y / n, z / n, w / n
 
 
 def to_6d(poses) -> np.ndarray:

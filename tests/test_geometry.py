@@ -75,3 +75,28 @@ def test_one_pose_from_xyz_quat_is_scipys_bit_for_bit():
         T = g.from_xyz_quat(tuple(x), tuple(q))
         assert np.array_equal(T[:3, :3], Rotation.from_quat(q).as_matrix()) and np.array_equal(T[:3, 3], x)
     assert np.array_equal(g.from_xyz_quat(x[None], q[None])[0], T)
+
+
+def test_one_matrix_log_and_quaternion_are_scipys():
+    """The one-matrix fast paths of ``rotation_log`` and ``to_xyz_quat`` agree with scipy's batch path: random
+    rotations, angles near 0 (the series) and near pi (where the rotation vector may flip to -v)."""
+    rng = np.random.default_rng(3)
+    mats = list(Rotation.random(3000, random_state=4).as_matrix())
+    for angle in (0.0, 1e-12, 1e-6, 5e-4, 1e-3, 2e-3, 1.0, np.pi - 1e-3, np.pi - 1e-9, np.pi):
+        for axis in [*np.eye(3), *rng.normal(size=(10, 3))]:
+            mats.append(Rotation.from_rotvec(angle * axis / np.linalg.norm(axis)).as_matrix())
+    batch_log, batch_q = g.rotation_log(np.array(mats)), g.to_xyz_quat(_poses(mats))[1]
+    for R, ref, qref in zip(mats, batch_log, batch_q):
+        got = g.rotation_log(R)
+        assert got.shape == (3,)
+        near_pi = np.linalg.norm(ref) > np.pi - 1e-6
+        assert np.allclose(got, ref, atol=1e-12) or (near_pi and np.allclose(got, -ref, atol=1e-12))
+        q = g.to_xyz_quat(_poses([R])[0])[1]
+        assert np.allclose(q, qref, atol=1e-12) or (abs(qref[3]) < 1e-9 and np.allclose(q, -qref, atol=1e-12))
+        assert q[3] >= 0.0
+
+
+def _poses(mats) -> np.ndarray:
+    T = np.broadcast_to(np.eye(4), (len(mats), 4, 4)).copy()
+    T[:, :3, :3] = mats
+    return T

@@ -146,6 +146,7 @@ class World:
         p.setTimeStep(dt, **self.kw)
         p.setPhysicsEngineParameter(numSolverIterations=60, **self.kw)
         self.t = 0.0
+        self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
         floor = p.createCollisionShape(p.GEOM_PLANE, **self.kw)
         self.floor = p.createMultiBody(0, floor, **self.kw)
         tx, ty, th = task.table["size"]
@@ -549,15 +550,26 @@ class World:
         return geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(self.bodies[name], **self.kw))
 
     def object_poses(self) -> dict[str, np.ndarray]:
-        """The world poses (4x4) of all objects, by name, and of each container's beads (``cup:bead0``, ...)."""
-        poses = {n: self.object_pose(n) for n in self.bodies}
-        for name, beads in self.beads.items():
-            for k, b in enumerate(beads):
-                poses[f"{name}:bead{k}"] = geometry.from_xyz_quat(*self.p.getBasePositionAndOrientation(b, **self.kw))
-        return poses
+        """The world poses (4x4, read-only) of all objects, by name, and of each container's beads (``cup:bead0``, ...).
+
+        Read from PyBullet once per :meth:`step`: a control period asks for them several times (the tree's
+        blackboard, each skill's references, the slip check), and nothing else moves an object between steps.
+        """
+        if self._poses is None:
+            poses = {n: self.object_pose(n) for n in self.bodies}
+            for name, beads in self.beads.items():
+                for k, b in enumerate(beads):
+                    poses[f"{name}:bead{k}"] = geometry.from_xyz_quat(
+                        *self.p.getBasePositionAndOrientation(b, **self.kw)
+                    )
+            for T in poses.values():
+                T.flags.writeable = False
+            self._poses = poses
+        return dict(self._poses)
 
     def step(self, n: int = 1):
         """Advance the physics ``n`` steps of ``dt`` seconds, driving the robot's joints before each."""
+        self._poses = None
         for _ in range(n):
             if self.robot is not None:
                 self._drive_joints()
