@@ -50,23 +50,26 @@ def from_xyz_quat(xyz, quat) -> np.ndarray:
     if len(quat) == 4 and np.ndim(quat) == 1:
         x, y, z, w = (float(v) for v in quat)
         n = math.sqrt(x * x + y * y + z * z + w * w)
-        x, y, z, w = x / n, y / n, z / n, w / n
-        x2, y2, z2, w2 = x * x, y * y, z * z, w * w
-        xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
-        px, py, pz = (float(v) for v in xyz)
-        return np.array(
-            [
-                [x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw), px],
-                [2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw), py],
-                [2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2, pz],
-                [0.0, 0.0, 0.0, 1.0],
-            ]
-        )
+        return _pose_of(x / n, y / n, z / n, w / n, *(float(v) for v in xyz))
     xyz = np.asarray(xyz, dtype=float)
     quat = np.asarray(quat, dtype=float)
     lead = quat.shape[:-1]
     rot = Rotation.from_quat(quat.reshape(-1, 4)).as_matrix()
     return _assemble(rot, xyz, lead)
+
+
+def _pose_of(x: float, y: float, z: float, w: float, px: float, py: float, pz: float) -> np.ndarray:
+    """The pose of the unit quaternion (x, y, z, w) and position p, by scipy's matrix formula in plain floats."""
+    x2, y2, z2, w2 = x * x, y * y, z * z, w * w
+    xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
+    return np.array(
+        [
+            [x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw), px],
+            [2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw), py],
+            [2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2, pz],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def to_xyz_quat(poses) -> tuple[np.ndarray, np.ndarray]:
@@ -131,6 +134,12 @@ def to_6d(poses) -> np.ndarray:
 def from_6d(vectors) -> np.ndarray:
     """Poses ``(..., 4, 4)`` from 6D vectors ``(..., 6)`` (position, rotation vector)."""
     vectors = np.asarray(vectors, dtype=float)
+    if vectors.shape == (6,):  # one pose: scipy's formula (via the quaternion) in plain floats
+        px, py, pz, rx, ry, rz = vectors.tolist()
+        angle = math.sqrt(rx * rx + ry * ry + rz * rz)
+        a2 = angle * angle
+        scale = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0 if angle <= 1e-3 else math.sin(angle / 2.0) / angle
+        return _pose_of(scale * rx, scale * ry, scale * rz, math.cos(angle / 2.0), px, py, pz)
     lead = vectors.shape[:-1]
     rot = Rotation.from_rotvec(vectors.reshape(-1, 6)[:, 3:]).as_matrix()
     return _assemble(rot, vectors[..., :3], lead)
@@ -139,6 +148,11 @@ def from_6d(vectors) -> np.ndarray:
 def inverse(poses) -> np.ndarray:
     """Inverse of rigid transforms ``(..., 4, 4)``: ``[R^T, -R^T p]``."""
     poses = np.asarray(poses, dtype=float)
+    if poses.shape == (4, 4):
+        out = np.eye(4)
+        out[:3, :3] = rt = poses[:3, :3].T
+        out[:3, 3] = -(rt @ poses[:3, 3])
+        return out
     rt = np.swapaxes(poses[..., :3, :3], -1, -2)
     out = np.zeros_like(poses)
     out[..., :3, :3] = rt

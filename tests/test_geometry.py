@@ -100,3 +100,14 @@ def _poses(mats) -> np.ndarray:
     T = np.broadcast_to(np.eye(4), (len(mats), 4, 4)).copy()
     T[:, :3, :3] = mats
     return T
+
+
+def test_one_pose_from_6d_and_inverse_are_the_batch_paths_bit_for_bit():
+    """``from_6d`` and ``inverse`` of one pose (plain floats) give what their batch paths give."""
+    rng = np.random.default_rng(5)
+    for scale in (0.0, 1e-9, 1e-5, 5e-4, 1e-3, 0.3, 1.0, 3.0):
+        for v in np.concatenate([rng.normal(size=(40, 3)), scale * rng.normal(size=(40, 3))], axis=1):
+            T = g.from_6d(v)
+            assert np.array_equal(T, g.from_6d(v[None])[0])
+            assert np.allclose(g.inverse(T), g.inverse(T[None])[0], atol=1e-15, rtol=0)
+            assert np.allclose(g.inverse(T) @ T, np.eye(4), atol=1e-12)

@@ -18,6 +18,7 @@ the inverse left Jacobian of SO(3) (:func:`so3_left_jacobian_inv`); the inverse 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -66,6 +67,17 @@ def so3_log(R: np.ndarray) -> np.ndarray:
     return (0.5 * th / math.sin(th)) * w
 
 
+@functools.lru_cache(maxsize=1024)
+def _whitening(cov: bytes, shape: tuple[int, ...]) -> tuple[np.ndarray, float]:
+    """``L^-1`` (read-only) and the normalising constant for a covariance given as its bytes and shape: the same
+    few covariances (a skeleton's, a via-point's) come back every control tick, so each is factored once."""
+    c = np.frombuffer(cov, float).reshape(shape)
+    L = np.linalg.cholesky(0.5 * (c + c.T))
+    Linv = np.linalg.inv(L)
+    Linv.flags.writeable = False
+    return Linv, float(np.sum(np.log(np.diag(L))) + 3 * np.log(2 * np.pi))
+
+
 @dataclass
 class Term:
     """One Gaussian of the goal: the relative pose of the object to reference ``l`` (or its inverse)."""
@@ -80,9 +92,7 @@ class Term:
         self.cov = np.asarray(self.cov, float)
         self.M = geometry.from_6d(self.mean)
         self.RmT, self.pm = self.M[:3, :3].T.copy(), self.M[:3, 3].copy()
-        L = np.linalg.cholesky(0.5 * (self.cov + self.cov.T))
-        self.Linv = np.linalg.inv(L)
-        self.const = float(np.sum(np.log(np.diag(L))) + 3 * np.log(2 * np.pi))
+        self.Linv, self.const = _whitening(self.cov.tobytes(), self.cov.shape)
 
     def inverted(self) -> "Term":
         """The same Gaussian seen from the other side: over the inverse relative pose, to first order.
