@@ -320,6 +320,7 @@ def bench_bridge(small: bool) -> dict:
     import zmq
 
     from .bridge import protocol as P
+    from .bridge.wait import readable
 
     seconds = 1.0 if small else 10.0
     out: dict = {}
@@ -362,7 +363,9 @@ def bench_bridge(small: bool) -> dict:
                         )
                     )
                     nxt += period
-                while sub.poll(0):
+                # wait for states until the next command is due, as a client with work to do would: a client
+                # that spins takes a core from ZeroMQ's I/O threads (see bridge/wait.py)
+                while readable([sub], nxt - time.perf_counter()):
                     m = P.decode(sub.recv(), expect={"state"})
                     seqs.append(m["seq"])
                     c = m["last_cmd"]
@@ -398,17 +401,21 @@ def bench_bridge(small: bool) -> dict:
     return out
 
 
-def _step_ms(world, n: int) -> float:
-    """Median milliseconds of one physics step of ``world`` (after one simulated second to settle)."""
+def _period_ms(world, n: int) -> float:
+    """Median milliseconds of the physics of one 1/60 s control period of ``world`` (its joints driven before each
+    step, as :meth:`World.step` does), after one simulated second to settle."""
     world.step(int(round(1.0 / world.dt)))
-    return float(np.median(_timed(lambda: world.p.stepSimulation(**world.kw), n))) * 1e3
+    steps = max(1, int(round((1.0 / 60.0) / world.dt)))
+    return float(np.median(_timed(lambda: world.step(steps), n))) * 1e3
 
 
 def bench_sim(small: bool) -> dict:
-    """A headless toast run's execution (learned beforehand) in simulated seconds per second, and the cost of a
-    physics step of its scene, against the same scene with the robot's URDF as it is (every joint and link)."""
+    """A headless toast run's execution (learned beforehand) in simulated seconds per second, and the cost of the
+    physics of one control period of its scene, against the physics the demonstrations are recorded in and the
+    robot's URDF as it is (every joint and link)."""
     from unittest import mock
 
+    from .robot import load_robot
     from .robot.model import ROBOTS_DIR
     from .run import learn_task, run_task
     from .sim import world as W
@@ -416,6 +423,9 @@ def bench_sim(small: bool) -> dict:
 
     task = load_task(ROBOTS_DIR.parent / "tasks" / "toast.yaml")
     skeleton = learn_task(task)
+    load_robot(task.robot_config)  # the process's one-time imports (yourdfpy, Pinocchio, toppra) are not the run's
+    import toppra  # noqa: F401
+
     seeds = [5000] if small else [5000, 5001, 5002]
     runs = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -426,29 +436,35 @@ def bench_sim(small: bool) -> dict:
                 {"seed": seed, "success": rep.success, "sim_s": rep.sim_time_s, "wall_s": time.perf_counter() - t0}
             )
     sim_s, wall_s = sum(r["sim_s"] for r in runs), sum(r["wall_s"] for r in runs)
-    n = 200 if small else 2000
+    n = 100 if small else 1000
     with W.World(task) as w:
-        step = _step_ms(w, n)
-    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task) as w:
-        full = _step_ms(w, n)  # the reference: the URDF's 45 joints and 87 links, as PyBullet loads it
+        period = _period_ms(w, n)
+    with W.World(task, physics=W.RECORDING) as w:
+        recording = _period_ms(w, n)  # the reference: 4 steps of 1/240 s, 60 iterations, rolling friction
+    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task, physics=W.RECORDING) as w:
+        full = _period_ms(w, n)  # and that with the URDF's 45 joints and 87 links, as PyBullet loads it
     r: dict = {
         "runs": runs,
         "realtime_factor": sim_s / wall_s,
-        "step_ms": step,
-        "step_ms_full_urdf": full,
+        "period_ms": period,
+        "period_ms_recording_physics": recording,
+        "period_ms_full_urdf": full,
+        "physics": {"dt": W.ROBOT.dt, "solver_iterations": W.ROBOT.solver_iterations},
         "succeeded": sum(r["success"] for r in runs),
     }
     r["figures"] = [
         figure("toast run, simulated over execution time", sim_s / wall_s, "x real time", ">= 10"),
-        figure("physics step of the toast scene", step, "ms", reference=full),
+        figure("physics of one control period, toast scene", period, "ms", reference=recording),
     ]
     print(
         f"sim: toast, seeds {seeds[0]}..{seeds[-1]}, learned beforehand: {sim_s:.1f} s simulated in {wall_s:.1f} s "
         f"of execution = {r['realtime_factor']:.1f}x real time (target >= 10x); {r['succeeded']}/{len(runs)} achieved"
     )
     print(
-        f"  one physics step of the toast scene: median {step:.3f} ms; with the URDF as it is "
-        f"(45 joints, 87 links; the reference, same run): {full:.3f} ms"
+        f"  physics of one 1/60 s control period of the toast scene, median: {period:.3f} ms "
+        f"({int(round(1 / 60 / W.ROBOT.dt))} steps of 1/{round(1 / W.ROBOT.dt)} s, {W.ROBOT.solver_iterations} "
+        f"solver iterations); the reference, same run: {recording:.3f} ms in the demonstrations' physics "
+        f"(4 steps of 1/240 s, 60 iterations, rolling friction), {full:.3f} ms with the URDF as it is"
     )
     return r
 

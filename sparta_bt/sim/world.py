@@ -120,7 +120,7 @@ class Physics:
 
 
 RECORDING = Physics()
-ROBOT = Physics(dt=1.0 / 120.0, solver_iterations=20, rolling_friction=0.0)
+ROBOT = Physics(dt=1.0 / 120.0, rolling_friction=0.0)
 
 
 def _pb():
@@ -500,7 +500,7 @@ class World:
         if held is None:
             return False
         arm, _ = self.gripper_of(side)
-        now = geometry.relative(self.link_pose(arm.tool_frame), self.object_pose(held[1]))
+        now = geometry.relative(self.link_pose(arm.tool_frame), self.object_poses()[held[1]])
         # where the fingers are on the object: a pivot about the grasp moves a large object's centre, not this
         slide = geometry.inverse(now)[:3, 3] - geometry.inverse(self.grips[side])[:3, 3]
         rot = np.linalg.norm(geometry.to_6d(geometry.relative(self.grips[side], now))[3:])
