@@ -107,20 +107,26 @@ def sim_urdf(model) -> Path:
 @dataclass(frozen=True)
 class Physics:
     """How PyBullet integrates a world: the step ``dt`` (s), the constraint solver's iteration cap, and the rolling
-    and spinning friction of each object (beads keep their own).
+    and spinning friction of objects with a round part (cylinders, spheres) and of objects made of boxes only
+    (beads keep their own).
+
+    A box's face rests on four contact points, which resist rolling and spinning by themselves; a round part can
+    rest on one point or line, where only rolling and spinning friction stop it (a plate spins away from fingers
+    without). On boxes those friction terms add three constraint rows per contact point that keep PyBullet's
+    solver from converging, so every step ran all its iterations (docs/performance.md).
 
     Two settings: :data:`RECORDING`, the physics the shipped demonstrations were recorded in (they must regenerate
-    bit for bit), and :data:`ROBOT`, the world the robot executes in (docs/performance.md has the measurements
-    behind each number).
+    bit for bit), and :data:`ROBOT`, the world the robot executes in.
     """
 
     dt: float = 1.0 / 240.0
     solver_iterations: int = 60
     rolling_friction: float = 0.001
+    box_rolling_friction: float = 0.001
 
 
 RECORDING = Physics()
-ROBOT = Physics(dt=1.0 / 120.0, rolling_friction=0.0)
+ROBOT = Physics(dt=1.0 / 120.0, box_rolling_friction=0.0)
 
 
 def _pb():
@@ -171,6 +177,7 @@ class World:
         p.setPhysicsEngineParameter(numSolverIterations=physics.solver_iterations, **self.kw)
         self.t = 0.0
         self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
+        self._joints: tuple[dict, dict] | None = None  # joint_state() since the last step or reset
         floor = p.createCollisionShape(p.GEOM_PLANE, **self.kw)
         self.floor = p.createMultiBody(0, floor, **self.kw)
         tx, ty, th = task.table["size"]
@@ -284,7 +291,8 @@ class World:
         body = p.createMultiBody(
             o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
         )
-        f = self.physics.rolling_friction
+        round_ = any(part.shape != "box" for part in o.parts)
+        f = self.physics.rolling_friction if round_ else self.physics.box_rolling_friction
         p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=f, spinningFriction=f, **self.kw)
         return body
 
@@ -387,6 +395,7 @@ class World:
     def reset_joints(self, values: dict):
         """Teleport the named joints to ``values`` (rad or m) at rest, as their targets; unknown names are ignored."""
         p = self.p
+        self._joints = None
         for name, v in values.items():
             if name in self.joint_index:
                 p.resetJointState(self.robot, self.joint_index[name], float(v), 0.0, **self.kw)
@@ -399,26 +408,27 @@ class World:
             self.targets[self.movable_names.index(name)] = float(v)
 
     def joint_state(self) -> tuple[dict, dict]:
-        """Positions and velocities of the robot's movable joints, as two dicts by joint name."""
-        p = self.p
-        states = p.getJointStates(self.robot, self.movable, **self.kw)
-        q = {n: s[0] for n, s in zip(self.movable_names, states)}
-        v = {n: s[1] for n, s in zip(self.movable_names, states)}
-        return q, v
+        """Positions and velocities of the robot's movable joints, as two dicts by joint name (read from PyBullet
+        once per :meth:`step` or reset)."""
+        if self._joints is None:
+            states = self.p.getJointStates(self.robot, self.movable, **self.kw)
+            q = {n: s[0] for n, s in zip(self.movable_names, states)}
+            v = {n: s[1] for n, s in zip(self.movable_names, states)}
+            self._joints = q, v
+        return dict(self._joints[0]), dict(self._joints[1])
 
     def _drive_joints(self):
-        p = self.p
-        states = p.getJointStates(self.robot, self.movable, **self.kw)
-        q = [s[0] for s in states]
-        g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * len(q), [0.0] * len(q), **self.kw))
+        p, n = self.p, len(self.movable)
+        q = [s[0] for s in p.getJointStates(self.robot, self.movable, **self.kw)]
+        g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * n, [0.0] * n, **self.kw))
         p.setJointMotorControlArray(
             self.robot,
             self.movable,
             p.POSITION_CONTROL,
             targetPositions=self.targets.tolist(),
             forces=(self.effort + g).tolist(),
-            positionGains=[0.2] * len(q),
-            velocityGains=[1.0] * len(q),
+            positionGains=[0.2] * n,
+            velocityGains=[1.0] * n,
             **self.kw,
         )
 
@@ -594,7 +604,7 @@ class World:
 
     def step(self, n: int = 1):
         """Advance the physics ``n`` steps of ``dt`` seconds, driving the robot's joints before each."""
-        self._poses = None
+        self._poses = self._joints = None
         for _ in range(n):
             if self.robot is not None:
                 self._drive_joints()
