@@ -3,9 +3,8 @@
 ``World(task)`` builds the scene in a private, headless PyBullet client; ``gui=True`` adds a
 window onto it, drawn in a process of its own (:mod:`.viewer`: drawing never slows the physics).
 Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
-table and the floor are static. :class:`Physics` says how PyBullet integrates the scene:
-:data:`ROBOT` for the robot's world (steps of 1/120 s, two per 1/60 s control period),
-:data:`RECORDING` for the demonstrations (1/240 s).
+table and the floor are static. :class:`Physics` says how PyBullet integrates the scene
+(steps of 1/240 s): :data:`ROBOT` for the robot's world, :data:`RECORDING` for the demonstrations.
 
 **The PR2 holds its pose.** The URDF's efforts (30 Nm at the shoulder) cannot hold the arm
 under gravity: the real robot carries a spring counterbalance. The world emulates it: every
@@ -116,7 +115,9 @@ class Physics:
     solver from converging, so every step ran all its iterations (docs/performance.md).
 
     Two settings: :data:`RECORDING`, the physics the shipped demonstrations were recorded in (they must regenerate
-    bit for bit), and :data:`ROBOT`, the world the robot executes in.
+    bit for bit), and :data:`ROBOT`, the world the robot executes in. Both step at 1/240 s with 60 iterations:
+    steps of 1/120 s spilled the pour's beads (7 of 20 seeds poured) and missed the handover's grasps, and 20
+    iterations missed two-arm lowerings and a knife grasp (docs/performance.md).
     """
 
     dt: float = 1.0 / 240.0
@@ -126,7 +127,7 @@ class Physics:
 
 
 RECORDING = Physics()
-ROBOT = Physics(dt=1.0 / 120.0, box_rolling_friction=0.0)
+ROBOT = Physics(box_rolling_friction=0.0)
 
 
 def _pb():
