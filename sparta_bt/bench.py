@@ -411,8 +411,8 @@ def _period_ms(world, n: int) -> float:
 
 def bench_sim(small: bool) -> dict:
     """A headless toast run's execution (learned beforehand) in simulated seconds per second, and the cost of the
-    physics of one control period of its scene, against the physics the demonstrations are recorded in and the
-    robot's URDF as it is (every joint and link)."""
+    physics of one control period of its scene, against the same scene with the robot's URDF as it is (every joint
+    and link)."""
     from unittest import mock
 
     from .robot import load_robot
@@ -439,32 +439,26 @@ def bench_sim(small: bool) -> dict:
     n = 100 if small else 1000
     with W.World(task) as w:
         period = _period_ms(w, n)
-    with W.World(task, physics=W.RECORDING) as w:
-        recording = _period_ms(w, n)  # the reference: 4 steps of 1/240 s, 60 iterations, rolling friction
-    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task, physics=W.RECORDING) as w:
-        full = _period_ms(w, n)  # and that with the URDF's 45 joints and 87 links, as PyBullet loads it
+    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task) as w:
+        full = _period_ms(w, n)  # the reference: the URDF's 45 joints and 87 links, as PyBullet loads it
     r: dict = {
         "runs": runs,
         "realtime_factor": sim_s / wall_s,
         "period_ms": period,
-        "period_ms_recording_physics": recording,
         "period_ms_full_urdf": full,
-        "physics": {"dt": W.ROBOT.dt, "solver_iterations": W.ROBOT.solver_iterations},
         "succeeded": sum(r["success"] for r in runs),
     }
     r["figures"] = [
         figure("toast run, simulated over execution time", sim_s / wall_s, "x real time", ">= 10"),
-        figure("physics of one control period, toast scene", period, "ms", reference=recording),
+        figure("physics of one control period, toast scene", period, "ms", reference=full),
     ]
     print(
         f"sim: toast, seeds {seeds[0]}..{seeds[-1]}, learned beforehand: {sim_s:.1f} s simulated in {wall_s:.1f} s "
         f"of execution = {r['realtime_factor']:.1f}x real time (target >= 10x); {r['succeeded']}/{len(runs)} achieved"
     )
     print(
-        f"  physics of one 1/60 s control period of the toast scene, median: {period:.3f} ms "
-        f"({int(round(1 / 60 / W.ROBOT.dt))} steps of 1/{round(1 / W.ROBOT.dt)} s, {W.ROBOT.solver_iterations} "
-        f"solver iterations); the reference, same run: {recording:.3f} ms in the demonstrations' physics "
-        f"(4 steps of 1/240 s, 60 iterations, rolling friction), {full:.3f} ms with the URDF as it is"
+        f"  physics of one 1/60 s control period of the toast scene (4 steps of 1/240 s), median: {period:.3f} ms;"
+        f" with the URDF as it is (45 joints, 87 links; the reference, same run): {full:.3f} ms"
     )
     return r
 

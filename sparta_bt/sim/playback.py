@@ -25,7 +25,7 @@ import numpy as np
 from .. import geometry
 from ..task.schema import Part, SceneObject, Task
 from .camera import Camera, caption
-from .world import RECORDING, World
+from .world import World
 
 BOX = 0.06  # m: the side of the box drawn for an object the task does not describe
 HIDDEN = np.array([0.0, 0.0, -10.0])  # where a hidden object waits, out of sight below the floor
@@ -128,7 +128,7 @@ class Playback:
             self.pairing = []
         hands = tuple(n for i, n in enumerate(demo.names) if demo.manipulator[i])
         poses = {o.name: o.pose for o in self.scene.objects}
-        self.world = World(self.scene, with_robot=False, hands=hands, initial_poses=poses, gui=gui, physics=RECORDING)
+        self.world = World(self.scene, with_robot=False, hands=hands, initial_poses=poses, gui=gui)
         seen = demo.poses[demo.visible][:, :3, 3]
         self.points = seen if len(seen) else np.zeros((1, 3))
 

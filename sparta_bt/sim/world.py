@@ -3,8 +3,7 @@
 ``World(task)`` builds the scene in a private, headless PyBullet client; ``gui=True`` adds a
 window onto it, drawn in a process of its own (:mod:`.viewer`: drawing never slows the physics).
 Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
-table and the floor are static. :class:`Physics` says how PyBullet integrates the scene
-(steps of 1/240 s): :data:`ROBOT` for the robot's world, :data:`RECORDING` for the demonstrations.
+table and the floor are static. Physics runs at ``dt`` (default 1/240 s).
 
 **The PR2 holds its pose.** The URDF's efforts (30 Nm at the shoulder) cannot hold the arm
 under gravity: the real robot carries a spring counterbalance. The world emulates it: every
@@ -35,7 +34,6 @@ import hashlib
 import os
 import tempfile
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -103,33 +101,6 @@ def sim_urdf(model) -> Path:
     return path
 
 
-@dataclass(frozen=True)
-class Physics:
-    """How PyBullet integrates a world: the step ``dt`` (s), the constraint solver's iteration cap, and the rolling
-    and spinning friction of objects with a round part (cylinders, spheres) and of objects made of boxes only
-    (beads keep their own).
-
-    A box's face rests on four contact points, which resist rolling and spinning by themselves; a round part can
-    rest on one point or line, where only rolling and spinning friction stop it (a plate spins away from fingers
-    without). On boxes those friction terms add three constraint rows per contact point that keep PyBullet's
-    solver from converging, so every step ran all its iterations (docs/performance.md).
-
-    Two settings: :data:`RECORDING`, the physics the shipped demonstrations were recorded in (they must regenerate
-    bit for bit), and :data:`ROBOT`, the world the robot executes in. Both step at 1/240 s with 60 iterations:
-    steps of 1/120 s spilled the pour's beads (7 of 20 seeds poured) and missed the handover's grasps, and 20
-    iterations missed two-arm lowerings and a knife grasp (docs/performance.md).
-    """
-
-    dt: float = 1.0 / 240.0
-    solver_iterations: int = 60
-    rolling_friction: float = 0.001
-    box_rolling_friction: float = 0.001
-
-
-RECORDING = Physics()
-ROBOT = Physics(box_rolling_friction=0.0)
-
-
 def _pb():
     with _quiet():
         import pybullet
@@ -141,8 +112,7 @@ class World:
     """The PyBullet scene of ``task`` in a private client: table, objects, the robot (``robot`` or the task's), hands.
 
     ``initial_poses`` (4x4 by object) replaces the task file's poses; ``with_robot=False`` leaves the robot out (for
-    demonstrations); ``hands`` names the free hands to add; ``physics`` says how PyBullet integrates it (the robot's
-    world by default; demonstrations use :data:`RECORDING`). ``seed`` is not used.
+    demonstrations); ``hands`` names the free hands to add; physics steps are ``dt`` seconds. ``seed`` is not used.
     """
 
     def __init__(
@@ -150,7 +120,7 @@ class World:
         task,
         gui: bool = False,
         robot=None,
-        physics: Physics = ROBOT,
+        dt: float = 1.0 / 240.0,
         seed: int | None = None,
         hands: tuple[str, ...] = (),
         with_robot: bool = True,
@@ -159,8 +129,7 @@ class World:
     ):
         self.p = p = _pb()
         self.task = task
-        self.physics = physics
-        self.dt = dt = physics.dt
+        self.dt = dt
         self.window = connection == "window"
         if self.window:  # a viewer's process: its output goes to a log that says why a window failed
             self.cid = p.connect(p.GUI)
@@ -175,7 +144,7 @@ class World:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0, **self.kw)  # no redraw per body while building
         p.setGravity(0, 0, -9.81, **self.kw)
         p.setTimeStep(dt, **self.kw)
-        p.setPhysicsEngineParameter(numSolverIterations=physics.solver_iterations, **self.kw)
+        p.setPhysicsEngineParameter(numSolverIterations=60, **self.kw)
         self.t = 0.0
         self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
         self._joints: tuple[dict, dict] | None = None  # joint_state() since the last step or reset
@@ -292,9 +261,7 @@ class World:
         body = p.createMultiBody(
             o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
         )
-        round_ = any(part.shape != "box" for part in o.parts)
-        f = self.physics.rolling_friction if round_ else self.physics.box_rolling_friction
-        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=f, spinningFriction=f, **self.kw)
+        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=0.001, spinningFriction=0.001, **self.kw)
         return body
 
     def _fill(self, o, pose) -> list[int]:
