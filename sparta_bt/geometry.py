@@ -151,7 +151,7 @@ def inverse(poses) -> np.ndarray:
     if poses.shape == (4, 4):
         out = np.eye(4)
         out[:3, :3] = rt = poses[:3, :3].T
-        out[:3, 3] = -(rt @ poses[:3, 3])
+        out[:3, 3] = -np.einsum("ij,j->i", rt, poses[:3, 3])  # the batch path's sum, bit for bit
         return out
     rt = np.swapaxes(poses[..., :3, :3], -1, -2)
     out = np.zeros_like(poses)

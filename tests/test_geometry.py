@@ -109,5 +109,5 @@ def test_one_pose_from_6d_and_inverse_are_the_batch_paths_bit_for_bit():
         for v in np.concatenate([rng.normal(size=(40, 3)), scale * rng.normal(size=(40, 3))], axis=1):
             T = g.from_6d(v)
             assert np.array_equal(T, g.from_6d(v[None])[0])
-            assert np.allclose(g.inverse(T), g.inverse(T[None])[0], atol=1e-15, rtol=0)
+            assert np.array_equal(g.inverse(T), g.inverse(T[None])[0])
             assert np.allclose(g.inverse(T) @ T, np.eye(4), atol=1e-12)
