@@ -5,7 +5,8 @@ where ``(rx, ry, rz)`` is the rotation vector, the logarithm of the rotation mat
 Every function accepts any number of leading batch dimensions (``(..., 4, 4)``,
 ``(..., 3)`` + ``(..., 4)``, ``(..., 6)``) and returns arrays with the same leading shape.
 Rotations go through :class:`scipy.spatial.transform.Rotation`, which handles rotations
-close to pi (where the rotation vector's direction flips) without special cases here.
+close to pi (where the rotation vector's direction flips) without special cases here;
+:func:`rotation_log_numpy` is scipy's logarithm in numpy, for large batches.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ __all__ = [
     "compose",
     "relative",
     "rotation_log",
+    "rotation_log_numpy",
 ]
 
 
@@ -82,6 +84,67 @@ def rotation_log(rotations) -> np.ndarray:
     rotations = np.asarray(rotations, dtype=float)
     lead = rotations.shape[:-2]
     return _rotations(rotations).as_rotvec().reshape(lead + (3,))
+
+
+def rotation_log_numpy(rotations) -> np.ndarray:
+    """:func:`rotation_log` by scipy's ``Rotation.from_matrix(...).as_rotvec()`` algorithm, in numpy.
+
+    For large batches (the learner's tens of thousands of frames), where it takes a third
+    of the time a ``Rotation`` takes; for a few matrices a ``Rotation`` has less overhead.
+    The same steps as scipy: a matrix whose Gram matrix ``R R^T`` is not the identity to
+    ``atol=1e-12`` (and ``rtol=1e-5``) is first replaced by its nearest rotation ``U V^T``
+    (SVD); the quaternion comes from the column of Markley's 4x4 matrix picked by the
+    largest of the diagonal and the trace, normalised and made canonical (w >= 0); the
+    rotation vector is ``2 atan2(|v|, w) / sin(angle / 2) * v``, with scipy's Taylor series
+    below 1e-3 rad. Near pi the largest diagonal entry picks the column, which keeps the
+    axis accurate there. Results match scipy's to a few units in the last place
+    (``tests/test_geometry.py`` compares them, near 0 and near pi too). Matrices with a
+    non-positive determinant or non-finite entries go to scipy (which refuses them).
+    """
+    rotations = np.asarray(rotations, dtype=float)
+    lead = rotations.shape[:-2]
+    m = rotations.reshape(-1, 9)
+    if not len(m) or not np.isfinite(m).all():
+        return _rotations(rotations).as_rotvec().reshape(lead + (3,))
+    e = m.T.copy()  # the nine entries, row-major, each contiguous
+    rows = (e[0:3], e[3:6], e[6:9])
+    det = (
+        rows[0][0] * (rows[1][1] * rows[2][2] - rows[1][2] * rows[2][1])
+        - rows[0][1] * (rows[1][0] * rows[2][2] - rows[1][2] * rows[2][0])
+        + rows[0][2] * (rows[1][0] * rows[2][1] - rows[1][1] * rows[2][0])
+    )
+    if (det <= 0).any():
+        return _rotations(rotations).as_rotvec().reshape(lead + (3,))  # raises scipy's error
+    orthogonal = np.ones(len(m), bool)
+    for r in range(3):
+        for c in range(r, 3):
+            a, b = rows[r], rows[c]
+            g = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+            orthogonal &= (np.abs(g - 1.0) <= 1e-12 + 1e-5) if r == c else (np.abs(g) <= 1e-12)
+    if not orthogonal.all():
+        bad = np.flatnonzero(~orthogonal)
+        U, _, Vt = np.linalg.svd(m[bad].reshape(-1, 3, 3))
+        e[:, bad] = (U @ Vt).reshape(-1, 9).T
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = e
+    tr = m00 + m11 + m22
+    s01, s02, s12 = m10 + m01, m20 + m02, m21 + m12
+    d0, d1, d2 = m21 - m12, m02 - m20, m10 - m01
+    pick = np.argmax(np.stack([m00, m11, m22, tr], axis=-1), axis=-1)
+    one = 1 - tr
+    x = np.choose(pick, [one + 2 * m00, s01, s02, d0])
+    y = np.choose(pick, [s01, one + 2 * m11, s12, d1])
+    z = np.choose(pick, [s02, s12, one + 2 * m22, d2])
+    w = np.choose(pick, [d0, d1, d2, 1 + tr])
+    norm = np.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    flip = (w < 0) | ((w == 0) & ((x < 0) | ((x == 0) & ((y < 0) | ((y == 0) & (z < 0))))))
+    sign = np.where(flip, -1.0, 1.0)
+    x, y, z, w = x * sign, y * sign, z * sign, w * sign
+    angle = 2 * np.arctan2(np.sqrt(x * x + y * y + z * z), w)
+    a2 = angle * angle
+    small = angle <= 1e-3
+    scale = np.where(small, 2 + a2 / 12 + 7 * a2 * a2 / 2880, angle / np.sin(angle / 2 + small))
+    return np.stack([scale * x, scale * y, scale * z], axis=-1).reshape(lead + (3,))
 
 
 def to_6d(poses) -> np.ndarray:

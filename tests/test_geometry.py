@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -75,3 +76,39 @@ def test_one_pose_from_xyz_quat_is_scipys_bit_for_bit():
         T = g.from_xyz_quat(tuple(x), tuple(q))
         assert np.array_equal(T[:3, :3], Rotation.from_quat(q).as_matrix()) and np.array_equal(T[:3, 3], x)
     assert np.array_equal(g.from_xyz_quat(x[None], q[None])[0], T)
+
+
+def _rotvec_cases(rng) -> np.ndarray:
+    """Rotation matrices at random, near 0 and near pi (both sides of scipy's 1e-3 rad switch), and
+    not quite orthogonal (as read from a CSV with few decimals)."""
+    axes = rng.normal(size=(400, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    angles = [0.0, 1e-12, 1e-7, 1e-3 * (1 - 1e-9), 1e-3 * (1 + 1e-9), 0.5, 2.0, np.pi - 1e-3, np.pi - 1e-7, np.pi]
+    near = [Rotation.from_rotvec(axes * a).as_matrix() for a in angles]
+    axis_aligned = Rotation.from_rotvec(
+        np.repeat(np.eye(3), 4, axis=0) * np.tile([0.1, 1.0, np.pi - 1e-9, np.pi], 3)[:, None]
+    )
+    R = Rotation.random(2000, random_state=3).as_matrix()
+    return np.concatenate(
+        [*near, axis_aligned.as_matrix(), R, np.round(R, 5), R + rng.normal(0, 1e-7, R.shape), np.eye(3)[None]]
+    )
+
+
+def test_rotation_log_numpy_matches_scipy():
+    """The numpy logarithm gives scipy's rotation vectors (to 1e-14 rad) at random, near 0, near pi, and for
+    matrices that need scipy's orthogonalisation; shapes as :func:`rotation_log`."""
+    R = _rotvec_cases(np.random.default_rng(5))
+    want = Rotation.from_matrix(R).as_rotvec()
+    got = g.rotation_log_numpy(R)
+    assert np.abs(got - want).max() <= 1e-14
+    near_pi = np.linalg.norm(want, axis=1) > np.pi - 1e-6  # +axis*pi and -axis*pi: scipy's sign, not the other
+    assert near_pi.sum() > 100 and np.abs(got[near_pi] - want[near_pi]).max() <= 1e-14
+    assert g.rotation_log_numpy(R[:12].reshape(2, 2, 3, 3, 3)).shape == (2, 2, 3, 3)
+    assert np.array_equal(g.rotation_log_numpy(R[:6].reshape(2, 3, 3, 3)), g.rotation_log_numpy(R[:6]).reshape(2, 3, 3))
+
+
+def test_rotation_log_numpy_refuses_what_scipy_refuses():
+    bad = np.stack([np.eye(3), np.diag([1.0, 1.0, -1.0])])
+    with pytest.raises(ValueError, match="determinant"):
+        g.rotation_log_numpy(bad)
+    assert g.rotation_log_numpy(np.zeros((0, 3, 3))).shape == (0, 3)

@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.spatial.transform import Rotation
+
+from sparta_bt.geometry import rotation_log_numpy
 
 POS_MIN_FLOOR = 1e-6  # m^2: (1 mm)^2
 ROT_MIN_FLOOR = 1e-4  # rad^2: (0.57 deg)^2
@@ -79,15 +80,15 @@ def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray
     window statistics do not depend on how the world frame happens to be oriented.
     """
     mask = np.asarray(demo.visible)
-    poses = np.where(mask[..., None, None], demo.poses, np.eye(4))
+    poses = demo.poses if mask.all() else np.where(mask[..., None, None], demo.poses, np.eye(4))
     pos = poses[..., :3, 3]
     if positions_only:
         return np.where(mask[..., None], pos, 0.0), mask
     T, O = mask.shape
     first = np.argmax(mask, axis=0)  # each object's first visible frame
     R0 = poses[first, np.arange(O), :3, :3]  # (O, 3, 3)
-    rel = np.einsum("oji,tojk->toik", R0, poses[..., :3, :3])
-    rv = Rotation.from_matrix(rel.reshape(-1, 3, 3)).as_rotvec().reshape(T, O, 3)
+    rel = np.swapaxes(R0, -1, -2) @ poses[..., :3, :3]  # R_0^T R_t
+    rv = rotation_log_numpy(rel)  # scipy's Rotation.as_rotvec, in numpy (faster on this many)
     rv = unwrap_rotvec(rv, mask)
     x = np.concatenate([pos, rv], axis=-1)
     return np.where(mask[..., None], x, 0.0), mask
