@@ -59,6 +59,37 @@ def test_fast_mi_equals_the_per_window_definition():
     assert np.array_equal(pruned >= 0.18, slow >= 0.18)
 
 
+def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bound():
+    """The cheap prescreen is never below the exact bound, so pruning computes exactly the windows
+    the bound keeps (with and without dropouts, with the floor at its minimum too)."""
+    d = noisy_carry(2)
+    x, mask = mi.features(d)
+    mask = mask.copy()
+    mask[40:60, 1] = False
+    O = d.n_objects
+    iu, ju = np.triu_indices(O, 1)
+    for floor in (mi.noise_floor(x, mask), mi.noise_floor(x, mask, floor_scale=0.0)):
+        cov, full = mi.window_stats(x, mask, 8)
+        bound = mi.mi_bound(cov, floor, iu, ju)
+        packed, _ = mi.window_stats_packed(x, mask, 8)
+        assert np.all(mi._prescreen(mi.spectra(packed, floor), iu, ju) >= bound)
+        every = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1))
+        pruned = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1), threshold=0.18)
+        kept = np.zeros_like(every, bool)
+        kept[7:] = full[:, iu] & full[:, ju] & (bound >= 0.18)
+        assert np.array_equal(pruned, np.where(kept, every, 0.0))
+
+
+def test_logdet_spd_equals_slogdet():
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(50, 12, 9))
+    A = A @ np.swapaxes(A, -1, -2) + 1e-3 * np.eye(12)
+    assert np.allclose(mi.logdet_spd(A), np.linalg.slogdet(A)[1], rtol=0, atol=1e-10)
+    singular = A.copy()
+    singular[0] = 0.0  # not positive definite: the stack gets slogdet's answer
+    assert np.array_equal(mi.logdet_spd(singular), np.linalg.slogdet(singular)[1])
+
+
 def test_back_propagation_finds_the_grasp_onset_and_pruning_the_release():
     s = Script(noise_pos=0.002, noise_rot=np.deg2rad(1), seed=4)
     s.add("cup", [0.5, 0, 0.8]).add_hand("hand", [0.2, -0.3, 1.0]).wait(0.5)

@@ -133,56 +133,116 @@ def noise_floor(
     return out
 
 
-def window_stats(x: np.ndarray, mask: np.ndarray, w: int):
-    """Per-object window covariances and whole-window visibility, for windows ending at t.
+OBJECT_CHUNK = 2  # objects whose window sums window_stats_packed computes at once
 
-    Returns ``cov (T-w+1, O, d, d)`` (sample covariances, 1/(w-1)) and ``full (T-w+1, O)``;
-    row k is the window ending at frame ``k + w - 1``. Computed from prefix sums of x and
-    x x^T (x centred per object first, which keeps the differences of sums accurate).
+
+def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
+    """Per-object window covariances, packed, and whole-window visibility, for windows ending at t.
+
+    Returns ``cov (T-w+1, O, n)``, the ``n = d (d + 1) / 2`` entries of each sample
+    covariance (1/(w-1)) on and above the diagonal, in the order of ``np.triu_indices(d)``,
+    and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
+    from prefix sums of x and of the products x_a x_b (x centred per object first, which
+    keeps the differences of sums accurate); a covariance is symmetric, so the entries
+    below the diagonal would only repeat these.
     """
     T, O, d = x.shape
+    a, b = np.triu_indices(d)
     xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
     xm = np.where(mask[..., None], xm, 0.0)
-    c1 = np.concatenate([np.zeros((1, O, d)), np.cumsum(xm, axis=0)])
-    c2 = np.concatenate([np.zeros((1, O, d, d)), np.cumsum(xm[..., :, None] * xm[..., None, :], axis=0)])
-    s1 = c1[w:] - c1[:-w]
-    s2 = c2[w:] - c2[:-w]
-    cov = (s2 - s1[..., :, None] * s1[..., None, :] / w) / (w - 1)
+    cov = np.empty((max(T - w + 1, 0), O, len(a)))
+    for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
+        v = xm[:, o : o + OBJECT_CHUNK]
+        s1 = _window_sums(v, w)
+        s2 = _window_sums(v[..., a] * v[..., b], w)
+        cov[:, o : o + OBJECT_CHUNK] = (s2 - s1[..., a] * s1[..., b] / w) / (w - 1)
     full = sliding_window_view(mask, w, axis=0).all(axis=-1)
     return cov, full
 
 
+def _window_sums(v: np.ndarray, w: int) -> np.ndarray:
+    """Sums of ``v`` over the windows of ``w`` frames (axis 0), as differences of its prefix sums."""
+    c = np.cumsum(v, axis=0)
+    s = c[w - 1 :].copy()
+    s[1:] -= c[:-w]
+    return s
+
+
+def unpack(packed: np.ndarray, d: int) -> np.ndarray:
+    """Symmetric ``(..., d, d)`` matrices from their entries on and above the diagonal (:func:`window_stats_packed`)."""
+    a, b = np.triu_indices(d)
+    out = np.empty(packed.shape[:-1] + (d, d))
+    out[..., a, b] = packed
+    out[..., b, a] = packed
+    return out
+
+
+def window_stats(x: np.ndarray, mask: np.ndarray, w: int):
+    """Per-object window covariances and whole-window visibility, for windows ending at t.
+
+    Returns ``cov (T-w+1, O, d, d)`` (sample covariances, 1/(w-1)) and ``full (T-w+1, O)``;
+    row k is the window ending at frame ``k + w - 1`` (:func:`window_stats_packed`, unpacked).
+    """
+    cov, full = window_stats_packed(x, mask, w)
+    return unpack(cov, x.shape[-1]), full
+
+
+def logdet_spd(A: np.ndarray) -> np.ndarray:
+    """``log det`` of a stack ``(n, m, m)`` of symmetric positive definite matrices, by Cholesky.
+
+    Twice the sum of the logs of the factor's diagonal: for thousands of small matrices
+    ``np.linalg.cholesky`` is faster than ``np.linalg.slogdet`` (an LU per matrix). If some
+    matrix is not positive definite in floating point (only without a noise floor), the
+    stack gets ``slogdet``'s log |det|.
+    """
+    try:
+        L = np.linalg.cholesky(A)
+    except np.linalg.LinAlgError:
+        return np.linalg.slogdet(A)[1]
+    return 2.0 * np.sum(np.log(np.diagonal(L, axis1=-2, axis2=-1)), axis=-1)
+
+
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
-    """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold)."""
+    """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
+
+    With a threshold, a pair's window is computed only where :func:`mi_bound` (the exact
+    bound) reaches it; the bound itself is evaluated only where the cheaper
+    :func:`_prescreen`, which is never below it, does.
+    """
     T, O, d = x.shape
     pairs = np.asarray(pairs, dtype=int).reshape(-1, 2)
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    cov, full = window_stats(x, mask, w)
+    cov, full = window_stats_packed(x, mask, w)
     K = cov.shape[0]
     i, j = pairs[:, 0], pairs[:, 1]
     cand = full[:, i] & full[:, j]
     if threshold is not None:
-        cand &= mi_bound(cov, floor, i, j) >= threshold
-    k, p = np.nonzero(cand)
+        sp = spectra(cov, floor)
+        cand &= _prescreen(sp, i, j) >= threshold
+        k, p = np.nonzero(cand)
+        keep = pair_bound(sp, k, i[p], j[p]) >= threshold
+        k, p = k[keep], p[keep]
+    else:
+        k, p = np.nonzero(cand)
     if not len(k):
         return out
+    a, b = np.triu_indices(d)
+    covf = cov.copy()
+    covf[..., a == b] += floor[None]  # the floored covariances S + diag(floor)
     need = np.zeros((K, O), bool)  # per-object log-determinants
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
-    covf = cov[kk, oo]
-    diag = np.arange(d)
-    covf[:, diag, diag] += floor[oo]
     ld_i = np.zeros((K, O))
-    ld_i[kk, oo] = np.linalg.slogdet(covf)[1]
+    ld_i[kk, oo] = logdet_spd(unpack(covf[kk, oo], d))
     xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
     joint = np.concatenate([xw[k, i[p]], xw[k, j[p]]], axis=-1)  # (n, w, 2d)
     joint = joint - joint.mean(axis=1, keepdims=True)
     cj = np.matmul(np.swapaxes(joint, -1, -2), joint) / (w - 1)
     d2 = np.arange(2 * d)
     cj[:, d2, d2] += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
-    mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - np.linalg.slogdet(cj)[1])
+    mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - logdet_spd(cj))
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
 
@@ -193,7 +253,8 @@ QUIET_TRACE = 1.0  # tr(D^-1/2 S D^-1/2) at or below which an object-window coun
 def mi_bound(cov: np.ndarray, floor: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """An upper bound ``(K, P)`` on the floored MI of pairs (i, j), from per-object statistics only.
 
-    In whitened coordinates the joint covariance is [[I, Q], [Q^T, I]] with
+    ``cov (K, O, d, d)`` are the window covariances (:func:`window_stats`). In whitened
+    coordinates the joint covariance is [[I, Q], [Q^T, I]] with
     Q = Z_i^T Z_j, Z = X_c Sigma^-1/2 / sqrt(w - 1), and MI = -1/2 sum_k log(1 - rho_k^2) over
     the singular values rho_k of Q. The eigenvalues of Z Z^T are g = l / (1 + l) for the
     eigenvalues l of M = D^-1/2 S D^-1/2 (S the sample covariance, D the floor), so
@@ -206,27 +267,67 @@ def mi_bound(cov: np.ndarray, floor: np.ndarray, i: np.ndarray, j: np.ndarray) -
     for quiet ones l1 <= ||M||_F, l2 <= ||M||_F / sqrt 2 and tr G <= d tau / (d + tau)
     (concavity, tau = tr M), and a pair with a quiet member uses the exact spectrum of the
     other (or, if both are quiet, g1_i tr G_j). Every step keeps the bound above the MI.
+    The per-object part is :func:`spectra`, the per-pair part :func:`pair_bound`.
     """
-    K, O, d, _ = cov.shape
-    Mn = cov / np.sqrt(floor[None, :, :, None] * floor[None, :, None, :])
-    tau = np.einsum("koii->ko", Mn)
-    f = np.sqrt(np.sum(Mn * Mn, axis=(-1, -2)))
+    a, b = np.triu_indices(cov.shape[-1])
+    sp = spectra(cov[..., a, b], floor)
+    K = cov.shape[0]
+    return pair_bound(sp, np.arange(K)[:, None], np.asarray(i)[None, :], np.asarray(j)[None, :])
+
+
+def spectra(cov: np.ndarray, floor: np.ndarray) -> dict:
+    """The per-object-window part of :func:`mi_bound`, from packed covariances ``(K, O, n)``.
+
+    Arrays ``(K, O)``: ``g1`` and ``g2`` (the two largest g = l / (1 + l), or their bounds
+    for a quiet window), ``gtr`` (tr G, or its bound), ``tail`` (tr G - g1 where exact, else
+    0) and ``exact`` (not quiet).
+    """
+    K, O, n = cov.shape
+    d = int(round((np.sqrt(8 * n + 1) - 1) / 2))
+    a, b = np.triu_indices(d)
+    on = a == b
+    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed
+    tau = Mn[..., on].sum(axis=-1)
+    f = np.sqrt(np.sum(Mn[..., on] ** 2, axis=-1) + 2 * np.sum(Mn[..., ~on] ** 2, axis=-1))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
     exact = tau > QUIET_TRACE
     if exact.any():
-        lam = np.clip(np.linalg.eigvalsh(Mn[exact]), 0.0, None)  # ascending
+        lam = np.clip(np.linalg.eigvalsh(unpack(Mn[exact], d)), 0.0, None)  # ascending
         l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
         gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
     g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
     tail = np.where(exact, np.clip(gtr - g1, 0.0, None), 0.0)  # sum of g_k, k >= 2 (used where exact)
-    r = np.minimum(g1[:, i] * g1[:, j], 1 - 1e-12)
-    Fi = np.where(exact[:, j], r + g2[:, i] * tail[:, j], g1[:, i] * gtr[:, j])
-    Fj = np.where(exact[:, i], r + g2[:, j] * tail[:, i], g1[:, j] * gtr[:, i])
-    F = np.minimum(np.minimum(Fi, Fj), np.minimum(g1[:, i] * gtr[:, j], g1[:, j] * gtr[:, i]))
+    return {"g1": g1, "g2": g2, "gtr": gtr, "tail": tail, "exact": exact}
+
+
+def pair_bound(sp: dict, k, i, j) -> np.ndarray:
+    """:func:`mi_bound` of the pairs ``(i, j)`` in windows ``k`` (index arrays that broadcast), from :func:`spectra`."""
+    g1i, g1j, g2i, g2j = sp["g1"][k, i], sp["g1"][k, j], sp["g2"][k, i], sp["g2"][k, j]
+    gtri, gtrj, ei, ej = sp["gtr"][k, i], sp["gtr"][k, j], sp["exact"][k, i], sp["exact"][k, j]
+    r = np.minimum(g1i * g1j, 1 - 1e-12)
+    Fi = np.where(ej, r + g2i * sp["tail"][k, j], g1i * gtrj)
+    Fj = np.where(ei, r + g2j * sp["tail"][k, i], g1j * gtri)
+    F = np.minimum(np.minimum(Fi, Fj), np.minimum(g1i * gtrj, g1j * gtri))
     m = np.floor(F / np.maximum(r, 1e-300))
     rest = np.clip(F - m * r, 0.0, 1 - 1e-12)
     return -0.5 * (m * np.log1p(-r) + np.log1p(-rest))
+
+
+def _prescreen(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """A bound ``(K, P)`` that is never below :func:`pair_bound`, cheaper to evaluate on every window.
+
+    With rho = tr G / g1 and lambda = -log(1 - g1^2) per object-window: the bound is at most
+    (F / r) * (-1/2 log(1 - r)) (convexity, every term at most r), F / r <= min(rho_i, rho_j)
+    (F <= g1_i tr G_j and g1_j tr G_i), and -log(1 - g1_i g1_j) <= (lambda_i + lambda_j) / 2
+    ((1 - ab)^2 >= (1 - a^2)(1 - b^2)). A relative margin of 1e-9 covers rounding.
+    """
+    g1 = sp["g1"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rho = np.where(g1 > 0, sp["gtr"] / g1, np.inf)
+        lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
+        screen = 0.25 * np.minimum(rho[:, i], rho[:, j]) * (lam[:, i] + lam[:, j])
+    return np.nan_to_num(screen, nan=np.inf) * (1 + 1e-9)  # inf * 0 (g1 = 0): keep the window
 
 
 def windowed_mi_naive(x, mask, floor, w: int, pairs) -> np.ndarray:
