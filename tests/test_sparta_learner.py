@@ -80,6 +80,20 @@ def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bound():
         assert np.array_equal(pruned, np.where(kept, every, 0.0))
 
 
+def test_noise_variance_is_the_per_object_median():
+    """Objects seen throughout share one median call; the others (hidden frames, too few) are done alone."""
+    x, mask = mi.features(noisy_carry(3))
+    mask = mask.copy()
+    mask[10:30, 0] = False
+    mask[3:, 2] = False  # too few second differences: 0
+    got = mi.noise_variance(x, mask)
+    dd = x[2:] - 2 * x[1:-1] + x[:-2]
+    ok = mask[2:] & mask[1:-1] & mask[:-2]
+    for o in range(x.shape[1]):
+        want = (np.median(np.abs(dd[ok[:, o], o]), axis=0) / 0.6745) ** 2 / 6.0 if ok[:, o].sum() >= 3 else 0.0
+        assert np.array_equal(got[o], np.broadcast_to(want, got[o].shape))
+
+
 def test_logdet_spd_equals_slogdet():
     rng = np.random.default_rng(3)
     A = rng.normal(size=(50, 12, 9))

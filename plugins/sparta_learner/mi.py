@@ -106,10 +106,13 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
     dd = x[2:] - 2 * x[1:-1] + x[:-2]
     ok = mask[2:] & mask[1:-1] & mask[:-2]
     out = np.zeros((O, d))
-    for o in range(O):
-        if ok[:, o].sum() >= 3:
-            mad = np.median(np.abs(dd[ok[:, o], o]), axis=0)
-            out[o] = (mad / 0.6745) ** 2 / 6.0
+    seen = ok.all(axis=0)
+    whole = np.flatnonzero(seen)  # objects seen throughout: one median for all of them
+    if len(whole) and T - 2 >= 3:
+        out[whole] = (np.median(np.abs(dd[:, whole]), axis=0) / 0.6745) ** 2 / 6.0
+    for o in np.flatnonzero(~seen & (ok.sum(axis=0) >= 3)):
+        mad = np.median(np.abs(dd[ok[:, o], o]), axis=0)
+        out[o] = (mad / 0.6745) ** 2 / 6.0
     return out
 
 
@@ -118,13 +121,15 @@ def noise_floor(
     mask: np.ndarray,
     floor_scale: float = FLOOR_SCALE,
     min_floor: tuple[float, float] = (POS_MIN_FLOOR, ROT_MIN_FLOOR),
+    var: np.ndarray | None = None,
 ) -> np.ndarray:
     """The per-object diagonal floor ``(O, d)`` added to window covariances (see module doc).
 
     Position dimensions share one value per object (the mean over x, y, z), as do rotation
     dimensions, so the floor does not depend on the orientation of the world frame.
+    ``var`` is :func:`noise_variance` of ``x`` and ``mask``, where the caller has it already.
     """
-    var = noise_variance(x, mask)
+    var = noise_variance(x, mask) if var is None else var
     d = x.shape[-1]
     out = np.empty_like(var)
     out[:, :3] = np.maximum(min_floor[0], floor_scale * var[:, :3].mean(axis=1, keepdims=True))

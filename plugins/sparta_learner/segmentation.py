@@ -330,7 +330,8 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     T, O = demo.visible.shape
     manip = np.asarray(demo.manipulator)
     x, mask = mi_mod.features(demo, prm.positions_only)
-    floor = mi_mod.noise_floor(x, mask, prm.floor_scale, (prm.min_floor_pos, prm.min_floor_rot))
+    noise = mi_mod.noise_variance(x, mask)
+    floor = mi_mod.noise_floor(x, mask, prm.floor_scale, (prm.min_floor_pos, prm.min_floor_rot), var=noise)
     iu, ju = np.triu_indices(O, 1)
     keep = ~(manip[iu] & manip[ju])
     pairs = np.stack([iu[keep], ju[keep]], axis=1)
@@ -351,7 +352,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     # the resting noise, never below the whole trajectory's robust estimate: an object that
     # rests only briefly (picked up at once, carried to the end) has too few resting frames
     # for its own estimate, which is then often far too small
-    rest_var = np.maximum(mi_mod.noise_variance(x, resting), mi_mod.noise_variance(x, mask))
+    rest_var = np.maximum(mi_mod.noise_variance(x, resting), noise)
     d = x.shape[-1]
     sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
     limit = chi2.isf(prm.alpha_rest, d)
