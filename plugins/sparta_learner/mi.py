@@ -145,14 +145,14 @@ def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     """Per-object window covariances, packed, and whole-window visibility, for windows ending at t.
 
     Returns ``cov (T-w+1, O, n)``, the ``n = d (d + 1) / 2`` entries of each sample
-    covariance (1/(w-1)) on and above the diagonal, in the order of ``np.triu_indices(d)``,
-    and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
+    covariance (1/(w-1)) on and above the diagonal, in the order of :func:`packing` (the
+    diagonal first), and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
     from prefix sums of x and of the products x_a x_b (x centred per object first, which
     keeps the differences of sums accurate); a covariance is symmetric, so the entries
     below the diagonal would only repeat these.
     """
     T, O, d = x.shape
-    a, b = np.triu_indices(d)
+    a, b = packing(d)
     xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
     xm = np.where(mask[..., None], xm, 0.0)
     cov = np.empty((max(T - w + 1, 0), O, len(a)))
@@ -173,13 +173,19 @@ def _window_sums(v: np.ndarray, w: int) -> np.ndarray:
     return s
 
 
+def packing(d: int) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column of each entry of a packed symmetric ``d x d`` matrix: the diagonal first,
+    then the entries above it in the order of ``np.triu_indices(d, 1)``."""
+    iu, ju = np.triu_indices(d, 1)
+    return np.concatenate([np.arange(d), iu]), np.concatenate([np.arange(d), ju])
+
+
 def unpack(packed: np.ndarray, d: int) -> np.ndarray:
-    """Symmetric ``(..., d, d)`` matrices from their entries on and above the diagonal (:func:`window_stats_packed`)."""
-    a, b = np.triu_indices(d)
-    out = np.empty(packed.shape[:-1] + (d, d))
-    out[..., a, b] = packed
-    out[..., b, a] = packed
-    return out
+    """Symmetric ``(..., d, d)`` matrices from their packed entries (:func:`packing`)."""
+    a, b = packing(d)
+    where = np.empty((d, d), int)
+    where[a, b] = where[b, a] = np.arange(len(a))
+    return np.take(packed, where, axis=-1)
 
 
 def window_stats(x: np.ndarray, mask: np.ndarray, w: int):
@@ -233,21 +239,25 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
         k, p = np.nonzero(cand)
     if not len(k):
         return out
-    a, b = np.triu_indices(d)
     covf = cov.copy()
-    covf[..., a == b] += floor[None]  # the floored covariances S + diag(floor)
-    need = np.zeros((K, O), bool)  # per-object log-determinants
+    covf[..., :d] += floor[None]  # the floored covariances S + diag(floor), packed
+    need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
     ld_i = np.zeros((K, O))
     ld_i[kk, oo] = logdet_spd(unpack(covf[kk, oo], d))
+    row = np.zeros((K, O), int)
+    row[kk, oo] = np.arange(len(kk))
+    ri, rj = row[k, i[p]], row[k, j[p]]
     xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
-    joint = np.concatenate([xw[k, i[p]], xw[k, j[p]]], axis=-1)  # (n, w, 2d)
-    joint = joint - joint.mean(axis=1, keepdims=True)
+    xc = xw[kk, oo]
+    xc = xc - xc.mean(axis=1, keepdims=True)  # each object-window's samples, centred
+    joint = np.concatenate([xc[ri], xc[rj]], axis=-1)  # (n, w, 2d): the pairs' samples
     cj = np.matmul(np.swapaxes(joint, -1, -2), joint) / (w - 1)
-    d2 = np.arange(2 * d)
-    cj[:, d2, d2] += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
-    mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - logdet_spd(cj))
+    diagonal = cj.reshape(len(k), -1)[:, :: 2 * d + 1]  # a view
+    diagonal += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
+    ldj = logdet_spd(cj)
+    mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
 
@@ -274,7 +284,7 @@ def mi_bound(cov: np.ndarray, floor: np.ndarray, i: np.ndarray, j: np.ndarray) -
     other (or, if both are quiet, g1_i tr G_j). Every step keeps the bound above the MI.
     The per-object part is :func:`spectra`, the per-pair part :func:`pair_bound`.
     """
-    a, b = np.triu_indices(cov.shape[-1])
+    a, b = packing(cov.shape[-1])
     sp = spectra(cov[..., a, b], floor)
     K = cov.shape[0]
     return pair_bound(sp, np.arange(K)[:, None], np.asarray(i)[None, :], np.asarray(j)[None, :])
@@ -288,12 +298,11 @@ def spectra(cov: np.ndarray, floor: np.ndarray) -> dict:
     0) and ``exact`` (not quiet).
     """
     K, O, n = cov.shape
-    d = int(round((np.sqrt(8 * n + 1) - 1) / 2))
-    a, b = np.triu_indices(d)
-    on = a == b
-    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed
-    tau = Mn[..., on].sum(axis=-1)
-    f = np.sqrt(np.sum(Mn[..., on] ** 2, axis=-1) + 2 * np.sum(Mn[..., ~on] ** 2, axis=-1))  # ||M||_F
+    d = floor.shape[-1]
+    a, b = packing(d)
+    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed: the diagonal first
+    tau = Mn[..., :d].sum(axis=-1)
+    f = np.sqrt(np.sum(Mn[..., :d] ** 2, axis=-1) + 2 * np.sum(Mn[..., d:] ** 2, axis=-1))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
     exact = tau > QUIET_TRACE

@@ -121,6 +121,8 @@ def _pose_at(demo, frame: int, o: int):
     Tracking drops out; an object that rests (a placement's reference, typically) is
     where it was last seen, so the nearest visible frame stands in however far it is.
     """
+    if demo.visible[frame, o]:
+        return demo.poses[frame, o]
     vis = np.flatnonzero(demo.visible[:, o])
     if not len(vis):
         return None
@@ -141,9 +143,7 @@ def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
     D[:, 2] = np.sign(np.linalg.det(U @ Vt))
     Rm = U @ (D[:, :, None] * Vt)
     dR = np.einsum("lji,lnjk->lnik", Rm, rel[..., :3, :3])
-    from scipy.spatial.transform import Rotation
-
-    dr = Rotation.from_matrix(dR.reshape(-1, 3, 3)).as_rotvec().reshape(L, N, 3)
+    dr = geometry.rotation_log_numpy(dR)
     r = np.concatenate([dp, dr], axis=-1)
     cov = np.einsum("lni,lnj->lij", r, r) / max(N - 1, 1) + np.diag([floor[0]] * 3 + [floor[1]] * 3)
     return 0.5 * (6 * (1 + np.log(2 * np.pi)) + np.linalg.slogdet(cov)[1])
@@ -228,34 +228,60 @@ class Extractor:
         key = (e.demo, e.frame)
         if key not in self._pose_cache:
             d = self.demos[e.demo]
+            cols = self.phi[:, e.demo].astype(int)
+            seen = np.asarray(d.visible[e.frame, cols], bool)
             P = np.full((len(self.phi), 4, 4), np.nan)
-            for g in range(len(self.phi)):
-                T = _pose_at(d, e.frame, int(self.phi[g, e.demo]))
+            P[seen] = d.poses[e.frame, cols[seen]]
+            for g in np.flatnonzero(~seen):  # not seen at the event: the nearest frame where it is
+                T = _pose_at(d, e.frame, int(cols[g]))
                 if T is not None:
                     P[g] = T
             self._pose_cache[key] = P
         return self._pose_cache[key]
 
+    def _relative_poses(self, combo, objs, refs=None) -> tuple[list, np.ndarray]:
+        """The pairs ``[(o, l), ...]`` and samples ``(S, N, 4, 4)`` of l_T_o for the combination, over
+        the references its events share (or ``refs``); pairs with an unseen sample are left out."""
+        refs = np.array(self._references(combo, objs) if refs is None else sorted(refs), dtype=int)
+        keys: list = []
+        rels = []
+        if len(refs):
+            P = np.stack([self._poses(e) for e in combo])  # (N, G, 4, 4)
+            inv_refs = geometry.inverse(P[:, refs])  # (N, L, 4, 4)
+            for o in sorted(objs):
+                rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)  # (L, N, 4, 4)
+                ok = np.isfinite(rel).all(axis=(1, 2, 3))
+                keys += [(o, int(l)) for l in refs[ok]]
+                rels.append(rel[ok])
+        return keys, np.concatenate(rels) if rels else np.zeros((0, len(combo), 4, 4))
+
+    def _entropies_of(self, combos, objs, refs=None) -> list[dict]:
+        """:meth:`_entropies` of each combination, their entropies computed in one batch."""
+        sets = [self._relative_poses(c, objs, refs) for c in combos]
+        counts = [len(keys) for keys, _ in sets]
+        out: list[dict] = [{} for _ in combos]
+        if not sum(counts):
+            return out
+        by_size: dict = {}  # combinations of one size (all of them, in _choose) share a batch
+        for c, (keys, rel) in enumerate(sets):
+            if len(keys):
+                by_size.setdefault(rel.shape[1], []).append(c)
+        for group in by_size.values():
+            rel = np.concatenate([sets[c][1] for c in group])
+            h = batch_entropy(np.concatenate([rel, geometry.inverse(rel)]), self.floor)
+            h1, h2 = h[: len(rel)], h[len(rel) :]
+            start = 0
+            for c in group:
+                keys, rels = sets[c]
+                for k, key in enumerate(keys):
+                    out[c][key] = (float(h1[start + k]), float(h2[start + k]), rels[k])
+                start += len(keys)
+        return out
+
     def _entropies(self, combo, objs, refs=None) -> dict:
         """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination, over the
         references its events share (or ``refs``)."""
-        out: dict = {}
-        refs = np.array(self._references(combo, objs) if refs is None else sorted(refs), dtype=int)
-        if not len(refs):
-            return out
-        P = np.stack([self._poses(e) for e in combo])  # (N, G, 4, 4)
-        inv_refs = geometry.inverse(P[:, refs])  # (N, L, 4, 4)
-        for o in sorted(objs):
-            rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)  # (L, N, 4, 4)
-            ok = np.isfinite(rel).all(axis=(1, 2, 3))
-            if not ok.any():
-                continue
-            rel = rel[ok]
-            h1 = batch_entropy(rel, self.floor)
-            h2 = batch_entropy(geometry.inverse(rel), self.floor)
-            for k, l in enumerate(refs[ok]):
-                out[(o, int(l))] = (float(h1[k]), float(h2[k]), rel[k])
-        return out
+        return self._entropies_of([combo], objs, refs)[0]
 
     def _choose(self, e: GEvent, options: list[list[GEvent]], objs, refs=None):
         if not options:
@@ -266,7 +292,7 @@ class Extractor:
                 combos = [[e, *c] for c in itertools.product(*options)]
             else:
                 return self._descend(e, options, objs, refs)
-        ents = [self._entropies(c, objs, refs) for c in combos]
+        ents = self._entropies_of(combos, objs, refs)
         pool = np.array([s for en in ents for v in en.values() for s in v[:2]])
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
