@@ -143,7 +143,7 @@ def bench_learn(small: bool) -> dict:
         "fit_s": fit_s,
         "fit_serial_s": serial_s,
         "cores": os.cpu_count(),
-        "target_fit_s": 2.0,
+        "target_fit_s": 0.5,
         "eds": float(found),
         "mi_windows": windows,
         "mi_naive_us_per_window": naive_s / windows * 1e6,
