@@ -26,6 +26,9 @@ __all__ = [
     "relative",
     "rotation_log",
     "rotation_log_numpy",
+    "quaternion_numpy",
+    "rotvec_from_quaternion",
+    "matrix_from_rotvec_numpy",
 ]
 
 
@@ -106,6 +109,19 @@ def rotation_log_numpy(rotations) -> np.ndarray:
     m = rotations.reshape(-1, 9)
     if not len(m) or not np.isfinite(m).all():
         return _rotations(rotations).as_rotvec().reshape(lead + (3,))
+    q = quaternion_numpy(rotations)
+    if q is None:
+        return _rotations(rotations).as_rotvec().reshape(lead + (3,))  # raises scipy's error
+    return rotvec_from_quaternion(q)
+
+
+def quaternion_numpy(rotations) -> np.ndarray | None:
+    """Unit quaternions ``(..., 4)`` (x, y, z, w; either sign) of finite ``(..., 3, 3)`` matrices,
+    by scipy's ``Rotation.from_matrix`` steps (see :func:`rotation_log_numpy`); None if some
+    matrix has a non-positive determinant (which scipy refuses)."""
+    rotations = np.asarray(rotations, dtype=float)
+    lead = rotations.shape[:-2]
+    m = rotations.reshape(-1, 9)
     e = m.T.copy()  # the nine entries, row-major, each contiguous
     rows = (e[0:3], e[3:6], e[6:9])
     det = (
@@ -114,7 +130,7 @@ def rotation_log_numpy(rotations) -> np.ndarray:
         + rows[0][2] * (rows[1][0] * rows[2][1] - rows[1][1] * rows[2][0])
     )
     if (det <= 0).any():
-        return _rotations(rotations).as_rotvec().reshape(lead + (3,))  # raises scipy's error
+        return None
     orthogonal = np.ones(len(m), bool)
     for r in range(3):
         for c in range(r, 3):
@@ -136,7 +152,14 @@ def rotation_log_numpy(rotations) -> np.ndarray:
     z = np.choose(pick, [s02, s12, one + 2 * m22, d2])
     w = np.choose(pick, [d0, d1, d2, 1 + tr])
     norm = np.sqrt(x * x + y * y + z * z + w * w)
-    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    return np.stack([x / norm, y / norm, z / norm, w / norm], axis=-1).reshape(lead + (4,))
+
+
+def rotvec_from_quaternion(quat) -> np.ndarray:
+    """Rotation vectors ``(..., 3)`` of unit quaternions ``(..., 4)`` (x, y, z, w), as scipy's ``as_rotvec``:
+    the canonical sign (w >= 0), ``2 atan2(|v|, w) / sin(angle / 2) * v``, a Taylor series below 1e-3 rad."""
+    q = np.asarray(quat, dtype=float)
+    x, y, z, w = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     flip = (w < 0) | ((w == 0) & ((x < 0) | ((x == 0) & ((y < 0) | ((y == 0) & (z < 0))))))
     sign = np.where(flip, -1.0, 1.0)
     x, y, z, w = x * sign, y * sign, z * sign, w * sign
@@ -144,7 +167,29 @@ def rotation_log_numpy(rotations) -> np.ndarray:
     a2 = angle * angle
     small = angle <= 1e-3
     scale = np.where(small, 2 + a2 / 12 + 7 * a2 * a2 / 2880, angle / np.sin(angle / 2 + small))
-    return np.stack([scale * x, scale * y, scale * z], axis=-1).reshape(lead + (3,))
+    return np.stack([scale * x, scale * y, scale * z], axis=-1)
+
+
+def matrix_from_rotvec_numpy(rotvec) -> np.ndarray:
+    """Rotation matrices ``(..., 3, 3)`` of rotation vectors ``(..., 3)``, by scipy's
+    ``Rotation.from_rotvec(...).as_matrix()`` formulas (a Taylor series below 1e-3 rad)."""
+    v = np.asarray(rotvec, dtype=float)
+    angle = np.sqrt(v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1] + v[..., 2] * v[..., 2])
+    a2 = angle * angle
+    small = angle <= 1e-3
+    scale = np.where(small, 0.5 - a2 / 48 + a2 * a2 / 3840, np.sin(angle / 2) / np.where(small, 1.0, angle))
+    x, y, z, w = scale * v[..., 0], scale * v[..., 1], scale * v[..., 2], np.cos(angle / 2)
+    x2, y2, z2, w2 = x * x, y * y, z * z, w * w
+    xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
+    out = np.stack(
+        [
+            x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw),
+            2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw),
+            2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2,
+        ],
+        axis=-1,
+    )  # fmt: skip
+    return out.reshape(v.shape[:-1] + (3, 3))
 
 
 def to_6d(poses) -> np.ndarray:

@@ -71,6 +71,32 @@ def fit_gaussian(poses, floor=(1e-5, 1e-4)) -> tuple[np.ndarray, np.ndarray]:
     return mean, 0.5 * (cov + cov.T)
 
 
+def fit_gaussians(poses, floor=(1e-5, 1e-4)) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`fit_gaussian` of S sets of N poses ``(S, N, 4, 4)`` at once: means ``(S, 6)``, covariances ``(S, 6, 6)``.
+
+    The same model and steps, in batched numpy (:mod:`~sparta_bt.geometry`'s ports of
+    scipy's rotation formulas, and scipy's quaternion mean: the leading eigenvector of
+    sum q q^T), which saves a ``Rotation`` per step and set; the results agree with
+    :func:`fit_gaussian` to rounding (``tests/test_skeleton_fit.py``).
+    """
+    poses = np.asarray(poses, float)
+    S, N = poses.shape[:2]
+    R = poses[..., :3, :3]
+    pos = poses[..., :3, 3].mean(axis=1)
+    q = geometry.quaternion_numpy(R) if np.isfinite(R).all() else None
+    if q is None:  # not finite, or not rotations: one set at a time, as scipy has it
+        fits = [fit_gaussian(p, floor) for p in poses]
+        return np.array([f[0] for f in fits]).reshape(S, 6), np.array([f[1] for f in fits]).reshape(S, 6, 6)
+    _, v = np.linalg.eigh(np.einsum("sni,snj->sij", q, q))
+    mean = np.concatenate([pos, geometry.rotvec_from_quaternion(v[..., -1])], axis=-1)
+    M = geometry.matrix_from_rotvec_numpy(mean[:, 3:])
+    dR = np.einsum("sji,snjk->snik", M, R)
+    r = np.concatenate([poses[..., :3, 3] - pos[:, None], geometry.rotation_log_numpy(dR)], axis=-1)
+    cov = np.einsum("sni,snj->sij", r, r) / max(N - 1, 1) if N > 1 else np.zeros((S, 6, 6))
+    cov = cov + np.diag([floor[0]] * 3 + [floor[1]] * 3)
+    return mean, 0.5 * (cov + np.swapaxes(cov, -1, -2))
+
+
 def entropy(cov) -> float:
     """Differential entropy of a normal with covariance ``cov``."""
     d = cov.shape[0]
@@ -95,6 +121,20 @@ class RelativePoseGoal:
         mean, cov = fit_gaussian(rel_poses, floor)
         imean, icov = fit_gaussian(geometry.inverse(rel_poses), floor)
         return cls(obj, ref, mean, cov, imean, icov, 0.5 * (entropy(cov) + entropy(icov)))
+
+    @classmethod
+    def fit_many(cls, pairs, rel_poses, floor=(1e-5, 1e-4)) -> list["RelativePoseGoal"]:
+        """:meth:`fit` of several goals at once: ``pairs`` lists ``(object, reference)`` names, ``rel_poses``
+        ``(S, N, 4, 4)`` their samples (:func:`fit_gaussians`)."""
+        if not len(pairs):
+            return []
+        rel_poses = np.asarray(rel_poses, float)
+        means, covs = fit_gaussians(rel_poses, floor)
+        imeans, icovs = fit_gaussians(geometry.inverse(rel_poses), floor)
+        return [
+            cls(o, ref, means[k], covs[k], imeans[k], icovs[k], 0.5 * (entropy(covs[k]) + entropy(icovs[k])))
+            for k, (o, ref) in enumerate(pairs)
+        ]
 
     def nll(self, rel_pose) -> np.ndarray | float:
         """Negative log-likelihood of l_T_o ``(..., 4, 4)`` under both Gaussians (product); ``(...)``."""

@@ -66,7 +66,6 @@ from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 from scipy.stats import norm
 
 from .. import geometry
@@ -366,7 +365,7 @@ class Extractor:
     def _goals(self, ents: dict, objs, gname: dict, world: bool) -> list:
         """Each object's goals: the references whose entropy is at most the mean over its references
         (with ``minimize``, a world step keeps only the lowest)."""
-        goals = []
+        pairs, rels = [], []
         for o in sorted(objs):
             cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
             if not cands:
@@ -377,8 +376,9 @@ class Extractor:
             else:
                 mean_s = np.mean([c[0] for c in cands])
                 cands = [c for c in cands if c[0] <= mean_s + 1e-12]
-            goals += [RelativePoseGoal.fit(gname[o], gname[l], rel, self.floor) for _, l, rel in cands]
-        return goals
+            pairs += [(gname[o], gname[l]) for _, l, _ in cands]
+            rels += [rel for _, _, rel in cands]
+        return RelativePoseGoal.fit_many(pairs, np.array(rels), self.floor) if pairs else []
 
     def _moved_apart(self, e: GEvent, m: int, objs) -> float:
         """How far (m) hand ``m`` moves relative to ``objs`` in the second after event ``e``."""
@@ -462,7 +462,7 @@ class Extractor:
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
             v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
             dR = np.einsum("nji,njk->nik", P0[:, :3, :3], P1[:, :3, :3])
-            w = np.linalg.norm(Rotation.from_matrix(dR).as_rotvec(), axis=1) / dt
+            w = np.linalg.norm(geometry.rotation_log(dR), axis=1) / dt
             u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
             speed = np.fmax(speed, u) if o != min(objs) else u
         seen = np.isfinite(speed)
@@ -474,23 +474,11 @@ class Extractor:
         for o in objs:
             k = int(self.phi[o, n])
             T = d.poses[f, k]
-            ends = [_pose_at(d, a, k), _pose_at(d, b, k)]
-            dist = [
-                np.linalg.norm(T[:, :3, 3] - E[:3, 3], axis=1)
-                + REACH
-                * np.linalg.norm(
-                    Rotation.from_matrix(
-                        np.einsum(
-                            "ji,njk->nik",
-                            E[:3, :3],
-                            np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3),
-                        )
-                    ).as_rotvec(),
-                    axis=1,
-                )
-                for E in ends
-            ]
-            away = np.fmax(away, np.minimum(*dist))
+            ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
+            Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
+            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
+            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
+            away = np.fmax(away, np.minimum(dist[0], dist[1]))
         out, start = [], None
         for i in range(len(f) + 1):
             if i < len(f) and rest[i]:
