@@ -302,7 +302,8 @@ def spectra(cov: np.ndarray, floor: np.ndarray) -> dict:
     a, b = packing(d)
     Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed: the diagonal first
     tau = Mn[..., :d].sum(axis=-1)
-    f = np.sqrt(np.sum(Mn[..., :d] ** 2, axis=-1) + 2 * np.sum(Mn[..., d:] ** 2, axis=-1))  # ||M||_F
+    on = np.einsum("...i,...i->...", Mn[..., :d], Mn[..., :d])
+    f = np.sqrt(on + 2 * np.einsum("...i,...i->...", Mn[..., d:], Mn[..., d:]))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
     exact = tau > QUIET_TRACE

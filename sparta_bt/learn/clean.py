@@ -81,12 +81,9 @@ def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
     for _ in range(max_rounds):
         r, sides = _residuals(x)
         with np.errstate(invalid="ignore"):
-            bad = (
-                np.isfinite(r)
-                & (r > scale * noise[None, :])
-                & (sides < r)
-                & (r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf))
-            )
+            bad = np.isfinite(r) & (r > scale * noise[None, :]) & (sides < r)
+            if bad.any():  # the motion's own curvature (a median per frame) only where it can decide
+                bad &= r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf)
         if not bad.any():
             break
         rr = np.where(bad, r, -1.0)
