@@ -239,21 +239,23 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
         k, p = np.nonzero(cand)
     if not len(k):
         return out
-    covf = cov.copy()
-    covf[..., :d] += floor[None]  # the floored covariances S + diag(floor), packed
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
+    covf = cov[kk, oo]
+    covf[:, :d] += floor[oo]  # their floored covariances S + diag(floor), packed
     ld_i = np.zeros((K, O))
-    ld_i[kk, oo] = logdet_spd(unpack(covf[kk, oo], d))
+    ld_i[kk, oo] = logdet_spd(unpack(covf, d))
     row = np.zeros((K, O), int)
     row[kk, oo] = np.arange(len(kk))
     ri, rj = row[k, i[p]], row[k, j[p]]
     xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
     xc = xw[kk, oo]
     xc = xc - xc.mean(axis=1, keepdims=True)  # each object-window's samples, centred
-    joint = np.concatenate([xc[ri], xc[rj]], axis=-1)  # (n, w, 2d): the pairs' samples
-    cj = np.matmul(np.swapaxes(joint, -1, -2), joint) / (w - 1)
+    xt = np.ascontiguousarray(np.swapaxes(xc, -1, -2))  # (m, d, w)
+    # each pair's samples (n, 2d, w): i's d rows above j's, one gather from the compact array
+    jt = xt[np.stack([ri, rj], axis=1)].reshape(len(k), 2 * d, w)
+    cj = np.matmul(jt, np.swapaxes(jt, -1, -2)) / (w - 1)  # the joint covariances
     diagonal = cj.reshape(len(k), -1)[:, :: 2 * d + 1]  # a view
     diagonal += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
     ldj = logdet_spd(cj)
