@@ -320,7 +320,6 @@ def bench_bridge(small: bool) -> dict:
     import zmq
 
     from .bridge import protocol as P
-    from .bridge.wait import readable
 
     seconds = 1.0 if small else 10.0
     out: dict = {}
@@ -363,9 +362,7 @@ def bench_bridge(small: bool) -> dict:
                         )
                     )
                     nxt += period
-                # wait for states until the next command is due, as a client with work to do would: a client
-                # that spins takes a core from ZeroMQ's I/O threads (see bridge/wait.py)
-                while readable([sub], nxt - time.perf_counter()):
+                while sub.poll(0):
                     m = P.decode(sub.recv(), expect={"state"})
                     seqs.append(m["seq"])
                     c = m["last_cmd"]

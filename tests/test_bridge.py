@@ -933,31 +933,3 @@ def test_a_command_is_applied_when_it_arrives_and_many_in_one_period_move_no_mor
         client.close()
         server.running = False
         th.join(5)
-
-
-def test_readable_wakes_on_a_message_and_waits_without_spinning():
-    """``bridge.wait.readable`` returns the socket a message reached, and an empty list after its timeout; the
-    server and the benchmark's client wait in it between periods, so it must sleep, not spin a core."""
-    from sparta_bt.bridge.wait import readable
-
-    ctx = zmq.Context()
-    pull, push = ctx.socket(zmq.PULL), ctx.socket(zmq.PUSH)
-    pull.bind("inproc://wait")
-    push.connect("inproc://wait")
-    try:
-        cpu, wall = time.process_time(), time.monotonic()
-        assert readable([pull], 0.3) == []
-        cpu, wall = time.process_time() - cpu, time.monotonic() - wall
-        assert 0.29 <= wall < 1.0
-        assert cpu < 0.5 * wall, f"spent {cpu:.3f} s of CPU in a {wall:.3f} s wait"
-        sender = threading.Timer(0.05, lambda: push.send(b"x"))
-        sender.start()
-        assert readable([pull], 5.0) == [pull]
-        assert pull.recv() == b"x"
-        push.send(b"y")  # already queued before the wait: found without blocking
-        assert readable([pull], 0.0) == [pull]
-        sender.join()
-    finally:
-        pull.close(0)
-        push.close(0)
-        ctx.term()

@@ -44,7 +44,6 @@ import numpy as np
 import zmq
 
 from . import protocol as P
-from .wait import readable
 
 
 class SimAdapter:
@@ -463,11 +462,12 @@ class RobotServer:
     def _between(self, until: float) -> None:
         """Until ``until`` (monotonic s): answer requests at once, and apply each command of the owner as it
         arrives (publishing the state that follows it)."""
+        poller = self._poller
         while self.running:
             left = until - time.monotonic()
             if left <= 0:
                 return
-            ready = readable((self.router, self.pull), left)  # to the microsecond, without spinning
+            ready = dict(poller.poll(int(left * 1000)))  # whole ms: the last one spins, never oversleeps
             if self.router in ready:
                 self._requests()
             if self.pull in ready and self._commands():
@@ -480,6 +480,9 @@ class RobotServer:
         """Run :meth:`tick` every period until ``running`` is cleared or ``duration`` seconds passed, then close."""
         start = time.monotonic()
         nxt = start
+        self._poller = zmq.Poller()
+        self._poller.register(self.pull, zmq.POLLIN)
+        self._poller.register(self.router, zmq.POLLIN)
         try:
             while self.running and (duration is None or time.monotonic() - start < duration):
                 self.tick()
