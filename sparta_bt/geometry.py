@@ -4,9 +4,13 @@ The 6D form is the one the SparTa method fits its Gaussians on: ``(x, y, z, rx, 
 where ``(rx, ry, rz)`` is the rotation vector, the logarithm of the rotation matrix.
 Every function accepts any number of leading batch dimensions (``(..., 4, 4)``,
 ``(..., 3)`` + ``(..., 4)``, ``(..., 6)``) and returns arrays with the same leading shape.
-Rotations go through :class:`scipy.spatial.transform.Rotation`, which handles rotations
-close to pi (where the rotation vector's direction flips) without special cases here;
-:func:`rotation_log_numpy` is scipy's logarithm in numpy, for large batches.
+Batches of rotations go through :class:`scipy.spatial.transform.Rotation`, which handles
+rotations close to pi (where the rotation vector's direction flips) and makes a matrix that
+is not quite orthogonal orthogonal first; :func:`rotation_log_numpy` is scipy's logarithm in
+numpy, for large batches. One pose, one matrix or one vector (what a control tick asks for)
+takes scipy's formulas in plain floats, with scipy's values bit for bit; a matrix that is not
+orthogonal to scipy's tolerance, not finite or not a rotation goes to scipy (which fixes or
+refuses it).
 """
 
 from __future__ import annotations
@@ -80,8 +84,9 @@ def _pose_of(x: float, y: float, z: float, w: float, px: float, py: float, pz: f
 def to_xyz_quat(poses) -> tuple[np.ndarray, np.ndarray]:
     """Positions ``(..., 3)`` and unit quaternions ``(..., 4)`` (x, y, z, w, with w >= 0)."""
     poses = np.asarray(poses, dtype=float)
-    if poses.shape == (4, 4):
-        quat = np.array(_quat_of(poses[:3, :3]))
+    one = _quat_of(poses[:3, :3]) if poses.shape == (4, 4) else None
+    if one is not None:
+        quat = np.array(one)
         if quat[3] == 0.0:  # canonical: the first non-zero component positive
             quat *= np.sign(quat[np.flatnonzero(quat)[0]])
         return poses[:3, 3].copy(), quat
@@ -97,8 +102,9 @@ def rotation_log(rotations) -> np.ndarray:
     plain floats; batches go through scipy, which also makes non-orthogonal input orthogonal.
     """
     rotations = np.asarray(rotations, dtype=float)
-    if rotations.shape == (3, 3):
-        x, y, z, w = _quat_of(rotations)
+    quat = _quat_of(rotations) if rotations.shape == (3, 3) else None
+    if quat is not None:
+        x, y, z, w = quat
         s = math.sqrt(x * x + y * y + z * z)
         angle = 2.0 * math.atan2(s, w)
         a2 = angle * angle
@@ -108,19 +114,31 @@ def rotation_log(rotations) -> np.ndarray:
     return _rotations(rotations).as_rotvec().reshape(lead + (3,))
 
 
-def _quat_of(m: np.ndarray) -> tuple[float, float, float, float]:
-    """The unit quaternion (x, y, z, w), w >= 0, of one rotation matrix, in plain floats.
+def _quat_of(m: np.ndarray) -> tuple[float, float, float, float] | None:
+    """The unit quaternion (x, y, z, w), w >= 0, of one rotation matrix, in plain floats; None for a matrix that
+    scipy would first make orthogonal or refuse (not orthogonal to its tolerance, not finite, a reflection).
 
-    Shepperd's method, as scipy uses it: the largest of the trace and the diagonal picks the
-    component computed from it, which keeps every division well conditioned (near pi too).
+    Shepperd's method, as scipy uses it: the first largest of the diagonal and the trace picks
+    the component computed from it, which keeps every division well conditioned (near pi too).
     """
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = m.tolist()
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rows = m.tolist()
+    for r in range(3):  # scipy's test: R R^T is the identity to atol 1e-12 (and rtol 1e-5 on the diagonal)
+        a = rows[r]
+        for c in range(r, 3):
+            b = rows[c]
+            g = a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+            if not (abs(g - 1.0) <= 1e-12 + 1e-5 if r == c else abs(g) <= 1e-12):
+                return None  # also NaN
+    det = m00 * (m11 * m22 - m12 * m21) - m01 * (m10 * m22 - m12 * m20) + m02 * (m10 * m21 - m11 * m20)
+    if not det > 0.0:
+        return None
     trace = m00 + m11 + m22
-    if trace >= m00 and trace >= m11 and trace >= m22:
+    pick = max(range(4), key=(m00, m11, m22, trace).__getitem__)  # the first largest, as numpy's argmax
+    if pick == 3:
         x, y, z, w = m21 - m12, m02 - m20, m10 - m01, 1.0 + trace
-    elif m00 >= m11 and m00 >= m22:
+    elif pick == 0:
         x, y, z, w = 1.0 - trace + 2.0 * m00, m10 + m01, m20 + m02, m21 - m12
-    elif m11 >= m22:
+    elif pick == 1:
         x, y, z, w = m10 + m01, 1.0 - trace + 2.0 * m11, m21 + m12, m02 - m20
     else:
         x, y, z, w = m20 + m02, m21 + m12, 1.0 - trace + 2.0 * m22, m10 - m01

@@ -148,3 +148,20 @@ def test_rotation_log_numpy_refuses_what_scipy_refuses():
     with pytest.raises(ValueError, match="determinant"):
         g.rotation_log_numpy(bad)
     assert g.rotation_log_numpy(np.zeros((0, 3, 3))).shape == (0, 3)
+
+
+def test_one_matrix_paths_give_scipys_answer_on_ties_and_imperfect_matrices():
+    """Quarter turns (the trace ties a diagonal entry), matrices a little off orthogonal (scipy makes them
+    orthogonal first) and reflections (scipy refuses them) get exactly what scipy's batch path gives."""
+    rng = np.random.default_rng(8)
+    quarter = [Rotation.from_rotvec(a * np.pi / 2 * np.eye(3)[k]).as_matrix() for k in range(3) for a in (-1, 1, 2)]
+    noisy = [R + 1e-9 * rng.normal(size=(3, 3)) for R in Rotation.random(50, random_state=9).as_matrix()]
+    near_pi = [Rotation.from_rotvec((np.pi - 1e-10) * np.eye(3)[0]).as_matrix() + 1e-9 * rng.normal(size=(3, 3))]
+    for R in quarter + noisy + near_pi:
+        assert np.array_equal(g.rotation_log(R), g.rotation_log(R[None])[0])
+        assert np.array_equal(g.to_xyz_quat(_poses([R])[0])[1], g.to_xyz_quat(_poses([R]))[1][0])
+    for bad in (np.diag([1.0, 1.0, -1.0]), np.full((3, 3), np.nan)):
+        with pytest.raises(ValueError), np.errstate(invalid="ignore"):
+            g.rotation_log(bad[None])
+        with pytest.raises(ValueError), np.errstate(invalid="ignore"):
+            g.rotation_log(bad)

@@ -16,7 +16,7 @@ the data as ``floor_scale`` times each object's observation-noise variance (from
 absolute second difference of its trajectory, a robust estimate that motion at the
 recording's rate hardly disturbs), and never below ``min_floor``. With this floor the MI of
 unrelated static objects is near 0 while a carried object and its hand stay far above
-alpha_MI (``tests/test_mi.py`` measures both on noisy trajectories).
+alpha_MI (``tests/test_sparta_learner.py`` measures both on noisy trajectories).
 
 **Exact pruning.** :func:`mi_bound` bounds the floored MI of a pair from each object's
 own window statistics (how far its sample covariance rises above its floor). Windows where
