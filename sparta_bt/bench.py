@@ -269,14 +269,15 @@ def bench_control(small: bool) -> dict:
     return out
 
 
-def null_server(port: int, rate: float, duration: float):
-    """A bridge server with a NullAdapter in a subprocess."""
+def null_server(port: int, rate: float, duration: float, wait: str = "spin"):
+    """A bridge server with a NullAdapter in a subprocess, waiting between periods as ``wait`` says."""
     import subprocess
     import sys
 
     code = (
         "from sparta_bt.bridge.server import RobotServer, NullAdapter; "
-        f"RobotServer(NullAdapter(dt={1.0 / rate}), port={port}, rate={rate}, watchdog=1.0).serve(duration={duration})"
+        f"RobotServer(NullAdapter(dt={1.0 / rate}), port={port}, rate={rate}, watchdog=1.0, wait={wait!r})"
+        f".serve(duration={duration})"
     )
     return subprocess.Popen([sys.executable, "-c", code])
 
@@ -320,6 +321,7 @@ def bench_bridge(small: bool) -> dict:
     import zmq
 
     from .bridge import protocol as P
+    from .bridge.server import sched_yield
 
     seconds = 1.0 if small else 10.0
     out: dict = {}
@@ -327,13 +329,14 @@ def bench_bridge(small: bool) -> dict:
     import subprocess
     import sys
 
-    for rate, label in ((500.0, "500Hz"), (1000.0, "1000Hz"), (1000.0, "echo")):
+    runs = ((500.0, "500Hz"), (1000.0, "1000Hz"), (500.0, "500Hz poll"), (1000.0, "echo"))
+    for rate, label in runs:
         port = free_port()
         if label == "echo":  # the reference: bare pyzmq, same messages
             code = f"from sparta_bt.bench import echo; echo({port}, {seconds + 3.0})"
             proc = subprocess.Popen([sys.executable, "-c", code])
-        else:
-            proc = null_server(port, rate, seconds + 3.0)
+        else:  # the server as `bridge serve --sim` runs it (spinning between periods), and sleeping in poll
+            proc = null_server(port, rate, seconds + 3.0, wait="poll" if label.endswith("poll") else "spin")
         ctx = zmq.Context()
         push, sub, req = ctx.socket(zmq.PUSH), ctx.socket(zmq.SUB), ctx.socket(zmq.REQ)
         sub.setsockopt(zmq.SUBSCRIBE, b"")
@@ -362,6 +365,8 @@ def bench_bridge(small: bool) -> dict:
                         )
                     )
                     nxt += period
+                if not sub.poll(0):  # spinning, as a client at these rates would: the core to any thread that wants it
+                    sched_yield()  # (ZeroMQ's I/O threads, which carry the command and the state)
                 while sub.poll(0):
                     m = P.decode(sub.recv(), expect={"state"})
                     seqs.append(m["seq"])
@@ -373,7 +378,7 @@ def bench_bridge(small: bool) -> dict:
             r = {**_stats(rtt), "commands": k, "states": int(len(received)), "states_lost": lost}
             out[label] = r
             print(
-                f"  {label:>6s}: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
+                f"  {label:>10s}: round trip median {r['median_us'] / 1e3:.2f} ms, p99 {r['p99_us'] / 1e3:.2f} ms; "
                 f"{r['states']} states received, {lost} lost"
             )
         finally:
@@ -381,11 +386,11 @@ def bench_bridge(small: bool) -> dict:
                 s.close(0)
             ctx.term()
             proc.wait(timeout=seconds + 10)
-    ref = out["echo"]
+    ref, poll = out["echo"], out["500Hz poll"]
     out["figures"] = [
         f
         for rate, r in out.items()
-        if rate != "echo"
+        if rate not in ("echo", "500Hz poll")
         for f in (
             figure(
                 f"bridge round trip at {rate}, median", r["median_us"] / 1e3, "ms", "<= 0.3", ref["median_us"] / 1e3
@@ -394,7 +399,14 @@ def bench_bridge(small: bool) -> dict:
             figure(f"bridge states lost at {rate}", r["states_lost"], "states", "<= 0"),
         )
     ]
-    print("  (targets: median <= 0.3 ms, p99 <= 1 ms, 0 lost; echo: bare pyzmq, the same messages, the reference)")
+    out["figures"] += [  # the server that keeps no core busy (`bridge serve --wait poll`, the default with --ros)
+        figure("bridge round trip at 500Hz, server sleeping in poll, median", poll["median_us"] / 1e3, "ms"),
+        figure("bridge round trip at 500Hz, server sleeping in poll, p99", poll["p99_us"] / 1e3, "ms"),
+    ]
+    print(
+        "  (targets: median <= 0.3 ms, p99 <= 1 ms, 0 lost, for the server as `bridge serve --sim` runs it, spinning "
+        "between periods; poll: sleeping, no target; echo: bare pyzmq, the same messages, the reference)"
+    )
     return out
 
 

@@ -350,6 +350,11 @@ def test_one_owner_takeover_and_lease(robot):
     raw.close()
 
 
+def test_an_unknown_wait_is_refused():
+    with pytest.raises(ValueError, match="wait: expected one of spin, poll, got 'sleep'"):
+        RobotServer(NullAdapter(), port=free_port(), wait="sleep")
+
+
 def test_ports_are_validated():
     """Hole 5: ``--port 70000`` used to print that port and bind 4464..4466."""
     for port in (0, 65534, 70000, -1, "x", True):
@@ -906,14 +911,15 @@ def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():
         sim.close()
 
 
-def test_a_command_is_applied_when_it_arrives_and_many_in_one_period_move_no_more_than_one():
+@pytest.mark.parametrize("wait", RobotServer.WAITS)
+def test_a_command_is_applied_when_it_arrives_and_many_in_one_period_move_no_more_than_one(wait):
     """Between two periods the server applies an owner's command at once and publishes the state after it (the
-    same tick): the round trip does not wait for the next period. Ten commands within one period move a joint
-    no further than the velocity limit allows in one period."""
+    same tick), whether it spins or sleeps in poll: the round trip does not wait for the next period. Ten commands
+    within one period move a joint no further than the velocity limit allows in one period."""
     port = free_port()
     adapter = NullAdapter(dt=0.2)  # a slow robot: 5 periods a second
     adapter.velocity[:] = 1.0
-    server = RobotServer(adapter, port=port, watchdog=1.0, lease=5.0)
+    server = RobotServer(adapter, port=port, watchdog=1.0, lease=5.0, wait=wait)
     th = threading.Thread(target=server.serve, kwargs={"duration": 20.0}, daemon=True)
     th.start()
     client = BridgeBackend(f"tcp://127.0.0.1:{port}")

@@ -64,6 +64,23 @@ def _num(x) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
+_NUMBERS = {int, float}
+
+
+def _nums(xs) -> bool:
+    """Whether every item of the decoded list or map view ``xs`` is a finite integer or float (not a bool).
+
+    msgpack decodes to exact ``int`` and ``float``, so the types are compared exactly; all of it at C speed, since a
+    state's joints and poses are most of what a client decodes every period.
+    """
+    return set(map(type, xs)) <= _NUMBERS and all(map(math.isfinite, xs))
+
+
+def _names(xs) -> bool:
+    """Whether every item of ``xs`` is a string."""
+    return set(map(type, xs)) <= {str}
+
+
 def _short(x) -> str:
     """``repr(x)``, cut so that an error reply never echoes a large field back."""
     r = repr(x)
@@ -77,10 +94,9 @@ def _need(cond, what):
 
 def _check_state(m):
     for k in ("q", "qd"):
-        _need(
-            isinstance(m.get(k), dict) and all(isinstance(a, str) and _num(b) for a, b in m[k].items()),
-            f"state.{k}: expected a map of joint names to numbers",
-        )
+        v = m.get(k)
+        if not (isinstance(v, dict) and _names(v.keys()) and _nums(v.values())):
+            raise ProtocolError(f"state.{k}: expected a map of joint names to numbers")
     _need(
         isinstance(m.get("held"), dict)
         and all(isinstance(a, str) and (b is None or isinstance(b, str)) for a, b in m["held"].items()),
@@ -90,18 +106,19 @@ def _check_state(m):
     _need(isinstance(objs, dict), "state.objects: expected a map")
     for name, o in objs.items():
         _need(isinstance(name, str) and isinstance(o, dict), "state.objects: expected name -> {pose, stamp, valid}")
-        _need(
-            isinstance(o.get("pose"), list) and len(o["pose"]) == 16 and all(_num(x) for x in o["pose"]),
-            f"state.objects.{name}.pose: expected 16 numbers",
-        )
-        _need(_num(o.get("stamp")) and isinstance(o.get("valid"), bool), f"state.objects.{name}: stamp and valid")
+        pose = o.get("pose")
+        if not (isinstance(pose, list) and len(pose) == 16 and _nums(pose)):
+            raise ProtocolError(f"state.objects.{name}.pose: expected 16 numbers")
+        if not (_num(o.get("stamp")) and isinstance(o.get("valid"), bool)):
+            raise ProtocolError(f"state.objects.{name}: stamp and valid")
     _need(
         isinstance(m.get("last_cmd"), int) and not isinstance(m["last_cmd"], bool),
         "state.last_cmd: expected an integer",
     )
     _need(m.get("owner") is None or isinstance(m["owner"], str), "state.owner: expected a session id or nil")
     for k in ("stopped", "estop", "stop_latched"):
-        _need(isinstance(m.get(k), bool), f"state.{k}: expected true or false")
+        if not isinstance(m.get(k), bool):
+            raise ProtocolError(f"state.{k}: expected true or false")
     _need(
         isinstance(m.get("tick"), int) and not isinstance(m["tick"], bool) and m["tick"] >= 0,
         "state.tick: expected a count of periods",
@@ -111,9 +128,9 @@ def _check_state(m):
 def _check_command(m):
     _need(m.get("mode") in ("position", "velocity"), "command.mode: expected position or velocity")
     names, values = m.get("names"), m.get("values")
-    _need(isinstance(names, list) and all(isinstance(n, str) for n in names), "command.names: expected strings")
+    _need(isinstance(names, list) and _names(names), "command.names: expected strings")
     _need(
-        isinstance(values, list) and len(values) == len(names) and all(_num(v) for v in values),
+        isinstance(values, list) and len(values) == len(names) and _nums(values),
         "command.values: expected one finite number per name",
     )
 
@@ -144,10 +161,13 @@ def decode(data: bytes, expect=None) -> dict:
     except Exception as exc:
         raise ProtocolError(f"not a msgpack message ({type(exc).__name__})") from None
     _need(isinstance(m, dict), "expected a map")
-    _need(m.get("v") == VERSION, f"protocol version {_short(m.get('v'))}: this side speaks {VERSION}")
+    if m.get("v") != VERSION:
+        raise ProtocolError(f"protocol version {_short(m.get('v'))}: this side speaks {VERSION}")
     kind = m.get("type")
-    _need(kind in TYPES, f"unknown message type {_short(kind)}")
-    _need(expect is None or kind in expect, f"unexpected message type {kind!r} here")
+    if kind not in TYPES:
+        raise ProtocolError(f"unknown message type {_short(kind)}")
+    if not (expect is None or kind in expect):
+        raise ProtocolError(f"unexpected message type {kind!r} here")
     seq = m.get("seq")
     _need(
         isinstance(seq, int) and not isinstance(seq, bool) and 0 <= seq < MAX_SEQ,

@@ -3,10 +3,14 @@
 :class:`RobotServer` runs one loop at ``rate`` Hz: it drains the command socket, answers
 requests, applies the owner's newest command within the robot's limits whatever the client
 sent, steps the adapter and publishes the state (``tick``: the periods stepped). Between two
-periods it does not sleep: it waits on its sockets, answers a request at once, and applies
-an owner's command as soon as it arrives, publishing the state that follows (the same
-``tick``), so a command reaches the robot without waiting for the next period. Safety does
-not depend on the client:
+periods it watches its sockets, answers a request at once, and applies an owner's command
+as soon as it arrives, publishing the state that follows (the same ``tick``), so a command
+reaches the robot without waiting for the next period. It watches them by spinning
+(``wait="spin"``, the default: one core busy, and it hands the core over, ``sched_yield``,
+whenever another thread such as ZeroMQ's I/O threads wants it) or by sleeping in ``poll``
+until a message or the next period (``wait="poll"``: no core busy, but each message waits
+for the thread to wake, up to a millisecond and more on a loaded machine). Safety does not
+depend on the client:
 
 - **one owner**: ``hello`` gives the robot to a session (a secret token) when nobody holds
   it; commands, heartbeats and ``mode`` requests from any other client are refused. A second
@@ -36,6 +40,8 @@ keygen``) the server uses ZeroMQ CURVE and refuses every client whose public key
 
 from __future__ import annotations
 
+import math
+import os
 import secrets
 import time
 from dataclasses import dataclass, field
@@ -44,6 +50,19 @@ import numpy as np
 import zmq
 
 from . import protocol as P
+
+sched_yield = getattr(os, "sched_yield", lambda: time.sleep(0))  # POSIX only; elsewhere, the nearest
+
+
+def _waiting(sock: zmq.Socket) -> bool:
+    """Whether a message waits on ``sock`` (asked of ZeroMQ directly: a refused non-blocking receive raises, which
+    cost a tenth of a round trip)."""
+    return bool(int(sock.get(zmq.EVENTS)) & zmq.POLLIN)
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``x`` within ``lo..hi``, as numpy's clip gives it for one float."""
+    return min(max(x, lo), hi)
 
 
 class SimAdapter:
@@ -188,8 +207,11 @@ class RobotServer:
     """Serves ``adapter`` on ``port`` (state), ``port + 1`` (commands), ``port + 2`` (requests), by the module's rules.
 
     ``watchdog`` and ``lease`` are in seconds; the loop runs every ``1 / rate`` seconds (the adapter's ``dt`` without a
-    rate), paced in real time when ``realtime``; ``keys`` is a key folder for CURVE.
+    rate), paced in real time when ``realtime``; ``keys`` is a key folder for CURVE; ``wait`` (``"spin"`` or
+    ``"poll"``) is how it waits between periods (the module's docstring).
     """
+
+    WAITS = ("spin", "poll")
 
     BUDGET = 256  # messages read per socket per tick: a flood cannot stall the loop
     MAX_LEAD = 0.2  # s at the velocity limit: how far a target may lead the measured joints
@@ -205,8 +227,12 @@ class RobotServer:
         rate: float | None = None,
         realtime: bool = True,
         handshake: float = 1.0,
+        wait: str = "spin",
     ):
         P.check_port(port)
+        if wait not in self.WAITS:
+            raise ValueError(f"wait: expected one of {', '.join(self.WAITS)}, got {wait!r}")
+        self.wait = wait
         self.adapter = adapter
         self.watchdog = watchdog
         self.lease = lease
@@ -279,10 +305,9 @@ class RobotServer:
         """Read the commands waiting; whether one of the owner's was accepted (to apply at once)."""
         accepted = False
         for _ in range(self.BUDGET):
-            try:
-                raw = self.pull.recv(zmq.NOBLOCK)
-            except zmq.Again:
+            if not _waiting(self.pull):
                 return accepted
+            raw = self.pull.recv(zmq.NOBLOCK)
             try:
                 m = P.decode(raw, expect=P.COMMANDS)
             except P.ProtocolError:
@@ -316,10 +341,9 @@ class RobotServer:
 
     def _requests(self):
         for _ in range(self.BUDGET):
-            try:
-                frames = self.router.recv_multipart(zmq.NOBLOCK)
-            except zmq.Again:
+            if not _waiting(self.router):
                 return
+            frames = self.router.recv_multipart(zmq.NOBLOCK)
             # REQ peers put an empty delimiter after the envelope; a DEALER may not: then the envelope is the id
             cut = frames.index(b"", 1) + 1 if b"" in frames[1:] else 1
             envelope, body = frames[:cut], frames[cut:]
@@ -391,32 +415,46 @@ class RobotServer:
         m = self.pending
         if m is None:
             return
-        st = self.adapter.state()
-        names = [n for n in m["names"] if n in self.index]
-        vals = np.array([v for n, v in zip(m["names"], m["values"]) if n in self.index], float)
-        k = np.array([self.index[n] for n in names], int)
-        q = np.array([st["q"][n] for n in names])
-        vmax = np.where(np.isfinite(self.adapter.velocity[k]), self.adapter.velocity[k], 3.0)
+        q = self.adapter.state()["q"]
         # the shorter of the robot's period and the loop's: a faster loop than the robot
         # (a real robot is not stepped) must not move a joint more than its limit allows
         dt = min(self.adapter.dt, self.period)
-        # from the last target, not from the measured joints: a joint tracking its target lags it
-        # (by more than one period's motion at speed, or under gravity), and a target pulled back
-        # to the measured position every period would never be reached
-        last = np.where(np.isfinite(self.sent[k]), self.sent[k], q)
-        self.sent[k] = last  # after a stop: where the joints were when the first command came
-        prev = np.where(np.isfinite(self.applied[k]), self.applied[k], last)
-        if m["mode"] == "velocity":
-            target = last + np.clip(vals, -vmax, vmax) * dt
-        else:
-            target = last + np.clip(vals - last, -vmax * dt, vmax * dt)
-        target = np.clip(target, prev - vmax * dt, prev + vmax * dt)  # a reversal within a period: no faster either
-        lead = vmax * self.MAX_LEAD
-        target = np.clip(np.clip(target, q - lead, q + lead), self.lo[k], self.hi[k])
-        self.applied[k] = target
-        if period_end:
-            self.sent[k] = target
-        self.adapter.apply(names, target.tolist())
+        velocity = m["mode"] == "velocity"
+        names, targets, rows = [], [], []
+        # joint by joint in floats: a command names a few joints, and numpy's per-call cost on arrays this small
+        # was most of the round trip (90 us of it)
+        for n, v in zip(m["names"], m["values"]):
+            k = self.index.get(n)
+            if k is None:
+                continue
+            qk, vmax = float(q[n]), float(self.adapter.velocity[k])
+            vmax = vmax if math.isfinite(vmax) else 3.0
+            step = vmax * dt
+            # from the last target, not from the measured joints: a joint tracking its target lags it
+            # (by more than one period's motion at speed, or under gravity), and a target pulled back
+            # to the measured position every period would never be reached
+            last = float(self.sent[k])
+            # after a stop: where the joints were when the first command came
+            last = last if math.isfinite(last) else qk
+            prev = float(self.applied[k])
+            prev = prev if math.isfinite(prev) else last
+            if velocity:
+                target = last + _clip(v, -vmax, vmax) * dt
+            else:
+                target = last + _clip(v - last, -step, step)
+            target = _clip(target, prev - step, prev + step)  # a reversal within a period: no faster either
+            lead = vmax * self.MAX_LEAD
+            target = _clip(_clip(target, qk - lead, qk + lead), float(self.lo[k]), float(self.hi[k]))
+            names.append(n)
+            targets.append(float(target))
+            rows.append((k, last))
+        for k, last in rows:  # after all of them: a joint named twice is computed from the same last target
+            self.sent[k] = last
+        for (k, _), target in zip(rows, targets):
+            self.applied[k] = target
+            if period_end:
+                self.sent[k] = target
+        self.adapter.apply(names, targets)
 
     def tick(self):
         """One loop iteration: read commands and requests, then step the robot and publish its state.
@@ -467,7 +505,13 @@ class RobotServer:
             left = until - time.monotonic()
             if left <= 0:
                 return
-            ready = dict(poller.poll(int(left * 1000)))  # whole ms: the last one spins, never oversleeps
+            # poll: whole ms, so the last one spins and never oversleeps the period
+            timeout = 0 if self.wait == "spin" else int(left * 1000)
+            ready = dict(poller.poll(timeout))
+            if not ready:
+                if timeout == 0:  # spinning: the core to any thread that wants it (ZeroMQ's I/O threads first)
+                    sched_yield()
+                continue
             if self.router in ready:
                 self._requests()
             if self.pull in ready and self._commands():

@@ -39,7 +39,14 @@ def cmd_bridge_serve(args) -> int:
 
     try:
         server = RobotServer(
-            adapter, host=args.host, port=args.port, keys=args.keys, watchdog=args.watchdog, lease=args.lease
+            adapter,
+            host=args.host,
+            port=args.port,
+            keys=args.keys,
+            watchdog=args.watchdog,
+            lease=args.lease,
+            # rospy delivers the joint states on its own threads, which a spinning loop would keep from the GIL
+            wait=args.wait or ("poll" if args.ros else "spin"),
         )
     except (zmq.ZMQError, OSError) as exc:
         print(f"error: cannot serve on {args.host}:{args.port}..{args.port + 2}: {exc}", file=sys.stderr)
@@ -99,6 +106,13 @@ def add_commands(sub) -> None:
         type=float_arg(0.0, 3600.0, low_open=True),
         default=1.0,
         help="seconds of silence after which the owning client loses the robot (default 1)",
+    )
+    serve.add_argument(
+        "--wait",
+        choices=("spin", "poll"),  # RobotServer.WAITS (the server module is imported only to serve)
+        default=None,
+        help="between periods: spin on the sockets (one core busy, the lowest latency; the default with --sim) or "
+        "sleep in poll (no core busy, a command may wait a millisecond more; the default with --ros)",
     )
     serve.add_argument(
         "--horizon",
