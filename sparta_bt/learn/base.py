@@ -128,22 +128,24 @@ class EventLearner:
         The skeleton's ``report`` says which demonstrations were used and which were set
         aside (their events disagree with the consensus of the others), and why.
         """
-        demos = [self.prepare(d) for d in demos]
+        demos = list(demos)
         if not demos:
             raise ValueError("fit needs at least one demonstration")
 
         def one(d):
+            d = self.prepare(d)  # per demonstration, in the workers too
             ev = self.events(d)
             if progress:
                 progress(1)
-            return ev
+            return d, ev
 
         workers = self.n_jobs if self.n_jobs else (os.cpu_count() or 1)
         if workers > 1 and len(demos) > 1:
             with ThreadPoolExecutor(max_workers=min(workers, len(demos))) as pool:
-                events = list(pool.map(one, demos))
+                done = list(pool.map(one, demos))
         else:
-            events = [one(d) for d in demos]
+            done = [one(d) for d in demos]
+        demos, events = [d for d, _ in done], [ev for _, ev in done]
         return fit_skeleton(
             demos,
             events,
