@@ -250,6 +250,14 @@ def bench_control(small: bool) -> dict:
     a_max = np.full(8, 1.5)
     reps = 3 if small else 20
     out["toppra_ms_per_path"] = float(np.median(_timed(lambda: retime(path, ctl.v_max, a_max), reps))) * 1e3
+    out["pink_piqp"] = _pink_ticks(chain, ctl, home, T, n)
+    if out["pink_piqp"]:
+        print(
+            f"  {'pink + piqp':12s} median {out['pink_piqp']['median_us']:7.1f} us   p99 "
+            f"{out['pink_piqp']['p99_us']:7.1f} us   (the reference: the same chain, goal and limits)"
+        )
+    else:
+        print("  pink + piqp: not installed (pip install pin-pink), no reference")
     stream = Stream(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
     stream.reset(home)
     target = np.full(8, 0.5)
@@ -258,15 +266,50 @@ def bench_control(small: bool) -> dict:
     print(
         f"  ruckig update: median {out['ruckig_update']['median_us']:.1f} us, p99 {out['ruckig_update']['p99_us']:.1f} us"
     )
+    pink = out["pink_piqp"]["median_us"] if out["pink_piqp"] else None
     out["figures"] = [
-        figure(f"control tick, {s}, median", t["median_us"], "us", "<= 100" if s == "piqp-dense" else None)
+        figure(
+            f"control tick, {s}, median",
+            t["median_us"],
+            "us",
+            "<= 100" if s == "piqp-dense" else None,
+            pink if s == "piqp-dense" else None,
+        )
         for s, t in out["ticks"].items()
     ] + [
         figure("toppra retiming of a path", out["toppra_ms_per_path"], "ms"),
         figure("ruckig update, median", out["ruckig_update"]["median_us"], "us"),
     ]
-    print("  (target: the piqp-dense tick <= 100 us median)")
+    print("  (target: the piqp-dense tick <= 100 us median, ahead of pink + piqp on the same machine)")
     return out
+
+
+def _pink_ticks(chain, ctl, home, T, n: int) -> dict | None:
+    """The reference for the control tick: pink (differential IK on qpsolvers, with Pinocchio) and piqp, one step
+    (its FK and Jacobians, the frame task's error and Jacobian, the QP with the position and velocity limits, the
+    solve) on the same chain as a Pinocchio model, toward the same pose; None without pink or Pinocchio."""
+    try:
+        import pink
+        import pinocchio as pin
+        from pink.tasks import FrameTask
+    except ImportError:
+        return None
+    engine = getattr(chain, "engine", None)
+    if engine is None or not hasattr(engine, "model"):
+        return None
+    model = engine.model.copy()
+    model.lowerPositionLimit, model.upperPositionLimit = ctl.lo.copy(), ctl.hi.copy()  # inf: no limit, to pink too
+    model.velocityLimit = ctl.v_max.copy()
+    config = pink.Configuration(model, model.createData(), home.copy())
+    task = FrameTask("tip", position_cost=1.0, orientation_cost=1.0)
+    task.set_target(pin.SE3(T[:3, :3].copy(), T[:3, 3].copy()))
+    dt, times = ctl.cfg.dt, []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        v = pink.solve_ik(config, [task], dt, solver="piqp")
+        config.integrate_inplace(v, dt)  # the next step's FK and Jacobians
+        times.append(time.perf_counter() - t0)
+    return _stats(times)
 
 
 def null_server(port: int, rate: float, duration: float, wait: str = "spin"):

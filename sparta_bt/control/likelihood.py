@@ -204,9 +204,7 @@ class AttachedObject:
         """World pose of o and the 6 x n Jacobian of its twist (v_o, w) in the world frame
         (and, with ``with_tool``, the tool frame's own world Jacobian)."""
         T, J = self.chain.fk_jacobian(q)
-        Rb = self.base[:3, :3]
-        Jtool = np.empty_like(J)
-        Jtool[:3], Jtool[3:] = Rb @ J[:3], Rb @ J[3:]
+        Jtool = (self.base[:3, :3] @ J.reshape(2, 3, -1)).reshape(J.shape)  # linear and angular rows rotated at once
         Tw = self.base @ T
         To = Tw @ self.tool_T_o
         Jo = Jtool.copy()

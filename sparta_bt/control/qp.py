@@ -110,6 +110,9 @@ class LikelihoodQP:
         self.v_max = np.where(np.isfinite(chain.velocity), chain.velocity, 3.0) * scale
         self.lo = chain.soft_lower
         self.hi = chain.soft_upper
+        # the limits with a missing one as -inf / +inf: q - lo and hi - q are then the room left, inf without a limit
+        self._lo = np.where(np.isfinite(self.lo), self.lo, -np.inf)
+        self._hi = np.where(np.isfinite(self.hi), self.hi, np.inf)
         self._dense = None
         self._dense_shape: tuple = ()
         self._h: dict[int, np.ndarray] = {}
@@ -122,13 +125,12 @@ class LikelihoodQP:
         before its limit. Standing still is always allowed (a joint just past a soft limit is not
         forced back faster than the QP can also keep the tool's speed limit)."""
         dt = self.cfg.dt
-        room_lo = np.where(np.isfinite(self.lo), q - self.lo, np.inf)
-        room_hi = np.where(np.isfinite(self.hi), self.hi - q, np.inf)
+        room_lo, room_hi = q - self._lo, self._hi - q
         lb = np.maximum(-self.v_max, -room_lo / dt)
         ub = np.minimum(self.v_max, room_hi / dt)
         if self.a_max is not None and braking:
-            lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.clip(room_lo, 0, None)))
-            ub = np.minimum(ub, np.sqrt(2 * self.a_max * np.clip(room_hi, 0, None)))
+            lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.maximum(room_lo, 0)))
+            ub = np.minimum(ub, np.sqrt(2 * self.a_max * np.maximum(room_hi, 0)))
         return np.minimum(lb, 0.0), np.maximum(ub, 0.0)
 
     def tick(
