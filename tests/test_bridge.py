@@ -350,6 +350,113 @@ def test_one_owner_takeover_and_lease(robot):
     raw.close()
 
 
+def _targets_by_numpy(server, m):
+    """The limited targets of command ``m`` as arrays, the rules of RobotServer._apply written with numpy (the oracle
+    the server's joint-by-joint floats must match bit for bit); returns (names, targets, sent, applied) after it."""
+    sent, applied, a = server.sent.copy(), server.applied.copy(), server.adapter
+    names = [n for n in m["names"] if n in server.index]
+    vals = np.array([v for n, v in zip(m["names"], m["values"]) if n in server.index], float)
+    k = np.array([server.index[n] for n in names], int)
+    q = np.array([a.state()["q"][n] for n in names])
+    vmax = np.where(np.isfinite(a.velocity[k]), a.velocity[k], 3.0)
+    dt = min(a.dt, server.period)
+    last = np.where(np.isfinite(sent[k]), sent[k], q)
+    sent[k] = last
+    prev = np.where(np.isfinite(applied[k]), applied[k], last)
+    if m["mode"] == "velocity":
+        target = last + np.clip(vals, -vmax, vmax) * dt
+    else:
+        target = last + np.clip(vals - last, -vmax * dt, vmax * dt)
+    target = np.clip(target, prev - vmax * dt, prev + vmax * dt)
+    lead = vmax * server.MAX_LEAD
+    target = np.clip(np.clip(target, q - lead, q + lead), server.lo[k], server.hi[k])
+    applied[k] = target
+    return names, target, sent, applied
+
+
+def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
+    """Random robots (infinite velocity limits, one-sided and signed-zero joint limits), commands (position and
+    velocity, unknown and repeated names) and states (after stops, a joint exactly at a limit): the targets sent,
+    and the server's last and applied targets, are bit for bit those of the rules written with numpy arrays."""
+    rng = np.random.default_rng(7)
+    choose = lambda *xs: xs[rng.integers(len(xs))]  # noqa: E731
+    for case in range(40):
+        n = int(rng.integers(1, 6))
+        adapter = NullAdapter(n=n, dt=float(choose(0.002, 0.01, 1 / 60)))
+        adapter.velocity = np.array([choose(np.inf, 0.5, 2.0, float(rng.uniform(0.01, 4))) for _ in range(n)])
+        adapter.lower = np.array([choose(-np.inf, -0.0, float(rng.uniform(-2, 0))) for _ in range(n)])
+        adapter.upper = np.array([choose(np.inf, 0.0, float(rng.uniform(0, 2))) for _ in range(n)])
+        server = RobotServer(adapter, port=free_port(), rate=float(choose(100.0, 500.0)), realtime=False)
+        sent_to: list = []
+
+        def apply(names, positions, f=adapter.apply, log=sent_to):
+            log.append((names, positions))
+            f(names, positions)
+
+        adapter.apply = apply
+        try:
+            for _ in range(50):
+                if rng.random() < 0.1:  # a stop: the next command starts from where the joints are
+                    server.sent[:] = server.applied[:] = np.nan
+                if rng.random() < 0.1:
+                    adapter.q[:] = np.where(
+                        (rng.random(n) < 0.5) & np.isfinite(adapter.lower), adapter.lower, adapter.q
+                    )
+                pool = [*adapter.names, "unknown"]
+                names = [pool[int(i)] for i in rng.integers(len(pool), size=int(rng.integers(1, 2 * n + 2)))]
+                values = [float(choose(0.0, -0.0, rng.normal(0, 2))) for _ in names]
+                m = {"mode": choose("position", "velocity"), "names": names, "values": values}
+                want_names, want, want_sent, want_applied = _targets_by_numpy(server, m)
+                server.pending, period_end = m, bool(rng.random() < 0.5)
+                server._apply(period_end=period_end)
+                got_names, got = sent_to.pop()
+                if period_end:
+                    want_sent[[server.index[x] for x in want_names]] = want
+                assert got_names == want_names
+                assert np.array_equal(np.array(got, float), want, equal_nan=True)
+                assert np.signbit(np.array(got, float)).tolist() == np.signbit(want).tolist()
+                assert np.array_equal(server.sent, want_sent, equal_nan=True), case
+                assert np.array_equal(server.applied, want_applied, equal_nan=True), case
+                adapter.step()
+        finally:
+            server.close()
+
+
+def test_a_spinning_server_spins_only_while_a_client_holds_the_robot():
+    """wait="spin" keeps a core busy only for an owner: idle, it sleeps in poll; with an owner (the ticks fed by
+    heartbeats) it spins, and a poll server does not."""
+    import psutil
+
+    def cpu_per_second(wait, own):
+        port = free_port()
+        code = (
+            "from sparta_bt.bridge.server import RobotServer, NullAdapter; "
+            f"RobotServer(NullAdapter(dt=0.01), port={port}, rate=100.0, watchdog=1.0, wait={wait!r}).serve(duration=6)"
+        )
+        proc = subprocess.Popen([sys.executable, "-c", code])
+        client = None
+        try:
+            time.sleep(1.5)  # the server's imports
+            client = BridgeBackend(f"tcp://127.0.0.1:{port}") if own else None
+            ps = psutil.Process(proc.pid)
+            c0, t0 = sum(ps.cpu_times()[:2]), time.monotonic()
+            while time.monotonic() - t0 < 1.0:
+                if client is not None:
+                    client.step()  # a heartbeat each period: the client keeps the robot
+                else:
+                    time.sleep(0.01)
+            return (sum(ps.cpu_times()[:2]) - c0) / (time.monotonic() - t0)
+        finally:
+            if client is not None:
+                client.close()
+            proc.kill()
+            proc.wait()
+
+    assert cpu_per_second("spin", own=False) < 0.25
+    assert cpu_per_second("poll", own=True) < 0.25
+    assert cpu_per_second("spin", own=True) > 0.4
+
+
 def test_an_unknown_wait_is_refused():
     with pytest.raises(ValueError, match="wait: expected one of spin, poll, got 'sleep'"):
         RobotServer(NullAdapter(), port=free_port(), wait="sleep")

@@ -5,12 +5,13 @@ requests, applies the owner's newest command within the robot's limits whatever 
 sent, steps the adapter and publishes the state (``tick``: the periods stepped). Between two
 periods it watches its sockets, answers a request at once, and applies an owner's command
 as soon as it arrives, publishing the state that follows (the same ``tick``), so a command
-reaches the robot without waiting for the next period. It watches them by spinning
-(``wait="spin"``, the default: one core busy, and it hands the core over, ``sched_yield``,
-whenever another thread such as ZeroMQ's I/O threads wants it) or by sleeping in ``poll``
-until a message or the next period (``wait="poll"``: no core busy, but each message waits
-for the thread to wake, up to a millisecond and more on a loaded machine). Safety does not
-depend on the client:
+reaches the robot without waiting for the next period. While a client holds the robot it
+watches them by spinning (``wait="spin"``, the default: one core busy, which it gives up,
+``sched_yield``, to any thread waiting for that core, such as ZeroMQ's I/O threads that
+carry the messages); with ``wait="poll"``, and while nobody holds the robot, it sleeps in
+``poll`` until a message or the next period (no core busy; each message waits for the
+thread to wake, about 0.1 ms of median on a 2-core machine). Safety does not depend on the
+client:
 
 - **one owner**: ``hello`` gives the robot to a session (a secret token) when nobody holds
   it; commands, heartbeats and ``mode`` requests from any other client are refused. A second
@@ -61,8 +62,10 @@ def _waiting(sock: zmq.Socket) -> bool:
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
-    """``x`` within ``lo..hi``, as numpy's clip gives it for one float."""
-    return min(max(x, lo), hi)
+    """``x`` within ``lo..hi`` as numpy's clip gives it for one float: a bound on a tie (signed zeros), and NaN
+    wherever ``x`` or a bound is NaN (Python's ``min`` and ``max`` would drop a NaN bound and so a limit)."""
+    x = x if (x != x or x > lo) else lo
+    return x if (x != x or x < hi) else hi
 
 
 class SimAdapter:
@@ -505,11 +508,12 @@ class RobotServer:
             left = until - time.monotonic()
             if left <= 0:
                 return
-            # poll: whole ms, so the last one spins and never oversleeps the period
-            timeout = 0 if self.wait == "spin" else int(left * 1000)
+            # spinning only for a client that holds the robot; polling in whole ms, so that the last one spins and
+            # never oversleeps the period
+            timeout = 0 if (self.wait == "spin" and self.owner is not None) else int(left * 1000)
             ready = dict(poller.poll(timeout))
             if not ready:
-                if timeout == 0:  # spinning: the core to any thread that wants it (ZeroMQ's I/O threads first)
+                if timeout == 0:  # spinning: the core to a thread waiting for it (ZeroMQ's I/O threads, say)
                     sched_yield()
                 continue
             if self.router in ready:

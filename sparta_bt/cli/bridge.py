@@ -45,7 +45,7 @@ def cmd_bridge_serve(args) -> int:
             keys=args.keys,
             watchdog=args.watchdog,
             lease=args.lease,
-            # rospy delivers the joint states on its own threads, which a spinning loop would keep from the GIL
+            # on the robot's own computer a core stays free for its other processes
             wait=args.wait or ("poll" if args.ros else "spin"),
         )
     except (zmq.ZMQError, OSError) as exc:
@@ -111,8 +111,9 @@ def add_commands(sub) -> None:
         "--wait",
         choices=("spin", "poll"),  # RobotServer.WAITS (the server module is imported only to serve)
         default=None,
-        help="between periods: spin on the sockets (one core busy, the lowest latency; the default with --sim) or "
-        "sleep in poll (no core busy, a command may wait a millisecond more; the default with --ros)",
+        help="between periods, while a client holds the robot: spin on the sockets (one core busy, the lowest "
+        "latency; the default with --sim) or sleep in poll (no core busy, about 0.1 ms more per command; the default "
+        "with --ros)",
     )
     serve.add_argument(
         "--horizon",
