@@ -660,6 +660,9 @@ IDENTITIES = ("cup_blue", "cup_red", "cup_green", "saucer", "spoon", "book", "le
 FEATURE_DIM = 16
 FEATURE_SEED = 7401
 FEATURE_NOISE = 0.08
+# features are rounded to this many decimals: the QR that makes them rounds differently on different CPUs' LAPACK
+# kernels in the last digits, and the shipped sets must regenerate byte for byte anywhere
+FEATURE_DECIMALS = 8
 
 
 def identity_features() -> dict[str, np.ndarray]:
@@ -675,7 +678,7 @@ def identity_features() -> dict[str, np.ndarray]:
             v = 0.3 * g + 0.5 * c + np.sqrt(1 - 0.09 - 0.25) * u
         else:
             v = 0.3 * g + np.sqrt(1 - 0.09) * u
-        out[name] = v / np.linalg.norm(v)
+        out[name] = np.round(v / np.linalg.norm(v), FEATURE_DECIMALS)
     return out
 
 
@@ -755,7 +758,7 @@ def renamed(
             for o in demo.names:
                 v = ident[o] + FEATURE_NOISE * _unit(r.normal(size=FEATURE_DIM))
                 rows.append(v / np.linalg.norm(v))
-            feats = np.array(rows)[order]
+            feats = np.round(np.array(rows)[order], FEATURE_DECIMALS)
         demo = _relabel(demo, names, order, feats)
         demos.append(demo)
         maps.append({o: names[o] for o in IDENTITIES if o in names})
