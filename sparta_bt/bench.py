@@ -250,14 +250,14 @@ def bench_control(small: bool) -> dict:
     a_max = np.full(8, 1.5)
     reps = 3 if small else 20
     out["toppra_ms_per_path"] = float(np.median(_timed(lambda: retime(path, ctl.v_max, a_max), reps))) * 1e3
-    out["pink_piqp"] = _pink_ticks(chain, ctl, home, T, n)
+    out["pink_piqp"] = _pink_ticks(chain, LikelihoodQP(chain, ControllerConfig()), home, T, n)  # the ticks' limits
     if out["pink_piqp"]:
         print(
             f"  {'pink + piqp':12s} median {out['pink_piqp']['median_us']:7.1f} us   p99 "
-            f"{out['pink_piqp']['p99_us']:7.1f} us   (the reference: the same chain, goal and limits)"
+            f"{out['pink_piqp']['p99_us']:7.1f} us   (the reference: the same chain, pose and joint limits)"
         )
     else:
-        print("  pink + piqp: not installed (pip install pin-pink), no reference")
+        print("  pink + piqp: no reference (needs pink, `pip install pin-pink`, and the chain in Pinocchio)")
     stream = Stream(8, 0.01, ctl.v_max, a_max, np.full(8, 20.0))
     stream.reset(home)
     target = np.full(8, 0.5)
@@ -286,8 +286,11 @@ def bench_control(small: bool) -> dict:
 
 def _pink_ticks(chain, ctl, home, T, n: int) -> dict | None:
     """The reference for the control tick: pink (differential IK on qpsolvers, with Pinocchio) and piqp, one step
-    (its FK and Jacobians, the frame task's error and Jacobian, the QP with the position and velocity limits, the
-    solve) on the same chain as a Pinocchio model, toward the same pose; None without pink or Pinocchio."""
+    (its FK and Jacobians, the frame task's error and Jacobian, the QP with the joints' position and velocity limits,
+    the solve) on the same chain as a Pinocchio model, toward the same pose; None without pink or Pinocchio.
+
+    Not quite the same problem: pink's frame task weighs position and orientation alike (the tick whitens them by the
+    goal's covariance), and its QP has no rows for the tool's speed limits (the tick's has 12)."""
     try:
         import pink
         import pinocchio as pin
@@ -328,11 +331,13 @@ def null_server(port: int, rate: float, duration: float, wait: str = "spin"):
 def echo(port: int, duration: float) -> None:
     """The reference for the bridge's round trip: bare pyzmq on the same sockets and messages, no robot.
 
-    It answers ``hello`` and publishes, for every command, a state that echoes it.
+    It answers ``hello`` and publishes, for every command, a state that echoes it; it waits as the server does,
+    spinning on its sockets and yielding its core.
     """
     import zmq
 
     from .bridge import protocol as P
+    from .bridge.server import sched_yield
 
     ctx = zmq.Context()
     pub, pull, rep = ctx.socket(zmq.PUB), ctx.socket(zmq.PULL), ctx.socket(zmq.REP)
@@ -343,12 +348,16 @@ def echo(port: int, duration: float) -> None:
     poller.register(pull, zmq.POLLIN)
     poller.register(rep, zmq.POLLIN)
     state: dict = {"q": {}, "qd": {}, "held": {}, "objects": {}, "owner": None, "stopped": False}
-    seq, end = 0, time.monotonic() + duration
+    seq, end, quiet = 0, time.monotonic() + duration, time.monotonic()
     while time.monotonic() < end:
-        ready = dict(poller.poll(10))
-        if not ready:  # a state now and then, as a robot side's stream (a client waits for one before hello)
-            seq += 1
-            pub.send(P.encode("state", seq, last_cmd=-1, tick=seq, estop=False, stop_latched=False, **state))
+        ready = dict(poller.poll(0))  # spinning and yielding, as the bridge server does while a client holds it
+        if not ready:
+            if time.monotonic() - quiet > 0.01:  # a state now and then, as a robot side's stream (a client waits
+                seq, quiet = seq + 1, time.monotonic()  # for one before hello)
+                pub.send(P.encode("state", seq, last_cmd=-1, tick=seq, estop=False, stop_latched=False, **state))
+            sched_yield()
+            continue
+        quiet = time.monotonic()
         if rep in ready:
             rep.recv()
             rep.send(P.encode("reply", 0, session="echo"))
