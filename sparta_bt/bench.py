@@ -417,8 +417,8 @@ def bench_bridge(small: bool) -> dict:
                         )
                     )
                     nxt += period
-                if not sub.poll(0):  # spinning, as a client at these rates would: the core to any thread that wants it
-                    sched_yield()  # (ZeroMQ's I/O threads, which carry the command and the state)
+                if not sub.poll(0):  # spinning, as a client at these rates would, and giving the core up to a
+                    sched_yield()  # thread waiting for it (ZeroMQ's I/O threads carry the command and the state)
                 while sub.poll(0):
                     m = P.decode(sub.recv(), expect={"state"})
                     seqs.append(m["seq"])

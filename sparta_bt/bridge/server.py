@@ -451,12 +451,9 @@ class RobotServer:
             names.append(n)
             targets.append(float(target))
             rows.append((k, last))
-        for k, last in rows:  # after all of them: a joint named twice is computed from the same last target
-            self.sent[k] = last
-        for (k, _), target in zip(rows, targets):
+        for (k, last), target in zip(rows, targets):  # after all of them: a joint named twice, from one last target
             self.applied[k] = target
-            if period_end:
-                self.sent[k] = target
+            self.sent[k] = target if period_end else last
         self.adapter.apply(names, targets)
 
     def tick(self):
