@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 from conftest import ROOT, SHARED
 
+from sparta_bt.control.likelihood import AttachedObject
 from sparta_bt.robot import load_robot
 from sparta_bt.robot.model import RobotConfigError
+from sparta_bt.synthetic import pose
 
 ROBOT = load_robot("pr2")
 JOINTS = ["torso_lift_joint", *ROBOT.groups["right_arm"], *ROBOT.groups["left_arm"]]
@@ -179,7 +181,8 @@ def test_bad_config_is_named(tmp_path):
 
 def test_the_pinocchio_kinematics_are_the_numpy_chain_s():
     """With Pinocchio installed, chains run on it; FK and Jacobian equal the numpy chain's (the reference) to 1e-12,
-    for the arms with and without the torso, a reversed joint order and a chain with a mimic (numpy only)."""
+    for the arms with and without the torso, a reversed joint order and a chain with a mimic (numpy only); so do
+    the pose and Jacobians of an object held on the tip of a chain placed in the world."""
     pytest.importorskip("pinocchio")
     rng = np.random.default_rng(8)
     cases = [
@@ -196,5 +199,16 @@ def test_the_pinocchio_kinematics_are_the_numpy_chain_s():
             (T, J), (T0, J0) = fast.fk_jacobian(q), ref.fk_jacobian(q)
             assert np.allclose(T, T0, atol=1e-12) and np.allclose(J, J0, atol=1e-12)
             assert np.allclose(fast.fk(q), ref.fk(q), atol=1e-12)
+        # an object held on the tip of a chain placed in the world: Pinocchio's placed model, numpy's products
+        base, tool_T_o = (
+            pose(rng.normal(size=3), rng.normal(size=3)),
+            pose(rng.normal(size=3) * 0.1, rng.normal(size=3)),
+        )
+        on_fast, on_ref = AttachedObject(fast, base, tool_T_o), AttachedObject(ref, base, tool_T_o)
+        for _ in range(10):
+            q = rng.uniform(-1.0, 1.0, len(joints))
+            for a, b in zip(on_fast.pose_and_jacobian(q, with_tool=True), on_ref.pose_and_jacobian(q, with_tool=True)):
+                assert np.allclose(a, b, atol=1e-12)
+            assert np.allclose(on_fast.pose(q), on_fast.pose_and_jacobian(q)[0], atol=1e-12)
     with pytest.raises(ValueError, match="cannot run on Pinocchio"):
         ROBOT.chain(cases[-1][0], cases[-1][1], engine="pinocchio")

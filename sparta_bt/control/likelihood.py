@@ -38,7 +38,7 @@ def so3_left_jacobian_inv(phi: np.ndarray) -> np.ndarray:
     ``c = (1 - (th/2) cot(th/2)) / th^2`` (1/12 near zero), in floats: a control tick needs
     one per goal term, and numpy's small-array calls cost more than the arithmetic.
     """
-    x, y, z = float(phi[0]), float(phi[1]), float(phi[2])
+    x, y, z = phi.tolist()
     t2 = x * x + y * y + z * z
     if t2 < 1e-12:
         c = 1.0 / 12.0
@@ -47,24 +47,26 @@ def so3_left_jacobian_inv(phi: np.ndarray) -> np.ndarray:
         c = (1.0 - half / math.tan(half)) / t2
     d = 1.0 - c * t2
     return np.array(
-        [
-            [d + c * x * x, 0.5 * z + c * x * y, -0.5 * y + c * x * z],
-            [-0.5 * z + c * x * y, d + c * y * y, 0.5 * x + c * y * z],
-            [0.5 * y + c * x * z, -0.5 * x + c * y * z, d + c * z * z],
-        ]
-    )
+        (
+            *(d + c * x * x, 0.5 * z + c * x * y, -0.5 * y + c * x * z),
+            *(-0.5 * z + c * x * y, d + c * y * y, 0.5 * x + c * y * z),
+            *(0.5 * y + c * x * z, -0.5 * x + c * y * z, d + c * z * z),
+        )
+    ).reshape(3, 3)
 
 
 def so3_log(R: np.ndarray) -> np.ndarray:
-    """Rotation vector of one rotation matrix (fast path for control; scipy's near pi)."""
-    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    if c > 1.0 - 1e-10:
-        return 0.5 * w
-    if c < -0.99:
+    """Rotation vector of one rotation matrix (fast path for control, in floats; scipy's near pi)."""
+    (a, b, c), (d, e, f), (g, h, i) = R.tolist()
+    cos = 0.5 * (a + e + i - 1.0)
+    if cos > 1.0 - 1e-10:
+        s = 0.5
+    elif cos < -0.99:
         return geometry.rotation_log(R)
-    th = math.acos(c)
-    return (0.5 * th / math.sin(th)) * w
+    else:
+        th = math.acos(cos)
+        s = 0.5 * th / math.sin(th)
+    return np.array((s * (h - f), s * (c - g), s * (d - b)))
 
 
 @functools.lru_cache(maxsize=1024)
@@ -153,48 +155,56 @@ class Goal:
         return float(0.5 * r @ r + self.const)
 
     def residuals_and_twist_jacobian(self, T_o, refs) -> tuple[np.ndarray, np.ndarray]:
-        """Whitened residuals and their Jacobian with respect to the object's world twist (v_o, w)."""
+        """Whitened residuals and their Jacobian with respect to the object's world twist (v_o, w).
+
+        Written with ``ndarray.dot``, which on 3x3 and 6x6 arrays costs a third of ``@``'s call.
+        """
         m = len(self.terms)
         r = np.empty(6 * m)
         J = np.empty((6 * m, 6))
         Ro, po = T_o[:3, :3], T_o[:3, 3]
         rk = np.empty(6)
+        B = np.zeros((6, 6))  # the unwhitened Jacobian, [[lin, x], [0, rot]] (x only for an inverse term)
         for k, t in enumerate(self.terms):
             Tl = refs[t.reference]
             Rl, pl = Tl[:3, :3], Tl[:3, 3]
-            L = t.Linv
             if not t.inverse:
-                A = t.RmT @ Rl.T
-                phi = so3_log(A @ Ro)
-                rk[:3] = Rl.T @ (po - pl) - t.pm
-                lin = Rl.T
-                rot = so3_left_jacobian_inv(phi) @ A
-                J[6 * k : 6 * k + 6, :3] = L[:, :3] @ lin
+                RlT = Rl.T
+                A = t.RmT.dot(RlT)
+                phi = so3_log(A.dot(Ro))
+                rk[:3] = RlT.dot(po - pl) - t.pm
+                B[:3, :3] = RlT
+                B[:3, 3:] = 0.0
+                B[3:, 3:] = so3_left_jacobian_inv(phi).dot(A)
             else:
-                A = t.RmT @ Ro.T
-                phi = so3_log(A @ Rl)
-                rk[:3] = Ro.T @ (pl - po) - t.pm
-                rot = -so3_left_jacobian_inv(phi) @ A
-                J[6 * k : 6 * k + 6, :3] = L[:, :3] @ -Ro.T
-                J[6 * k : 6 * k + 6, 3:] = L[:, :3] @ (Ro.T @ _skew(pl - po))
+                RoT = Ro.T
+                A = t.RmT.dot(RoT)
+                phi = so3_log(A.dot(Rl))
+                d = pl - po
+                rk[:3] = RoT.dot(d) - t.pm
+                B[:3, :3] = -RoT
+                B[:3, 3:] = RoT.dot(_skew(d))
+                B[3:, 3:] = -so3_left_jacobian_inv(phi).dot(A)
             rk[3:] = phi
-            r[6 * k : 6 * k + 6] = L @ rk
-            # Linv is lower triangular and the Jacobian is block-wise [[lin, x], [0, rot]]: its rotation
-            # columns take the rotation block through Linv's last three columns
-            if t.inverse:
-                J[6 * k : 6 * k + 6, 3:] += L[:, 3:] @ rot
-            else:
-                J[6 * k : 6 * k + 6, 3:] = L[:, 3:] @ rot
+            r[6 * k : 6 * k + 6] = t.Linv.dot(rk)
+            J[6 * k : 6 * k + 6] = t.Linv.dot(B)
         return r, J
 
 
 class AttachedObject:
-    """The moved object o on a chain: ``T_o = base . fk(q) . tool_T_o``, with its joint Jacobian."""
+    """The moved object o on a chain: ``T_o = base . fk(q) . tool_T_o``, with its joint Jacobian.
+
+    ``base`` and ``tool_T_o`` are fixed once it is made (a new placement is a new object): a chain that runs on
+    Pinocchio then gives o's pose and both Jacobians from one placed model (:meth:`~sparta_bt.robot.pinocchio_chain.
+    PinocchioChain.placed`), with no numpy after it.
+    """
 
     def __init__(self, chain, base: np.ndarray | None = None, tool_T_o: np.ndarray | None = None):
         self.chain = chain
-        self.base = np.eye(4) if base is None else np.asarray(base, float)
-        self.tool_T_o = np.eye(4) if tool_T_o is None else np.asarray(tool_T_o, float)
+        self.base = np.eye(4) if base is None else np.array(base, float)
+        self.tool_T_o = np.eye(4) if tool_T_o is None else np.array(tool_T_o, float)
+        self.base.flags.writeable = self.tool_T_o.flags.writeable = False
+        self._placed = None  # the chain's Pinocchio model placed at base, with o on its tip: made on first use
 
     def pose(self, q) -> np.ndarray:
         """World pose (4x4) of the object at joint positions ``q``."""
@@ -203,6 +213,12 @@ class AttachedObject:
     def pose_and_jacobian(self, q, with_tool: bool = False):
         """World pose of o and the 6 x n Jacobian of its twist (v_o, w) in the world frame
         (and, with ``with_tool``, the tool frame's own world Jacobian)."""
+        placed = self._placed
+        if placed is None and getattr(self.chain, "engine", None) is not None:
+            placed = self._placed = self.chain.engine.placed(self.base, self.tool_T_o)
+        if placed is not None:
+            To, Jo, Jtool = placed(q)
+            return (To, Jo, Jtool) if with_tool else (To, Jo)
         T, J = self.chain.fk_jacobian(q)
         Jtool = (self.base[:3, :3] @ J.reshape(2, 3, -1)).reshape(J.shape)  # linear and angular rows rotated at once
         Tw = self.base @ T
@@ -278,4 +294,5 @@ def residuals_and_jacobian(goal: Goal, obj: AttachedObject, q, refs, with_tool: 
     """Whitened residuals and their joint Jacobian for configuration ``q``; o's pose (and the tool Jacobian)."""
     To, Jo, Jtool = obj.pose_and_jacobian(q, with_tool=True)
     r, Jt = goal.residuals_and_twist_jacobian(To, refs)
-    return (r, Jt @ Jo, To, Jtool) if with_tool else (r, Jt @ Jo, To)
+    J = Jt.dot(Jo)
+    return (r, J, To, Jtool) if with_tool else (r, J, To)

@@ -113,6 +113,7 @@ class LikelihoodQP:
         # the limits with a missing one as -inf / +inf: q - lo and hi - q are then the room left, inf without a limit
         self._lo = np.where(np.isfinite(self.lo), self.lo, -np.inf)
         self._hi = np.where(np.isfinite(self.hi), self.hi, np.inf)
+        self._neg_v_max = -self.v_max
         self._dense = None
         self._dense_shape: tuple = ()
         self._h: dict[int, np.ndarray] = {}
@@ -125,11 +126,11 @@ class LikelihoodQP:
         before its limit. Standing still is always allowed (a joint just past a soft limit is not
         forced back faster than the QP can also keep the tool's speed limit)."""
         dt = self.cfg.dt
-        room_lo, room_hi = q - self._lo, self._hi - q
-        lb = np.maximum(-self.v_max, -room_lo / dt)
+        room_hi = self._hi - q
+        lb = np.maximum(self._neg_v_max, (self._lo - q) / dt)  # -(q - lo) / dt
         ub = np.minimum(self.v_max, room_hi / dt)
         if self.a_max is not None and braking:
-            lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.maximum(room_lo, 0)))
+            lb = np.maximum(lb, -np.sqrt(2 * self.a_max * np.maximum(q - self._lo, 0)))
             ub = np.minimum(ub, np.sqrt(2 * self.a_max * np.maximum(room_hi, 0)))
         return np.minimum(lb, 0.0), np.maximum(ub, 0.0)
 
@@ -150,21 +151,20 @@ class LikelihoodQP:
             rc, Jc, Jtool2 = coupling(q)
             r, J, Jtool = np.concatenate([r, rc]), np.vstack([J, Jc]), np.vstack([Jtool, Jtool2])
         n = len(q)
-        dt = max(cfg.dt, horizon or 0.0)
-        P = dt * dt * (J.T @ J)
+        Js = max(cfg.dt, horizon or 0.0) * J  # (ndarray.dot below: on arrays this small it costs a third of @)
+        P, c = Js.T.dot(Js), Js.T.dot(r)
         P.flat[:: n + 1] += 2 * cfg.damping
-        c = dt * (J.T @ r)
         if cfg.posture_weight and posture is not None:
             P.flat[:: n + 1] += 2 * cfg.posture_weight
             c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
-        G = np.concatenate([Jtool, -Jtool])
+        G = np.concatenate([Jtool.T, -Jtool.T], axis=1).T  # [J_tool; -J_tool], in the column order piqp reads
         h = self._speed_limits(len(G))
         lb, ub = self.bounds(q, braking)
         if cfg.solver == FAST_PIQP:
             qdot = self._piqp(P, c, G, h, lb, ub)
         else:
             qdot = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver=cfg.solver)
-        return qdot, float(0.5 * r @ r + goal.const), To
+        return qdot, 0.5 * float(r.dot(r)) + goal.const, To
 
     def _speed_limits(self, rows: int) -> np.ndarray:
         """The tool speed limits of ``rows`` rows of [J_tool; -J_tool] (linear, angular, per tool), made once per size."""
@@ -178,14 +178,15 @@ class LikelihoodQP:
         import piqp
 
         n = len(c)
-        if self._dense is None or self._dense_shape != G.shape:  # set up again when the rows change (a coupling)
+        if self._dense is None or self._dense_shape != G.shape:  # set up again when the rows change (a coupling);
+            # h, the speed limits, is the same for a shape: an update leaves it
             self._dense_shape = G.shape
             s = piqp.DenseSolver()
             s.settings.verbose = False
             s.setup(P, c, np.zeros((0, n)), np.zeros(0), G, np.full(len(h), -np.inf), h, lb, ub)
             self._dense = s
         else:
-            self._dense.update(P=P, c=c, G=G, h_u=h, x_l=lb, x_u=ub)
+            self._dense.update(P=P.T, c=c, G=G, x_l=lb, x_u=ub)  # P.T: P is symmetric, and P.T in column order
         status = self._dense.solve()
         return self._dense.result.x.copy() if status == piqp.PIQP_SOLVED else None
 

@@ -71,6 +71,43 @@ class PinocchioChain:
         J[:, self.cols] = Jp
         return T, J
 
+    def placed(self, base, tip_T_o) -> "PlacedChain":
+        """This chain with its base at ``base`` (4x4, in the world) and a frame o at ``tip_T_o`` (4x4) in the tip's."""
+        return PlacedChain(self, base, tip_T_o)
+
+
+class PlacedChain:
+    """A :class:`PinocchioChain` placed in the world, carrying a frame o on its tip: called with ``q``, it gives o's
+    world pose and the world Jacobians (linear rows first, of the frames' origins) of o and of the tip, in one pass.
+
+    The placement is folded into a copy of the model (the base into the first joint's placement, o as a frame on
+    the last joint), so the world frame is Pinocchio's own and nothing is multiplied in numpy afterwards.
+    """
+
+    def __init__(self, chain: PinocchioChain, base, tip_T_o):
+        pin = chain.pin
+        self.pin, self.chain = pin, chain
+        m = chain.model.copy()
+        base, tip_T_o = np.asarray(base, float), np.asarray(tip_T_o, float)
+        m.jointPlacements[1] = pin.SE3(base[:3, :3].copy(), base[:3, 3].copy()) * m.jointPlacements[1]
+        tip = m.frames[chain.frame]
+        o = tip.placement * pin.SE3(tip_T_o[:3, :3].copy(), tip_T_o[:3, 3].copy())
+        self.o = m.addFrame(pin.Frame("o", tip.parentJoint, chain.frame, o, pin.FrameType.OP_FRAME))
+        self.model, self.data = m, m.createData()
+
+    def __call__(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(T_o, J_o, J_tip)``: o's world pose (4x4) and the 6 x n world Jacobians of o and of the tip."""
+        pin, m, d, c = self.pin, self.model, self.data, self.chain
+        pin.computeJointJacobians(m, d, c._q(q))
+        Jo = pin.getFrameJacobian(m, d, self.o, pin.LOCAL_WORLD_ALIGNED)
+        Jt = pin.getFrameJacobian(m, d, c.frame, pin.LOCAL_WORLD_ALIGNED)
+        To = pin.updateFramePlacement(m, d, self.o).homogeneous
+        if c.identity:
+            return To, Jo, Jt
+        Jo2, Jt2 = np.zeros((6, c.n)), np.zeros((6, c.n))
+        Jo2[:, c.cols], Jt2[:, c.cols] = Jo, Jt
+        return To, Jo2, Jt2
+
 
 def build(chain) -> PinocchioChain | None:
     """A :class:`PinocchioChain` for ``chain``, or None: Pinocchio is not installed, or a joint of the chain moves
