@@ -117,6 +117,7 @@ class LikelihoodQP:
         self._dense = None
         self._dense_shape: tuple = ()
         self._h: dict[int, np.ndarray] = {}
+        self._d: dict[int, np.ndarray] = {}
         if self.cfg.solver != FAST_PIQP and self.cfg.solver not in qpsolvers.available_solvers:
             raise ValueError(f"QP solver {self.cfg.solver!r} is not installed (installed: {', '.join(solvers())})")
 
@@ -153,7 +154,7 @@ class LikelihoodQP:
         n = len(q)
         Js = max(cfg.dt, horizon or 0.0) * J  # (ndarray.dot below: on arrays this small it costs a third of @)
         P, c = Js.T.dot(Js), Js.T.dot(r)
-        P.flat[:: n + 1] += 2 * cfg.damping
+        P += self._damping(n)
         if cfg.posture_weight and posture is not None:
             P.flat[:: n + 1] += 2 * cfg.posture_weight
             c -= 2 * cfg.posture_weight * cfg.posture_gain * (posture - q)
@@ -165,6 +166,12 @@ class LikelihoodQP:
         else:
             qdot = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver=cfg.solver)
         return qdot, 0.5 * float(r.dot(r)) + goal.const, To
+
+    def _damping(self, n: int) -> np.ndarray:
+        """``2 lambda I`` (n x n), made once per size: one addition instead of a strided one on the diagonal."""
+        if n not in self._d:
+            self._d[n] = 2 * self.cfg.damping * np.eye(n)
+        return self._d[n]
 
     def _speed_limits(self, rows: int) -> np.ndarray:
         """The tool speed limits of ``rows`` rows of [J_tool; -J_tool] (linear, angular, per tool), made once per size."""
