@@ -164,7 +164,7 @@ class Goal:
         J = np.empty((6 * m, 6))
         Ro, po = T_o[:3, :3], T_o[:3, 3]
         rk = np.empty(6)
-        B = np.zeros((6, 6))  # the unwhitened Jacobian, [[lin, x], [0, rot]] (x only for an inverse term)
+        Bd, Bi = np.zeros((6, 6)), np.zeros((6, 6))  # a term's unwhitened Jacobian [[lin, x], [0, rot]], x = 0 in Bd
         for k, t in enumerate(self.terms):
             Tl = refs[t.reference]
             Rl, pl = Tl[:3, :3], Tl[:3, 3]
@@ -173,8 +173,8 @@ class Goal:
                 A = t.RmT.dot(RlT)
                 phi = so3_log(A.dot(Ro))
                 rk[:3] = RlT.dot(po - pl) - t.pm
+                B = Bd
                 B[:3, :3] = RlT
-                B[:3, 3:] = 0.0
                 B[3:, 3:] = so3_left_jacobian_inv(phi).dot(A)
             else:
                 RoT = Ro.T
@@ -182,6 +182,7 @@ class Goal:
                 phi = so3_log(A.dot(Rl))
                 d = pl - po
                 rk[:3] = RoT.dot(d) - t.pm
+                B = Bi
                 B[:3, :3] = -RoT
                 B[:3, 3:] = RoT.dot(_skew(d))
                 B[3:, 3:] = -so3_left_jacobian_inv(phi).dot(A)
