@@ -366,6 +366,29 @@ def test_two_arms_carry_an_object_rigid_between_their_tools():
     assert np.linalg.norm(geometry.relative(start_grip, grip())[:3, 3]) > 0.05  # then it backed off
 
 
+def test_a_two_arm_step_anneals_on_its_goal_not_on_the_strain_between_the_tools():
+    """The coupling that keeps the other tool on a held object steers the QP, but the tick's NLL (what a step
+    anneals on) is the goal's alone: two arms moving a rigid object strain the coupling, and a lowering judged on
+    that strain stopped centimetres short while it still moved towards its goal."""
+    from sparta_bt.control.likelihood import HeldBetween
+    from sparta_bt.robot import ChainUnion
+
+    union = ChainUnion([LEFT, CHAIN])
+    q = np.r_[HOME[0], ROBOT.home_vector(LEFT.joints)[1:], HOME[1:]]
+    TA, TB = union.fk(q), union.frame(1).fk(q)
+    strained = geometry.relative(TA, TB) @ pose([0.004, 0.0, 0.0], [0.0, 0.03, 0.0])  # 4 mm and 1.7 deg off
+    held = HeldBetween(union, np.eye(4), geometry.from_6d(np.r_[0.08, 0, 0, 0, 0, 0]), 1, strained)
+    refs = {"world": np.eye(4)}
+    target = held.pose(q)
+    target[:3, 3] += [0.05, -0.06, 0.04]
+    goal = Goal([Term("world", geometry.to_6d(target), np.diag([1e-4] * 3 + [1e-3] * 3))])
+    ctl = LikelihoodQP(union, ControllerConfig(velocity_scale={"torso_lift_joint": 5.0}))
+    qdot, nll, To = ctl.tick(q, goal, held, refs)
+    rc = held.coupling(q)[0]
+    assert qdot is not None and np.linalg.norm(rc) > 30.0  # the coupling is strained, and steers the QP
+    assert nll == pytest.approx(goal.nll(To, refs), rel=1e-12)
+
+
 def test_an_object_the_robot_cannot_name_is_held_while_it_stays_where_the_grasp_had_it():
     """A real gripper senses a grip, not what it grips (``SOMETHING``): the executive names it when the hand closed
     at that object's grasp, and a Hold sees it dropped once the fingers slid more than SLIP on it, or opened."""

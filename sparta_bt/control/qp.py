@@ -140,6 +140,10 @@ class LikelihoodQP:
     ):
         """One tick: ``(qdot, nll, T_o)``; qdot is None when the QP has no solution.
 
+        ``nll`` is the goal's negative log-likelihood at ``q``. An object held by two tools adds its coupling's
+        residuals to the QP (the other tool stays where it holds the object), not to ``nll``: the coupling strains
+        as the two arms move a rigid object between them, and a step must anneal on the goal, not on that strain.
+
         ``qdot`` would remove the residual in one tick (a Gauss-Newton step), or, with
         ``horizon`` (s), over that time: a gain of 1/horizon, for a command stream that
         cannot change velocity at once. ``braking`` (with ``a_max``) keeps each joint slow enough
@@ -147,6 +151,7 @@ class LikelihoodQP:
         """
         cfg = self.cfg
         r, J, To, Jtool = residuals_and_jacobian(goal, obj, q, refs, with_tool=True)
+        nll = 0.5 * float(r.dot(r)) + goal.const  # the goal's alone: what a step anneals on
         coupling = getattr(obj, "coupling", None)  # an object held by two tools: the other tool stays on it
         if coupling is not None:
             rc, Jc, Jtool2 = coupling(q)
@@ -165,7 +170,7 @@ class LikelihoodQP:
             qdot = self._piqp(P, c, G, h, lb, ub)
         else:
             qdot = qpsolvers.solve_qp(P, c, G, h, lb=lb, ub=ub, solver=cfg.solver)
-        return qdot, 0.5 * float(r.dot(r)) + goal.const, To
+        return qdot, nll, To
 
     def _damping(self, n: int) -> np.ndarray:
         """``2 lambda I`` (n x n), made once per size: one addition instead of a strided one on the diagonal."""
