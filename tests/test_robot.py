@@ -1,3 +1,4 @@
+import pickle
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -208,7 +209,11 @@ def test_the_pinocchio_kinematics_are_the_numpy_chain_s():
         for _ in range(10):
             q = rng.uniform(-1.0, 1.0, len(joints))
             for a, b in zip(on_fast.pose_and_jacobian(q, with_tool=True), on_ref.pose_and_jacobian(q, with_tool=True)):
-                assert np.allclose(a, b, atol=1e-12)
-            assert np.allclose(on_fast.pose(q), on_fast.pose_and_jacobian(q)[0], atol=1e-12)
+                assert np.allclose(a, b, rtol=0, atol=1e-12)
+            assert np.allclose(on_fast.pose(q), on_fast.pose_and_jacobian(q)[0], rtol=0, atol=1e-12)
+        copied = pickle.loads(pickle.dumps(on_fast))  # a used object copies (to another process) with its placement
+        q = rng.uniform(-1.0, 1.0, len(joints))
+        for a, b in zip(copied.pose_and_jacobian(q, with_tool=True), on_ref.pose_and_jacobian(q, with_tool=True)):
+            assert np.allclose(a, b, rtol=0, atol=1e-12)
     with pytest.raises(ValueError, match="cannot run on Pinocchio"):
         ROBOT.chain(cases[-1][0], cases[-1][1], engine="pinocchio")

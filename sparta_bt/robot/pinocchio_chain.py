@@ -94,6 +94,10 @@ class PlacedChain:
         o = tip.placement * pin.SE3(tip_T_o[:3, :3].copy(), tip_T_o[:3, 3].copy())
         self.o = m.addFrame(pin.Frame("o", tip.parentJoint, chain.frame, o, pin.FrameType.OP_FRAME))
         self.model, self.data = m, m.createData()
+        self.args = (chain, base.copy(), tip_T_o.copy())
+
+    def __reduce__(self):
+        return PlacedChain, self.args  # as the chain's: a copy places its own model
 
     def __call__(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(T_o, J_o, J_tip)``: o's world pose (4x4) and the 6 x n world Jacobians of o and of the tip."""
@@ -131,6 +135,6 @@ def build(chain) -> PinocchioChain | None:
         seen.add(k)
         segments.append((pending @ M0, prismatic, axis, k))
         pending = np.eye(4)
-    if len(seen) != chain.n or not np.allclose(pending, np.eye(4)):
+    if not seen or len(seen) != chain.n or not np.allclose(pending, np.eye(4)):
         return None  # a chain with no joint of its own, or one ending in a held joint: not worth it
     return PinocchioChain(segments, chain.tail.copy(), chain.n)
