@@ -56,7 +56,7 @@ def from_xyz_quat(xyz, quat) -> np.ndarray:
     simulation asks for every object, every tick) takes scipy's formula in plain floats,
     bit for bit what scipy gives, in a tenth of the time a ``Rotation`` takes.
     """
-    if len(quat) == 4 and np.ndim(quat) == 1:
+    if type(quat) is tuple and len(quat) == 4 and type(quat[0]) is float or len(quat) == 4 and np.ndim(quat) == 1:
         x, y, z, w = (float(v) for v in quat)
         n = math.sqrt(x * x + y * y + z * z + w * w)
         return _pose_of(x / n, y / n, z / n, w / n, *(float(v) for v in xyz))

@@ -454,8 +454,9 @@ class TaskSkeleton:
         return cls.from_dict(load_yaml(path, "skeleton file", _FileError), path)
 
 
-class _NoAliases(yaml.SafeDumper):
-    """Writes every value out (skeleton files are read without anchors and aliases)."""
+class _NoAliases(getattr(yaml, "CSafeDumper", yaml.SafeDumper)):  # type: ignore[misc]
+    """Writes every value out (skeleton files are read without anchors and aliases); through libyaml where PyYAML
+    has it (the same text, a third of the time: every run writes its skeleton)."""
 
     def ignore_aliases(self, data):
         return True

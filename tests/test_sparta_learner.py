@@ -202,6 +202,19 @@ def test_skeleton_yaml_round_trip(tmp_path):
     assert back.steps[1].goals[0].reference == "toaster"
     g = back.steps[1].goals[0]
     assert np.isfinite(g.nll(np.eye(4)))
+    # written through libyaml where PyYAML has it: the text PyYAML's own emitter writes
+    import yaml
+
+    from sparta_bt.skeleton import _NoAliases
+
+    class PurePython(yaml.SafeDumper):
+        def ignore_aliases(self, data):
+            return True
+
+    for kind in (dict, list):
+        PurePython.add_multi_representer(kind, _NoAliases.yaml_multi_representers[kind])
+    pure = yaml.dump(sk.to_dict(), Dumper=PurePython, sort_keys=False, default_flow_style=None, width=120)
+    assert sk.to_yaml() == pure
 
 
 def test_registry_lists_the_learner_with_its_defaults():

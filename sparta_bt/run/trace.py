@@ -32,6 +32,7 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         self.motion_path.unlink(missing_ok=True)  # a previous run's, in a reused folder
         self.motion_fh: Any = None  # opened with the first motion record
         self.last: dict[str, str] = {}
+        self.live: dict[str, py_trees.behaviour.Behaviour] | None = None  # last seen not INVALID (None: before a tick)
         self.uids = {id(n): k + 1 for k, n in enumerate(preorder(root))}  # as Groot2 and the monitor number them
         self.starts: dict[str, float] = {}
         self.steps: list[dict] = []
@@ -49,6 +50,11 @@ class TraceWriter(py_trees.visitors.VisitorBase):
         if self.last.get(behaviour.name) == status:
             return
         self.last[behaviour.name] = status
+        if self.live is not None:
+            if status == "INVALID":
+                self.live.pop(behaviour.name, None)
+            else:
+                self.live[behaviour.name] = behaviour
         t = self.now
         self.lines.append(
             json.dumps(
@@ -79,9 +85,18 @@ class TraceWriter(py_trees.visitors.VisitorBase):
 
     def finalise(self) -> None:
         """After a tick: every node's status as the tick left it (a halt), then the tick's lines reach the file
-        (flushed) before the next control period."""
-        for node in self.root.iterate():
-            self.run(node)
+        (flushed) before the next control period.
+
+        A node that the tick did not visit can only have been halted (made INVALID), so after the first tick only
+        the nodes last seen in another status are looked at again, not the whole tree.
+        """
+        if self.live is None:  # the first tick: every node
+            for node in self.root.iterate():
+                self.run(node)
+            self.live = {n.name: n for n in self.root.iterate() if n.status != py_trees.common.Status.INVALID}
+        else:
+            for node in list(self.live.values()):
+                self.run(node)
         if self.lines:
             self.fh.write("\n".join(self.lines) + "\n")
             self.fh.flush()
