@@ -499,7 +499,7 @@ def bench_sim(small: bool) -> dict:
     sim_s, wall_s = sum(r["sim_s"] for r in runs), sum(r["wall_s"] for r in runs)
     n = 100 if small else 1000
     with W.World(task) as w:
-        period = _period_ms(w, n)
+        period, steps, dt = _period_ms(w, n), max(1, int(round((1.0 / 60.0) / w.dt))), w.dt
     with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task) as w:
         full = _period_ms(w, n)  # the reference: the URDF's 45 joints and 87 links, as PyBullet loads it
     r: dict = {
@@ -518,7 +518,7 @@ def bench_sim(small: bool) -> dict:
         f"of execution = {r['realtime_factor']:.1f}x real time (target >= 10x); {r['succeeded']}/{len(runs)} achieved"
     )
     print(
-        f"  physics of one 1/60 s control period of the toast scene (4 steps of 1/240 s), median: {period:.3f} ms;"
+        f"  physics of one 1/60 s control period of the toast scene ({steps} steps of 1/{1 / dt:.0f} s), median: {period:.3f} ms;"
         f" with the URDF as it is (45 joints, 87 links; the reference, same run): {full:.3f} ms"
     )
     return r

@@ -221,3 +221,48 @@ def test_the_simulated_robot_has_the_driven_joints_only_and_its_frames_where_the
             ):
                 T = w.base_pose @ w.model.chain(joints[:n], frame).fk(q[:n])
                 assert np.allclose(w.link_pose(frame), T, atol=1e-6), frame
+
+
+def test_the_robot_world_steps_as_its_physics_says_and_the_demonstrations_keep_theirs():
+    """1/120 s steps for a robot's world, 1/240 s where an object holds beads; rolling friction only on round objects
+    (none on a box); the demonstrations' world as the shipped demonstrations were recorded."""
+    from sparta_bt.sim.physics import DEMONSTRATION, Physics, robot_physics
+    from sparta_bt.sim.world import World
+
+    toast, pour = load_task(ROOT / "tasks" / "toast.yaml"), load_task(ROOT / "tasks" / "pour.yaml")
+    assert robot_physics(toast).dt == pytest.approx(1 / 120) and robot_physics(pour).dt == pytest.approx(1 / 240)
+    with World(toast) as w:
+        assert w.dt == pytest.approx(1 / 120)
+        rolling = {n: w.p.getDynamicsInfo(b, -1, **w.kw)[6] for n, b in w.bodies.items()}
+        assert rolling["toast"] == 0.0 and rolling["tray"] == 0.0  # boxes only
+        assert rolling["plate"] == pytest.approx(0.001) and rolling["cup"] == pytest.approx(0.001)  # cylinders
+    with World(toast, with_robot=False, physics=DEMONSTRATION) as w:
+        assert w.dt == pytest.approx(1 / 240)
+        assert w.p.getDynamicsInfo(w.bodies["toast"], -1, **w.kw)[6] == pytest.approx(0.001)
+    with pytest.raises(ValueError, match="rolling_friction"):
+        Physics(rolling_friction="boxes")
+    with pytest.raises(ValueError, match="dt"):
+        Physics(dt=0.0)
+
+
+def test_a_joint_servo_answers_in_the_same_time_whatever_the_physics_step():
+    """PyBullet's position gain is per step: the world scales it with the step, so a joint's step response over
+    0.1 s is the same at 1/120 s and 1/240 s steps (with the gain fixed, the coarser step lags: 0.122 rad after 50 ms
+    instead of 0.141)."""
+    from sparta_bt.sim.physics import Physics
+    from sparta_bt.sim.world import World
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    reached = {}
+    for dt in (1 / 120, 1 / 240):
+        with World(task, physics=Physics(dt=dt)) as w:
+            q0 = w.joint_state()[0]["r_elbow_flex_joint"]
+            w.set_joint_targets({"r_elbow_flex_joint": q0 + 0.2})
+            trail = []
+            for _ in range(round(0.1 / dt)):
+                w.step()
+                trail.append(w.joint_state()[0]["r_elbow_flex_joint"] - q0)
+            reached[dt] = trail[round(0.05 / dt) - 1], trail[-1]
+    (early_120, end_120), (early_240, end_240) = reached[1 / 120], reached[1 / 240]
+    assert end_120 == pytest.approx(0.2, abs=0.02) and end_240 == pytest.approx(0.2, abs=0.02)
+    assert early_120 == pytest.approx(early_240, abs=0.01)  # after 50 ms: the same part of the step, in time

@@ -33,6 +33,7 @@ from .. import geometry
 from ..demo import Demonstration, write_csv
 from ..events import WORLD, Event
 from ..task import Part, SceneObject, Task, sample_layout
+from .physics import DEMONSTRATION
 from .world import World
 
 HOVER = 0.12  # m above the grasp point before descending
@@ -383,7 +384,9 @@ class Demonstrator:
         clutter = add_clutter(task, poses, rng, int(rng.integers(1, 3)))
         scene = Task(**{**task.__dict__, "objects": task.objects + clutter})
         self.objects = {o.name: o for o in scene.objects}
-        self.world = World(scene, with_robot=False, hands=tuple(self.hand_names), initial_poses=poses)
+        self.world = World(
+            scene, with_robot=False, hands=tuple(self.hand_names), initial_poses=poses, physics=DEMONSTRATION
+        )
         try:
             for h in self.hand_names:
                 side = -1.0 if h == "right_hand" else 1.0

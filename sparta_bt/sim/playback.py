@@ -25,6 +25,7 @@ import numpy as np
 from .. import geometry
 from ..task.schema import Part, SceneObject, Task
 from .camera import Camera, caption
+from .physics import DEMONSTRATION
 from .world import World
 
 BOX = 0.06  # m: the side of the box drawn for an object the task does not describe
@@ -128,7 +129,9 @@ class Playback:
             self.pairing = []
         hands = tuple(n for i, n in enumerate(demo.names) if demo.manipulator[i])
         poses = {o.name: o.pose for o in self.scene.objects}
-        self.world = World(self.scene, with_robot=False, hands=hands, initial_poses=poses, gui=gui)
+        self.world = World(
+            self.scene, with_robot=False, hands=hands, initial_poses=poses, gui=gui, physics=DEMONSTRATION
+        )
         seen = demo.poses[demo.visible][:, :3, 3]
         self.points = seen if len(seen) else np.zeros((1, 3))
 

@@ -3,7 +3,8 @@
 ``World(task)`` builds the scene in a private, headless PyBullet client; ``gui=True`` adds a
 window onto it, drawn in a process of its own (:mod:`.viewer`: drawing never slows the physics).
 Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
-table and the floor are static. Physics runs at ``dt`` (default 1/240 s).
+table and the floor are static. The physics steps as ``physics`` says (:mod:`.physics`: for a
+robot's world 1/120 s steps, 1/240 s with beads; the demonstrations' own setting for them).
 
 **The PR2 holds its pose.** The URDF's efforts (30 Nm at the shoulder) cannot hold the arm
 under gravity: the real robot carries a spring counterbalance. The world emulates it: every
@@ -31,6 +32,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import math
 import os
 import tempfile
 import xml.etree.ElementTree as ET
@@ -41,6 +43,7 @@ import numpy as np
 from .. import geometry
 from . import camera as _camera
 from .camera import Camera
+from .physics import Physics, robot_physics
 
 
 @contextlib.contextmanager
@@ -63,6 +66,17 @@ def _quiet():
         for fd, copy in zip((1, 2), saved):
             os.dup2(copy, fd)
             os.close(copy)
+
+
+def servo_gain(dt: float) -> float:
+    """PyBullet's position gain for a joint servo stepped every ``dt`` seconds.
+
+    The gain is per step: each step the joint's target speed is gain x error / dt, so a servo closes that part of its
+    error per step. The gain given here closes the same part per second at any step, the part PyBullet's usual gain
+    of 0.2 closes at 1/240 s steps: 1 - 0.8^(240 dt) (0.36 at 1/120 s; with 0.2 there, a joint lagged its target
+    twice as long in time).
+    """
+    return 1.0 - 0.8 ** (dt * 240.0)
 
 
 def driven_joints(model) -> set[str]:
@@ -112,7 +126,8 @@ class World:
     """The PyBullet scene of ``task`` in a private client: table, objects, the robot (``robot`` or the task's), hands.
 
     ``initial_poses`` (4x4 by object) replaces the task file's poses; ``with_robot=False`` leaves the robot out (for
-    demonstrations); ``hands`` names the free hands to add; physics steps are ``dt`` seconds. ``seed`` is not used.
+    demonstrations); ``hands`` names the free hands to add; ``physics`` is how it steps (default
+    :func:`~.physics.robot_physics` of the task). ``seed`` is not used.
     """
 
     def __init__(
@@ -120,7 +135,7 @@ class World:
         task,
         gui: bool = False,
         robot=None,
-        dt: float = 1.0 / 240.0,
+        physics: Physics | None = None,
         seed: int | None = None,
         hands: tuple[str, ...] = (),
         with_robot: bool = True,
@@ -129,7 +144,8 @@ class World:
     ):
         self.p = p = _pb()
         self.task = task
-        self.dt = dt
+        self.physics = physics = physics or robot_physics(task)
+        self.dt = physics.dt
         self.window = connection == "window"
         if self.window:  # a viewer's process: its output goes to a log that says why a window failed
             self.cid = p.connect(p.GUI)
@@ -143,8 +159,10 @@ class World:
         if self.window:
             p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 0, **self.kw)  # no redraw per body while building
         p.setGravity(0, 0, -9.81, **self.kw)
-        p.setTimeStep(dt, **self.kw)
-        p.setPhysicsEngineParameter(numSolverIterations=60, **self.kw)
+        p.setTimeStep(physics.dt, **self.kw)
+        p.setPhysicsEngineParameter(
+            numSolverIterations=physics.solver_iterations, enableConeFriction=int(physics.cone_friction), **self.kw
+        )
         self.t = 0.0
         self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
         self._joints: tuple[dict, dict] | None = None  # joint_state() since the last step or reset
@@ -261,7 +279,8 @@ class World:
         body = p.createMultiBody(
             o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
         )
-        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=0.001, spinningFriction=0.001, **self.kw)
+        rolling = 0.001 if self.physics.rolls([part.shape for part in o.parts]) else 0.0
+        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=rolling, spinningFriction=rolling, **self.kw)
         return body
 
     def _fill(self, o, pose) -> list[int]:
@@ -395,7 +414,7 @@ class World:
             p.POSITION_CONTROL,
             targetPositions=self.targets.tolist(),
             forces=(self.effort + g).tolist(),
-            positionGains=[0.2] * n,
+            positionGains=[servo_gain(self.dt)] * n,
             velocityGains=[1.0] * n,
             **self.kw,
         )
@@ -478,11 +497,13 @@ class World:
         if held is None:
             return False
         arm, _ = self.gripper_of(side)
-        now = geometry.relative(self.link_pose(arm.tool_frame), self.object_poses()[held[1]])
-        # where the fingers are on the object: a pivot about the grasp moves a large object's centre, not this
-        slide = geometry.inverse(now)[:3, 3] - geometry.inverse(self.grips[side])[:3, 3]
-        rot = np.linalg.norm(geometry.to_6d(geometry.relative(self.grips[side], now))[3:])
-        return bool(np.linalg.norm(slide) > distance or rot > angle)
+        tool, obj, grip = self.link_pose(arm.tool_frame), self.object_poses()[held[1]], self.grips[side]
+        # where the fingers are on the object (the tool's origin in the object's frame), now and when grasped:
+        # a pivot about the grasp moves a large object's centre, not this
+        slide = obj[:3, :3].T.dot(tool[:3, 3] - obj[:3, 3]) + grip[:3, :3].T.dot(grip[:3, 3])
+        # the turn of the object in the hand since: the angle of grip^-1 tool^-1 obj, from its trace
+        cos = 0.5 * (float((tool[:3, :3].dot(grip[:3, :3]) * obj[:3, :3]).sum()) - 1.0)
+        return bool(np.linalg.norm(slide) > distance or math.acos(min(1.0, max(-1.0, cos))) > angle)
 
     def reseat(self, side: str) -> None:
         """Take the held object's pose in the fingers as it is now as the grasp (while it settles)."""
