@@ -224,25 +224,52 @@ def test_the_simulated_robot_has_the_driven_joints_only_and_its_frames_where_the
 
 
 def test_the_robot_world_steps_as_its_physics_says_and_the_demonstrations_keep_theirs():
-    """1/120 s steps for a robot's world, 1/240 s where an object holds beads; rolling friction only on round objects
-    (none on a box); the demonstrations' world as the shipped demonstrations were recorded."""
-    from sparta_bt.sim.physics import DEMONSTRATION, Physics, robot_physics
+    """Rolling friction only on round objects (none on a box) in a robot's world; the demonstrations' world as the
+    shipped demonstrations were recorded (rolling friction on every object)."""
+    from sparta_bt.sim.physics import DEMONSTRATION, ROBOT, Physics
     from sparta_bt.sim.world import World
 
-    toast, pour = load_task(ROOT / "tasks" / "toast.yaml"), load_task(ROOT / "tasks" / "pour.yaml")
-    assert robot_physics(toast).dt == pytest.approx(1 / 120) and robot_physics(pour).dt == pytest.approx(1 / 240)
+    toast = load_task(ROOT / "tasks" / "toast.yaml")
     with World(toast) as w:
-        assert w.dt == pytest.approx(1 / 120)
+        assert w.physics == ROBOT and w.dt == pytest.approx(1 / 240)
         rolling = {n: w.p.getDynamicsInfo(b, -1, **w.kw)[6] for n, b in w.bodies.items()}
         assert rolling["toast"] == 0.0 and rolling["tray"] == 0.0  # boxes only
         assert rolling["plate"] == pytest.approx(0.001) and rolling["cup"] == pytest.approx(0.001)  # cylinders
     with World(toast, with_robot=False, physics=DEMONSTRATION) as w:
-        assert w.dt == pytest.approx(1 / 240)
         assert w.p.getDynamicsInfo(w.bodies["toast"], -1, **w.kw)[6] == pytest.approx(0.001)
     with pytest.raises(ValueError, match="rolling_friction"):
         Physics(rolling_friction="boxes")
     with pytest.raises(ValueError, match="dt"):
         Physics(dt=0.0)
+
+
+def test_an_arm_the_tree_does_not_name_holds_its_home_pose_as_part_of_the_torso():
+    """A run whose tree names the right arm only simulates that arm's joints; the left arm's links are where the
+    model puts them at home (fixed there, not at the URDF's zero), and they still collide."""
+    from sparta_bt.sim.world import World
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    with World(task) as every, World(task, arms={"right"}) as right:
+        assert not any(n.startswith("l_") for n in right.movable_names)
+        assert set(right.movable_names) == {n for n in every.movable_names if not n.startswith("l_")}
+        for frame in ("l_gripper_tool_frame", "l_gripper_l_finger_tip_link", "l_elbow_flex_link"):
+            assert np.allclose(right.link_pose(frame), every.link_pose(frame), atol=1e-9), frame
+        left = right.frames["l_gripper_l_finger_tip_link"][0]
+        assert right.p.getCollisionShapeData(right.robot, left, **right.kw)  # a merged link keeps its shape
+
+
+def test_the_arms_a_tree_names():
+    from sparta_bt.tree.xml import arms_used
+
+    def tree(*ports):
+        nodes = "".join(f'<Grasp name="g{k}" object="toast" {p} mean="0 0 0 0 0 0"/>' for k, p in enumerate(ports))
+        return f'<root BTCPP_format="4"><BehaviorTree ID="t"><Sequence>{nodes}</Sequence></BehaviorTree></root>'
+
+    assert arms_used(tree('arm="right"')) == {"right"}
+    assert arms_used(tree('arm="right"', 'arm="left"')) == {"right", "left"}
+    assert arms_used(tree('arm="right"', 'arm="{which}"')) is None  # known only as the tree runs
+    split = '<root BTCPP_format="4"><BehaviorTree ID="t"><Split name="s" object="box" arm="left" with="right"/>'
+    assert arms_used(split + "</BehaviorTree></root>") == {"left", "right"}
 
 
 def test_a_joint_servo_answers_in_the_same_time_whatever_the_physics_step():

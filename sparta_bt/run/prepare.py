@@ -147,6 +147,7 @@ def prepare(
     if backend is None:
         from ..sim.backend import make_sim
 
-        backend = make_sim(task, robot, seed, gui=gui, hold=gui_hold)
+        # the arms the tree does not name hold still as part of the torso: the physics pays for the others only
+        backend = make_sim(task, robot, seed, gui=gui, hold=gui_hold, arms=tree_xml.arms_used(text, out / "tree.xml"))
         owned.callback(backend.close)
     return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned, notes)

@@ -20,14 +20,22 @@ CATCH_UP_S = 0.1  # realtime: a lag longer than this is let go of rather than ca
 
 
 def make_sim(
-    task: Task, robot, seed: int = 0, gui: bool = False, control_dt: float = 1.0 / 60.0, hold: bool = False
+    task: Task,
+    robot,
+    seed: int = 0,
+    gui: bool = False,
+    control_dt: float = 1.0 / 60.0,
+    hold: bool = False,
+    arms=None,
 ) -> SimBackend:
     """A settled simulation of ``task`` with ``robot``, its objects where seed ``seed`` puts them.
 
     ``gui`` opens PyBullet's window, and the simulation then keeps to real time (it never runs ahead of the wall
     clock, so what the window shows is the robot's own pace); ``hold`` keeps that window open after
-    :meth:`SimBackend.close` until the user closes it (or presses Ctrl-C)."""
-    world = World(task, gui=gui, robot=robot, initial_poses=sample_layout(task, np.random.default_rng(seed)))
+    :meth:`SimBackend.close` until the user closes it (or presses Ctrl-C). With ``arms`` (names), only these arms
+    move; the others hold their home pose (:class:`World`)."""
+    poses = sample_layout(task, np.random.default_rng(seed))
+    world = World(task, gui=gui, robot=robot, initial_poses=poses, arms=arms)
     try:
         world.settle(SETTLE_S)
     except BaseException:

@@ -2,20 +2,20 @@
 
 Two settings, each chosen by measurement (docs/performance.md, "The simulation"):
 
-- :func:`robot_physics` for the robot's world (``run --sim``, ``bridge serve --sim``, ``bench sim``):
-  steps of 1/120 s with pyramid friction, and rolling and spinning friction only on objects with
-  a round part. A scene with poured contents (beads) steps at 1/240 s: at 1/120 s a bead falling
-  from a tilted cup passes through a bowl's 1 cm floor.
+- :data:`ROBOT` for the robot's world (``run --sim``, ``bridge serve --sim``, ``bench sim``):
+  steps of 1/240 s with pyramid friction, and rolling and spinning friction only on objects with
+  a round part. (Steps of 1/120 s cost half as much and lose thin grasps and riders: toast and
+  set_table 18/20 where these settings give 20/20.)
 - :data:`DEMONSTRATION` for the scripted demonstrations and their playback, as the shipped
-  demonstrations were recorded (they regenerate byte for byte): steps of 1/240 s, PyBullet's
-  implicit cone friction, rolling and spinning friction on every object.
+  demonstrations were recorded (they regenerate byte for byte): PyBullet's implicit cone
+  friction, rolling and spinning friction on every object.
 
 One example::
 
-    from sparta_bt.sim.world import World
     from sparta_bt.sim.physics import Physics
+    from sparta_bt.sim.world import World
 
-    World(task, physics=Physics(dt=1 / 240))   # finer steps than robot_physics(task) gives
+    World(task, physics=Physics(dt=1 / 120))   # coarser steps than ROBOT's
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ class Physics:
     resistance to rolling or spinning; a flat face resting on several contact points has it from the
     points' own friction)."""
 
-    dt: float = 1.0 / 120.0
+    dt: float = 1.0 / 240.0
     solver_iterations: int = 60
     cone_friction: bool = False
     rolling_friction: str = "round"
@@ -48,11 +48,5 @@ class Physics:
         return self.rolling_friction == "all" or any(s in ("cylinder", "sphere") for s in shapes)
 
 
-DEMONSTRATION = Physics(dt=1.0 / 240.0, solver_iterations=60, cone_friction=True, rolling_friction="all")
-
-
-def robot_physics(task) -> Physics:
-    """The physics of ``task``'s robot world: 1/120 s steps, or 1/240 s where an object holds beads."""
-    if any(o.contents for o in task.objects):
-        return Physics(dt=1.0 / 240.0)
-    return Physics()
+ROBOT = Physics()
+DEMONSTRATION = Physics(cone_friction=True, rolling_friction="all")

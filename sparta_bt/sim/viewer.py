@@ -85,10 +85,10 @@ def _serve(conn) -> None:
 
 class Viewer:
     """PyBullet's window onto a copy of a scene (``task``, the ``robot`` model or None, objects at ``poses``,
-    free ``hands``), in a child process; :meth:`show` sends it a frame. Raises :class:`ViewerError` when the
+    free ``hands``, the ``arms`` that move), in a child process; :meth:`show` sends it a frame. Raises :class:`ViewerError` when the
     window cannot open (no display)."""
 
-    def __init__(self, task, robot=None, poses=None, hands=(), with_robot: bool = True, fps: float = FPS):
+    def __init__(self, task, robot=None, poses=None, hands=(), with_robot: bool = True, fps: float = FPS, arms=None):
         self.fps = fps
         self.shown: dict | None = None  # the last frame handed to the window
         self._last = -1.0
@@ -117,7 +117,14 @@ class Viewer:
             self._proc.stdin.close()
             self._conn = _accept(listener, self._proc, START_S)
             self._conn.send(
-                {"task": task, "robot": robot, "initial_poses": poses, "hands": tuple(hands), "with_robot": with_robot}
+                {
+                    "task": task,
+                    "robot": robot,
+                    "initial_poses": poses,
+                    "hands": tuple(hands),
+                    "with_robot": with_robot,
+                    "arms": arms,  # its robot has the joints of the world it mirrors
+                }
             )
             reply = self._conn.recv() if self._conn.poll(START_S) else f"no window after {START_S:.0f} s"
         except (EOFError, OSError):

@@ -3,8 +3,8 @@
 ``World(task)`` builds the scene in a private, headless PyBullet client; ``gui=True`` adds a
 window onto it, drawn in a process of its own (:mod:`.viewer`: drawing never slows the physics).
 Objects are rigid bodies with their task shapes (compounds become multi-shape bodies); the
-table and the floor are static. The physics steps as ``physics`` says (:mod:`.physics`: for a
-robot's world 1/120 s steps, 1/240 s with beads; the demonstrations' own setting for them).
+table and the floor are static. The physics steps as ``physics`` says (:mod:`.physics`: 1/240 s
+steps; the demonstrations keep the friction model they were recorded with).
 
 **The PR2 holds its pose.** The URDF's efforts (30 Nm at the shoulder) cannot hold the arm
 under gravity: the real robot carries a spring counterbalance. The world emulates it: every
@@ -43,7 +43,7 @@ import numpy as np
 from .. import geometry
 from . import camera as _camera
 from .camera import Camera
-from .physics import Physics, robot_physics
+from .physics import ROBOT, Physics
 
 
 @contextlib.contextmanager
@@ -79,22 +79,47 @@ def servo_gain(dt: float) -> float:
     return 1.0 - 0.8 ** (dt * 240.0)
 
 
-def driven_joints(model) -> set[str]:
+def driven_joints(model, arms=None) -> set[str]:
     """The joints a skill or the bridge commands: each arm's chain to its tool frame (the torso
-    included) and each gripper's joint and mimics."""
-    joints = {j.name for arm in model.arms.values() for j in model.path_to(arm.tool_frame) if j.movable}
-    for g in model.grippers.values():
+    included) and each gripper's joint and mimics; with ``arms`` (names), those of these arms only."""
+    used = [a for name, a in model.arms.items() if arms is None or name in arms]
+    joints = {j.name for arm in used for j in model.path_to(arm.tool_frame) if j.movable}
+    for arm in used:
+        g = model.grippers[arm.gripper]
         joints |= {g.joint, *g.mimics}
     return joints
 
 
-def sim_urdf(model) -> Path:
+def idle_joints(model, arms=None) -> dict[str, float]:
+    """The joints of the arms outside ``arms`` (none when ``arms`` is None), each at the position it holds: the arm's
+    home, its gripper open."""
+    idle = driven_joints(model) - driven_joints(model, arms)
+    home = {**model.home}
+    for g in model.grippers.values():
+        home.update({j: g.open for j in [g.joint, *g.mimics]})
+    return {j: float(home.get(j, 0.0)) for j in sorted(idle)}
+
+
+def _joint_motion(joint, q: float) -> np.ndarray:
+    """The motion (4x4, in the joint's frame) of a revolute or prismatic ``joint`` at position ``q``."""
+    T = np.eye(4)
+    axis = np.asarray(joint.axis, float) / np.linalg.norm(joint.axis)
+    if joint.type == "prismatic":
+        T[:3, 3] = axis * q
+    else:
+        T[:3, :3] = geometry.from_6d(np.r_[0.0, 0.0, 0.0, axis * q])[:3, :3]
+    return T
+
+
+def sim_urdf(model, arms=None) -> Path:
     """``model``'s URDF with every movable joint outside :func:`driven_joints` fixed, as the simulation loads it.
 
+    With ``arms``, the other arms' joints are fixed too, each where :func:`idle_joints` holds it (its origin moved
+    by that position): such an arm is part of the torso, and the physics pays for the arms that move only.
     Written once per distinct text under the temporary folder (atomically: parallel workers share it),
     with mesh file names made absolute (the visual meshes lie beside the model's URDF).
     """
-    keep = driven_joints(model)
+    keep, held = driven_joints(model, arms), idle_joints(model, arms)
     tree = ET.parse(model.urdf_path)
     for mesh in tree.getroot().iter("mesh"):
         name = mesh.get("filename", "")
@@ -102,6 +127,14 @@ def sim_urdf(model) -> Path:
             mesh.set("filename", str((Path(model.urdf_path).parent / name).resolve()))
     for j in tree.getroot().iter("joint"):
         if j.get("type") in ("revolute", "continuous", "prismatic") and j.get("name") not in keep:
+            name = j.get("name", "")
+            if held.get(name, 0.0) != 0.0:
+                T = model.joints[name].origin @ _joint_motion(model.joints[name], held[name])
+                origin = j.find("origin")
+                if origin is None:
+                    origin = ET.SubElement(j, "origin")
+                origin.set("xyz", " ".join(repr(float(v)) for v in T[:3, 3]))
+                origin.set("rpy", " ".join(repr(float(v)) for v in _rpy(T[:3, :3])))
             j.set("type", "fixed")
             for child in [c for c in j if c.tag in ("axis", "limit", "mimic", "safety_controller", "calibration")]:
                 j.remove(child)
@@ -113,6 +146,13 @@ def sim_urdf(model) -> Path:
             f.write(text)
         os.replace(tmp, path)
     return path
+
+
+def _rpy(R: np.ndarray) -> np.ndarray:
+    """A URDF origin's roll, pitch and yaw (about the fixed x, y and z axes, in that order) of rotation ``R``."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_matrix(R).as_euler("xyz")
 
 
 def _pb():
@@ -127,7 +167,8 @@ class World:
 
     ``initial_poses`` (4x4 by object) replaces the task file's poses; ``with_robot=False`` leaves the robot out (for
     demonstrations); ``hands`` names the free hands to add; ``physics`` is how it steps (default
-    :func:`~.physics.robot_physics` of the task). ``seed`` is not used.
+    :data:`~.physics.ROBOT`); ``arms`` (names) are the arms that move, the others hold their home
+    pose as fixed joints (:func:`sim_urdf`; None: every arm moves). ``seed`` is not used.
     """
 
     def __init__(
@@ -136,6 +177,7 @@ class World:
         gui: bool = False,
         robot=None,
         physics: Physics | None = None,
+        arms=None,
         seed: int | None = None,
         hands: tuple[str, ...] = (),
         with_robot: bool = True,
@@ -144,7 +186,8 @@ class World:
     ):
         self.p = p = _pb()
         self.task = task
-        self.physics = physics = physics or robot_physics(task)
+        self.physics = physics = physics or ROBOT
+        self.arms = None if arms is None else tuple(sorted(arms))
         self.dt = physics.dt
         self.window = connection == "window"
         if self.window:  # a viewer's process: its output goes to a log that says why a window failed
@@ -205,6 +248,7 @@ class World:
                     poses=poses,
                     hands=hands,
                     with_robot=with_robot,
+                    arms=self.arms,
                 )
             except BaseException:
                 self.close()
@@ -310,7 +354,7 @@ class World:
         base = self.task.robot.get("base", [0.0, 0.0, 0.0])
         with _quiet():
             self.robot = p.loadURDF(
-                str(sim_urdf(self.model)),
+                str(sim_urdf(self.model, self.arms)),
                 basePosition=[base[0], base[1], 0.0],
                 baseOrientation=p.getQuaternionFromEuler([0, 0, base[2] if len(base) > 2 else 0.0]),
                 useFixedBase=True,
@@ -325,11 +369,13 @@ class World:
             self.link_index[info[12].decode()] = i
         # every URDF link: the simulated link it is part of (-1: the base) and its frame in that link's frame
         self.frames: dict[str, tuple[int, np.ndarray]] = {}
+        held = idle_joints(self.model, self.arms)
         for link in self.model.links:
             offset, at = np.eye(4), link
             while at not in self.link_index and at in self.model.parent_joint:
                 j = self.model.parent_joint[at]
-                offset, at = j.origin @ offset, j.parent
+                origin = j.origin @ _joint_motion(j, held[j.name]) if held.get(j.name, 0.0) != 0.0 else j.origin
+                offset, at = origin @ offset, j.parent
             self.frames[link] = (self.link_index.get(at, -1), offset)
         self.movable = [i for i in range(n) if p.getJointInfo(self.robot, i, **self.kw)[2] != p.JOINT_FIXED]
         self.movable_names = [p.getJointInfo(self.robot, i, **self.kw)[1].decode() for i in self.movable]

@@ -25,7 +25,7 @@ import py_trees
 
 from ..files import LocatedError, atomic_write, brief, read_text
 from .nodes import NODE_TYPES
-from .ports import ObjectName, Port, PortError
+from .ports import ARM, ObjectName, Port, PortError
 from .standard import CHILDREN, STANDARD
 
 MAX_DEPTH = 64  # nesting of tree elements
@@ -257,6 +257,23 @@ def _build(text: str, main: str | None, registry: dict, folder: Path):
 
 
 # ---- writing ------------------------------------------------------------------------------
+
+
+def arms_used(text: str, path="<tree>") -> frozenset[str] | None:
+    """The arms the nodes of tree ``text`` name in their arm ports (a port the file leaves out: its default), or None
+    when one of them names it from the blackboard (``{key}``): then only the running tree knows."""
+    arms: set[str] = set()
+
+    def walk(el: TreeNode) -> bool:
+        for k, info in getattr(NODE_TYPES.get(el.tag), "PORTS", {}).items():
+            if info.kind is ARM:
+                value = el.attrs.get(k, str(info.default_value) if info.has_default else None)
+                if value is None or "{" in value:
+                    return False
+                arms.add(value)
+        return all(walk(c) for c in el.children)
+
+    return frozenset(arms) if walk(parse(text, path)) else None
 
 
 def short_name(name: str) -> str:
