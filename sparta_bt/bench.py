@@ -500,18 +500,22 @@ def bench_sim(small: bool) -> dict:
     n = 100 if small else 1000
     with W.World(task) as w:
         period, steps, dt = _period_ms(w, n), max(1, int(round((1.0 / 60.0) / w.dt))), w.dt
-    with mock.patch.object(W, "sim_urdf", lambda model: model.urdf_path), W.World(task) as w:
+    with W.World(task, arms={"right"}) as w:
+        one_arm = _period_ms(w, n)  # as the run simulates it: its tree names the right arm only
+    with mock.patch.object(W, "sim_urdf", lambda model, arms=None: model.urdf_path), W.World(task) as w:
         full = _period_ms(w, n)  # the reference: the URDF's 45 joints and 87 links, as PyBullet loads it
     r: dict = {
         "runs": runs,
         "realtime_factor": sim_s / wall_s,
         "period_ms": period,
+        "period_ms_one_arm": one_arm,
         "period_ms_full_urdf": full,
         "succeeded": sum(r["success"] for r in runs),
     }
     r["figures"] = [
         figure("toast run, simulated over execution time", sim_s / wall_s, "x real time", ">= 10"),
         figure("physics of one control period, toast scene", period, "ms", reference=full),
+        figure("the same, the right arm only (as a toast run simulates it)", one_arm, "ms"),
     ]
     print(
         f"sim: toast, seeds {seeds[0]}..{seeds[-1]}, learned beforehand: {sim_s:.1f} s simulated in {wall_s:.1f} s "
@@ -519,7 +523,8 @@ def bench_sim(small: bool) -> dict:
     )
     print(
         f"  physics of one 1/60 s control period of the toast scene ({steps} steps of 1/{1 / dt:.0f} s), median: {period:.3f} ms;"
-        f" with the URDF as it is (45 joints, 87 links; the reference, same run): {full:.3f} ms"
+        f" with the URDF as it is (45 joints, 87 links; the reference, same run): {full:.3f} ms; with the right arm"
+        f" only, as a toast run simulates it: {one_arm:.3f} ms"
     )
     return r
 

@@ -54,7 +54,8 @@ def _statuses(trace, prefix):
 
 
 def test_a_drop_mid_carry_fails_the_hold_and_the_retry_recovers(tmp_path):
-    """The held block turns heavy while it is carried: its weight three times what the fingers' friction holds."""
+    """The held block turns heavy while it is carried: its weight six times what the grasp holds (at three times,
+    the fingers' pyramid friction let it slide 8-10 mm, short of a slip, before it touched the table 5 cm below)."""
     state = {"done": False, "start": None}
 
     def heavier(sim):
@@ -66,7 +67,7 @@ def test_a_drop_mid_carry_fails_the_hold_and_the_retry_recovers(tmp_path):
         if not state["done"] and sim.holding("right") == "green_block" and z > state["start"] + 0.05:
             state["mass"] = w.p.getDynamicsInfo(body, -1, **w.kw)[0]
             _, g = w.gripper_of("right")
-            w.p.changeDynamics(body, -1, mass=3 * g.holding_force / 9.81, **w.kw)
+            w.p.changeDynamics(body, -1, mass=6 * g.holding_force / 9.81, **w.kw)
             state["done"] = True
         elif state["done"] and "mass" in state and sim.holding("right") is None:
             w.p.changeDynamics(body, -1, mass=state.pop("mass"), **w.kw)  # on the table, it is a block again
