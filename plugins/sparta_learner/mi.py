@@ -249,16 +249,20 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     row = np.zeros((K, O), int)
     row[kk, oo] = np.arange(len(kk))
     ri, rj = row[k, i[p]], row[k, j[p]]
+    # The joint log-determinant by the determinant lemma: with Y = X_c D^-1/2 / sqrt(w - 1) the
+    # whitened samples (w x d) of an object-window, S + D = D^1/2 (I + Y^T Y) D^1/2 and
+    # det(I_2d + Y_ij^T Y_ij) = det(I_w + Y_i Y_i^T + Y_j Y_j^T): a w x w matrix per pair from
+    # each object-window's Gram matrix, computed once, instead of a 2d x 2d covariance.
     xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
     xc = xw[kk, oo]
     xc = xc - xc.mean(axis=1, keepdims=True)  # each object-window's samples, centred
-    xt = np.ascontiguousarray(np.swapaxes(xc, -1, -2))  # (m, d, w)
-    # each pair's samples (n, 2d, w): i's d rows above j's, one gather from the compact array
-    jt = xt[np.stack([ri, rj], axis=1)].reshape(len(k), 2 * d, w)
-    cj = np.matmul(jt, np.swapaxes(jt, -1, -2)) / (w - 1)  # the joint covariances
-    diagonal = cj.reshape(len(k), -1)[:, :: 2 * d + 1]  # a view
-    diagonal += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
-    ldj = logdet_spd(cj)
+    xc /= np.sqrt(floor[oo] * (w - 1))[:, None, :]  # Y
+    gram = np.matmul(xc, np.swapaxes(xc, -1, -2)).reshape(len(kk), w * w)  # (m, w^2): Y Y^T
+    cj = np.take(gram, ri, axis=0)
+    cj += np.take(gram, rj, axis=0)
+    cj[:, :: w + 1] += 1.0  # I + G_i + G_j
+    ld_floor = np.log(floor).sum(axis=-1)  # log det D per object
+    ldj = ld_floor[i[p]] + ld_floor[j[p]] + logdet_spd(cj.reshape(len(k), w, w))
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
