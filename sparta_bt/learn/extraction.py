@@ -62,6 +62,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from collections import Counter
 from dataclasses import dataclass
 
@@ -445,14 +446,46 @@ class Extractor:
     def _dwells(self, n: int, objs, a: int, b: int) -> list[tuple[int, int]]:
         """The dwells ``(first, last)`` frame of held objects ``objs`` (ids) in demonstration ``n``
         strictly inside its held interval ``a..b`` (module docstring, 7)."""
+        return self._dwells_many([(n, objs, a, b)])[0]
+
+    def _dwells_many(self, asks) -> list[list[tuple[int, int]]]:
+        """:meth:`_dwells` of each ``(n, objs, a, b)`` in ``asks``; the rotations of all of them in one batch."""
+        parts, rots = [], []
+        for n, objs, a, b in asks:
+            part = self._motion(n, objs, a, b)
+            parts.append(part)
+            rots += [dR for _, _, _, _, dR in part[1]] if part else []
+        if not rots:
+            return [[] for _ in asks]
+        turns = np.linalg.norm(geometry.rotation_log(np.concatenate(rots)), axis=1)
+        out: list[list[tuple[int, int]]] = []
+        at = 0
+        for (n, objs, a, b), part in zip(asks, parts):
+            if part is None:
+                out.append([])
+                continue
+            f, motions = part
+            speed = np.zeros(len(f))
+            for o, ok, v, dt, dR in motions:
+                w = turns[at : at + len(dR)] / dt
+                at += len(dR)
+                u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
+                speed = np.fmax(speed, u) if o != min(objs) else u
+            out.append(self._dwell_runs(n, objs, a, b, f, speed))
+        return out
+
+    def _motion(self, n: int, objs, a: int, b: int):
+        """The frames ``f`` of ``a..b`` and, per held object, what its pose speed is made of over the
+        shortest dwell around each: ``(o, seen, position speed, time, relative rotation)``; None if
+        ``a..b`` is too short for a dwell strictly inside it."""
         d = self.demos[n]
         frames = max(3, int(np.ceil(self.dwell * self._rate(n))))  # the shortest dwell, in this one's frames
         if b - a < 3 * frames:
-            return []
+            return None
         s = max(1, frames // 2)  # the speed over the shortest dwell (less noise than frame to frame)
         f = np.arange(a, b + 1)
         lo, hi = np.clip(f - s, a, b), np.clip(f + s, a, b)
-        speed = np.zeros(len(f))
+        motions = []
         for o in objs:
             k = int(self.phi[o, n])
             ok = d.visible[lo, k] & d.visible[hi, k] & np.isfinite(d.poses[lo, k]).all(axis=(1, 2))
@@ -462,23 +495,17 @@ class Extractor:
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
             v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
             dR = np.einsum("nji,njk->nik", P0[:, :3, :3], P1[:, :3, :3])
-            w = np.linalg.norm(geometry.rotation_log(dR), axis=1) / dt
-            u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
-            speed = np.fmax(speed, u) if o != min(objs) else u
+            motions.append((o, ok, v, dt, dR))
+        return f, motions
+
+    def _dwell_runs(self, n: int, objs, a: int, b: int, f: np.ndarray, speed: np.ndarray) -> list[tuple[int, int]]:
+        """The dwells in frames ``f`` (``a..b``) from the held objects' pose ``speed`` there (NaN: unseen)."""
+        frames = max(3, int(np.ceil(self.dwell * self._rate(n))))
         seen = np.isfinite(speed)
         if seen.sum() < frames:
             return []
-        rest = seen & (speed < DWELL_FRACTION * np.nanpercentile(speed, 95))
-        # how far the held objects are from where they were grasped and from where they are let go
-        away = np.zeros(len(f))
-        for o in objs:
-            k = int(self.phi[o, n])
-            T = d.poses[f, k]
-            ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
-            Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
-            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
-            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
-            away = np.fmax(away, np.minimum(dist[0], dist[1]))
+        rest = seen & (speed < DWELL_FRACTION * _percentile_95(speed[seen]))
+        away = None  # how far the held objects are from the grasp and the release: only for a slow run
         out, start = [], None
         for i in range(len(f) + 1):
             if i < len(f) and rest[i]:
@@ -490,12 +517,27 @@ class Extractor:
                 # not the rest at the grasp or at the release
                 before, after = speed[max(0, start - L) : start], speed[i : i + L]
                 beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
-                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside and away[mid] > DWELL_FRACTION * np.nanmax(
-                    away
-                ):
-                    out.append((int(f[start]), int(f[i - 1])))
+                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside:
+                    away = self._away(n, objs, a, b, f) if away is None else away
+                    if away[mid] > DWELL_FRACTION * np.nanmax(away):
+                        out.append((int(f[start]), int(f[i - 1])))
             start = None
         return out
+
+    def _away(self, n: int, objs, a: int, b: int, f: np.ndarray) -> np.ndarray:
+        """How far (m, turns at ``REACH``) the held objects ``objs`` are in frames ``f`` from where they
+        were at ``a`` (the grasp) and at ``b`` (the release), the nearer of the two."""
+        d = self.demos[n]
+        away = np.zeros(len(f))
+        for o in objs:
+            k = int(self.phi[o, n])
+            T = d.poses[f, k]
+            ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
+            Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
+            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
+            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
+            away = np.fmax(away, np.minimum(dist[0], dist[1]))
+        return away
 
     def _waypoint_steps(self, steps, frames, gname) -> tuple[list, list]:
         """``steps`` and ``frames`` with the waypoint steps inserted after each grasp (module docstring, 7)."""
@@ -513,7 +555,8 @@ class Extractor:
                 continue
             demos = sorted(set(frames[i]) & set(frames[j]))
             ends = {n: (frames[i][n], self._held_until(n, objs, frames[i][n], frames[j][n])) for n in demos}
-            dwells = {n: self._dwells(n, objs, *ends[n]) for n in demos}
+            found = self._dwells_many([(n, objs, *ends[n]) for n in demos])
+            dwells = dict(zip(demos, found))
             travel = {n: self._travel(n, objs, *ends[n]) for n in demos}
             counts = sorted(len(v) for v in dwells.values())
             if not counts or counts[len(counts) // 2] == 0:
@@ -660,6 +703,16 @@ class Extractor:
             self.N,
             unordered=partial_order(steps, frames),
         )
+
+
+def _percentile_95(v: np.ndarray) -> float:
+    """``np.percentile(v, 95)`` (its default linear method, the same float) without its overhead, for small ``v``."""
+    v = np.sort(v)
+    at = (len(v) - 1) * 0.95
+    lo = math.floor(at)
+    a, b = float(v[lo]), float(v[min(lo + 1, len(v) - 1)])
+    g = at - lo
+    return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
 
 
 def partial_order(steps, frames) -> tuple:
