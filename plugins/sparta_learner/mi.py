@@ -138,9 +138,6 @@ def noise_floor(
     return out
 
 
-OBJECT_CHUNK = 2  # objects whose window sums window_stats_packed computes at once
-
-
 def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     """Per-object window covariances, packed, and whole-window visibility, for windows ending at t.
 
@@ -149,28 +146,50 @@ def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     diagonal first), and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
     from prefix sums of x and of the products x_a x_b (x centred per object first, which
     keeps the differences of sums accurate); a covariance is symmetric, so the entries
-    below the diagonal would only repeat these.
+    below the diagonal would only repeat these. ``cov`` is a view of :func:`_window_stats_t`'s.
+    """
+    cov, full = _window_stats_t(x, mask, w)
+    return cov.transpose(2, 0, 1), full
+
+
+def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
+    """:func:`window_stats_packed` with time last: ``cov (O, n, T-w+1)``, and ``full (T-w+1, O)``.
+
+    Every sum runs along contiguous frames (one prefix sum per object and entry, the same
+    additions in the same order as along the first axis).
     """
     T, O, d = x.shape
-    a, b = packing(d)
+    a, _ = packing(d)
+    n = len(a)
     xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
     xm = np.where(mask[..., None], xm, 0.0)
-    cov = np.empty((max(T - w + 1, 0), O, len(a)))
-    for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
-        v = xm[:, o : o + OBJECT_CHUNK]
-        s1 = _window_sums(v, w)
-        s2 = _window_sums(v[..., a] * v[..., b], w)
-        cov[:, o : o + OBJECT_CHUNK] = (s2 - s1[..., a] * s1[..., b] / w) / (w - 1)
     full = sliding_window_view(mask, w, axis=0).all(axis=-1)
+    K = max(T - w + 1, 0)
+    if not K:
+        return np.empty((O, n, 0)), full
+    sums = np.empty((O, d + n, T))  # x, then the products in packed order, per object, over time
+    sums[:, :d] = xm.transpose(1, 2, 0)
+    _packed_products(sums[:, :d], sums[:, d:])
+    np.cumsum(sums, axis=-1, out=sums)
+    win = np.empty((O, d + n, K))  # window sums: differences of the prefix sums
+    win[..., 0] = sums[..., w - 1]
+    np.subtract(sums[..., w:], sums[..., : K - 1], out=win[..., 1:])
+    cov = np.empty((O, n, K))
+    _packed_products(win[:, :d], cov)
+    cov /= w
+    np.subtract(win[:, d:], cov, out=cov)
+    cov /= w - 1
     return cov, full
 
 
-def _window_sums(v: np.ndarray, w: int) -> np.ndarray:
-    """Sums of ``v`` over the windows of ``w`` frames (axis 0), as differences of its prefix sums."""
-    c = np.cumsum(v, axis=0)
-    s = c[w - 1 :].copy()
-    s[1:] -= c[:-w]
-    return s
+def _packed_products(v: np.ndarray, out: np.ndarray) -> None:
+    """``out[:, q] = v[:, a_q] * v[:, b_q]`` for the packed entries q (:func:`packing`) of ``v (O, d, T)``."""
+    d = v.shape[1]
+    np.multiply(v, v, out=out[:, :d])
+    at = d
+    for r in range(d - 1):  # the entries above the diagonal, row by row
+        np.multiply(v[:, r : r + 1], v[:, r + 1 :], out=out[:, at : at + d - 1 - r])
+        at += d - 1 - r
 
 
 def packing(d: int) -> tuple[np.ndarray, np.ndarray]:
@@ -225,24 +244,25 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    cov, full = window_stats_packed(x, mask, w)
-    K = cov.shape[0]
+    cov, full = _window_stats_t(x, mask, w)  # (O, n, K), time last
+    K = cov.shape[-1]
     i, j = pairs[:, 0], pairs[:, 1]
-    cand = full[:, i] & full[:, j]
+    seen = np.ascontiguousarray(full.T)  # (O, K)
+    cand = seen[i] & seen[j]  # (P, K)
     if threshold is not None:
-        sp = spectra(cov, floor)
-        cand &= _prescreen(sp, i, j) >= threshold
-        k, p = np.nonzero(cand)
-        keep = pair_bound(sp, k, i[p], j[p]) >= threshold
+        spt = _spectra_t(cov, floor)
+        cand &= _prescreen_t(spt, i, j) >= threshold
+        p, k = np.nonzero(cand)
+        keep = pair_bound({key: v.T for key, v in spt.items()}, k, i[p], j[p]) >= threshold
         k, p = k[keep], p[keep]
     else:
-        k, p = np.nonzero(cand)
+        p, k = np.nonzero(cand)
     if not len(k):
         return out
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
-    covf = cov[kk, oo]
+    covf = cov[oo, :, kk]
     covf[:, :d] += floor[oo]  # their floored covariances S + diag(floor), packed
     ld_i = np.zeros((K, O))
     ld_i[kk, oo] = logdet_spd(unpack(covf, d))
@@ -303,18 +323,22 @@ def spectra(cov: np.ndarray, floor: np.ndarray) -> dict:
     for a quiet window), ``gtr`` (tr G, or its bound), ``tail`` (tr G - g1 where exact, else
     0) and ``exact`` (not quiet).
     """
-    K, O, n = cov.shape
+    return {key: v.T for key, v in _spectra_t(cov.transpose(1, 2, 0), floor).items()}
+
+
+def _spectra_t(cov: np.ndarray, floor: np.ndarray) -> dict:
+    """:func:`spectra` with time last: of ``cov (O, n, K)``, arrays ``(O, K)``."""
     d = floor.shape[-1]
     a, b = packing(d)
-    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed: the diagonal first
-    tau = Mn[..., :d].sum(axis=-1)
-    on = np.einsum("...i,...i->...", Mn[..., :d], Mn[..., :d])
-    f = np.sqrt(on + 2 * np.einsum("...i,...i->...", Mn[..., d:], Mn[..., d:]))  # ||M||_F
+    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[:, :, None]  # D^-1/2 S D^-1/2, packed: the diagonal first
+    tau = Mn[:, :d].sum(axis=1)
+    sq = Mn * Mn
+    f = np.sqrt(sq[:, :d].sum(axis=1) + 2 * sq[:, d:].sum(axis=1))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
     exact = tau > QUIET_TRACE
     if exact.any():
-        lam = np.clip(np.linalg.eigvalsh(unpack(Mn[exact], d)), 0.0, None)  # ascending
+        lam = np.clip(np.linalg.eigvalsh(unpack(Mn.transpose(0, 2, 1)[exact], d)), 0.0, None)  # ascending
         l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
         gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
     g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
@@ -343,11 +367,16 @@ def _prescreen(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     (F <= g1_i tr G_j and g1_j tr G_i), and -log(1 - g1_i g1_j) <= (lambda_i + lambda_j) / 2
     ((1 - ab)^2 >= (1 - a^2)(1 - b^2)). A relative margin of 1e-9 covers rounding.
     """
+    return _prescreen_t({key: v.T for key, v in sp.items()}, i, j).T
+
+
+def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """:func:`_prescreen` with time last: of arrays ``(O, K)``, ``(P, K)``."""
     g1 = sp["g1"]
     with np.errstate(divide="ignore", invalid="ignore"):
         rho = np.where(g1 > 0, sp["gtr"] / g1, np.inf)
         lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
-        screen = 0.25 * np.minimum(rho[:, i], rho[:, j]) * (lam[:, i] + lam[:, j])
+        screen = 0.25 * np.minimum(rho[i], rho[j]) * (lam[i] + lam[j])
     return np.nan_to_num(screen, nan=np.inf) * (1 + 1e-9)  # inf * 0 (g1 = 0): keep the window
 
 
