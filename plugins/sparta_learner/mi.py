@@ -138,6 +138,9 @@ def noise_floor(
     return out
 
 
+OBJECT_CHUNK = 4  # objects whose window sums _window_stats_t computes at once
+
+
 def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     """Per-object window covariances, packed, and whole-window visibility, for windows ending at t.
 
@@ -167,18 +170,22 @@ def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
     K = max(T - w + 1, 0)
     if not K:
         return np.empty((O, n, 0)), full
-    sums = np.empty((O, d + n, T))  # x, then the products in packed order, per object, over time
-    sums[:, :d] = xm.transpose(1, 2, 0)
-    _packed_products(sums[:, :d], sums[:, d:])
-    np.cumsum(sums, axis=-1, out=sums)
-    win = np.empty((O, d + n, K))  # window sums: differences of the prefix sums
-    win[..., 0] = sums[..., w - 1]
-    np.subtract(sums[..., w:], sums[..., : K - 1], out=win[..., 1:])
+    xt = xm.transpose(1, 2, 0)  # (O, d, T)
     cov = np.empty((O, n, K))
-    _packed_products(win[:, :d], cov)
-    cov /= w
-    np.subtract(win[:, d:], cov, out=cov)
-    cov /= w - 1
+    sums = np.empty((OBJECT_CHUNK, d + n, T))  # x, then the products in packed order, per object, over time
+    win = np.empty((OBJECT_CHUNK, d + n, K))  # window sums: differences of the prefix sums
+    for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
+        m = min(OBJECT_CHUNK, O - o)
+        s, ws, c = sums[:m], win[:m], cov[o : o + m]
+        s[:, :d] = xt[o : o + m]
+        _packed_products(s[:, :d], s[:, d:])
+        np.cumsum(s, axis=-1, out=s)
+        ws[..., 0] = s[..., w - 1]
+        np.subtract(s[..., w:], s[..., : K - 1], out=ws[..., 1:])
+        _packed_products(ws[:, :d], c)
+        c /= w
+        np.subtract(ws[:, d:], c, out=c)
+        c /= w - 1
     return cov, full
 
 
