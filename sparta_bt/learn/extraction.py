@@ -297,12 +297,10 @@ class Extractor:
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
         mu, sd = pool.mean(), max(pool.std(), 1e-9)
-        scores = [
-            float(np.mean(norm.cdf(np.minimum(0.0, (np.array([s for v in en.values() for s in v[:2]]) - mu) / sd))))
-            if en
-            else np.inf
-            for en in ents
-        ]
+        values = [np.array([s for v in en.values() for s in v[:2]]) for en in ents]
+        cdf = norm.cdf(np.minimum(0.0, (np.concatenate(values) - mu) / sd))  # every combination's at once
+        ends = np.cumsum([len(v) for v in values])
+        scores = [float(np.mean(cdf[b - len(v) : b])) if len(v) else np.inf for v, b in zip(values, ends)]
         best = int(np.argmin(scores))
         return combos[best], ents[best]
 
@@ -366,6 +364,27 @@ class Extractor:
     def _goals(self, ents: dict, objs, gname: dict, world: bool) -> list:
         """Each object's goals: the references whose entropy is at most the mean over its references
         (with ``minimize``, a world step keeps only the lowest)."""
+        return self._fit_goals([self._goal_samples(ents, objs, gname, world)])[0]
+
+    def _fit_goals(self, samples: list) -> list[list]:
+        """The goals of each ``(pairs, samples)`` of :meth:`_goal_samples`, fitted in one batch per
+        number of demonstrations (:meth:`~sparta_bt.skeleton.RelativePoseGoal.fit_many`)."""
+        out: list[list] = [[] for _ in samples]
+        by_size: dict = {}
+        for k, (pairs, rels) in enumerate(samples):
+            if pairs:
+                by_size.setdefault(len(rels[0]), []).append(k)
+        for group in by_size.values():
+            pairs = [p for k in group for p in samples[k][0]]
+            goals = RelativePoseGoal.fit_many(pairs, np.array([r for k in group for r in samples[k][1]]), self.floor)
+            at = 0
+            for k in group:
+                out[k] = goals[at : at + len(samples[k][0])]
+                at += len(samples[k][0])
+        return out
+
+    def _goal_samples(self, ents: dict, objs, gname: dict, world: bool) -> tuple[list, list]:
+        """The ``(object, reference)`` names and samples ``(N, 4, 4)`` of the goals :meth:`_goals` fits."""
         pairs, rels = [], []
         for o in sorted(objs):
             cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
@@ -379,7 +398,7 @@ class Extractor:
                 cands = [c for c in cands if c[0] <= mean_s + 1e-12]
             pairs += [(gname[o], gname[l]) for _, l, _ in cands]
             rels += [rel for _, _, rel in cands]
-        return RelativePoseGoal.fit_many(pairs, np.array(rels), self.floor) if pairs else []
+        return pairs, rels
 
     def _moved_apart(self, e: GEvent, m: int, objs) -> float:
         """How far (m) hand ``m`` moves relative to ``objs`` in the second after event ``e``."""
@@ -397,8 +416,9 @@ class Extractor:
         return out
 
     def _two_hand_step(self, e: GEvent, nminus: int, used: list, hands: dict, gname: dict):
-        """The Merge or Split step of template event ``e`` and its frames per demonstration, or None
-        (seen in no more than alpha_A of the demonstrations, or its hands cannot be told apart)."""
+        """The Merge or Split step of template event ``e`` (its goals still to fit), its frames per
+        demonstration and its goals' samples (:meth:`_goal_samples`), or None (seen in no more
+        than alpha_A of the demonstrations, or its hands cannot be told apart)."""
         pair = sorted(e.manipulators)
         if e.type == "merge":
             empty = [m for m in pair if not hands.get(m)]
@@ -433,14 +453,14 @@ class Extractor:
         else:
             refs = {hand}
         ents = self._entropies(combo, objs, refs)
-        goals = self._goals(ents, objs, gname, world=e.type == "split")
+        goals = self._goal_samples(ents, objs, gname, world=e.type == "split")  # fitted with the others
         if e.type == "merge":
             hands[hand] = set(objs)
         else:
             hands[hand] = set()
         names = tuple(sorted(gname[o] for o in objs))
-        step = Step(names, gname[hand], tuple(goals), len(combo), type=e.type)
-        return step, {f.demo: f.frame for f in combo}
+        step = Step(names, gname[hand], (), len(combo), type=e.type)
+        return step, {f.demo: f.frame for f in combo}, goals
 
     # -- 7. waypoints ---------------------------------------------------------------------------
     def _dwells(self, n: int, objs, a: int, b: int) -> list[tuple[int, int]]:
@@ -642,13 +662,14 @@ class Extractor:
         used: list[set[int]] = [set() for _ in range(self.N)]
         held: set = set()
         hands: dict = {m: set() for m in self.gmanip}  # manipulator -> the objects it holds
-        steps, frames = [], []
+        steps, frames, samples = [], [], []  # the goals' samples, per step: fitted in one batch after the loop
         for e in self.gevents[nminus] if self.N else []:
             if e.type != "add":
                 step = self._two_hand_step(e, nminus, used, hands, gname)
                 if step is not None:
                     steps.append(step[0])
                     frames.append(step[1])
+                    samples.append(step[2])
                 continue
             objs = (e.objects & held) if e.to == WORLD else e.objects
             if not objs:
@@ -666,9 +687,9 @@ class Extractor:
             combo, ents = self._choose(e, options, objs)
             for f in combo:
                 used[f.demo].add(self.gevents[f.demo].index(f))
-            goals = self._goals(ents, objs, gname, world=e.to == WORLD)
+            samples.append(self._goal_samples(ents, objs, gname, world=e.to == WORLD))
             to = WORLD if e.to == WORLD else gname[e.to]
-            steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, tuple(goals), support))
+            steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, (), support))
             frames.append({f.demo: f.frame for f in combo})
             if e.to == WORLD:
                 held -= objs
@@ -677,6 +698,7 @@ class Extractor:
             else:
                 held |= objs
                 hands.setdefault(e.to, set()).update(objs)
+        steps = [dataclasses.replace(s, goals=tuple(g)) for s, g in zip(steps, self._fit_goals(samples))]
         if self.waypoints:
             steps, frames = self._waypoint_steps(steps, frames, gname)
         used_names = (
