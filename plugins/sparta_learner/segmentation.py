@@ -338,14 +338,21 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     mi = mi_mod.windowed_mi(x, mask, floor, prm.alpha_w, pairs, threshold=prm.alpha_MI)
     pos = x[..., :3]
     edges: list[Edge] = []
-    for p in np.flatnonzero((mi >= prm.alpha_MI).any(axis=0)):
+    high = mi >= prm.alpha_MI
+    hp = np.flatnonzero(high.any(axis=0))  # the pairs with high MI somewhere, all at once
+    I, J = pairs[hp, 0], pairs[hp, 1]
+    both_all = mask[:, I] & mask[:, J]
+    dist_all = np.where(both_all, np.linalg.norm(pos[:, I] - pos[:, J], axis=-1), np.nan)
+    centre_all = np.where(both_all[..., None], 0.5 * (pos[:, I] + pos[:, J]), np.nan)
+    for q, p in enumerate(hp):
         i, j = pairs[p]
-        both = mask[:, i] & mask[:, j]
-        dist = np.where(both, np.linalg.norm(pos[:, i] - pos[:, j], axis=-1), np.nan)
-        centre = np.where(both[:, None], 0.5 * (pos[:, i] + pos[:, j]), np.nan)
-        Ri = demo.poses[:, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (T, 3, 3))
-        rel = np.where(both[:, None], np.einsum("tji,tj->ti", Ri, pos[:, j] - pos[:, i]), np.nan)
-        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre, rel)
+        both, dist = both_all[:, q], dist_all[:, q]
+        # j's position in i's frame, only where pair_edges looks at it: the frames of high MI
+        at = np.flatnonzero(high[:, p] & both)
+        Ri = demo.poses[at, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (len(at), 3, 3))
+        rel = np.full((T, 3), np.nan)
+        rel[at] = np.einsum("tji,tj->ti", Ri, pos[at, j] - pos[at, i])
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel)
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]
@@ -393,7 +400,6 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         e.end = prune(e, moving)
 
     _after_releases(edges, manip)
-    high = mi >= prm.alpha_MI
     column = {(int(i), int(j)): p for p, (i, j) in enumerate(pairs)}
     edges = _resolve_hands(
         edges, manip, T, lambda e: high[:, column[(min(e.i, e.j), max(e.i, e.j))]], distance, prm.alpha_w

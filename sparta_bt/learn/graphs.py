@@ -160,8 +160,15 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
     mset = {n for n, m in zip(names, manip) if m}
     objects = [n for n, m in zip(names, manip) if not m]
 
-    def owners(state, o):
-        return frozenset(m for m, members in state.items() if o in members)
+    def owner_map(state) -> dict:  # object -> the manipulators whose graph holds it (those held only)
+        held: dict = {}
+        for m, members in state.items():
+            for o in members:
+                held.setdefault(o, set()).add(m)
+        return {o: frozenset(ms) for o, ms in held.items()}
+
+    prev_of, cur_of = owner_map(prev), owner_map(cur)
+    nobody: frozenset = frozenset()
 
     merges: list[Event] = []
     ms = sorted(mset)
@@ -175,14 +182,14 @@ def transition_events(prev: dict, cur: dict, names, manip, frame: int, t: float)
     adds: dict[str, set] = {}
     released: dict[frozenset, set] = {}
     for o in objects:
-        po, co = owners(prev, o), owners(cur, o)
+        po, co = prev_of.get(o, nobody), cur_of.get(o, nobody)
         if po == co or (po & co):
             continue
         if co:
             adds.setdefault(min(co), set()).add(o)
         else:
             released.setdefault(po, set()).add(o)
-    world = frozenset(o for o in objects if not owners(cur, o))
+    world = frozenset(o for o in objects if o not in cur_of)
     grasps = [Event("add", frozenset(adds[d]), d, t=t, frame=frame, graph=cur[d]) for d in sorted(adds)]
     releases = [
         Event("add", frozenset(released[src]), WORLD, t=t, frame=frame, graph=world)
