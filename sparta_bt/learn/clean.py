@@ -45,13 +45,19 @@ def _residuals(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.linalg.norm(x - pred, axis=-1), np.linalg.norm(left - right, axis=-1)
 
 
-def _local_curvature(x: np.ndarray) -> np.ndarray:
-    """Median |second difference| over t-4..t+4 ``(T, O)``: how much the motion itself bends."""
+def _local_curvature(x: np.ndarray, at: tuple[np.ndarray, ...] | None = None) -> np.ndarray:
+    """Median |second difference| over t-4..t+4 ``(T, O)``: how much the motion itself bends.
+
+    With ``at`` (frame and object indices, as ``np.nonzero`` gives them), only there: ``(len,)``.
+    """
     T, O = x.shape[:2]
     curv = np.full((T, O), np.nan)
     curv[1:-1] = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=-1)
     cpad = np.concatenate([np.full((4, O), np.nan), curv, np.full((4, O), np.nan)])
-    return _nanmedian(sliding_window_view(cpad, 9, axis=0))
+    if at is None:
+        return _nanmedian(sliding_window_view(cpad, 9, axis=0))
+    t, o = at
+    return _nanmedian(cpad[t[:, None] + np.arange(9), o[:, None]])
 
 
 def _nanmedian(a: np.ndarray) -> np.ndarray:
@@ -83,7 +89,8 @@ def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
         with np.errstate(invalid="ignore"):
             bad = np.isfinite(r) & (r > scale * noise[None, :]) & (sides < r)
             if bad.any():  # the motion's own curvature (a median per frame) only where it can decide
-                bad &= r > 3.0 * np.nan_to_num(_local_curvature(x), nan=np.inf)
+                at = np.nonzero(bad)
+                bad[at] = r[at] > 3.0 * np.nan_to_num(_local_curvature(x, at), nan=np.inf)
         if not bad.any():
             break
         rr = np.where(bad, r, -1.0)
