@@ -204,12 +204,21 @@ def quaternion_numpy(rotations) -> np.ndarray | None:
     tr = m00 + m11 + m22
     s01, s02, s12 = m10 + m01, m20 + m02, m21 + m12
     d0, d1, d2 = m21 - m12, m02 - m20, m10 - m01
-    pick = np.argmax(np.stack([m00, m11, m22, tr], axis=-1), axis=-1)
     one = 1 - tr
-    x = np.choose(pick, [one + 2 * m00, s01, s02, d0])
-    y = np.choose(pick, [s01, one + 2 * m11, s12, d1])
-    z = np.choose(pick, [s02, s12, one + 2 * m22, d2])
-    w = np.choose(pick, [d0, d1, d2, 1 + tr])
+    cols = (
+        (one + 2 * m00, s01, s02, d0),
+        (s01, one + 2 * m11, s12, d1),
+        (s02, s12, one + 2 * m22, d2),
+        (d0, d1, d2, 1 + tr),
+    )  # x, y, z, w of each of the four columns
+    if np.isfinite(e).all():  # the first largest of (m00, m11, m22, tr), as argmax picks it, by comparisons
+        first = m00 >= np.maximum(np.maximum(m11, m22), tr)
+        second = ~first & (m11 >= np.maximum(m22, tr))
+        third = ~first & ~second & (m22 >= tr)
+        x, y, z, w = (np.where(first, c[0], np.where(second, c[1], np.where(third, c[2], c[3]))) for c in cols)
+    else:
+        pick = np.argmax(np.stack([m00, m11, m22, tr], axis=-1), axis=-1)
+        x, y, z, w = (np.choose(pick, list(c)) for c in cols)
     norm = np.sqrt(x * x + y * y + z * z + w * w)
     return np.stack([x / norm, y / norm, z / norm, w / norm], axis=-1).reshape(lead + (4,))
 
