@@ -239,6 +239,29 @@ def logdet_spd(A: np.ndarray) -> np.ndarray:
     return 2.0 * np.sum(np.log(np.diagonal(L, axis1=-2, axis2=-1)), axis=-1)
 
 
+def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
+    """``log det`` of symmetric positive definite ``m x m`` matrices, stacked last, by LDL^T; overwrites ``L``.
+
+    ``L (m (m + 1) / 2, n)`` holds each matrix's entries on and below the diagonal, row by
+    row (row r's entries 0..r start at ``r (r + 1) / 2``). Each step is one array operation
+    over the whole stack, which for thousands of small matrices is several times faster
+    than a LAPACK call per matrix (:func:`logdet_spd`); the two agree to rounding. A matrix
+    with a pivot that is not positive (not positive definite in floating point: only
+    without a noise floor) gets NaN.
+    """
+    at = [r * (r + 1) // 2 for r in range(m)]  # where each row starts
+    piv = np.empty((m, L.shape[-1]))
+    piv[0] = L[0]
+    for c in range(m - 1):
+        col = L[[at[q] + c for q in range(c + 1, m)]]  # column c below the diagonal
+        lc = col / piv[c]  # its multipliers
+        for r in range(c + 1, m):
+            L[at[r] + c + 1 : at[r] + r + 1] -= lc[r - c - 1] * col[: r - c]
+        piv[c + 1] = L[at[c + 1] + c + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((piv > 0).all(axis=0), np.log(piv).sum(axis=0), np.nan)
+
+
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
@@ -269,10 +292,18 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
-    covf = cov[oo, :, kk]
-    covf[:, :d] += floor[oo]  # their floored covariances S + diag(floor), packed
+    r, c = np.tril_indices(d)  # logdet_ldl's layout: on and below the diagonal, row by row
+    where = np.empty((d, d), int)  # packing's index of each entry
+    pa, pb = packing(d)
+    where[pa, pb] = where[pb, pa] = np.arange(len(pa))
+    covf = cov.transpose(1, 0, 2)[where[r, c][:, None], oo[None, :], kk[None, :]]  # (d (d + 1) / 2, m)
+    covf[np.flatnonzero(r == c)] += floor[oo].T  # S + diag(floor)
     ld_i = np.zeros((K, O))
-    ld_i[kk, oo] = logdet_spd(unpack(covf, d))
+    ld_i[kk, oo] = ld = logdet_ldl(covf, d)
+    if not np.isfinite(ld).all():  # some not positive definite in floating point: as logdet_spd has them
+        packed = cov[oo, :, kk]
+        packed[:, :d] += floor[oo]
+        ld_i[kk, oo] = logdet_spd(unpack(packed, d))
     row = np.zeros((K, O), int)
     row[kk, oo] = np.arange(len(kk))
     ri, rj = row[k, i[p]], row[k, j[p]]
@@ -280,16 +311,19 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     # whitened samples (w x d) of an object-window, S + D = D^1/2 (I + Y^T Y) D^1/2 and
     # det(I_2d + Y_ij^T Y_ij) = det(I_w + Y_i Y_i^T + Y_j Y_j^T): a w x w matrix per pair from
     # each object-window's Gram matrix, computed once, instead of a 2d x 2d covariance.
-    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
-    xc = xw[kk, oo]
-    xc = xc - xc.mean(axis=1, keepdims=True)  # each object-window's samples, centred
-    xc /= np.sqrt(floor[oo] * (w - 1))[:, None, :]  # Y
-    gram = np.matmul(xc, np.swapaxes(xc, -1, -2)).reshape(len(kk), w * w)  # (m, w^2): Y Y^T
-    cj = np.take(gram, ri, axis=0)
-    cj += np.take(gram, rj, axis=0)
-    cj[:, :: w + 1] += 1.0  # I + G_i + G_j
+    xt = np.ascontiguousarray(x.transpose(2, 0, 1))  # (d, T, O)
+    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]  # (d, w, m): each object-window's samples
+    y -= y.mean(axis=1, keepdims=True)  # centred
+    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]  # Y
+    at = [s * (s + 1) // 2 for s in range(w)]
+    gram = np.empty((w * (w + 1) // 2, len(kk)))  # Y Y^T on and below the diagonal, row by row
+    for s in range(w):
+        gram[at[s] : at[s] + s + 1] = np.einsum("dm,dtm->tm", y[:, s], y[:, : s + 1])
+    cj = np.take(gram, ri, axis=1)
+    cj += np.take(gram, rj, axis=1)
+    cj[[a + s for s, a in enumerate(at)]] += 1.0  # I + G_i + G_j
     ld_floor = np.log(floor).sum(axis=-1)  # log det D per object
-    ldj = ld_floor[i[p]] + ld_floor[j[p]] + logdet_spd(cj.reshape(len(k), w, w))
+    ldj = ld_floor[i[p]] + ld_floor[j[p]] + logdet_ldl(cj, w)
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
