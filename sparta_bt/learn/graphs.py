@@ -64,7 +64,7 @@ def manipulated(edges, manip: np.ndarray, T: int) -> np.ndarray:
     out = np.zeros((T, O), bool)
     states = _states(edges, T, O)
     for (f, comp), nxt in zip(states, states[1:] + [(T, None)]):
-        held = np.isin(comp, comp[manip]) & ~manip
+        held = (comp[:, None] == comp[manip][None, :]).any(axis=1) & ~manip  # np.isin, for a few labels
         out[f : nxt[0]] = held
     return out
 
