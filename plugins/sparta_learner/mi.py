@@ -324,9 +324,25 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     cj[[a + s for s, a in enumerate(at)]] += 1.0  # I + G_i + G_j
     ld_floor = np.log(floor).sum(axis=-1)  # log det D per object
     ldj = ld_floor[i[p]] + ld_floor[j[p]] + logdet_ldl(cj, w)
+    if not np.isfinite(ldj).all():  # not positive definite in floating point (only without a floor)
+        ldj = _joint_logdet(x, floor, w, kk, oo, ri, rj, i[p], j[p])
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
+
+
+def _joint_logdet(x, floor, w: int, kk, oo, ri, rj, i, j) -> np.ndarray:
+    """The pairs' joint log-determinants from their 2d x 2d floored covariances (:func:`logdet_spd`), for
+    the object-windows ``(kk, oo)`` and pairs of rows ``(ri, rj)`` of objects ``(i, j)`` (:func:`windowed_mi`)."""
+    d = x.shape[-1]
+    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
+    xc = xw[kk, oo]
+    xc = xc - xc.mean(axis=1, keepdims=True)
+    xt = np.ascontiguousarray(np.swapaxes(xc, -1, -2))  # (m, d, w)
+    jt = xt[np.stack([ri, rj], axis=1)].reshape(len(ri), 2 * d, w)
+    cj = np.matmul(jt, np.swapaxes(jt, -1, -2)) / (w - 1)
+    cj.reshape(len(ri), -1)[:, :: 2 * d + 1] += np.concatenate([floor[i], floor[j]], axis=-1)
+    return logdet_spd(cj)
 
 
 QUIET_TRACE = 1.0  # tr(D^-1/2 S D^-1/2) at or below which an object-window counts as quiet
