@@ -433,8 +433,15 @@ def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         rho = np.where(g1 > 0, sp["gtr"] / g1, np.inf)
         lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
-        screen = 0.25 * np.minimum(rho[i], rho[j]) * (lam[i] + lam[j])
-    return np.nan_to_num(screen, nan=np.inf) * (1 + 1e-9)  # inf * 0 (g1 = 0): keep the window
+        screen = rho[i]  # 0.25 min(rho_i, rho_j) (lam_i + lam_j), in place
+        np.minimum(screen, rho[j], out=screen)
+        screen *= 0.25
+        both = lam[i]
+        both += lam[j]
+        screen *= both
+    screen[np.isnan(screen)] = np.inf  # inf * 0 (g1 = 0): keep the window
+    screen *= 1 + 1e-9
+    return screen
 
 
 def windowed_mi_naive(x, mask, floor, w: int, pairs) -> np.ndarray:
