@@ -389,13 +389,14 @@ def _spectra_t(cov: np.ndarray, floor: np.ndarray) -> dict:
     a, b = packing(d)
     Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[:, :, None]  # D^-1/2 S D^-1/2, packed: the diagonal first
     tau = Mn[:, :d].sum(axis=1)
-    sq = Mn * Mn
+    exact = tau > QUIET_TRACE
+    loud = Mn.transpose(0, 2, 1)[exact]  # the packed M of the windows that are not quiet
+    sq = np.multiply(Mn, Mn, out=Mn)  # Mn is not needed after this
     f = np.sqrt(sq[:, :d].sum(axis=1) + 2 * sq[:, d:].sum(axis=1))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
-    exact = tau > QUIET_TRACE
     if exact.any():
-        lam = np.clip(np.linalg.eigvalsh(unpack(Mn.transpose(0, 2, 1)[exact], d)), 0.0, None)  # ascending
+        lam = np.clip(np.linalg.eigvalsh(unpack(loud, d)), 0.0, None)  # ascending
         l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
         gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
     g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
