@@ -138,7 +138,7 @@ def noise_floor(
     return out
 
 
-OBJECT_CHUNK = 2  # objects whose window sums window_stats_packed computes at once
+OBJECT_CHUNK = 4  # objects whose window sums _window_stats_t computes at once
 
 
 def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
@@ -149,28 +149,54 @@ def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     diagonal first), and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
     from prefix sums of x and of the products x_a x_b (x centred per object first, which
     keeps the differences of sums accurate); a covariance is symmetric, so the entries
-    below the diagonal would only repeat these.
+    below the diagonal would only repeat these. ``cov`` is a view of :func:`_window_stats_t`'s.
+    """
+    cov, full = _window_stats_t(x, mask, w)
+    return cov.transpose(2, 0, 1), full
+
+
+def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
+    """:func:`window_stats_packed` with time last: ``cov (O, n, T-w+1)``, and ``full (T-w+1, O)``.
+
+    Every sum runs along contiguous frames (one prefix sum per object and entry, the same
+    additions in the same order as along the first axis).
     """
     T, O, d = x.shape
-    a, b = packing(d)
+    a, _ = packing(d)
+    n = len(a)
     xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
     xm = np.where(mask[..., None], xm, 0.0)
-    cov = np.empty((max(T - w + 1, 0), O, len(a)))
-    for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
-        v = xm[:, o : o + OBJECT_CHUNK]
-        s1 = _window_sums(v, w)
-        s2 = _window_sums(v[..., a] * v[..., b], w)
-        cov[:, o : o + OBJECT_CHUNK] = (s2 - s1[..., a] * s1[..., b] / w) / (w - 1)
     full = sliding_window_view(mask, w, axis=0).all(axis=-1)
+    K = max(T - w + 1, 0)
+    if not K:
+        return np.empty((O, n, 0)), full
+    xt = xm.transpose(1, 2, 0)  # (O, d, T)
+    cov = np.empty((O, n, K))
+    sums = np.empty((OBJECT_CHUNK, d + n, T))  # x, then the products in packed order, per object, over time
+    win = np.empty((OBJECT_CHUNK, d + n, K))  # window sums: differences of the prefix sums
+    for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
+        m = min(OBJECT_CHUNK, O - o)
+        s, ws, c = sums[:m], win[:m], cov[o : o + m]
+        s[:, :d] = xt[o : o + m]
+        _packed_products(s[:, :d], s[:, d:])
+        np.cumsum(s, axis=-1, out=s)
+        ws[..., 0] = s[..., w - 1]
+        np.subtract(s[..., w:], s[..., : K - 1], out=ws[..., 1:])
+        _packed_products(ws[:, :d], c)
+        c /= w
+        np.subtract(ws[:, d:], c, out=c)
+        c /= w - 1
     return cov, full
 
 
-def _window_sums(v: np.ndarray, w: int) -> np.ndarray:
-    """Sums of ``v`` over the windows of ``w`` frames (axis 0), as differences of its prefix sums."""
-    c = np.cumsum(v, axis=0)
-    s = c[w - 1 :].copy()
-    s[1:] -= c[:-w]
-    return s
+def _packed_products(v: np.ndarray, out: np.ndarray) -> None:
+    """``out[:, q] = v[:, a_q] * v[:, b_q]`` for the packed entries q (:func:`packing`) of ``v (O, d, T)``."""
+    d = v.shape[1]
+    np.multiply(v, v, out=out[:, :d])
+    at = d
+    for r in range(d - 1):  # the entries above the diagonal, row by row
+        np.multiply(v[:, r : r + 1], v[:, r + 1 :], out=out[:, at : at + d - 1 - r])
+        at += d - 1 - r
 
 
 def packing(d: int) -> tuple[np.ndarray, np.ndarray]:
@@ -213,6 +239,29 @@ def logdet_spd(A: np.ndarray) -> np.ndarray:
     return 2.0 * np.sum(np.log(np.diagonal(L, axis1=-2, axis2=-1)), axis=-1)
 
 
+def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
+    """``log det`` of symmetric positive definite ``m x m`` matrices, stacked last, by LDL^T; overwrites ``L``.
+
+    ``L (m (m + 1) / 2, n)`` holds each matrix's entries on and below the diagonal, row by
+    row (row r's entries 0..r start at ``r (r + 1) / 2``). Each step is one array operation
+    over the whole stack, which for thousands of small matrices is several times faster
+    than a LAPACK call per matrix (:func:`logdet_spd`); the two agree to rounding. A matrix
+    with a pivot that is not positive (not positive definite in floating point: only
+    without a noise floor) gets NaN.
+    """
+    at = [r * (r + 1) // 2 for r in range(m)]  # where each row starts
+    piv = np.empty((m, L.shape[-1]))
+    piv[0] = L[0]
+    for c in range(m - 1):
+        col = L[[at[q] + c for q in range(c + 1, m)]]  # column c below the diagonal
+        lc = col / piv[c]  # its multipliers
+        for r in range(c + 1, m):
+            L[at[r] + c + 1 : at[r] + r + 1] -= lc[r - c - 1] * col[: r - c]
+        piv[c + 1] = L[at[c + 1] + c + 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where((piv > 0).all(axis=0), np.log(piv).sum(axis=0), np.nan)
+
+
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
@@ -225,43 +274,75 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    cov, full = window_stats_packed(x, mask, w)
-    K = cov.shape[0]
+    cov, full = _window_stats_t(x, mask, w)  # (O, n, K), time last
+    K = cov.shape[-1]
     i, j = pairs[:, 0], pairs[:, 1]
-    cand = full[:, i] & full[:, j]
+    seen = np.ascontiguousarray(full.T)  # (O, K)
+    cand = seen[i] & seen[j]  # (P, K)
     if threshold is not None:
-        sp = spectra(cov, floor)
-        cand &= _prescreen(sp, i, j) >= threshold
-        k, p = np.nonzero(cand)
-        keep = pair_bound(sp, k, i[p], j[p]) >= threshold
+        spt = _spectra_t(cov, floor)
+        cand &= _prescreen_t(spt, i, j) >= threshold
+        p, k = np.nonzero(cand)
+        keep = pair_bound({key: v.T for key, v in spt.items()}, k, i[p], j[p]) >= threshold
         k, p = k[keep], p[keep]
     else:
-        k, p = np.nonzero(cand)
+        p, k = np.nonzero(cand)
     if not len(k):
         return out
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
-    covf = cov[kk, oo]
-    covf[:, :d] += floor[oo]  # their floored covariances S + diag(floor), packed
+    r, c = np.tril_indices(d)  # logdet_ldl's layout: on and below the diagonal, row by row
+    where = np.empty((d, d), int)  # packing's index of each entry
+    pa, pb = packing(d)
+    where[pa, pb] = where[pb, pa] = np.arange(len(pa))
+    covf = cov.transpose(1, 0, 2)[where[r, c][:, None], oo[None, :], kk[None, :]]  # (d (d + 1) / 2, m)
+    covf[np.flatnonzero(r == c)] += floor[oo].T  # S + diag(floor)
     ld_i = np.zeros((K, O))
-    ld_i[kk, oo] = logdet_spd(unpack(covf, d))
+    ld_i[kk, oo] = ld = logdet_ldl(covf, d)
+    if not np.isfinite(ld).all():  # some not positive definite in floating point: as logdet_spd has them
+        packed = cov[oo, :, kk]
+        packed[:, :d] += floor[oo]
+        ld_i[kk, oo] = logdet_spd(unpack(packed, d))
     row = np.zeros((K, O), int)
     row[kk, oo] = np.arange(len(kk))
     ri, rj = row[k, i[p]], row[k, j[p]]
-    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
-    xc = xw[kk, oo]
-    xc = xc - xc.mean(axis=1, keepdims=True)  # each object-window's samples, centred
-    xt = np.ascontiguousarray(np.swapaxes(xc, -1, -2))  # (m, d, w)
-    # each pair's samples (n, 2d, w): i's d rows above j's, one gather from the compact array
-    jt = xt[np.stack([ri, rj], axis=1)].reshape(len(k), 2 * d, w)
-    cj = np.matmul(jt, np.swapaxes(jt, -1, -2)) / (w - 1)  # the joint covariances
-    diagonal = cj.reshape(len(k), -1)[:, :: 2 * d + 1]  # a view
-    diagonal += np.concatenate([floor[i[p]], floor[j[p]]], axis=-1)
-    ldj = logdet_spd(cj)
+    # The joint log-determinant by the determinant lemma: with Y = X_c D^-1/2 / sqrt(w - 1) the
+    # whitened samples (w x d) of an object-window, S + D = D^1/2 (I + Y^T Y) D^1/2 and
+    # det(I_2d + Y_ij^T Y_ij) = det(I_w + Y_i Y_i^T + Y_j Y_j^T): a w x w matrix per pair from
+    # each object-window's Gram matrix, computed once, instead of a 2d x 2d covariance.
+    xt = np.ascontiguousarray(x.transpose(2, 0, 1))  # (d, T, O)
+    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]  # (d, w, m): each object-window's samples
+    y -= y.mean(axis=1, keepdims=True)  # centred
+    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]  # Y
+    at = [s * (s + 1) // 2 for s in range(w)]
+    gram = np.empty((w * (w + 1) // 2, len(kk)))  # Y Y^T on and below the diagonal, row by row
+    for s in range(w):
+        gram[at[s] : at[s] + s + 1] = np.einsum("dm,dtm->tm", y[:, s], y[:, : s + 1])
+    cj = np.take(gram, ri, axis=1)
+    cj += np.take(gram, rj, axis=1)
+    cj[[a + s for s, a in enumerate(at)]] += 1.0  # I + G_i + G_j
+    ld_floor = np.log(floor).sum(axis=-1)  # log det D per object
+    ldj = ld_floor[i[p]] + ld_floor[j[p]] + logdet_ldl(cj, w)
+    if not np.isfinite(ldj).all():  # not positive definite in floating point (only without a floor)
+        ldj = _joint_logdet(x, floor, w, kk, oo, ri, rj, i[p], j[p])
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
+
+
+def _joint_logdet(x, floor, w: int, kk, oo, ri, rj, i, j) -> np.ndarray:
+    """The pairs' joint log-determinants from their 2d x 2d floored covariances (:func:`logdet_spd`), for
+    the object-windows ``(kk, oo)`` and pairs of rows ``(ri, rj)`` of objects ``(i, j)`` (:func:`windowed_mi`)."""
+    d = x.shape[-1]
+    xw = np.moveaxis(sliding_window_view(x, w, axis=0), -1, -2)  # (K, O, w, d), a view
+    xc = xw[kk, oo]
+    xc = xc - xc.mean(axis=1, keepdims=True)
+    xt = np.ascontiguousarray(np.swapaxes(xc, -1, -2))  # (m, d, w)
+    jt = xt[np.stack([ri, rj], axis=1)].reshape(len(ri), 2 * d, w)
+    cj = np.matmul(jt, np.swapaxes(jt, -1, -2)) / (w - 1)
+    cj.reshape(len(ri), -1)[:, :: 2 * d + 1] += np.concatenate([floor[i], floor[j]], axis=-1)
+    return logdet_spd(cj)
 
 
 QUIET_TRACE = 1.0  # tr(D^-1/2 S D^-1/2) at or below which an object-window counts as quiet
@@ -299,18 +380,23 @@ def spectra(cov: np.ndarray, floor: np.ndarray) -> dict:
     for a quiet window), ``gtr`` (tr G, or its bound), ``tail`` (tr G - g1 where exact, else
     0) and ``exact`` (not quiet).
     """
-    K, O, n = cov.shape
+    return {key: v.T for key, v in _spectra_t(cov.transpose(1, 2, 0), floor).items()}
+
+
+def _spectra_t(cov: np.ndarray, floor: np.ndarray) -> dict:
+    """:func:`spectra` with time last: of ``cov (O, n, K)``, arrays ``(O, K)``."""
     d = floor.shape[-1]
     a, b = packing(d)
-    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[None]  # D^-1/2 S D^-1/2, packed: the diagonal first
-    tau = Mn[..., :d].sum(axis=-1)
-    on = np.einsum("...i,...i->...", Mn[..., :d], Mn[..., :d])
-    f = np.sqrt(on + 2 * np.einsum("...i,...i->...", Mn[..., d:], Mn[..., d:]))  # ||M||_F
+    Mn = cov / np.sqrt(floor[:, a] * floor[:, b])[:, :, None]  # D^-1/2 S D^-1/2, packed: the diagonal first
+    tau = Mn[:, :d].sum(axis=1)
+    exact = tau > QUIET_TRACE
+    loud = Mn.transpose(0, 2, 1)[exact]  # the packed M of the windows that are not quiet
+    sq = np.multiply(Mn, Mn, out=Mn)  # Mn is not needed after this
+    f = np.sqrt(sq[:, :d].sum(axis=1) + 2 * sq[:, d:].sum(axis=1))  # ||M||_F
     l1, l2 = f.copy(), f / np.sqrt(2.0)
     gtr = d * tau / (d + tau)
-    exact = tau > QUIET_TRACE
     if exact.any():
-        lam = np.clip(np.linalg.eigvalsh(unpack(Mn[exact], d)), 0.0, None)  # ascending
+        lam = np.clip(np.linalg.eigvalsh(unpack(loud, d)), 0.0, None)  # ascending
         l1[exact], l2[exact] = lam[:, -1], lam[:, -2]
         gtr[exact] = np.sum(lam / (1 + lam), axis=-1)
     g1, g2 = l1 / (1 + l1), l2 / (1 + l2)
@@ -339,12 +425,24 @@ def _prescreen(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     (F <= g1_i tr G_j and g1_j tr G_i), and -log(1 - g1_i g1_j) <= (lambda_i + lambda_j) / 2
     ((1 - ab)^2 >= (1 - a^2)(1 - b^2)). A relative margin of 1e-9 covers rounding.
     """
+    return _prescreen_t({key: v.T for key, v in sp.items()}, i, j).T
+
+
+def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """:func:`_prescreen` with time last: of arrays ``(O, K)``, ``(P, K)``."""
     g1 = sp["g1"]
     with np.errstate(divide="ignore", invalid="ignore"):
         rho = np.where(g1 > 0, sp["gtr"] / g1, np.inf)
         lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
-        screen = 0.25 * np.minimum(rho[:, i], rho[:, j]) * (lam[:, i] + lam[:, j])
-    return np.nan_to_num(screen, nan=np.inf) * (1 + 1e-9)  # inf * 0 (g1 = 0): keep the window
+        screen = rho[i]  # 0.25 min(rho_i, rho_j) (lam_i + lam_j), in place
+        np.minimum(screen, rho[j], out=screen)
+        screen *= 0.25
+        both = lam[i]
+        both += lam[j]
+        screen *= both
+    screen[np.isnan(screen)] = np.inf  # inf * 0 (g1 = 0): keep the window
+    screen *= 1 + 1e-9
+    return screen
 
 
 def windowed_mi_naive(x, mask, floor, w: int, pairs) -> np.ndarray:

@@ -62,6 +62,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from collections import Counter
 from dataclasses import dataclass
 
@@ -296,12 +297,10 @@ class Extractor:
         if len(combos) == 1 or len(pool) < 2:
             return combos[0], ents[0]
         mu, sd = pool.mean(), max(pool.std(), 1e-9)
-        scores = [
-            float(np.mean(norm.cdf(np.minimum(0.0, (np.array([s for v in en.values() for s in v[:2]]) - mu) / sd))))
-            if en
-            else np.inf
-            for en in ents
-        ]
+        values = [np.array([s for v in en.values() for s in v[:2]]) for en in ents]
+        cdf = norm.cdf(np.minimum(0.0, (np.concatenate(values) - mu) / sd))  # every combination's at once
+        ends = np.cumsum([len(v) for v in values])
+        scores = [float(np.mean(cdf[b - len(v) : b])) if len(v) else np.inf for v, b in zip(values, ends)]
         best = int(np.argmin(scores))
         return combos[best], ents[best]
 
@@ -365,6 +364,27 @@ class Extractor:
     def _goals(self, ents: dict, objs, gname: dict, world: bool) -> list:
         """Each object's goals: the references whose entropy is at most the mean over its references
         (with ``minimize``, a world step keeps only the lowest)."""
+        return self._fit_goals([self._goal_samples(ents, objs, gname, world)])[0]
+
+    def _fit_goals(self, samples: list) -> list[list]:
+        """The goals of each ``(pairs, samples)`` of :meth:`_goal_samples`, fitted in one batch per
+        number of demonstrations (:meth:`~sparta_bt.skeleton.RelativePoseGoal.fit_many`)."""
+        out: list[list] = [[] for _ in samples]
+        by_size: dict = {}
+        for k, (pairs, rels) in enumerate(samples):
+            if pairs:
+                by_size.setdefault(len(rels[0]), []).append(k)
+        for group in by_size.values():
+            pairs = [p for k in group for p in samples[k][0]]
+            goals = RelativePoseGoal.fit_many(pairs, np.array([r for k in group for r in samples[k][1]]), self.floor)
+            at = 0
+            for k in group:
+                out[k] = goals[at : at + len(samples[k][0])]
+                at += len(samples[k][0])
+        return out
+
+    def _goal_samples(self, ents: dict, objs, gname: dict, world: bool) -> tuple[list, list]:
+        """The ``(object, reference)`` names and samples ``(N, 4, 4)`` of the goals :meth:`_goals` fits."""
         pairs, rels = [], []
         for o in sorted(objs):
             cands = [(0.5 * (v[0] + v[1]), l, v[2]) for (oo, l), v in ents.items() if oo == o]
@@ -378,7 +398,7 @@ class Extractor:
                 cands = [c for c in cands if c[0] <= mean_s + 1e-12]
             pairs += [(gname[o], gname[l]) for _, l, _ in cands]
             rels += [rel for _, _, rel in cands]
-        return RelativePoseGoal.fit_many(pairs, np.array(rels), self.floor) if pairs else []
+        return pairs, rels
 
     def _moved_apart(self, e: GEvent, m: int, objs) -> float:
         """How far (m) hand ``m`` moves relative to ``objs`` in the second after event ``e``."""
@@ -396,8 +416,9 @@ class Extractor:
         return out
 
     def _two_hand_step(self, e: GEvent, nminus: int, used: list, hands: dict, gname: dict):
-        """The Merge or Split step of template event ``e`` and its frames per demonstration, or None
-        (seen in no more than alpha_A of the demonstrations, or its hands cannot be told apart)."""
+        """The Merge or Split step of template event ``e`` (its goals still to fit), its frames per
+        demonstration and its goals' samples (:meth:`_goal_samples`), or None (seen in no more
+        than alpha_A of the demonstrations, or its hands cannot be told apart)."""
         pair = sorted(e.manipulators)
         if e.type == "merge":
             empty = [m for m in pair if not hands.get(m)]
@@ -432,27 +453,59 @@ class Extractor:
         else:
             refs = {hand}
         ents = self._entropies(combo, objs, refs)
-        goals = self._goals(ents, objs, gname, world=e.type == "split")
+        goals = self._goal_samples(ents, objs, gname, world=e.type == "split")  # fitted with the others
         if e.type == "merge":
             hands[hand] = set(objs)
         else:
             hands[hand] = set()
         names = tuple(sorted(gname[o] for o in objs))
-        step = Step(names, gname[hand], tuple(goals), len(combo), type=e.type)
-        return step, {f.demo: f.frame for f in combo}
+        step = Step(names, gname[hand], (), len(combo), type=e.type)
+        return step, {f.demo: f.frame for f in combo}, goals
 
     # -- 7. waypoints ---------------------------------------------------------------------------
     def _dwells(self, n: int, objs, a: int, b: int) -> list[tuple[int, int]]:
         """The dwells ``(first, last)`` frame of held objects ``objs`` (ids) in demonstration ``n``
         strictly inside its held interval ``a..b`` (module docstring, 7)."""
+        return self._dwells_many([(n, objs, a, b)])[0]
+
+    def _dwells_many(self, asks) -> list[list[tuple[int, int]]]:
+        """:meth:`_dwells` of each ``(n, objs, a, b)`` in ``asks``; the rotations of all of them in one batch."""
+        parts, rots = [], []
+        for n, objs, a, b in asks:
+            part = self._motion(n, objs, a, b)
+            parts.append(part)
+            rots += [dR for _, _, _, _, dR in part[1]] if part else []
+        if not rots:
+            return [[] for _ in asks]
+        turns = np.linalg.norm(geometry.rotation_log(np.concatenate(rots)), axis=1)
+        out: list[list[tuple[int, int]]] = []
+        at = 0
+        for (n, objs, a, b), part in zip(asks, parts):
+            if part is None:
+                out.append([])
+                continue
+            f, motions = part
+            speed = np.zeros(len(f))
+            for o, ok, v, dt, dR in motions:
+                w = turns[at : at + len(dR)] / dt
+                at += len(dR)
+                u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
+                speed = np.fmax(speed, u) if o != min(objs) else u
+            out.append(self._dwell_runs(n, objs, a, b, f, speed))
+        return out
+
+    def _motion(self, n: int, objs, a: int, b: int):
+        """The frames ``f`` of ``a..b`` and, per held object, what its pose speed is made of over the
+        shortest dwell around each: ``(o, seen, position speed, time, relative rotation)``; None if
+        ``a..b`` is too short for a dwell strictly inside it."""
         d = self.demos[n]
         frames = max(3, int(np.ceil(self.dwell * self._rate(n))))  # the shortest dwell, in this one's frames
         if b - a < 3 * frames:
-            return []
+            return None
         s = max(1, frames // 2)  # the speed over the shortest dwell (less noise than frame to frame)
         f = np.arange(a, b + 1)
         lo, hi = np.clip(f - s, a, b), np.clip(f + s, a, b)
-        speed = np.zeros(len(f))
+        motions = []
         for o in objs:
             k = int(self.phi[o, n])
             ok = d.visible[lo, k] & d.visible[hi, k] & np.isfinite(d.poses[lo, k]).all(axis=(1, 2))
@@ -462,23 +515,17 @@ class Extractor:
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
             v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
             dR = np.einsum("nji,njk->nik", P0[:, :3, :3], P1[:, :3, :3])
-            w = np.linalg.norm(geometry.rotation_log(dR), axis=1) / dt
-            u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
-            speed = np.fmax(speed, u) if o != min(objs) else u
+            motions.append((o, ok, v, dt, dR))
+        return f, motions
+
+    def _dwell_runs(self, n: int, objs, a: int, b: int, f: np.ndarray, speed: np.ndarray) -> list[tuple[int, int]]:
+        """The dwells in frames ``f`` (``a..b``) from the held objects' pose ``speed`` there (NaN: unseen)."""
+        frames = max(3, int(np.ceil(self.dwell * self._rate(n))))
         seen = np.isfinite(speed)
         if seen.sum() < frames:
             return []
-        rest = seen & (speed < DWELL_FRACTION * np.nanpercentile(speed, 95))
-        # how far the held objects are from where they were grasped and from where they are let go
-        away = np.zeros(len(f))
-        for o in objs:
-            k = int(self.phi[o, n])
-            T = d.poses[f, k]
-            ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
-            Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
-            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
-            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
-            away = np.fmax(away, np.minimum(dist[0], dist[1]))
+        rest = seen & (speed < DWELL_FRACTION * _percentile_95(speed[seen]))
+        away = None  # how far the held objects are from the grasp and the release: only for a slow run
         out, start = [], None
         for i in range(len(f) + 1):
             if i < len(f) and rest[i]:
@@ -490,12 +537,27 @@ class Extractor:
                 # not the rest at the grasp or at the release
                 before, after = speed[max(0, start - L) : start], speed[i : i + L]
                 beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
-                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside and away[mid] > DWELL_FRACTION * np.nanmax(
-                    away
-                ):
-                    out.append((int(f[start]), int(f[i - 1])))
+                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside:
+                    away = self._away(n, objs, a, b, f) if away is None else away
+                    if away[mid] > DWELL_FRACTION * np.nanmax(away):
+                        out.append((int(f[start]), int(f[i - 1])))
             start = None
         return out
+
+    def _away(self, n: int, objs, a: int, b: int, f: np.ndarray) -> np.ndarray:
+        """How far (m, turns at ``REACH``) the held objects ``objs`` are in frames ``f`` from where they
+        were at ``a`` (the grasp) and at ``b`` (the release), the nearer of the two."""
+        d = self.demos[n]
+        away = np.zeros(len(f))
+        for o in objs:
+            k = int(self.phi[o, n])
+            T = d.poses[f, k]
+            ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
+            Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
+            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
+            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
+            away = np.fmax(away, np.minimum(dist[0], dist[1]))
+        return away
 
     def _waypoint_steps(self, steps, frames, gname) -> tuple[list, list]:
         """``steps`` and ``frames`` with the waypoint steps inserted after each grasp (module docstring, 7)."""
@@ -513,7 +575,8 @@ class Extractor:
                 continue
             demos = sorted(set(frames[i]) & set(frames[j]))
             ends = {n: (frames[i][n], self._held_until(n, objs, frames[i][n], frames[j][n])) for n in demos}
-            dwells = {n: self._dwells(n, objs, *ends[n]) for n in demos}
+            found = self._dwells_many([(n, objs, *ends[n]) for n in demos])
+            dwells = dict(zip(demos, found))
             travel = {n: self._travel(n, objs, *ends[n]) for n in demos}
             counts = sorted(len(v) for v in dwells.values())
             if not counts or counts[len(counts) // 2] == 0:
@@ -599,13 +662,14 @@ class Extractor:
         used: list[set[int]] = [set() for _ in range(self.N)]
         held: set = set()
         hands: dict = {m: set() for m in self.gmanip}  # manipulator -> the objects it holds
-        steps, frames = [], []
+        steps, frames, samples = [], [], []  # the goals' samples, per step: fitted in one batch after the loop
         for e in self.gevents[nminus] if self.N else []:
             if e.type != "add":
                 step = self._two_hand_step(e, nminus, used, hands, gname)
                 if step is not None:
                     steps.append(step[0])
                     frames.append(step[1])
+                    samples.append(step[2])
                 continue
             objs = (e.objects & held) if e.to == WORLD else e.objects
             if not objs:
@@ -623,9 +687,9 @@ class Extractor:
             combo, ents = self._choose(e, options, objs)
             for f in combo:
                 used[f.demo].add(self.gevents[f.demo].index(f))
-            goals = self._goals(ents, objs, gname, world=e.to == WORLD)
+            samples.append(self._goal_samples(ents, objs, gname, world=e.to == WORLD))
             to = WORLD if e.to == WORLD else gname[e.to]
-            steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, tuple(goals), support))
+            steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, (), support))
             frames.append({f.demo: f.frame for f in combo})
             if e.to == WORLD:
                 held -= objs
@@ -634,6 +698,7 @@ class Extractor:
             else:
                 held |= objs
                 hands.setdefault(e.to, set()).update(objs)
+        steps = [dataclasses.replace(s, goals=tuple(g)) for s, g in zip(steps, self._fit_goals(samples))]
         if self.waypoints:
             steps, frames = self._waypoint_steps(steps, frames, gname)
         used_names = (
@@ -660,6 +725,16 @@ class Extractor:
             self.N,
             unordered=partial_order(steps, frames),
         )
+
+
+def _percentile_95(v: np.ndarray) -> float:
+    """``np.percentile(v, 95)`` (its default linear method, the same float) without its overhead, for small ``v``."""
+    v = np.sort(v)
+    at = (len(v) - 1) * 0.95
+    lo = math.floor(at)
+    a, b = float(v[lo]), float(v[min(lo + 1, len(v) - 1)])
+    g = at - lo
+    return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
 
 
 def partial_order(steps, frames) -> tuple:
