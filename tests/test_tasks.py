@@ -268,6 +268,7 @@ def test_the_arms_a_tree_names():
     assert arms_used(tree('arm="right"')) == {"right"}
     assert arms_used(tree('arm="right"', 'arm="left"')) == {"right", "left"}
     assert arms_used(tree('arm="right"', 'arm="{which}"')) is None  # known only as the tree runs
+    assert arms_used(tree()) == set()  # none named: a run then simulates every arm (prepare)
     split = '<root BTCPP_format="4"><BehaviorTree ID="t"><Split name="s" object="box" arm="left" with="right"/>'
     assert arms_used(split + "</BehaviorTree></root>") == {"left", "right"}
 

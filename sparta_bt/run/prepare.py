@@ -148,6 +148,8 @@ def prepare(
         from ..sim.backend import make_sim
 
         # the arms the tree does not name hold still as part of the torso: the physics pays for the others only
-        backend = make_sim(task, robot, seed, gui=gui, hold=gui_hold, arms=tree_xml.arms_used(text, out / "tree.xml"))
+        # (a tree that names none, an empty one, gets every arm: the robot as it is)
+        arms = tree_xml.arms_used(text, out / "tree.xml") or None
+        backend = make_sim(task, robot, seed, gui=gui, hold=gui_hold, arms=arms)
         owned.callback(backend.close)
     return Prepared(task, seed, robot, skeleton, root, out, backend, record_dir, started, owned, notes)
