@@ -100,6 +100,12 @@ def idle_joints(model, arms=None) -> dict[str, float]:
     return {j: float(home.get(j, 0.0)) for j in sorted(idle)}
 
 
+def _origin_at(joint, held: dict[str, float]) -> np.ndarray:
+    """``joint``'s origin (4x4), moved by the position ``held`` fixes it at (:func:`idle_joints`), if any."""
+    q = held.get(joint.name, 0.0)
+    return joint.origin if q == 0.0 else joint.origin @ _joint_motion(joint, q)
+
+
 def _joint_motion(joint, q: float) -> np.ndarray:
     """The motion (4x4, in the joint's frame) of a revolute or prismatic ``joint`` at position ``q``."""
     T = np.eye(4)
@@ -129,7 +135,7 @@ def sim_urdf(model, arms=None) -> Path:
         if j.get("type") in ("revolute", "continuous", "prismatic") and j.get("name") not in keep:
             name = j.get("name", "")
             if held.get(name, 0.0) != 0.0:
-                T = model.joints[name].origin @ _joint_motion(model.joints[name], held[name])
+                T = _origin_at(model.joints[name], held)
                 origin = j.find("origin")
                 if origin is None:
                     origin = ET.SubElement(j, "origin")
@@ -374,8 +380,7 @@ class World:
             offset, at = np.eye(4), link
             while at not in self.link_index and at in self.model.parent_joint:
                 j = self.model.parent_joint[at]
-                origin = j.origin @ _joint_motion(j, held[j.name]) if held.get(j.name, 0.0) != 0.0 else j.origin
-                offset, at = origin @ offset, j.parent
+                offset, at = _origin_at(j, held) @ offset, j.parent
             self.frames[link] = (self.link_index.get(at, -1), offset)
         self.movable = [i for i in range(n) if p.getJointInfo(self.robot, i, **self.kw)[2] != p.JOINT_FIXED]
         self.movable_names = [p.getJointInfo(self.robot, i, **self.kw)[1].decode() for i in self.movable]
@@ -444,7 +449,7 @@ class World:
         """Positions and velocities of the robot's movable joints, as two dicts by joint name (read from PyBullet
         once per :meth:`step` or reset)."""
         if self._joints is None:
-            states = self.p.getJointStates(self.robot, self.movable, **self.kw)
+            states = self.p.getJointStates(self.robot, self.movable, **self.kw) if self.movable else []
             q = {n: s[0] for n, s in zip(self.movable_names, states)}
             v = {n: s[1] for n, s in zip(self.movable_names, states)}
             self._joints = q, v
@@ -452,6 +457,8 @@ class World:
 
     def _drive_joints(self):
         p, n = self.p, len(self.movable)
+        if not n:  # every arm fixed: nothing to drive
+            return
         q = [s[0] for s in p.getJointStates(self.robot, self.movable, **self.kw)]
         g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * n, [0.0] * n, **self.kw))
         p.setJointMotorControlArray(
