@@ -232,13 +232,19 @@ def test_the_robot_world_steps_as_its_physics_says_and_the_demonstrations_keep_t
     toast = load_task(ROOT / "tasks" / "toast.yaml")
     with World(toast) as w:
         assert w.physics == ROBOT and w.dt == pytest.approx(1 / 240)
-        rolling = {n: w.p.getDynamicsInfo(b, -1, **w.kw)[6] for n, b in w.bodies.items()}
-        assert rolling["toast"] == 0.0 and rolling["tray"] == 0.0  # boxes only
-        assert rolling["plate"] == pytest.approx(0.001) and rolling["cup"] == pytest.approx(0.001)  # cylinders
+        info = {n: w.p.getDynamicsInfo(b, -1, **w.kw) for n, b in w.bodies.items()}
+        rolling = {n: i[6] for n, i in info.items()}
+        spinning = {n: i[7] for n, i in info.items()}
+        assert all(v == 0.0 for v in rolling.values())  # no sphere in the scene
+        assert spinning["toast"] == 0.0 and spinning["tray"] == 0.0  # boxes only
+        assert spinning["plate"] == pytest.approx(0.001) and spinning["cup"] == pytest.approx(0.001)  # cylinders
+    assert ROBOT.rolls(["box", "sphere"]) and not ROBOT.rolls(["cylinder"])
     with World(toast, with_robot=False, physics=DEMONSTRATION) as w:
-        assert w.p.getDynamicsInfo(w.bodies["toast"], -1, **w.kw)[6] == pytest.approx(0.001)
+        assert w.p.getDynamicsInfo(w.bodies["toast"], -1, **w.kw)[6:8] == pytest.approx((0.001, 0.001))
     with pytest.raises(ValueError, match="rolling_friction"):
         Physics(rolling_friction="boxes")
+    with pytest.raises(ValueError, match="spinning_friction"):
+        Physics(spinning_friction="boxes")
     with pytest.raises(ValueError, match="dt"):
         Physics(dt=0.0)
 
@@ -256,6 +262,35 @@ def test_an_arm_the_tree_does_not_name_holds_its_home_pose_as_part_of_the_torso(
             assert np.allclose(right.link_pose(frame), every.link_pose(frame), atol=1e-9), frame
         left = right.frames["l_gripper_l_finger_tip_link"][0]
         assert right.p.getCollisionShapeData(right.robot, left, **right.kw)  # a merged link keeps its shape
+
+
+def test_the_fingers_do_not_collide_with_what_they_hold():
+    """While the grasp's weld holds an object, the fingers pass through it (their contacts would be a
+    second grasp fighting the first); once it is dropped they collide with it again."""
+    from sparta_bt import geometry
+    from sparta_bt.sim.world import World
+
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    with World(task, arms={"right"}) as w:
+        arm, g = w.gripper_of("right")
+        fingers = {w.joint_index[j] for j in (g.joint, *g.mimics)}
+        tip = w.link_pose(g.fingers[0])
+        T = w.object_pose("toast")
+        T[:3, 3] = tip[:3, 3]  # the toast through a fingertip
+        xyz, q = geometry.to_xyz_quat(T)
+        w.p.resetBasePositionAndOrientation(w.bodies["toast"], xyz.tolist(), q.tolist(), **w.kw)
+        w.p.changeDynamics(w.bodies["toast"], -1, mass=0.0, **w.kw)  # it stays where it is put
+
+        def touching():
+            w.step()
+            contacts = w.p.getContactPoints(w.robot, w.bodies["toast"], **w.kw)
+            return {c[3] for c in contacts} & fingers
+
+        assert touching()
+        w.attach("right", arm.tool_frame, "toast")
+        assert not touching()
+        assert w.drop("right") == "toast"
+        assert touching()
 
 
 def test_the_arms_a_tree_names():

@@ -96,6 +96,11 @@ class Term:
         self.RmT, self.pm = self.M[:3, :3].T.copy(), self.M[:3, 3].copy()
         self.Linv, self.const = _whitening(self.cov.tobytes(), self.cov.shape)
 
+    @functools.cached_property
+    def logdet(self) -> float:
+        """``log det`` of the covariance: how uncertain the term is (computed once)."""
+        return float(np.linalg.slogdet(self.cov)[1])
+
     def inverted(self) -> "Term":
         """The same Gaussian seen from the other side: over the inverse relative pose, to first order.
 

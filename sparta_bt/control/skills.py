@@ -122,7 +122,7 @@ def world_goal(T: np.ndarray, cov=VIA_COV) -> Goal:
 def implied_pose(goal: Goal, refs: dict) -> np.ndarray:
     """The object's world pose at the mean of the goal's most certain direct term."""
     direct = [t for t in goal.terms if not t.inverse] or goal.terms
-    t = min(direct, key=lambda t: np.linalg.slogdet(t.cov)[1])
+    t = min(direct, key=lambda t: t.logdet)
     T = refs[t.reference] @ t.M
     return refs[t.reference] @ geometry.inverse(t.M) if t.inverse else T
 

@@ -3,9 +3,9 @@
 Two settings, each chosen by measurement (docs/performance.md, "The simulation"):
 
 - :data:`ROBOT` for the robot's world (``run --sim``, ``bridge serve --sim``, ``bench sim``):
-  steps of 1/240 s with pyramid friction, and rolling and spinning friction only on objects with
-  a round part. (Steps of 1/120 s cost half as much and lose thin grasps and riders: toast and
-  set_table 18/20 where these settings give 20/20.)
+  steps of 1/240 s with pyramid friction, spinning friction only on objects with a round part
+  and rolling friction only on objects with a sphere part. (Steps of 1/120 s cost half as much
+  and lose thin grasps and riders: toast and set_table 18/20 where these settings give 20/20.)
 - :data:`DEMONSTRATION` for the scripted demonstrations and their playback, as the shipped
   demonstrations were recorded (they regenerate byte for byte): PyBullet's implicit cone
   friction, rolling and spinning friction on every object.
@@ -27,26 +27,39 @@ from dataclasses import dataclass
 class Physics:
     """How a world steps: ``dt`` seconds per step, ``solver_iterations`` of PyBullet's constraint solver,
     ``cone_friction`` (PyBullet's implicit friction cone; False: the pyramid of two directions, the
-    common approximation), and ``rolling_friction``: on ``"all"`` objects or only on ``"round"`` ones
-    (with a cylinder or sphere part: a curved surface resting on a line or a point has no other
-    resistance to rolling or spinning; a flat face resting on several contact points has it from the
-    points' own friction)."""
+    common approximation), ``spinning_friction`` (about a contact's normal) on ``"all"`` objects or
+    only on ``"round"`` ones (with a cylinder or sphere part), and ``rolling_friction`` on ``"all"``
+    objects or only on ``"spheres"`` (with a sphere part).
+
+    A flat face resting on several contact points resists spinning and rolling through the
+    points' own friction, and the extra rows PyBullet adds for it bound the same motion again:
+    its solver never converges on them, and runs every iteration over every body of their
+    island (the robot too, when its links come near). A sphere rests on a point, so nothing
+    else resists its rolling; a cylinder standing on an end face rests on several points, and
+    lying on its side it rolls on a line, as a real one nearly freely does."""
 
     dt: float = 1.0 / 240.0
     solver_iterations: int = 60
     cone_friction: bool = False
-    rolling_friction: str = "round"
+    spinning_friction: str = "round"
+    rolling_friction: str = "spheres"
 
     def __post_init__(self):
         if not self.dt > 0:
             raise ValueError(f"Physics.dt: expected a positive time step in seconds, got {self.dt!r}")
-        if self.rolling_friction not in ("all", "round"):
-            raise ValueError(f"Physics.rolling_friction: expected 'all' or 'round', got {self.rolling_friction!r}")
+        if self.spinning_friction not in ("all", "round"):
+            raise ValueError(f"Physics.spinning_friction: expected 'all' or 'round', got {self.spinning_friction!r}")
+        if self.rolling_friction not in ("all", "spheres"):
+            raise ValueError(f"Physics.rolling_friction: expected 'all' or 'spheres', got {self.rolling_friction!r}")
+
+    def spins(self, shapes) -> bool:
+        """Whether an object made of parts of these ``shapes`` gets spinning friction."""
+        return self.spinning_friction == "all" or any(s in ("cylinder", "sphere") for s in shapes)
 
     def rolls(self, shapes) -> bool:
-        """Whether an object made of parts of these ``shapes`` gets rolling and spinning friction."""
-        return self.rolling_friction == "all" or any(s in ("cylinder", "sphere") for s in shapes)
+        """Whether an object made of parts of these ``shapes`` gets rolling friction."""
+        return self.rolling_friction == "all" or "sphere" in shapes
 
 
 ROBOT = Physics()
-DEMONSTRATION = Physics(cone_friction=True, rolling_friction="all")
+DEMONSTRATION = Physics(cone_friction=True, spinning_friction="all", rolling_friction="all")

@@ -329,8 +329,10 @@ class World:
         body = p.createMultiBody(
             o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
         )
-        rolling = 0.001 if self.physics.rolls([part.shape for part in o.parts]) else 0.0
-        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=rolling, spinningFriction=rolling, **self.kw)
+        shapes = [part.shape for part in o.parts]
+        rolling = 0.001 if self.physics.rolls(shapes) else 0.0
+        spinning = 0.001 if self.physics.spins(shapes) else 0.0
+        p.changeDynamics(body, -1, lateralFriction=0.9, rollingFriction=rolling, spinningFriction=spinning, **self.kw)
         return body
 
     def _fill(self, o, pose) -> list[int]:
@@ -456,11 +458,15 @@ class World:
         return dict(self._joints[0]), dict(self._joints[1])
 
     def _drive_joints(self):
+        """Set each movable joint's servo for the steps to come: its target, and a force limit of its
+        effort plus the gravity torque it bears where it is now (so that it reaches its effort
+        carrying the arm's weight)."""
         p, n = self.p, len(self.movable)
         if not n:  # every arm fixed: nothing to drive
             return
         q = [s[0] for s in p.getJointStates(self.robot, self.movable, **self.kw)]
-        g = np.abs(p.calculateInverseDynamics(self.robot, q, [0.0] * n, [0.0] * n, **self.kw))
+        zero = [0.0] * n
+        g = np.abs(p.calculateInverseDynamics(self.robot, q, zero, zero, **self.kw))
         p.setJointMotorControlArray(
             self.robot,
             self.movable,
@@ -514,7 +520,12 @@ class World:
         return obj
 
     def attach(self, side, frame, obj):
-        """Weld ``obj`` to ``side``'s tool frame where it is now (callers check it is between the fingers)."""
+        """Weld ``obj`` to ``side``'s tool frame where it is now (callers check it is between the fingers).
+
+        The weld is the grasp: it holds no more than the fingers' friction (``holding_force``).
+        While it holds, the fingers and ``obj`` do not collide: their contacts would be a second
+        grasp, pressing against the first inside one rigid chain, a conflict PyBullet's solver
+        never settles (it then runs every iteration over the robot's rows, every step)."""
         p = self.p
         T_tool = self.link_pose(frame)
         T_obj = self.object_pose(obj)
@@ -536,8 +547,15 @@ class World:
         )
         _, g = self.gripper_of(side)
         p.changeConstraint(c, maxForce=g.holding_force, **self.kw)  # more pulls the object out of the fingers
+        self._fingers_touch(side, obj, False)
         self.attached[side] = (c, obj)
         self.grips[side] = rel
+
+    def _fingers_touch(self, side: str, obj: str, touch: bool) -> None:
+        """Let the links that ``side``'s gripper joints move collide with ``obj``, or not."""
+        _, g = self.gripper_of(side)
+        for j in (g.joint, *g.mimics):
+            self.p.setCollisionFilterPair(self.robot, self.bodies[obj], self.joint_index[j], -1, int(touch), **self.kw)
 
     def slipped(self, side: str, distance: float = 0.015, angle: float = np.radians(15.0)) -> bool:
         """Whether what ``side`` holds has slid in the fingers by more than ``distance`` (m) or turned by ``angle`` (rad).
@@ -572,6 +590,7 @@ class World:
         if held is None:
             return None
         self.p.removeConstraint(held[0], **self.kw)
+        self._fingers_touch(side, held[1], True)
         return held[1]
 
     def open_gripper(self, side: str) -> str | None:
@@ -645,11 +664,12 @@ class World:
         return dict(self._poses)
 
     def step(self, n: int = 1):
-        """Advance the physics ``n`` steps of ``dt`` seconds, driving the robot's joints before each."""
+        """Advance the physics ``n`` steps of ``dt`` seconds, the robot's joint servos set once for them
+        (a control period's targets, as a robot's joint controllers hold them between commands)."""
         self._poses = self._joints = None
+        if self.robot is not None:
+            self._drive_joints()
         for _ in range(n):
-            if self.robot is not None:
-                self._drive_joints()
             self.p.stepSimulation(**self.kw)
             self.t += self.dt
         if self.viewer is not None and self.viewer.due(self.t):

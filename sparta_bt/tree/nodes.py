@@ -386,9 +386,10 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
         self.context = kwargs.get("context", self.context)
 
     def initialise(self) -> None:
-        """Remember where each rider sits on the held object."""
+        """Read the ports, and remember where each rider sits on the held object."""
         refs: dict = self.context.refs() if self.context is not None else {}
-        obj = self.port("object")
+        self.arm, self.obj = self.port("arm"), self.port("object")
+        obj = self.obj
         self.seats = {
             r: geometry.relative(refs[obj], refs[r]) for r in self.port("riders") if obj in refs and r in refs
         }
@@ -396,7 +397,7 @@ class Hold(TypedNode, py_trees.decorators.Decorator):
     def update(self):
         """The child's status; FAILURE if the object left the hand, or a rider fell off it, while the child runs."""
         ctx = self.context
-        arm, obj = self.port("arm"), self.port("object")
+        arm, obj = self.arm, self.obj
         if self.decorated.status != Status.RUNNING:  # the child finished (and may have let go on purpose)
             self.feedback_message = self.decorated.feedback_message
             return self.decorated.status
