@@ -487,6 +487,10 @@ def bench_sim(small: bool) -> dict:
     load_robot(task.robot_config)  # the process's one-time imports (yourdfpy, Pinocchio, toppra) are not the run's
     import toppra  # noqa: F401
 
+    from .robot.pinocchio_chain import available
+
+    available()
+
     seeds = [5000] if small else [5000, 5001, 5002]
     runs = []
     with tempfile.TemporaryDirectory() as tmp:

@@ -114,6 +114,10 @@ def plausible(goal: Goal, T_o: np.ndarray, refs: dict) -> tuple[bool, float, flo
     return (within or (pe <= 0.03 and re <= np.radians(15))), pe, re
 
 
+_WORLD = np.eye(4)  # the world frame's pose, read-only, shared by every tick's references
+_WORLD.flags.writeable = False
+
+
 def world_goal(T: np.ndarray, cov=VIA_COV) -> Goal:
     """A via-point: one Gaussian on the moved object's world pose ``T`` (4x4), tangent covariance ``cov``."""
     return Goal([Term("world", geometry.to_6d(T), cov)])
@@ -178,7 +182,7 @@ class Arm:
 
     def refs(self) -> dict:
         """The world poses a goal may refer to: ``world`` and every object."""
-        return {"world": np.eye(4), **self.backend.object_poses()}
+        return {"world": _WORLD, **self.backend.object_poses()}
 
     def tool_pose(self) -> np.ndarray:
         """The world pose of the tool frame (measured)."""
@@ -350,8 +354,9 @@ class SkillRun:
             assert ph.goal is not None and ph.obj is not None
             direct = a["mode"] == "direct"
             q = arm.q()
+            goal = ph.goal()  # once a tick: a via-point's goal is made afresh from the references
             qdot, nll, To = arm.controller.tick(
-                q, ph.goal(), ph.obj(), self._refs(a), horizon=None if direct else ONLINE_HORIZON, braking=not direct
+                q, goal, ph.obj(), self._refs(a), horizon=None if direct else ONLINE_HORIZON, braking=not direct
             )
             if qdot is None:
                 return self._fail(f"phase '{ph.name}': the QP has no solution")
@@ -370,14 +375,14 @@ class SkillRun:
             finished = len(h) > w and h[-w - 1] - h[-1] < arm.controller.cfg.anneal_tol
             if not finished and ph.guarded and nll > min(h) + PUSHED:
                 # worse by what the references' own motion since the start costs: the motion pushes what it met
-                pushed = nll - ph.goal().nll(To, a["start"]) > PUSHED
-                finished = pushed and plausible(ph.goal(), To, self._refs(a))[0]
+                pushed = nll - goal.nll(To, a["start"]) > PUSHED
+                finished = pushed and plausible(goal, To, self._refs(a))[0]
         a["ticks"] += 1
         self._note(a["record"])
         assert ph.goal is not None and ph.obj is not None
         if not finished and ph.via and a["mode"] != "plan":
             To = ph.obj().pose(arm.q())
-            pe, re = goal_errors(ph.goal(), To, arm.refs())
+            pe, re = goal_errors(goal, To, arm.refs())
             finished = pe <= ph.tol[0] and re <= ph.tol[1]
         if not finished:
             return "running", self.message

@@ -70,6 +70,10 @@ def execute(
     import ruckig  # noqa: F401  loaded before the first tick: a robot is not left waiting on an import (toppra: seconds)
     import toppra  # noqa: F401
 
+    from ..robot.pinocchio_chain import available
+
+    available()  # Pinocchio, where installed: the first tick builds the arms' chains (its import: half a second)
+
     task, backend, root = run.task, run.backend, run.root
     report = Report(task=task.name, seed=run.seed, notes=list(run.notes))
     trace = publisher = page = recording = None
