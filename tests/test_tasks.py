@@ -247,6 +247,27 @@ def test_the_robot_world_steps_as_its_physics_says_and_the_demonstrations_keep_t
         Physics(spinning_friction="boxes")
     with pytest.raises(ValueError, match="dt"):
         Physics(dt=0.0)
+    with pytest.raises(ValueError, match="contact_breaking"):
+        Physics(contact_breaking=0.0)
+
+
+def test_each_world_steps_with_its_own_contact_distance():
+    """PyBullet keeps the contact distance in one variable for the process: a robot's world and a
+    demonstration's world stepped in turn each set theirs before stepping."""
+    from unittest import mock
+
+    import pybullet
+
+    from sparta_bt.sim.physics import DEMONSTRATION, ROBOT
+    from sparta_bt.sim.world import World
+
+    toast = load_task(ROOT / "tasks" / "toast.yaml")
+    with World(toast, arms={"right"}) as robot, World(toast, with_robot=False, physics=DEMONSTRATION) as demo:
+        real = pybullet.setPhysicsEngineParameter
+        for world, want in ((robot, ROBOT.contact_breaking), (demo, 0.02), (robot, 0.01)):
+            with mock.patch.object(pybullet, "setPhysicsEngineParameter", wraps=real) as spy:
+                world.step(4)
+            assert spy.call_args_list == [mock.call(contactBreakingThreshold=want, physicsClientId=world.cid)]
 
 
 def test_an_arm_the_tree_does_not_name_holds_its_home_pose_as_part_of_the_torso():

@@ -3,12 +3,12 @@
 Two settings, each chosen by measurement (docs/performance.md, "The simulation"):
 
 - :data:`ROBOT` for the robot's world (``run --sim``, ``bridge serve --sim``, ``bench sim``):
-  steps of 1/240 s with pyramid friction, spinning friction only on objects with a round part
-  and rolling friction only on objects with a sphere part. (Steps of 1/120 s cost half as much
+  steps of 1/240 s with pyramid friction, spinning friction only on objects with a round part,
+  rolling friction only on objects with a sphere part, and contacts that persist 1 cm apart. (Steps of 1/120 s cost half as much
   and lose thin grasps and riders: toast and set_table 18/20 where these settings give 20/20.)
 - :data:`DEMONSTRATION` for the scripted demonstrations and their playback, as the shipped
   demonstrations were recorded (they regenerate byte for byte): PyBullet's implicit cone
-  friction, rolling and spinning friction on every object.
+  friction, rolling and spinning friction on every object, PyBullet's 2 cm contact distance.
 
 One example::
 
@@ -29,24 +29,34 @@ class Physics:
     ``cone_friction`` (PyBullet's implicit friction cone; False: the pyramid of two directions, the
     common approximation), ``spinning_friction`` (about a contact's normal) on ``"all"`` objects or
     only on ``"round"`` ones (with a cylinder or sphere part), and ``rolling_friction`` on ``"all"``
-    objects or only on ``"spheres"`` (with a sphere part).
+    objects or only on ``"spheres"`` (with a sphere part), and ``contact_breaking``: how far apart (m)
+    two bodies' contact points persist, and how far their bounding boxes reach beyond their shapes.
 
     A flat face resting on several contact points resists spinning and rolling through the
     points' own friction, and the extra rows PyBullet adds for it bound the same motion again:
     its solver never converges on them, and runs every iteration over every body of their
     island (the robot too, when its links come near). A sphere rests on a point, so nothing
     else resists its rolling; a cylinder standing on an end face rests on several points, and
-    lying on its side it rolls on a line, as a real one nearly freely does."""
+    lying on its side it rolls on a line, as a real one nearly freely does.
+
+    PyBullet's 2 cm contact distance keeps points of bodies that are 2 cm apart as rows of its
+    solver, and joins bodies whose boxes come within 2 cm into one island; 1 cm is more than
+    anything here moves in a step of 1/240 s (a fall from 30 cm; the tool moves at most 2 mm)."""
 
     dt: float = 1.0 / 240.0
     solver_iterations: int = 60
     cone_friction: bool = False
     spinning_friction: str = "round"
     rolling_friction: str = "spheres"
+    contact_breaking: float = 0.01
 
     def __post_init__(self):
         if not self.dt > 0:
             raise ValueError(f"Physics.dt: expected a positive time step in seconds, got {self.dt!r}")
+        if not self.contact_breaking > 0:
+            raise ValueError(
+                f"Physics.contact_breaking: expected a positive distance in m, got {self.contact_breaking!r}"
+            )
         if self.spinning_friction not in ("all", "round"):
             raise ValueError(f"Physics.spinning_friction: expected 'all' or 'round', got {self.spinning_friction!r}")
         if self.rolling_friction not in ("all", "spheres"):
@@ -62,4 +72,4 @@ class Physics:
 
 
 ROBOT = Physics()
-DEMONSTRATION = Physics(cone_friction=True, spinning_friction="all", rolling_friction="all")
+DEMONSTRATION = Physics(cone_friction=True, spinning_friction="all", rolling_friction="all", contact_breaking=0.02)

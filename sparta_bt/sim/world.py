@@ -212,6 +212,7 @@ class World:
         p.setPhysicsEngineParameter(
             numSolverIterations=physics.solver_iterations, enableConeFriction=int(physics.cone_friction), **self.kw
         )
+        self._contact_distance()
         self.t = 0.0
         self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
         self._joints: tuple[dict, dict] | None = None  # joint_state() since the last step or reset
@@ -667,6 +668,7 @@ class World:
         """Advance the physics ``n`` steps of ``dt`` seconds, the robot's joint servos set once for them
         (a control period's targets, as a robot's joint controllers hold them between commands)."""
         self._poses = self._joints = None
+        self._contact_distance()
         if self.robot is not None:
             self._drive_joints()
         for _ in range(n):
@@ -674,6 +676,11 @@ class World:
             self.t += self.dt
         if self.viewer is not None and self.viewer.due(self.t):
             self._show()
+
+    def _contact_distance(self) -> None:
+        """Set this world's contact distance: PyBullet keeps one for every client of the process, so each world sets
+        its own before it builds or steps (a demonstration recorded beside a robot's world keeps its physics)."""
+        self.p.setPhysicsEngineParameter(contactBreakingThreshold=self.physics.contact_breaking, **self.kw)
 
     def settle(self, seconds: float = 0.5):
         """Run the physics for ``seconds`` simulated seconds (whole steps), e.g. to let objects come to rest."""
