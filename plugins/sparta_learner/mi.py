@@ -103,15 +103,16 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
     T, O, d = x.shape
     if T < 3:
         return np.zeros((O, d))
-    dd = x[2:] - 2 * x[1:-1] + x[:-2]
+    xt = np.ascontiguousarray(x.transpose(1, 2, 0))  # (O, d, T): each median runs along contiguous frames
+    dd = np.abs(xt[..., 2:] - 2 * xt[..., 1:-1] + xt[..., :-2])
     ok = mask[2:] & mask[1:-1] & mask[:-2]
     out = np.zeros((O, d))
     seen = ok.all(axis=0)
     whole = np.flatnonzero(seen)  # objects seen throughout: one median for all of them
     if len(whole) and T - 2 >= 3:
-        out[whole] = (np.median(np.abs(dd[:, whole]), axis=0) / 0.6745) ** 2 / 6.0
+        out[whole] = (np.median(dd[whole], axis=-1) / 0.6745) ** 2 / 6.0
     for o in np.flatnonzero(~seen & (ok.sum(axis=0) >= 3)):
-        mad = np.median(np.abs(dd[ok[:, o], o]), axis=0)
+        mad = np.median(dd[o][:, ok[:, o]], axis=-1)
         out[o] = (mad / 0.6745) ** 2 / 6.0
     return out
 
