@@ -463,8 +463,8 @@ def bench_bridge(small: bool) -> dict:
 
 
 def _period_ms(world, n: int) -> float:
-    """Median milliseconds of the physics of one 1/60 s control period of ``world`` (its joints driven before each
-    step, as :meth:`World.step` does), after one simulated second to settle."""
+    """Median milliseconds of the physics of one 1/60 s control period of ``world`` (one :meth:`World.step` of the
+    period's steps, its servos set for them, as a run's period is), after one simulated second to settle."""
     world.step(int(round(1.0 / world.dt)))
     steps = max(1, int(round((1.0 / 60.0) / world.dt)))
     return float(np.median(_timed(lambda: world.step(steps), n))) * 1e3

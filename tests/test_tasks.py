@@ -310,6 +310,13 @@ def test_the_fingers_do_not_collide_with_what_they_hold():
         assert touching()
         w.attach("right", arm.tool_frame, "toast")
         assert not touching()
+        held = w.targets.copy()
+        assert w.close_gripper("right") == "toast"  # closing again on what they hold: they stay where they are
+        assert np.array_equal(w.targets, held)
+        from sparta_bt.sim.backend import SimBackend
+
+        SimBackend(w).gripper("right", "close")  # a close command (the bridge's, a node's) while holding: the same
+        assert np.array_equal(w.targets, held)
         assert w.drop("right") == "toast"
         assert touching()
 

@@ -344,6 +344,7 @@ class SkillRun:
             self.active = a
         a = self.active
         arm, s = self.arm, self.arm.stream
+        goal = None
         if a["mode"] == "plan":
             traj = a["plan"]
             i = min(a["ticks"] + 1, len(traj.t) - 1)
@@ -382,6 +383,7 @@ class SkillRun:
         assert ph.goal is not None and ph.obj is not None
         if not finished and ph.via and a["mode"] != "plan":
             To = ph.obj().pose(arm.q())
+            assert goal is not None
             pe, re = goal_errors(goal, To, arm.refs())
             finished = pe <= ph.tol[0] and re <= ph.tol[1]
         if not finished:

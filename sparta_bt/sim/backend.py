@@ -101,7 +101,8 @@ class SimBackend:
         if action != "close":
             raise ValueError(f"gripper action {action!r}: expected 'open' or 'close'")
         _, g = self.world.gripper_of(side)
-        self.world.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
+        if side not in self.world.attached:  # holding already: the fingers stay where they hold it
+            self.world.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         self.closing.add(side)
         return None
 

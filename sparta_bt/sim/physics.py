@@ -29,7 +29,7 @@ class Physics:
     ``cone_friction`` (PyBullet's implicit friction cone; False: the pyramid of two directions, the
     common approximation), ``spinning_friction`` (about a contact's normal) on ``"all"`` objects or
     only on ``"round"`` ones (with a cylinder or sphere part), and ``rolling_friction`` on ``"all"``
-    objects or only on ``"spheres"`` (with a sphere part), and ``contact_breaking``: how far apart (m)
+    objects, on ``"round"`` ones or only on ``"spheres"`` (with a sphere part), and ``contact_breaking``: how far apart (m)
     two bodies' contact points persist, and how far their bounding boxes reach beyond their shapes.
 
     A flat face resting on several contact points resists spinning and rolling through the
@@ -59,8 +59,10 @@ class Physics:
             )
         if self.spinning_friction not in ("all", "round"):
             raise ValueError(f"Physics.spinning_friction: expected 'all' or 'round', got {self.spinning_friction!r}")
-        if self.rolling_friction not in ("all", "spheres"):
-            raise ValueError(f"Physics.rolling_friction: expected 'all' or 'spheres', got {self.rolling_friction!r}")
+        if self.rolling_friction not in ("all", "round", "spheres"):
+            raise ValueError(
+                f"Physics.rolling_friction: expected 'all', 'round' or 'spheres', got {self.rolling_friction!r}"
+            )
 
     def spins(self, shapes) -> bool:
         """Whether an object made of parts of these ``shapes`` gets spinning friction."""
@@ -68,6 +70,8 @@ class Physics:
 
     def rolls(self, shapes) -> bool:
         """Whether an object made of parts of these ``shapes`` gets rolling friction."""
+        if self.rolling_friction == "round":
+            return any(s in ("cylinder", "sphere") for s in shapes)
         return self.rolling_friction == "all" or "sphere" in shapes
 
 

@@ -11,7 +11,7 @@ under gravity: the real robot carries a spring counterbalance. The world emulate
 joint runs PyBullet's (implicit, stable) position controller towards its target, with a
 force limit of the URDF effort *plus* the gravity torque that joint must hold in the
 current configuration (|g(q)|, PyBullet's inverse dynamics at zero velocity and
-acceleration, recomputed every step). The counterbalance is thus not taken out of the
+acceleration, taken once per control period). The counterbalance is thus not taken out of the
 URDF's effort: what the motors have for motion is exactly that effort. ``set_joint_targets``
 sets the targets.
 
@@ -515,9 +515,12 @@ class World:
         """Close the fingers; attach and return the object between them, if there is one."""
         arm, g = self.gripper_of(side)
         obj = self.between_fingers(side, margin)
-        self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
-        if obj is not None and side not in self.attached:
+        if side in self.attached:  # already holding: the fingers stay on it (they pass through what they hold)
+            return self.attached[side][1]
+        if obj is not None:  # the fingers stall on it where they are, as a real gripper's do
             self.attach(side, arm.tool_frame, obj)
+        else:
+            self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         return obj
 
     def attach(self, side, frame, obj):

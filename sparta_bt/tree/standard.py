@@ -321,19 +321,17 @@ class ForceFailure(_Decorator):
 
 
 class RetryUntilSuccessful(_Decorator):
-    """Tick the child again after a failure, within the same tick, up to ``num_attempts`` attempts (read when
-    the node starts)."""
+    """Tick the child again after a failure, within the same tick, up to ``num_attempts`` attempts."""
 
     PORTS = {"num_attempts": port(ATTEMPTS, "attempts (-1: without end)")}
 
     def fresh(self) -> None:
         """Reset the state of a new run."""
         self.tries = 0
-        self.limit = self.port("num_attempts")
 
     def step(self):
-        """One tick, as the class says."""
-        limit = self.limit
+        """One tick, as the class says (``num_attempts`` read every tick, as BT.CPP's RetryNode reads it)."""
+        limit = self.port("num_attempts")
         while limit < 0 or self.tries < limit:
             before = self.decorated.status
             status = yield from _run(self.decorated)
