@@ -519,6 +519,8 @@ class World:
             return self.attached[side][1]
         if obj is not None:  # the fingers stall on it where they are, as a real gripper's do
             self.attach(side, arm.tool_frame, obj)
+            q = self.joint_state()[0]
+            self.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
         else:
             self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         return obj
