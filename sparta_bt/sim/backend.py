@@ -140,10 +140,7 @@ class SimBackend:
             if side not in self.world.attached:
                 obj = self.world.between_fingers(side)
                 if obj is not None:
-                    arm, g = self.world.gripper_of(side)
-                    self.world.attach(side, arm.tool_frame, obj)
-                    q = self.world.joint_state()[0]  # the fingers stall on the object, as a real gripper's do
-                    self.world.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
+                    self.world.take_hold(side, obj)
                     self.grasped_at[side] = self._t
 
     def _keep_pace(self) -> None:

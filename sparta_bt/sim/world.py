@@ -513,17 +513,23 @@ class World:
 
     def close_gripper(self, side: str, margin: float = 0.005) -> str | None:
         """Close the fingers; attach and return the object between them, if there is one."""
-        arm, g = self.gripper_of(side)
+        _, g = self.gripper_of(side)
         obj = self.between_fingers(side, margin)
         if side in self.attached:  # already holding: the fingers stay on it (they pass through what they hold)
             return self.attached[side][1]
-        if obj is not None:  # the fingers stall on it where they are, as a real gripper's do
-            self.attach(side, arm.tool_frame, obj)
-            q = self.joint_state()[0]
-            self.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
+        if obj is not None:
+            self.take_hold(side, obj)
         else:
             self.set_joint_targets({j: g.closed for j in [g.joint, *g.mimics]})
         return obj
+
+    def take_hold(self, side: str, obj: str) -> None:
+        """The closing fingers of ``side`` take hold of ``obj``: it is attached (:meth:`attach`), and the fingers
+        stall on it where they are, as a real gripper's do."""
+        arm, g = self.gripper_of(side)
+        self.attach(side, arm.tool_frame, obj)
+        q = self.joint_state()[0]
+        self.set_joint_targets({j: q[j] for j in [g.joint, *g.mimics]})
 
     def attach(self, side, frame, obj):
         """Weld ``obj`` to ``side``'s tool frame where it is now (callers check it is between the fingers).
