@@ -94,6 +94,57 @@ def test_noise_variance_is_the_per_object_median():
         assert np.array_equal(got[o], np.broadcast_to(want, got[o].shape))
 
 
+def _turning(rng, T, O, step):
+    """Rotation vectors ``(T, O, 3)`` of random walks in rotation, ``step`` rad a frame (many cross pi)."""
+    from scipy.spatial.transform import Rotation
+
+    rv = np.empty((T, O, 3))
+    for o in range(O):
+        q = Rotation.from_rotvec(rng.normal(scale=2.0, size=3))
+        for t in range(T):
+            q = Rotation.from_rotvec(rng.normal(scale=step, size=3)) * q
+            rv[t, o] = q.as_rotvec()
+    return rv
+
+
+@pytest.mark.parametrize("step", [0.02, 0.3, 1.5])
+def test_unwrapping_in_whole_arrays_equals_the_frame_by_frame_loop(step, monkeypatch):
+    """Bit for bit, with hidden stretches after which the object is seen again turned far (where
+    the guess goes wrong), and with turns so fast that the passes give up and the loop finishes."""
+    rng = np.random.default_rng(int(step * 100))
+    finished = []
+    loop = mi._unwrap_frames
+    monkeypatch.setattr(mi, "_unwrap_frames", lambda *a: finished.append(a[-1]) or loop(*a))
+    for trial in range(12):
+        T, O = int(rng.integers(2, 300)), int(rng.integers(1, 4))
+        rv = _turning(rng, T, O, step)
+        mask = rng.random((T, O)) > (0.0, 0.1, 0.6)[trial % 3]
+        if T > 40:
+            mask[10:30] = False  # seen again after a while, turned far
+        want = loop(rv, mask)
+        assert np.array_equal(mi._unwrap(rv, mask), want)
+        start = int(rng.integers(1, T + 1))
+        assert np.array_equal(loop(rv, mask, want, start), want)  # the loop resumes from any frame
+    if step > 1:
+        assert finished  # the fallback ran, and agreed
+
+
+def test_median_is_numpys():
+    from sparta_bt.learn.stats import median, nanmedian
+
+    rng = np.random.default_rng(4)
+    for shape in [(1,), (2,), (7,), (3, 8), (4, 2, 9), (40, 1000)]:
+        a = rng.normal(size=shape)
+        assert np.array_equal(median(a), np.median(a, axis=-1))
+        a[..., 0] = np.nan  # numpy's NaN answer
+        assert np.array_equal(median(a), np.median(a, axis=-1), equal_nan=True)
+    a = rng.normal(size=(5, 10))
+    a[1, ::2] = np.nan
+    a[2] = np.nan
+    want = [np.median(r[np.isfinite(r)]) if np.isfinite(r).any() else np.nan for r in a]
+    assert np.array_equal(nanmedian(a), want, equal_nan=True)
+
+
 def test_logdet_spd_equals_slogdet():
     rng = np.random.default_rng(3)
     A = rng.normal(size=(50, 12, 9))

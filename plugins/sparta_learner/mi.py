@@ -31,6 +31,7 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 from sparta_bt.geometry import rotation_log_numpy
+from sparta_bt.learn.stats import median
 
 POS_MIN_FLOOR = 1e-6  # m^2: (1 mm)^2
 ROT_MIN_FLOOR = 1e-4  # rad^2: (0.57 deg)^2
@@ -54,12 +55,102 @@ def unwrap_rotvec(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
+UNWRAP_SWEEPS = 64  # whole-trajectory passes of _unwrap before it finishes frame by frame
+
+
 def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    out = rv.copy()
+    """:func:`_unwrap_frames`, the same values, in a few passes over the whole trajectory.
+
+    Each frame's choice depends on the previous visible frame's: a recurrence that a loop
+    over frames computes one frame at a time, with a few numpy calls per frame (most of the
+    learner's time on long recordings of objects that turn). Here a guess solves the
+    recurrence in whole arrays, taking each rotation vector to lie on the previous visible
+    one's axis or its opposite (:class:`_Branches`). A pass then recomputes every frame's
+    choice from the frame it follows, with the loop's arithmetic (:func:`_unwrap_step`).
+    If no frame changes, every frame is what the loop makes of the frame before it, and
+    that has one solution: the loop's. Otherwise the first changed frame is now right (the
+    frames before it were), and the guess starts again from it: a guess goes wrong only
+    where the axis turns far between two visible frames (an object seen again after a
+    while), so there are few passes. After ``UNWRAP_SWEEPS`` the loop finishes the rest.
+    """
     T = rv.shape[0]
+    br = _Branches(rv, mask)
+    out = br.guess(rv.copy(), 0)
+    for _ in range(UNWRAP_SWEEPS):
+        new = _unwrap_step(rv, mask, br.ang, br.axis, out[br.prev, br.cols])
+        changed = np.flatnonzero((new != out).any(axis=(1, 2)))
+        if not len(changed):
+            return out
+        t = int(changed[0])
+        out[t] = new[t]
+        if t + 1 < T:
+            out = br.guess(out, t)
+    return _unwrap_frames(rv, mask, out, t + 1)
+
+
+class _Branches:
+    """The guess of :func:`_unwrap`: frame t's vector is ``axis_t (ang_t + 2 pi k_t)``.
+
+    With the previous visible frame's on the same axis or the opposite one (``s_t = +-1``),
+    the loop's choice is ``k_t = s_t k_prev + round((s_t ang_prev - ang_t) / 2 pi)``: a linear
+    recurrence, solved with a running product of the signs and a running sum.
+    """
+
+    def __init__(self, rv, mask):
+        T, O = mask.shape
+        counts = mask.copy()
+        counts[0] = True  # the loop starts from frame 0, seen or not
+        at = np.where(counts, np.arange(T)[:, None], 0)
+        self.last = np.maximum.accumulate(at, axis=0)  # the latest frame each frame's choice carries on from
+        self.prev = np.zeros_like(at)
+        self.prev[1:] = self.last[:-1]  # the frame whose choice frame t follows
+        self.cols = np.arange(O)
+        self.rv, self.mask = rv, mask
+        self.ang = np.linalg.norm(rv, axis=-1, keepdims=True)
+        self.axis = np.where(self.ang > 1e-9, rv / np.maximum(self.ang, 1e-12), 0.0)
+        a_prev, ang_prev = self.axis[self.prev, self.cols], self.ang[self.prev, self.cols][..., 0]
+        self.s = np.where(np.sum(self.axis * a_prev, axis=-1) < 0, -1.0, 1.0)
+        self.j = np.round((self.s * ang_prev - self.ang[..., 0]) / (2 * np.pi))
+        self.s[~mask], self.j[~mask] = 1.0, 0.0  # a hidden frame keeps the branch for the next visible one
+
+    def guess(self, out: np.ndarray, t0: int) -> np.ndarray:
+        """``out`` with the frames after ``t0`` guessed, carrying on from the branch of frame ``t0``'s choice."""
+        q = self.last[t0]  # per object, the frame that choice is
+        v, a = self.rv[q, self.cols], self.axis[q, self.cols]
+        k0 = np.round(np.sum((out[q, self.cols] - v) * a, axis=-1) / (2 * np.pi))
+        s, j = self.s[t0:].copy(), self.j[t0:].copy()
+        s[0], j[0] = 1.0, k0
+        S = np.cumprod(s, axis=0)
+        k = (S * np.cumsum(S * j, axis=0))[1:]
+        rv, axis, mask = self.rv[t0 + 1 :], self.axis[t0 + 1 :], self.mask[t0 + 1 :]
+        out[t0 + 1 :] = np.where((mask & (k != 0))[..., None], rv + axis * (2 * np.pi * k)[..., None], rv)
+        return out
+
+
+def _unwrap_step(rv, mask, ang, axis, last) -> np.ndarray:
+    """Every frame's choice in :func:`_unwrap_frames` given ``last`` ``(T, O, 3)``, the vector each one follows."""
+    k = np.round((np.sum(axis * last, axis=-1, keepdims=True) - ang) / (2 * np.pi))
+    cand = rv + axis * (2 * np.pi * k)
+    better = np.linalg.norm(cand - last, axis=-1) < np.linalg.norm(rv - last, axis=-1)
+    out = np.where((better & mask)[..., None], cand, rv)
+    out[0] = rv[0]
+    return out
+
+
+def _unwrap_frames(rv: np.ndarray, mask: np.ndarray, out: np.ndarray | None = None, start: int = 1) -> np.ndarray:
+    """The unwrapping, frame by frame: each frame takes the equivalent vector closest to the
+    previous visible one. From frame ``start`` on, where ``out`` holds the frames before it."""
+    out = rv.copy() if out is None else out.copy()
+    T = rv.shape[0]
+    start = max(start, 1)
+    seen = mask[1:start][::-1]  # the last visible frame before start, else frame 0
     last = out[0].copy()
-    for t in range(1, T):
-        v = out[t]
+    for o in range(rv.shape[1]):
+        hit = np.flatnonzero(seen[:, o])
+        if len(hit):
+            last[o] = out[start - 1 - hit[0], o]
+    for t in range(start, T):
+        v = rv[t]
         ang = np.linalg.norm(v, axis=-1, keepdims=True)
         axis = np.where(ang > 1e-9, v / np.maximum(ang, 1e-12), 0.0)
         k = np.round((np.sum(axis * last, axis=-1, keepdims=True) - ang) / (2 * np.pi))
@@ -110,9 +201,9 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
     seen = ok.all(axis=0)
     whole = np.flatnonzero(seen)  # objects seen throughout: one median for all of them
     if len(whole) and T - 2 >= 3:
-        out[whole] = (np.median(dd[whole], axis=-1) / 0.6745) ** 2 / 6.0
+        out[whole] = (median(dd[whole]) / 0.6745) ** 2 / 6.0
     for o in np.flatnonzero(~seen & (ok.sum(axis=0) >= 3)):
-        mad = np.median(dd[o][:, ok[:, o]], axis=-1)
+        mad = median(dd[o][:, ok[:, o]])
         out[o] = (mad / 0.6745) ** 2 / 6.0
     return out
 

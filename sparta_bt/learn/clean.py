@@ -24,6 +24,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from .stats import nanmedian
+
 MIN_NOISE = 1e-3  # m: the noise level is taken to be at least this
 
 
@@ -55,18 +57,9 @@ def _local_curvature(x: np.ndarray, at: tuple[np.ndarray, ...] | None = None) ->
     curv[1:-1] = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=-1)
     cpad = np.concatenate([np.full((4, O), np.nan), curv, np.full((4, O), np.nan)])
     if at is None:
-        return _nanmedian(sliding_window_view(cpad, 9, axis=0))
+        return nanmedian(sliding_window_view(cpad, 9, axis=0))
     t, o = at
-    return _nanmedian(cpad[t[:, None] + np.arange(9), o[:, None]])
-
-
-def _nanmedian(a: np.ndarray) -> np.ndarray:
-    """Median over the last axis of the finite values (NaN where there are none), without warnings."""
-    srt = np.sort(a, axis=-1)  # NaNs sort last
-    n = np.isfinite(a).sum(axis=-1)
-    lo = np.take_along_axis(srt, np.clip((n - 1) // 2, 0, None)[..., None], -1)[..., 0]
-    hi = np.take_along_axis(srt, np.clip(n // 2, 0, a.shape[-1] - 1)[..., None], -1)[..., 0]
-    return np.where(n > 0, 0.5 * (lo + hi), np.nan)
+    return nanmedian(cpad[t[:, None] + np.arange(9), o[:, None]])
 
 
 def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
@@ -82,7 +75,7 @@ def glitch_frames(demo, scale: float = 5.0, max_rounds: int = 20) -> np.ndarray:
         return out
     x = np.where(vis[..., None], demo.poses[..., :3, 3], np.nan)  # (T, O, 3)
     dd = x[2:] - 2 * x[1:-1] + x[:-2]
-    mad = np.nan_to_num(_nanmedian(np.moveaxis(np.abs(dd), 0, -1)))  # (O, 3)
+    mad = np.nan_to_num(nanmedian(np.moveaxis(np.abs(dd), 0, -1)))  # (O, 3)
     noise = np.maximum(np.sqrt(np.sum((mad / 0.6745) ** 2 / 6.0, axis=-1)), MIN_NOISE)  # (O,) 3-D noise std
     for _ in range(max_rounds):
         r, sides = _residuals(x)
