@@ -354,8 +354,9 @@ def _targets_by_numpy(server, m):
     """The limited targets of command ``m`` as arrays, the rules of RobotServer._apply written with numpy (the oracle
     the server's joint-by-joint floats must match bit for bit); returns (names, targets, sent, applied) after it."""
     sent, applied, a = server.sent.copy(), server.applied.copy(), server.adapter
-    names = [n for n in m["names"] if n in server.index]
-    vals = np.array([v for n, v in zip(m["names"], m["values"]) if n in server.index], float)
+    measured = {n for n, x in a.state()["q"].items() if np.isfinite(x)}  # an unmeasured joint is not commanded
+    names = [n for n in m["names"] if n in server.index and n in measured]
+    vals = np.array([v for n, v in zip(m["names"], m["values"]) if n in server.index and n in measured], float)
     k = np.array([server.index[n] for n in names], int)
     q = np.array([a.state()["q"][n] for n in names])
     vmax = np.where(np.isfinite(a.velocity[k]), a.velocity[k], 3.0)
@@ -376,8 +377,9 @@ def _targets_by_numpy(server, m):
 
 def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
     """Random robots (infinite velocity limits, one-sided and signed-zero joint limits), commands (position and
-    velocity, unknown and repeated names) and states (after stops, a joint exactly at a limit): the targets sent,
-    and the server's last and applied targets, are bit for bit those of the rules written with numpy arrays."""
+    velocity, unknown and repeated names) and states (after stops, a joint exactly at a limit, a joint measured as
+    NaN): the targets sent, and the server's last and applied targets, are bit for bit those of the rules written
+    with numpy arrays; no target is ever NaN."""
     rng = np.random.default_rng(7)
     choose = lambda *xs: xs[rng.integers(len(xs))]  # noqa: E731
     for case in range(40):
@@ -402,6 +404,10 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
                     adapter.q[:] = np.where(
                         (rng.random(n) < 0.5) & np.isfinite(adapter.lower), adapter.lower, adapter.q
                     )
+                unmeasured = rng.random() < 0.15
+                if unmeasured:  # a failed encoder: the joint is not moved, whatever the command
+                    broken = int(rng.integers(n))
+                    adapter.q[broken] = np.nan
                 pool = [*adapter.names, "unknown"]
                 names = [pool[int(i)] for i in rng.integers(len(pool), size=int(rng.integers(1, 2 * n + 2)))]
                 values = [float(choose(0.0, -0.0, rng.normal(0, 2))) for _ in names]
@@ -417,7 +423,12 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
                 assert np.signbit(np.array(got, float)).tolist() == np.signbit(want).tolist()
                 assert np.array_equal(server.sent, want_sent, equal_nan=True), case
                 assert np.array_equal(server.applied, want_applied, equal_nan=True), case
+                assert np.isfinite(np.array(got, float)).all()
+                if unmeasured:
+                    assert adapter.names[broken] not in got_names
+                    adapter.q[broken] = 0.0
                 adapter.step()
+            assert server.unmeasured > 0 or case % 10  # counted (most cases have one)
         finally:
             server.close()
 
@@ -990,6 +1001,17 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert ad.state()["held"]["right"] is None
     ad.stop()
     assert ad.stopped
+    # a joint measured as NaN (a failed encoder): never a NaN goal; its arm holds on an empty trajectory
+    subscribers["/js"](Msg(name=["r_elbow_flex_joint"], position=[float("nan")], velocity=[0.0]))
+    del published[:]
+    ad.apply(["r_shoulder_pan_joint", "torso_lift_joint"], [0.3, float("nan")])
+    assert [(t, m.points) for t, m in published] == [("/r_arm_controller/command", [])]
+    del published[:]
+    ad.stop()
+    by_topic = {t: m for t, m in published}
+    assert by_topic["/r_arm_controller/command"].points == []
+    assert np.isfinite(by_topic["/l_arm_controller/command"].points[0].positions).all()
+    assert np.isfinite(by_topic["/torso_controller/command"].points[0].positions).all()
 
 
 def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():

@@ -33,6 +33,7 @@ tried on hardware.
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 
@@ -232,13 +233,15 @@ class RosAdapter:
         """Send each arm with a named joint, and the torso if named, a one-point trajectory to ``positions``.
 
         Each is reached ``horizon`` seconds from now; an arm's other joints keep their current positions.
-        Nothing goes out before the first joint state.
+        Nothing goes out before the first joint state. An arm with a joint whose position is not a number
+        (measured as NaN, and not named) gets an empty trajectory, on which its controller holds the arm
+        where it is; the torso is not sent a target that is not a number.
         """
         if not self.ready:
             return
         self.stopped = False
         target = dict(zip(names, positions))
-        if "torso_lift_joint" in target:
+        if "torso_lift_joint" in target and math.isfinite(float(target["torso_lift_joint"])):
             msg = self.JointTrajectory()
             msg.joint_names = ["torso_lift_joint"]
             pt = self.Point()
@@ -249,12 +252,15 @@ class RosAdapter:
         for side, joints in self.arm_joints.items():
             if not any(j in target for j in joints):
                 continue
+            positions = [float(target.get(j, self.q[j])) for j in joints]
             msg = self.JointTrajectory()
             msg.joint_names = joints
-            pt = self.Point()
-            pt.positions = [float(target.get(j, self.q[j])) for j in joints]
-            pt.time_from_start = self.rospy.Duration(self.horizon)
-            msg.points = [pt]
+            msg.points = []  # a joint of the arm not measured (NaN): no goal; the controller holds the arm
+            if all(map(math.isfinite, positions)):
+                pt = self.Point()
+                pt.positions = positions
+                pt.time_from_start = self.rospy.Duration(self.horizon)
+                msg.points = [pt]
             self.arm_pub[side].publish(msg)
 
     def gripper(self, side, action):

@@ -28,7 +28,8 @@ client:
   last one sent (from where the joints are after a stop), never leads the measured joints by
   more than ``MAX_LEAD`` seconds at the velocity limit (a blocked joint is not pushed ever
   harder) and stays within the joint limits; velocity commands are clipped to the velocity
-  limits and integrated the same way;
+  limits and integrated the same way; a joint whose measured position is not a number (a
+  failed encoder, a joint state with NaN) is not commanded at all (``unmeasured`` counts it);
 - malformed messages are counted and dropped; every request gets exactly one reply (an
   ``error`` for a malformed or refused one), whatever its frames;
 - a peer that does not finish the ZeroMQ handshake within ``handshake`` seconds (default 1)
@@ -261,6 +262,7 @@ class RobotServer:
         self.stop_latched = False
         self.rejected = 0  # malformed messages
         self.refused = 0  # well-formed ones from a client that may not send them
+        self.unmeasured = 0  # joints commanded while their measured position was not a number (left alone)
         self.running = True
         self.lo = np.where(np.isfinite(adapter.lower), adapter.lower, -np.inf)
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
@@ -431,6 +433,9 @@ class RobotServer:
             if k is None:
                 continue
             qk, vmax = float(q[n]), float(self.adapter.velocity[k])
+            if not math.isfinite(qk):  # not measured: where the joint is is unknown, so it is not moved
+                self.unmeasured += 1
+                continue
             vmax = vmax if math.isfinite(vmax) else 3.0
             step = vmax * dt
             # from the last target, not from the measured joints: a joint tracking its target lags it
