@@ -178,7 +178,11 @@ def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray
     T, O = mask.shape
     first = np.argmax(mask, axis=0)  # each object's first visible frame
     R0 = poses[first, np.arange(O), :3, :3]  # (O, 3, 3)
-    rel = np.swapaxes(R0, -1, -2) @ poses[..., :3, :3]  # R_0^T R_t
+    # R_0^T R_t: one matrix product per object (R_0^T times every frame's R_t side by side), not one
+    # per frame, which is the same numbers but a BLAS call per 3x3 product: under the learner's
+    # threads those calls contend for OpenBLAS's lock, and two threads took four times as long as one
+    Rt = np.ascontiguousarray(poses[..., :3, :3].transpose(1, 2, 0, 3)).reshape(O, 3, 3 * T)
+    rel = np.ascontiguousarray((np.swapaxes(R0, -1, -2) @ Rt).reshape(O, 3, T, 3).transpose(2, 0, 1, 3))
     rv = rotation_log_numpy(rel)  # scipy's Rotation.as_rotvec, in numpy (faster on this many)
     rv = unwrap_rotvec(rv, mask)
     x = np.concatenate([pos, rv], axis=-1)
