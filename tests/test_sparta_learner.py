@@ -145,6 +145,25 @@ def test_median_is_numpys():
     assert np.array_equal(nanmedian(a), want, equal_nan=True)
 
 
+def test_window_sums_and_the_window_covariance_of_a_long_rest():
+    """Window sums by doubling, for every window length; and a resting object's window covariance, after it
+    was carried off its trajectory's mean, to a few parts in 1e9 (differences of running sums over 6000
+    frames gave a few parts in 1e6)."""
+    rng = np.random.default_rng(5)
+    v = rng.normal(size=(2, 3, 40))
+    for w in range(1, 21):
+        want = np.stack([v[..., t : t + w].sum(axis=-1) for t in range(40 - w + 1)], axis=-1)
+        assert np.allclose(mi.window_sums(v, w), want, rtol=0, atol=1e-12)
+    T = 6000
+    x = np.zeros((T, 1, 3))
+    x[T // 2 :, 0] = [1.0, -0.5, 0.3]
+    x += rng.normal(scale=1e-4, size=x.shape)  # 0.1 mm of tracking noise
+    cov, _ = mi.window_stats(x, np.ones((T, 1), bool), 8)
+    ks = np.arange(T - 200, T - 7)
+    want = np.stack([np.cov(x[k : k + 8, 0], rowvar=False) for k in ks])
+    assert np.abs(cov[ks, 0] - want).max() < 1e-7 * np.abs(want).max()
+
+
 def test_logdet_spd_equals_slogdet():
     rng = np.random.default_rng(3)
     A = rng.normal(size=(50, 12, 9))

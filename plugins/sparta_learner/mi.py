@@ -243,19 +243,40 @@ def window_stats_packed(x: np.ndarray, mask: np.ndarray, w: int):
     Returns ``cov (T-w+1, O, n)``, the ``n = d (d + 1) / 2`` entries of each sample
     covariance (1/(w-1)) on and above the diagonal, in the order of :func:`packing` (the
     diagonal first), and ``full (T-w+1, O)``; row k is the window ending at frame ``k + w - 1``. Computed
-    from prefix sums of x and of the products x_a x_b (x centred per object first, which
-    keeps the differences of sums accurate); a covariance is symmetric, so the entries
+    from the window sums of x and of the products x_a x_b (x centred per object first, which
+    keeps the sums' cancellation small; :func:`window_sums`); a covariance is symmetric, so the entries
     below the diagonal would only repeat these. ``cov`` is a view of :func:`_window_stats_t`'s.
     """
     cov, full = _window_stats_t(x, mask, w)
     return cov.transpose(2, 0, 1), full
 
 
+def window_sums(v: np.ndarray, w: int) -> np.ndarray:
+    """The sums of ``w`` consecutive entries along the last axis, ``(..., T - w + 1)``.
+
+    By doubling: sums of 1, 2, 4, ... entries, each from two of the one before, then one
+    block for each binary digit of ``w``: about log2(w) additions per entry, each over
+    entries of one window only. (Differences of running sums over the whole trajectory cost
+    about as much, but their rounding grows with the trajectory: a resting object's window
+    variance, from sums of squares thousands of frames long, was off by a few parts in 1e7.)
+    """
+    K = v.shape[-1] - w + 1
+    out = np.zeros(v.shape[:-1] + (K,))
+    at, block, size = 0, v, 1
+    while size <= w:
+        if w & size:  # this binary digit of w: the block of `size` entries starting `at` into the window
+            out += block[..., at : at + K]
+            at += size
+        if 2 * size <= w:
+            block = block[..., : block.shape[-1] - size] + block[..., size:]
+        size *= 2
+    return out
+
+
 def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
     """:func:`window_stats_packed` with time last: ``cov (O, n, T-w+1)``, and ``full (T-w+1, O)``.
 
-    Every sum runs along contiguous frames (one prefix sum per object and entry, the same
-    additions in the same order as along the first axis).
+    Every sum runs along contiguous frames.
     """
     T, O, d = x.shape
     a, _ = packing(d)
@@ -269,15 +290,12 @@ def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
     xt = xm.transpose(1, 2, 0)  # (O, d, T)
     cov = np.empty((O, n, K))
     sums = np.empty((OBJECT_CHUNK, d + n, T))  # x, then the products in packed order, per object, over time
-    win = np.empty((OBJECT_CHUNK, d + n, K))  # window sums: differences of the prefix sums
     for o in range(0, O, OBJECT_CHUNK):  # a few objects at a time: the sums stay in the cache
         m = min(OBJECT_CHUNK, O - o)
-        s, ws, c = sums[:m], win[:m], cov[o : o + m]
+        s, c = sums[:m], cov[o : o + m]
         s[:, :d] = xt[o : o + m]
         _packed_products(s[:, :d], s[:, d:])
-        np.cumsum(s, axis=-1, out=s)
-        ws[..., 0] = s[..., w - 1]
-        np.subtract(s[..., w:], s[..., : K - 1], out=ws[..., 1:])
+        ws = window_sums(s, w)
         _packed_products(ws[:, :d], c)
         c /= w
         np.subtract(ws[:, d:], c, out=c)
