@@ -136,10 +136,12 @@ def bench_learn(small: bool) -> dict:
     naive_s = _median_time(lambda: mi.windowed_mi_naive(x, mask, floor, 8, pairs), 1)
     exact_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs), 3)
     pruned_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18), 3)
+    real = _boxed_segmentation(small, reps)
     r = {
         "demos": n_demos,
         "objects": n_objects,
         "frames": n_frames,
+        "boxed": real,
         "fit_s": fit_s,
         "fit_serial_s": serial_s,
         "cores": os.cpu_count(),
@@ -157,6 +159,8 @@ def bench_learn(small: bool) -> dict:
             figure("windowed MI, pruned", pruned_s / windows * 1e6, "us/window", reference=naive_s / windows * 1e6),
         ],
     }
+    if real:
+        r["figures"].append(figure(f"segmentation of {real['scenes']} BoxED scenes, serial", real["segment_s"], "s"))
     print(
         f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
         f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 0.5 s at 8 x 20 x 3000),"
@@ -170,7 +174,40 @@ def bench_learn(small: bool) -> dict:
     print(
         f"    vectorised + exact bound {r['mi_pruned_us_per_window']:7.2f} us/window  ({r['pruned_over_naive']:.0f}x faster)"
     )
+    if real:
+        print(
+            f"  segmentation of {real['scenes']} BoxED scenes (real VR recordings, {real['frames']} frames in all,"
+            f" prepared beforehand), serial: {real['segment_s']:.2f} s, the longest scene {real['longest_s'] * 1e3:.0f} ms"
+        )
+    else:
+        print(f"  (no BoxED scenes under {_shared() / 'data' / 'boxed'}: their segmentation is not measured)")
     return r
+
+
+def _shared() -> Path:
+    """Where the shared data is: ``SPARTA_BT_SHARED``, else ``../shared`` beside this checkout."""
+    return Path(os.environ.get("SPARTA_BT_SHARED", Path(__file__).resolve().parents[2] / "shared"))
+
+
+def _boxed_segmentation(small: bool, reps: int) -> dict | None:
+    """Serial sparta segmentation of the BoxED scenes (four with ``small``), if they are there: real
+    recordings, whose objects turn over (on the synthetic demonstrations they hardly turn)."""
+    from . import learn
+    from .importers.boxed import read_scene
+
+    root = _shared() / "data" / "boxed"
+    scenes = sorted(p for p in root.iterdir() if p.is_dir())[: 4 if small else None] if root.is_dir() else []
+    if not scenes:
+        return None
+    learner = learn.create("sparta", n_jobs=1)
+    demos = [learner.prepare(read_scene(p)) for p in scenes]
+    each = [_median_time(lambda d=d: learner.events(d), reps) for d in demos]
+    return {
+        "scenes": len(scenes),
+        "frames": int(sum(len(d.t) for d in demos)),
+        "segment_s": float(sum(each)),
+        "longest_s": float(max(each)),
+    }
 
 
 def _stats(times) -> dict:

@@ -80,6 +80,26 @@ def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bound():
         assert np.array_equal(pruned, np.where(kept, every, 0.0))
 
 
+def test_a_perfectly_still_object_is_pruned_from_every_pair():
+    """An object that does not move at all in a window (a recording that repeats its pose, a BoxED object
+    at rest) has MI 0 with anything there: the prescreen says 0, instead of keeping every such window for the
+    exact bound (which it did while a still object's spread of 0 made it 0 * inf)."""
+    d = noisy_carry(4)
+    x, mask = mi.features(d)
+    x = x.copy()
+    x[:, 2] = x[0, 2]  # object 2 never moves, not even by noise
+    floor = mi.noise_floor(x, mask)
+    O = d.n_objects
+    iu, ju = np.triu_indices(O, 1)
+    packed, _ = mi.window_stats_packed(x, mask, 8)
+    assert np.all(packed[:, 2] == 0.0)
+    screen = mi._prescreen(mi.spectra(packed, floor), iu, ju)
+    still = (iu == 2) | (ju == 2)
+    assert np.all(screen[:, still] == 0.0) and np.any(screen[:, ~still] > 0.18)
+    every = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1))
+    assert np.all(np.abs(every[:, still]) < 1e-9)  # what the exact MI says there too
+
+
 def test_noise_variance_is_the_per_object_median():
     """Objects seen throughout share one median call; the others (hidden frames, too few) are done alone."""
     x, mask = mi.features(noisy_carry(3))

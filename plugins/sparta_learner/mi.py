@@ -537,7 +537,9 @@ def _prescreen(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     With rho = tr G / g1 and lambda = -log(1 - g1^2) per object-window: the bound is at most
     (F / r) * (-1/2 log(1 - r)) (convexity, every term at most r), F / r <= min(rho_i, rho_j)
     (F <= g1_i tr G_j and g1_j tr G_i), and -log(1 - g1_i g1_j) <= (lambda_i + lambda_j) / 2
-    ((1 - ab)^2 >= (1 - a^2)(1 - b^2)). A relative margin of 1e-9 covers rounding.
+    ((1 - ab)^2 >= (1 - a^2)(1 - b^2)). A relative margin of 1e-9 covers rounding. An
+    object-window with g1 = 0 is perfectly still (M = 0, so every g is 0): the pair's
+    covariance factorises, its MI is 0, and rho = 0 says so.
     """
     return _prescreen_t({key: v.T for key, v in sp.items()}, i, j).T
 
@@ -546,7 +548,7 @@ def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """:func:`_prescreen` with time last: of arrays ``(O, K)``, ``(P, K)``."""
     g1 = sp["g1"]
     with np.errstate(divide="ignore", invalid="ignore"):
-        rho = np.where(g1 > 0, sp["gtr"] / g1, np.inf)
+        rho = np.where(g1 > 0, sp["gtr"] / g1, 0.0)  # g1 = 0: still, and so MI 0 with anything
         lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
         screen = rho[i]  # 0.25 min(rho_i, rho_j) (lam_i + lam_j), in place
         np.minimum(screen, rho[j], out=screen)
@@ -554,7 +556,7 @@ def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         both = lam[i]
         both += lam[j]
         screen *= both
-    screen[np.isnan(screen)] = np.inf  # inf * 0 (g1 = 0): keep the window
+    screen[np.isnan(screen)] = np.inf  # 0 * inf (a partner's g1 rounded to 1): keep the window
     screen *= 1 + 1e-9
     return screen
 
