@@ -157,10 +157,13 @@ def bench_learn(small: bool) -> dict:
             figure("SparTa fit", fit_s, "s", "<= 0.5"),
             figure("SparTa fit, serial", serial_s, "s"),
             figure("windowed MI, pruned", pruned_s / windows * 1e6, "us/window", reference=naive_s / windows * 1e6),
+            *(
+                [figure(f"segmentation of {real['scenes']} BoxED scenes, serial", real["segment_s"], "s")]
+                if real
+                else []
+            ),
         ],
     }
-    if real:
-        r["figures"].append(figure(f"segmentation of {real['scenes']} BoxED scenes, serial", real["segment_s"], "s"))
     print(
         f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
         f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 0.5 s at 8 x 20 x 3000),"
