@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .files import atomic_write
-from .testing import free_port, random_demo
+from .testing import SHARED, boxed_scenes, free_port, random_demo
 
 
 def figure(name: str, value: float, unit: str, target: str | None = None, reference: float | None = None) -> dict:
@@ -183,13 +183,8 @@ def bench_learn(small: bool) -> dict:
             f" prepared beforehand), serial: {real['segment_s']:.2f} s, the longest scene {real['longest_s'] * 1e3:.0f} ms"
         )
     else:
-        print(f"  (no BoxED scenes under {_shared() / 'data' / 'boxed'}: their segmentation is not measured)")
+        print(f"  (no BoxED scenes under {SHARED / 'data' / 'boxed'}: their segmentation is not measured)")
     return r
-
-
-def _shared() -> Path:
-    """Where the shared data is: ``SPARTA_BT_SHARED``, else ``../shared`` beside this checkout."""
-    return Path(os.environ.get("SPARTA_BT_SHARED", Path(__file__).resolve().parents[2] / "shared"))
 
 
 def _boxed_segmentation(small: bool, reps: int) -> dict | None:
@@ -198,8 +193,7 @@ def _boxed_segmentation(small: bool, reps: int) -> dict | None:
     from . import learn
     from .importers.boxed import read_scene
 
-    root = _shared() / "data" / "boxed"
-    scenes = sorted(p for p in root.iterdir() if p.is_dir())[: 4 if small else None] if root.is_dir() else []
+    scenes = boxed_scenes()[: 4 if small else None]
     if not scenes:
         return None
     learner = learn.create("sparta", n_jobs=1)

@@ -1,4 +1,4 @@
-"""Inputs for tests and benchmarks: synthetic demonstrations and free local ports.
+"""Inputs for tests and benchmarks: synthetic demonstrations, free local ports and the shared data.
 
 Kept apart from the benchmarks so that a test never imports ``bench``.
 """
@@ -6,8 +6,21 @@ Kept apart from the benchmarks so that a test never imports ``bench``.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 import numpy as np
+
+SHARED = Path(os.environ.get("SPARTA_BT_SHARED", Path(__file__).resolve().parents[2] / "shared"))
+"""The shared data beside this checkout (``SPARTA_BT_SHARED`` to put it elsewhere); tests and benchmarks that
+read it skip without it."""
+
+
+def boxed_scenes() -> list[Path]:
+    """The BoxED scene folders under the shared data (each with its ``PickPlace_dataset.json``), if any."""
+    root = SHARED / "data" / "boxed"
+    if not root.is_dir():
+        return []
+    return sorted(p for p in root.iterdir() if (p / "PickPlace_dataset.json").is_file())
 
 
 def random_demo(n_objects: int, n_frames: int, seed: int = 0, rate: float = 30.0):

@@ -7,16 +7,11 @@ from pathlib import Path
 
 import pytest
 
+from sparta_bt.testing import SHARED, boxed_scenes
+
 ROOT = Path(__file__).resolve().parents[1]
-SHARED = Path(os.environ.get("SPARTA_BT_SHARED", ROOT.parent / "shared"))
 BOXED = SHARED / "data" / "boxed"
-
-
-def boxed_scenes() -> list[Path]:
-    if not BOXED.is_dir():
-        return []
-    return sorted(p for p in BOXED.iterdir() if p.is_dir())
-
+__all__ = ["ROOT", "SHARED", "BOXED", "boxed_scenes", "requires_boxed"]
 
 requires_boxed = pytest.mark.skipif(not boxed_scenes(), reason=f"BoxED scenes not found under {BOXED}")
 

@@ -355,6 +355,9 @@ def _targets_by_numpy(server, m):
     the server's joint-by-joint floats must match bit for bit); returns (names, targets, sent, applied) after it."""
     sent, applied, a = server.sent.copy(), server.applied.copy(), server.adapter
     measured = {n for n, x in a.state()["q"].items() if np.isfinite(x)}  # an unmeasured joint is not commanded
+    for n in m["names"]:
+        if n in server.index and n not in measured:  # and its next target starts from where it is then
+            sent[server.index[n]] = applied[server.index[n]] = np.nan
     names = [n for n in m["names"] if n in server.index and n in measured]
     vals = np.array([v for n, v in zip(m["names"], m["values"]) if n in server.index and n in measured], float)
     k = np.array([server.index[n] for n in names], int)
@@ -378,10 +381,11 @@ def _targets_by_numpy(server, m):
 def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
     """Random robots (infinite velocity limits, one-sided and signed-zero joint limits), commands (position and
     velocity, unknown and repeated names) and states (after stops, a joint exactly at a limit, a joint measured as
-    NaN): the targets sent, and the server's last and applied targets, are bit for bit those of the rules written
-    with numpy arrays; no target is ever NaN."""
+    NaN, joints the robot held instead of moving): the targets sent, and the server's last and applied targets, are
+    bit for bit those of the rules written with numpy arrays; no target is ever NaN."""
     rng = np.random.default_rng(7)
     choose = lambda *xs: xs[rng.integers(len(xs))]  # noqa: E731
+    seen_in_all = 0
     for case in range(40):
         n = int(rng.integers(1, 6))
         adapter = NullAdapter(n=n, dt=float(choose(0.002, 0.01, 1 / 60)))
@@ -389,15 +393,19 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
         adapter.lower = np.array([choose(-np.inf, -0.0, float(rng.uniform(-2, 0))) for _ in range(n)])
         adapter.upper = np.array([choose(np.inf, 0.0, float(rng.uniform(0, 2))) for _ in range(n)])
         server = RobotServer(adapter, port=free_port(), rate=float(choose(100.0, 500.0)), realtime=False)
+        unmeasured_seen = 0
         sent_to: list = []
+        holds: list = []  # the joints the robot holds instead of moving, this command (as a ROS arm may)
 
-        def apply(names, positions, f=adapter.apply, log=sent_to):
+        def apply(names, positions, f=adapter.apply, log=sent_to, held=holds):
             log.append((names, positions))
             f(names, positions)
+            return [x for x in names if x not in held] if held else None
 
         adapter.apply = apply
         try:
             for _ in range(50):
+                holds[:] = [x for x in adapter.names if rng.random() < 0.1]
                 if rng.random() < 0.1:  # a stop: the next command starts from where the joints are
                     server.sent[:] = server.applied[:] = np.nan
                 if rng.random() < 0.1:
@@ -418,6 +426,10 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
                 got_names, got = sent_to.pop()
                 if period_end:
                     want_sent[[server.index[x] for x in want_names]] = want
+                for x in holds:  # held: its next target starts from where the joint is
+                    if x in want_names:
+                        want_sent[server.index[x]] = want_applied[server.index[x]] = np.nan
+                unmeasured_seen += bool(unmeasured and adapter.names[broken] in names)
                 assert got_names == want_names
                 assert np.array_equal(np.array(got, float), want, equal_nan=True)
                 assert np.signbit(np.array(got, float)).tolist() == np.signbit(want).tolist()
@@ -428,9 +440,11 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
                     assert adapter.names[broken] not in got_names
                     adapter.q[broken] = 0.0
                 adapter.step()
-            assert server.unmeasured > 0 or case % 10  # counted (most cases have one)
+            assert server.unmeasured >= unmeasured_seen  # each counted (a joint may be named more than once)
+            seen_in_all += unmeasured_seen
         finally:
             server.close()
+    assert seen_in_all > 20  # the cases did command joints nobody measured
 
 
 def test_a_spinning_server_spins_only_while_a_client_holds_the_robot():
@@ -1001,17 +1015,27 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert ad.state()["held"]["right"] is None
     ad.stop()
     assert ad.stopped
-    # a joint measured as NaN (a failed encoder): never a NaN goal; its arm holds on an empty trajectory
+    # a joint measured as NaN (a failed encoder): never a NaN goal; its arm (and a torso sent NaN) holds on an
+    # empty trajectory, sent once (each one re-latches the hold where the joint is then), and it says so
+    assert ad.apply(["r_shoulder_pan_joint"], [0.3]) == ["r_shoulder_pan_joint"]
     subscribers["/js"](Msg(name=["r_elbow_flex_joint"], position=[float("nan")], velocity=[0.0]))
     del published[:]
-    ad.apply(["r_shoulder_pan_joint", "torso_lift_joint"], [0.3, float("nan")])
-    assert [(t, m.points) for t, m in published] == [("/r_arm_controller/command", [])]
+    assert ad.apply(["r_shoulder_pan_joint", "torso_lift_joint"], [0.3, float("nan")]) == []
+    assert [(t, m.points) for t, m in published] == [
+        ("/torso_controller/command", []),
+        ("/r_arm_controller/command", []),
+    ]
+    assert ad.apply(["r_shoulder_pan_joint", "l_shoulder_pan_joint"], [0.3, 0.2]) == ["l_shoulder_pan_joint"]
+    assert [t for t, m in published[2:]] == ["/l_arm_controller/command"]  # not the right arm's hold again
     del published[:]
     ad.stop()
     by_topic = {t: m for t, m in published}
-    assert by_topic["/r_arm_controller/command"].points == []
+    assert "/r_arm_controller/command" not in by_topic  # still holding
     assert np.isfinite(by_topic["/l_arm_controller/command"].points[0].positions).all()
     assert np.isfinite(by_topic["/torso_controller/command"].points[0].positions).all()
+    subscribers["/js"](Msg(name=["r_elbow_flex_joint"], position=[-1.0], velocity=[0.0]))  # measured again
+    assert ad.apply(["r_shoulder_pan_joint"], [0.3]) == ["r_shoulder_pan_joint"]
+    assert published[-1][0] == "/r_arm_controller/command" and published[-1][1].points[0].positions[3] == -1.0
 
 
 def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():

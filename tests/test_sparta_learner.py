@@ -82,8 +82,8 @@ def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bound():
 
 def test_a_perfectly_still_object_is_pruned_from_every_pair():
     """An object that does not move at all in a window (a recording that repeats its pose, a BoxED object
-    at rest) has MI 0 with anything there: the prescreen says 0, instead of keeping every such window for the
-    exact bound (which it did while a still object's spread of 0 made it 0 * inf)."""
+    at rest) has MI 0 with anything there: the prescreen says 0 (for a pair of two still objects it was
+    0 * inf, and every such window went to the exact bound)."""
     d = noisy_carry(4)
     x, mask = mi.features(d)
     x = x.copy()
@@ -161,6 +161,7 @@ def test_median_is_numpys():
     a = rng.normal(size=(5, 10))
     a[1, ::2] = np.nan
     a[2] = np.nan
+    a[3, :4] = np.nan  # six finite values: the mean of the middle two
     want = [np.median(r[np.isfinite(r)]) if np.isfinite(r).any() else np.nan for r in a]
     assert np.array_equal(nanmedian(a), want, equal_nan=True)
 
@@ -171,7 +172,7 @@ def test_window_sums_and_the_window_covariance_of_a_long_rest():
     frames gave a few parts in 1e6)."""
     rng = np.random.default_rng(5)
     v = rng.normal(size=(2, 3, 40))
-    for w in range(1, 21):
+    for w in range(1, 41):  # up to one window of the whole trajectory
         want = np.stack([v[..., t : t + w].sum(axis=-1) for t in range(40 - w + 1)], axis=-1)
         assert np.allclose(mi.window_sums(v, w), want, rtol=0, atol=1e-12)
     T = 6000

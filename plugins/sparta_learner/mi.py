@@ -55,7 +55,7 @@ def unwrap_rotvec(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return out
 
 
-UNWRAP_SWEEPS = 64  # whole-trajectory passes of _unwrap before it finishes frame by frame
+UNWRAP_SWEEPS = 8  # whole-trajectory passes of _unwrap before it finishes frame by frame (the BoxED scenes need 3)
 
 
 def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -78,7 +78,7 @@ def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     out = br.guess(rv.copy(), 0)
     for _ in range(UNWRAP_SWEEPS):
         new = _unwrap_step(rv, mask, br.ang, br.axis, out[br.prev, br.cols])
-        changed = np.flatnonzero((new != out).any(axis=(1, 2)))
+        changed = np.flatnonzero((new.view(np.int64) != out.view(np.int64)).any(axis=(1, 2)))  # bits: -0.0, NaN
         if not len(changed):
             return out
         t = int(changed[0])
@@ -258,7 +258,7 @@ def window_sums(v: np.ndarray, w: int) -> np.ndarray:
     block for each binary digit of ``w``: about log2(w) additions per entry, each over
     entries of one window only. (Differences of running sums over the whole trajectory cost
     about as much, but their rounding grows with the trajectory: a resting object's window
-    variance, from sums of squares thousands of frames long, was off by a few parts in 1e7.)
+    variance, from sums of squares thousands of frames long, was off by a few parts in 1e6.)
     """
     K = v.shape[-1] - w + 1
     out = np.zeros(v.shape[:-1] + (K,))

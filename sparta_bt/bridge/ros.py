@@ -149,6 +149,7 @@ class RosAdapter:
         self.closed = {side: False for side in robot.arms}  # the last gripper command was close
         self.gap: dict[str, tuple[float, float]] = {}  # side -> (finger gap m, effort N) from joint states
         self.stopped = False
+        self.holding_still: set = set()  # arms (and the torso) sent the empty trajectory since their last goal
         self.started = time.monotonic()
         rospy.init_node(node, anonymous=True, disable_signals=True)
         rospy.Subscriber(self.topics["joint_states"], JointState, self._joints)
@@ -229,39 +230,50 @@ class RosAdapter:
             "sim_time": time.monotonic() - self.started,
         }
 
-    def apply(self, names, positions):
-        """Send each arm with a named joint, and the torso if named, a one-point trajectory to ``positions``.
+    def apply(self, names, positions) -> list:
+        """Send each arm with a named joint, and the torso if named, a one-point trajectory to ``positions``;
+        returns the joints it sent a target for.
 
         Each is reached ``horizon`` seconds from now; an arm's other joints keep their current positions.
-        Nothing goes out before the first joint state. An arm with a joint whose position is not a number
-        (measured as NaN, and not named) gets an empty trajectory, on which its controller holds the arm
-        where it is; the torso is not sent a target that is not a number.
+        Nothing goes out before the first joint state. An arm (or the torso) with a position that is not a
+        number (a joint measured as NaN, and not named) gets no goal: an empty trajectory instead, once, on
+        which its trajectory controller holds it where it is (:meth:`_send`).
         """
         if not self.ready:
-            return
+            return []
         self.stopped = False
         target = dict(zip(names, positions))
-        if "torso_lift_joint" in target and math.isfinite(float(target["torso_lift_joint"])):
-            msg = self.JointTrajectory()
-            msg.joint_names = ["torso_lift_joint"]
-            pt = self.Point()
-            pt.positions = [float(target["torso_lift_joint"])]
-            pt.time_from_start = self.rospy.Duration(self.horizon)
-            msg.points = [pt]
-            self.torso_pub.publish(msg)
+        taken: list = []
+        if "torso_lift_joint" in target:
+            if self._send(self.torso_pub, "torso", ["torso_lift_joint"], [float(target["torso_lift_joint"])]):
+                taken.append("torso_lift_joint")
         for side, joints in self.arm_joints.items():
             if not any(j in target for j in joints):
                 continue
-            positions = [float(target.get(j, self.q[j])) for j in joints]
-            msg = self.JointTrajectory()
-            msg.joint_names = joints
-            msg.points = []  # a joint of the arm not measured (NaN): no goal; the controller holds the arm
-            if all(map(math.isfinite, positions)):
-                pt = self.Point()
-                pt.positions = positions
-                pt.time_from_start = self.rospy.Duration(self.horizon)
-                msg.points = [pt]
-            self.arm_pub[side].publish(msg)
+            goal = [float(target.get(j, self.q[j])) for j in joints]
+            if self._send(self.arm_pub[side], side, joints, goal):
+                taken += [j for j in joints if j in target]
+        return taken
+
+    def _send(self, pub, part: str, joints: list, goal: list) -> bool:
+        """Publish a one-point trajectory of ``joints`` to ``goal`` for ``part`` (an arm, the torso); if a
+        position is not a number, the empty trajectory instead, once until the next goal (each one makes
+        the controller hold where it is then, and a joint under load would creep), and False."""
+        msg = self.JointTrajectory()
+        msg.joint_names = joints
+        if all(map(math.isfinite, goal)):
+            pt = self.Point()
+            pt.positions = goal
+            pt.time_from_start = self.rospy.Duration(self.horizon)
+            msg.points = [pt]
+            pub.publish(msg)
+            self.holding_still.discard(part)
+            return True
+        if part not in self.holding_still:
+            msg.points = []
+            pub.publish(msg)
+            self.holding_still.add(part)
+        return False
 
     def gripper(self, side, action):
         """Open (to 8 cm) or close the gripper of arm ``side`` (``action``: open or close), with at most 50 N."""

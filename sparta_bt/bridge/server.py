@@ -29,7 +29,9 @@ client:
   more than ``MAX_LEAD`` seconds at the velocity limit (a blocked joint is not pushed ever
   harder) and stays within the joint limits; velocity commands are clipped to the velocity
   limits and integrated the same way; a joint whose measured position is not a number (a
-  failed encoder, a joint state with NaN) is not commanded at all (``unmeasured`` counts it);
+  failed encoder, a joint state with NaN) is not commanded at all (``unmeasured`` counts it),
+  and a joint the adapter held instead of moving (its ``apply`` returns the joints it
+  commanded) starts its next target from where it is;
 - malformed messages are counted and dropped; every request gets exactly one reply (an
   ``error`` for a malformed or refused one), whatever its frames;
 - a peer that does not finish the ZeroMQ handshake within ``handshake`` seconds (default 1)
@@ -435,6 +437,7 @@ class RobotServer:
             qk, vmax = float(q[n]), float(self.adapter.velocity[k])
             if not math.isfinite(qk):  # not measured: where the joint is is unknown, so it is not moved
                 self.unmeasured += 1
+                self.sent[k] = self.applied[k] = np.nan  # once measured again, the next target starts there
                 continue
             vmax = vmax if math.isfinite(vmax) else 3.0
             step = vmax * dt
@@ -456,10 +459,14 @@ class RobotServer:
             names.append(n)
             targets.append(float(target))
             rows.append((k, last))
-        for (k, last), target in zip(rows, targets):  # after all of them: a joint named twice, from one last target
+        taken = self.adapter.apply(names, targets)  # the joints the robot took a target for (None: all)
+        held = set() if taken is None else set(names) - set(taken)
+        for n, (k, last), target in zip(names, rows, targets):  # after all of them: a joint named twice, from one last
+            if n in held:  # the robot held it instead (a ROS arm with a joint nobody measures): start from the joint
+                self.sent[k] = self.applied[k] = np.nan
+                continue
             self.applied[k] = target
             self.sent[k] = target if period_end else last
-        self.adapter.apply(names, targets)
 
     def tick(self):
         """One loop iteration: read commands and requests, then step the robot and publish its state.

@@ -1,6 +1,6 @@
 """Medians over the last axis, as the learners take them over whole trajectories.
 
-:func:`median` is ``np.median(a, axis=-1)``, bit for bit, by one partition. For rows of an
+:func:`median` is ``np.median(a, axis=-1)``, the same values (a zero may differ in sign), by one partition. For rows of an
 even length numpy's median partitions at both middle elements and at the last one (to find
 NaN), which takes about six times as long as one partition at the upper middle element:
 the lower one is then the largest of the elements before it. :func:`nanmedian` is the
@@ -13,7 +13,7 @@ import numpy as np
 
 
 def median(a) -> np.ndarray:
-    """``np.median(a, axis=-1)``, the same values (rows with a NaN go to ``np.median``)."""
+    """``np.median(a, axis=-1)``, the same values (an array with a NaN goes to ``np.median``)."""
     a = np.asarray(a, dtype=float)
     n = a.shape[-1]
     if n < 2 or np.isnan(a).any():
