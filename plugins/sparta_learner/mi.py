@@ -66,7 +66,7 @@ def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     learner's time on long recordings of objects that turn). Here a guess solves the
     recurrence in whole arrays, taking each rotation vector to lie on the previous visible
     one's axis or its opposite (:class:`_Branches`). A pass then recomputes every frame's
-    choice from the frame it follows, with the loop's arithmetic (:func:`_unwrap_step`).
+    choice from the frame it follows, with the loop's own step (:func:`_choice`).
     If no frame changes, every frame is what the loop makes of the frame before it, and
     that has one solution: the loop's. Otherwise the first changed frame is now right (the
     frames before it were), and the guess starts again from it: a guess goes wrong only
@@ -77,7 +77,7 @@ def _unwrap(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     br = _Branches(rv, mask)
     out = br.guess(rv.copy(), 0)
     for _ in range(UNWRAP_SWEEPS):
-        new = _unwrap_step(rv, mask, br.ang, br.axis, out[br.prev, br.cols])
+        new = _unwrap_step(rv, mask, out[br.prev, br.cols])
         changed = np.flatnonzero((new.view(np.int64) != out.view(np.int64)).any(axis=(1, 2)))  # bits: -0.0, NaN
         if not len(changed):
             return out
@@ -127,12 +127,21 @@ class _Branches:
         return out
 
 
-def _unwrap_step(rv, mask, ang, axis, last) -> np.ndarray:
-    """Every frame's choice in :func:`_unwrap_frames` given ``last`` ``(T, O, 3)``, the vector each one follows."""
+def _choice(v: np.ndarray, seen: np.ndarray, last: np.ndarray) -> np.ndarray:
+    """Each vector of ``v`` ``(..., 3)`` as it is unwrapped after ``last``: the equivalent vector
+    ``axis (angle + 2 pi k)`` closest to it, where ``seen``; ``v`` itself elsewhere. The one step of
+    the loop (:func:`_unwrap_frames`) and of every pass over whole arrays (:func:`_unwrap_step`)."""
+    ang = np.linalg.norm(v, axis=-1, keepdims=True)
+    axis = np.where(ang > 1e-9, v / np.maximum(ang, 1e-12), 0.0)
     k = np.round((np.sum(axis * last, axis=-1, keepdims=True) - ang) / (2 * np.pi))
-    cand = rv + axis * (2 * np.pi * k)
-    better = np.linalg.norm(cand - last, axis=-1) < np.linalg.norm(rv - last, axis=-1)
-    out = np.where((better & mask)[..., None], cand, rv)
+    cand = v + axis * (2 * np.pi * k)
+    better = np.linalg.norm(cand - last, axis=-1) < np.linalg.norm(v - last, axis=-1)
+    return np.where((better & seen)[..., None], cand, v)
+
+
+def _unwrap_step(rv, mask, last) -> np.ndarray:
+    """Every frame's choice given ``last`` ``(T, O, 3)``, the vector each one follows (frame 0 as it is)."""
+    out = _choice(rv, mask, last)
     out[0] = rv[0]
     return out
 
@@ -150,13 +159,7 @@ def _unwrap_frames(rv: np.ndarray, mask: np.ndarray, out: np.ndarray | None = No
         if len(hit):
             last[o] = out[start - 1 - hit[0], o]
     for t in range(start, T):
-        v = rv[t]
-        ang = np.linalg.norm(v, axis=-1, keepdims=True)
-        axis = np.where(ang > 1e-9, v / np.maximum(ang, 1e-12), 0.0)
-        k = np.round((np.sum(axis * last, axis=-1, keepdims=True) - ang) / (2 * np.pi))
-        cand = v + axis * (2 * np.pi * k)
-        better = np.linalg.norm(cand - last, axis=-1) < np.linalg.norm(v - last, axis=-1)
-        out[t] = np.where((better & mask[t])[:, None], cand, v)
+        out[t] = _choice(rv[t], mask[t], last)
         last = np.where(mask[t][:, None], out[t], last)
     return out
 

@@ -461,7 +461,8 @@ class RobotServer:
             rows.append((k, last))
         taken = self.adapter.apply(names, targets)  # the joints the robot took a target for (None: all)
         held = set() if taken is None else set(names) - set(taken)
-        for n, (k, last), target in zip(names, rows, targets):  # after all of them: a joint named twice, from one last
+        # after all of them, so that a joint named twice has both targets from one last target
+        for n, (k, last), target in zip(names, rows, targets):
             if n in held:  # the robot held it instead (a ROS arm with a joint nobody measures): start from the joint
                 self.sent[k] = self.applied[k] = np.nan
                 continue

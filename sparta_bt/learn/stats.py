@@ -1,10 +1,10 @@
 """Medians over the last axis, as the learners take them over whole trajectories.
 
-:func:`median` is ``np.median(a, axis=-1)``, the same values (a zero may differ in sign), by one partition. For rows of an
-even length numpy's median partitions at both middle elements and at the last one (to find
-NaN), which takes about six times as long as one partition at the upper middle element:
-the lower one is then the largest of the elements before it. :func:`nanmedian` is the
-median of each row's finite values.
+:func:`median` is ``np.median(a, axis=-1)``, the same values (a zero may differ in sign), by
+one partition. For rows of an even length numpy's median partitions at both middle elements
+and at the last one (to find NaN), which takes about six times as long as one partition at
+the upper middle element: the lower one is then the largest of the elements before it.
+:func:`nanmedian` is the median of each row's finite values.
 """
 
 from __future__ import annotations
