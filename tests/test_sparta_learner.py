@@ -59,25 +59,75 @@ def test_fast_mi_equals_the_per_window_definition():
     assert np.array_equal(pruned >= 0.18, slow >= 0.18)
 
 
-def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bound():
+def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bounds():
     """The cheap prescreen is never below the exact bound, so pruning computes exactly the windows
-    the bound keeps (with and without dropouts, with the floor at its minimum too)."""
+    that bound and the direction bound keep (with and without dropouts, with the floor at its minimum too)."""
     d = noisy_carry(2)
     x, mask = mi.features(d)
     mask = mask.copy()
     mask[40:60, 1] = False
     O = d.n_objects
     iu, ju = np.triu_indices(O, 1)
+    more = []
     for floor in (mi.noise_floor(x, mask), mi.noise_floor(x, mask, floor_scale=0.0)):
         cov, full = mi.window_stats(x, mask, 8)
         bound = mi.mi_bound(cov, floor, iu, ju)
         packed, _ = mi.window_stats_packed(x, mask, 8)
-        assert np.all(mi._prescreen(mi.spectra(packed, floor), iu, ju) >= bound)
+        sp = mi.spectra(packed, floor)
+        assert np.all(mi._prescreen(sp, iu, ju) >= bound)
+        K, P = bound.shape
+        k, p = np.repeat(np.arange(K), P), np.tile(np.arange(P), K)
+        direction = mi.direction_bound(x, floor, 8, sp, k, iu[p], ju[p]).reshape(K, P)
+        assert np.isfinite(direction).any()  # (inf: no member loud)
         every = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1))
         pruned = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1), threshold=0.18)
         kept = np.zeros_like(every, bool)
-        kept[7:] = full[:, iu] & full[:, ju] & (bound >= 0.18)
+        kept[7:] = full[:, iu] & full[:, ju] & (bound >= 0.18) & (direction >= 0.18)
         assert np.array_equal(pruned, np.where(kept, every, 0.0))
+        more.append((kept[7:] != (full[:, iu] & full[:, ju] & (bound >= 0.18))).sum())
+    assert more[0] > 0  # it prunes windows that the exact bound keeps (at the minimum floor every MI is high)
+
+
+def _moving_scene(rng, T, O, kind):
+    """Samples ``(T, O, 6)`` of objects that move in ways the direction bound finds hard: along one
+    direction, round a circle (two equal main directions), shaken in every direction for a while
+    (no main direction at all), or carried together (two loud windows with one motion)."""
+    t = np.linspace(0, 4, T)[:, None]
+    x = rng.normal(scale=0.003, size=(T, O, 6))
+    if kind == "line":
+        x[:, 0, :3] += t * [1.5, -1.0, 0.5]
+    elif kind == "circle":
+        x[:, 0, :2] += 0.2 * np.concatenate([np.cos(8 * t), np.sin(8 * t)], axis=1)
+    elif kind == "shaken":  # a tenth of the frames: the noise estimate (a median) stays that of the rest
+        x[T // 4 : T // 4 + T // 10, 0] += rng.normal(scale=0.2, size=(T // 10, 6))
+    else:  # carried
+        x[:, :2, :3] += (t * [1.5, -1.0, 0.5])[:, None] + 0.01 * np.sin(20 * t)[:, None]
+    return x
+
+
+@pytest.mark.parametrize("kind", ["line", "circle", "shaken", "carried"])
+def test_the_direction_bound_is_never_below_the_mi(kind):
+    """On every window with a loud member, for hands that move along a line, round a circle, shaken in
+    every direction, or carrying an object (both members loud), with and without the floor at its minimum;
+    and with the floor, below the exact bound on most of them (what it is for)."""
+    rng = np.random.default_rng(len(kind))
+    x = _moving_scene(rng, 400, 6, kind)
+    mask = np.ones(x.shape[:2], bool)
+    iu, ju = np.triu_indices(x.shape[1], 1)
+    for floor_scale in (10.0, 0.0):
+        floor = mi.noise_floor(x, mask, floor_scale=floor_scale)
+        packed, _ = mi.window_stats_packed(x, mask, 8)
+        sp = mi.spectra(packed, floor)
+        K, P = packed.shape[0], len(iu)
+        k, p = np.repeat(np.arange(K), P), np.tile(np.arange(P), K)
+        bound = mi.direction_bound(x, floor, 8, sp, k, iu[p], ju[p]).reshape(K, P)
+        every = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1))[7:]
+        loud = np.isfinite(bound)
+        assert loud[:, :5].sum() >= 5 * K // 10 - 40  # the pairs of the hand, where it moves
+        assert np.all(every[loud] <= bound[loud])
+        if floor_scale:
+            exact = mi.mi_bound(mi.unpack(packed, 6), floor, iu, ju)
+            assert np.mean(bound[loud] < exact[loud]) > 0.8
 
 
 def test_a_perfectly_still_object_is_pruned_from_every_pair():

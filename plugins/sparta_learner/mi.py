@@ -19,9 +19,11 @@ unrelated static objects is near 0 while a carried object and its hand stay far 
 alpha_MI (``tests/test_sparta_learner.py`` measures both on noisy trajectories).
 
 **Exact pruning.** :func:`mi_bound` bounds the floored MI of a pair from each object's
-own window statistics (how far its sample covariance rises above its floor). Windows where
-the bound is below the threshold cannot reach it, so only the others are computed
-(``threshold``); pass ``threshold=None`` to compute MI for every visible window. :func:`windowed_mi_naive` is the straightforward per-window
+own window statistics (how far its sample covariance rises above its floor), and
+:func:`direction_bound` bounds it again where one of the two moves, from how much of the
+other's spread lies along the direction of that motion. Windows where a bound is below the
+threshold cannot reach it, so only the others are computed (``threshold``); pass
+``threshold=None`` to compute MI for every visible window. :func:`windowed_mi_naive` is the straightforward per-window
 implementation the benchmark compares against.
 """
 
@@ -382,9 +384,9 @@ def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
-    With a threshold, a pair's window is computed only where :func:`mi_bound` (the exact
-    bound) reaches it; the bound itself is evaluated only where the cheaper
-    :func:`_prescreen`, which is never below it, does.
+    With a threshold, a pair's window is computed only where :func:`mi_bound` and
+    :func:`direction_bound` (exact bounds) reach it; each is evaluated only where the one
+    before it does, after the cheaper :func:`_prescreen`, which is never below the first.
     """
     T, O, d = x.shape
     pairs = np.asarray(pairs, dtype=int).reshape(-1, 2)
@@ -392,6 +394,7 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     if T < w or not len(pairs):
         return out
     cov, full = _window_stats_t(x, mask, w)  # (O, n, K), time last
+    xc = np.ascontiguousarray(x)
     K = cov.shape[-1]
     i, j = pairs[:, 0], pairs[:, 1]
     seen = np.ascontiguousarray(full.T)  # (O, K)
@@ -400,7 +403,10 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
         spt = _spectra_t(cov, floor)
         cand &= _prescreen_t(spt, i, j) >= threshold
         p, k = np.nonzero(cand)
-        keep = pair_bound({key: v.T for key, v in spt.items()}, k, i[p], j[p]) >= threshold
+        sp = {key: v.T for key, v in spt.items()}
+        keep = pair_bound(sp, k, i[p], j[p]) >= threshold
+        k, p = k[keep], p[keep]
+        keep = direction_bound(xc, floor, w, sp, k, i[p], j[p]) >= threshold
         k, p = k[keep], p[keep]
     else:
         p, k = np.nonzero(cand)
@@ -428,10 +434,7 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     # whitened samples (w x d) of an object-window, S + D = D^1/2 (I + Y^T Y) D^1/2 and
     # det(I_2d + Y_ij^T Y_ij) = det(I_w + Y_i Y_i^T + Y_j Y_j^T): a w x w matrix per pair from
     # each object-window's Gram matrix, computed once, instead of a 2d x 2d covariance.
-    xt = np.ascontiguousarray(x.transpose(2, 0, 1))  # (d, T, O)
-    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]  # (d, w, m): each object-window's samples
-    y -= y.mean(axis=1, keepdims=True)  # centred
-    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]  # Y
+    y = _whitened(np.ascontiguousarray(x.transpose(2, 0, 1)), floor, w, kk, oo)
     at = [s * (s + 1) // 2 for s in range(w)]
     gram = np.empty((w * (w + 1) // 2, len(kk)))  # Y Y^T on and below the diagonal, row by row
     for s in range(w):
@@ -446,6 +449,115 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
+
+
+def _whitened(xt: np.ndarray, floor: np.ndarray, w: int, kk: np.ndarray, oo: np.ndarray) -> np.ndarray:
+    """``Y = X_c D^-1/2 / sqrt(w - 1)`` ``(d, w, m)`` of the object-windows ``(kk, oo)`` (window start, object):
+    each window's samples, centred on their mean and whitened by the floor; ``xt (d, T, O)`` are the samples."""
+    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]
+    y -= y.mean(axis=1, keepdims=True)
+    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]
+    return y
+
+
+POWER_STEPS = 6  # power-iteration steps towards a loud window's main direction (any direction keeps the bound)
+
+
+def direction_bound(x, floor, w: int, sp: dict, k, i, j) -> np.ndarray:
+    """An upper bound ``(n,)`` on the floored MI of pairs ``(i, j)`` in windows ``k`` that have a loud member
+    (not quiet, :func:`spectra`); ``inf`` for the others. ``x (T, O, d)`` are the samples, ``sp`` is :func:`spectra`.
+
+    :func:`mi_bound` lets a loud window's main direction line up with its partner's: a hand that
+    moves (g1 near 1) and a resting object whose noise happens to have its largest spread
+    g1_j get about -1/2 log(1 - g1_j), above alpha_MI. Their true MI is far lower: the object's
+    noise is spread over every direction of the window, and little of it lies along the one in
+    which the hand moves. Here that direction is measured. In the window's sample space R^w,
+    with G = Z Z^T (:func:`mi_bound`) and any unit vector v (a few power-iteration steps
+    towards the loud member's main direction, so that G_i v is nearly alpha v):
+
+        tr(G_i G_j) = alpha a + 2 v^T G_i Q G_j v + tr(Q G_i Q G_j),  Q = I - v v^T,
+
+    with alpha = v^T G_i v, a = v^T G_j v and c = |Q G_i v|. The middle term is at most
+    2 c sqrt(g1_j a) (Cauchy-Schwarz); |Q G_i Q| <= beta = g2_i + (g1_i - alpha) (for x
+    orthogonal to v, x^T G_i x <= g2_i + (g1_i - g2_i)(x.u1)^2, and (x.u1)^2 <= 1 - (v.u1)^2
+    <= (g1_i - alpha) / (g1_i - g2_i) for the main eigenvector u1); tr(Q G_j Q) <= tr G_j. And
+    a <= min(v^T Y_j Y_j^T v, g1_j, tr G_j), as G_j = Y_j (I + Y_j^T Y_j)^-1 Y_j^T <= Y_j Y_j^T:
+    the partner's own whitened samples along v. So
+
+        F = max(alpha - beta, 0) a + 2 c sqrt(g1_j a) + beta tr G_j >= sum_k rho_k^2,
+
+    every rho_k^2 is at most r = min(g1_i g1_j, F), and the MI at most that of floor(F / r)
+    values at r plus the remainder (as in :func:`mi_bound`). A pair of two loud windows takes
+    the lower of its two bounds. A relative margin of 1e-9 covers rounding (the spectra come
+    from the window sums, the directions from the samples).
+    """
+    k, i, j = np.asarray(k), np.asarray(i), np.asarray(j)
+    out = np.full(len(k), np.inf)
+    ex = sp["exact"]
+    loud_i, loud_j = ex[k, i], ex[k, j]
+    at = np.concatenate([np.flatnonzero(loud_i), np.flatnonzero(loud_j)])  # entries, by their loud member
+    if not len(at):
+        return out
+    a_of = np.concatenate([i[loud_i], j[loud_j]])  # the loud member
+    b_of = np.concatenate([j[loud_i], i[loud_j]])  # its partner
+    kk = k[at]
+    T, O, d = x.shape
+    rows = (x / np.sqrt(floor * (w - 1))).reshape(T * O, d)  # the samples whitened by the floor, D^-1/2 x / sqrt(w - 1)
+    key = kk * O + a_of
+    seen = np.zeros(T * O, bool)
+    seen[key] = True
+    inv = np.cumsum(seen)[key] - 1  # each loud object-window once: its samples, direction and spectrum
+    ku, ou = np.divmod(np.flatnonzero(seen), O)
+    # time last from here on (d, ..., u): every operation runs over the windows, in plain numpy loops
+    # that two threads run side by side (a LAPACK call per 6 x 6 matrix would contend for BLAS's lock)
+    y = np.take(rows, (ku[:, None] + np.arange(w)) * O + ou[:, None], axis=0)
+    y = np.ascontiguousarray(y.transpose(2, 1, 0))  # (d, w, u)
+    y -= y.mean(axis=1, keepdims=True)  # Y
+    M = (y[:, None] * y[None, :]).sum(axis=2)  # (d, d, u): Y^T Y
+    m = M[:, np.argmax(np.diagonal(M, axis1=0, axis2=1), axis=1), np.arange(len(ku))]  # the largest column
+    for _ in range(POWER_STEPS):
+        m = (M * m[None]).sum(axis=1)
+        m /= np.linalg.norm(m, axis=0)
+    v = (y * m[:, None]).sum(axis=0)
+    v /= np.linalg.norm(v, axis=0)  # (w, u), unit
+    z = _solve_shifted(M, (y * v[None]).sum(axis=1))  # (I + Y^T Y)^-1 Y^T v
+    gv = (y * z[:, None]).sum(axis=0)  # G_i v
+    alpha = np.sum(v * gv, axis=0)
+    c = np.linalg.norm(gv - alpha * v, axis=0)
+    g1 = sp["g1"][ku, ou]
+    beta = sp["g2"][ku, ou] + np.maximum(g1 - alpha, 0.0)
+    # the partners' samples along v: v is orthogonal to 1 (Y is centred), so after taking off the
+    # rounding of its mean it meets each window's samples as it meets them centred
+    vc = (v - v.mean(axis=0)).T
+    xb = np.take(rows, (kk[:, None] + np.arange(w)) * O + b_of[:, None], axis=0)  # (n, w, d)
+    e = np.sum(np.einsum("ntd,nt->nd", xb, vc[inv]) ** 2, axis=1)  # |Y_j^T v|^2
+    g1b, gtrb = sp["g1"][kk, b_of], sp["gtr"][kk, b_of]
+    a = np.minimum(np.minimum(e, g1b), gtrb)
+    F = np.maximum(alpha - beta, 0.0)[inv] * a + 2 * c[inv] * np.sqrt(g1b * a) + beta[inv] * gtrb
+    r = np.clip(np.minimum(g1[inv] * g1b, F), 1e-300, 1 - 1e-12)
+    n = np.floor(F / r)
+    rest = np.clip(F - n * r, 0.0, 1 - 1e-12)
+    np.minimum.at(out, at, -0.5 * (n * np.log1p(-r) + np.log1p(-rest)) * (1 + 1e-9))
+    return out
+
+
+def _solve_shifted(M: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(I + M)^-1 b`` for symmetric positive semidefinite ``M (d, d, u)`` and ``b (d, u)``, stacked last.
+
+    Gaussian elimination without pivoting, each step over the whole stack: I + M has every
+    eigenvalue at least 1, so its pivots are too, and the elimination is stable.
+    """
+    d = M.shape[0]
+    A = M + np.eye(d)[:, :, None]
+    b = b.copy()
+    for c in range(d - 1):
+        f = A[c + 1 :, c] / A[c, c]
+        A[c + 1 :, c + 1 :] -= f[:, None] * A[c, c + 1 :][None]
+        b[c + 1 :] -= f * b[c]
+    z = np.empty_like(b)
+    for c in range(d - 1, -1, -1):
+        z[c] = (b[c] - np.sum(A[c, c + 1 :] * z[c + 1 :], axis=0)) / A[c, c]
+    return z
 
 
 def _joint_logdet(x, floor, w: int, kk, oo, ri, rj, i, j) -> np.ndarray:
