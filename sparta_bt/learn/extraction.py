@@ -223,41 +223,59 @@ class Extractor:
             refs = h if refs is None else refs & h
         return sorted(refs or ())
 
-    def _poses(self, e: GEvent) -> np.ndarray:
-        """World poses ``(G, 4, 4)`` of every matched object at the event (NaN where not seen near it)."""
-        key = (e.demo, e.frame)
+    def _poses(self, n: int, frame: int) -> np.ndarray:
+        """World poses ``(G, 4, 4)`` of every matched object in demonstration ``n`` at ``frame`` (an event's),
+        NaN where one is not seen near it."""
+        key = (n, frame)
         if key not in self._pose_cache:
-            d = self.demos[e.demo]
-            cols = self.phi[:, e.demo].astype(int)
-            seen = np.asarray(d.visible[e.frame, cols], bool)
+            d = self.demos[n]
+            cols = self.phi[:, n].astype(int)
+            seen = np.asarray(d.visible[frame, cols], bool)
             P = np.full((len(self.phi), 4, 4), np.nan)
-            P[seen] = d.poses[e.frame, cols[seen]]
+            P[seen] = d.poses[frame, cols[seen]]
             for g in np.flatnonzero(~seen):  # not seen at the event: the nearest frame where it is
-                T = _pose_at(d, e.frame, int(cols[g]))
+                T = _pose_at(d, frame, int(cols[g]))
                 if T is not None:
                     P[g] = T
             self._pose_cache[key] = P
         return self._pose_cache[key]
 
-    def _relative_poses(self, combo, objs, refs=None) -> tuple[list, np.ndarray]:
-        """The pairs ``[(o, l), ...]`` and samples ``(S, N, 4, 4)`` of l_T_o for the combination, over
-        the references its events share (or ``refs``); pairs with an unseen sample are left out."""
-        refs = np.array(self._references(combo, objs) if refs is None else sorted(refs), dtype=int)
-        keys: list = []
-        rels = []
-        if len(refs):
-            P = np.stack([self._poses(e) for e in combo])  # (N, G, 4, 4)
-            inv_refs = geometry.inverse(P[:, refs])  # (N, L, 4, 4)
+    def _relative_poses(self, combos, objs, refs=None) -> list[tuple[list, np.ndarray]]:
+        """Per combination, the pairs ``[(o, l), ...]`` and samples ``(S, N, 4, 4)`` of l_T_o, over the
+        references its events share (or ``refs``); pairs with an unseen sample are left out.
+
+        The combinations of :meth:`_choose` are choices among a few events per demonstration:
+        those with the same references and length take their samples from one batch over
+        the events they share.
+        """
+        groups: dict = {}
+        for c, combo in enumerate(combos):
+            r = tuple(self._references(combo, objs) if refs is None else sorted(refs))
+            groups.setdefault((r, len(combo)), []).append(c)
+        out: list = [None] * len(combos)
+        for (r, N), members in groups.items():
+            if not r:
+                for c in members:
+                    out[c] = ([], np.zeros((0, N, 4, 4)))
+                continue
+            R = np.array(r, dtype=int)
+            events: dict = {}  # each event once, in order
+            at = np.array([[events.setdefault((e.demo, e.frame), len(events)) for e in combos[c]] for c in members])
+            P = np.stack([self._poses(n, f) for n, f in events])  # (U, G, 4, 4)
+            inv_refs = geometry.inverse(P[:, R])  # (U, L, 4, 4)
+            rels, oks = [], []
             for o in sorted(objs):
-                rel = np.swapaxes(geometry.compose(inv_refs, P[:, o][:, None]), 0, 1)  # (L, N, 4, 4)
-                ok = np.isfinite(rel).all(axis=(1, 2, 3))
-                keys += [(o, int(l)) for l in refs[ok]]
-                rels.append(rel[ok])
-        return keys, np.concatenate(rels) if rels else np.zeros((0, len(combo), 4, 4))
+                rel = geometry.compose(inv_refs, P[:, o][:, None])[at].swapaxes(1, 2)  # (M, L, N, 4, 4)
+                rels.append(rel)
+                oks.append(np.isfinite(rel).all(axis=(2, 3, 4)))  # (M, L)
+            for row, c in enumerate(members):
+                keys = [(o, int(l)) for o, ok in zip(sorted(objs), oks) for l in R[ok[row]]]
+                out[c] = (keys, np.concatenate([rel[row][ok[row]] for rel, ok in zip(rels, oks)]))
+        return out
 
     def _entropies_of(self, combos, objs, refs=None) -> list[dict]:
         """:meth:`_entropies` of each combination, their entropies computed in one batch."""
-        sets = [self._relative_poses(c, objs, refs) for c in combos]
+        sets = self._relative_poses(combos, objs, refs)
         counts = [len(keys) for keys, _ in sets]
         out: list[dict] = [{} for _ in combos]
         if not sum(counts):
@@ -526,22 +544,20 @@ class Extractor:
             return []
         rest = seen & (speed < DWELL_FRACTION * _percentile_95(speed[seen]))
         away = None  # how far the held objects are from the grasp and the release: only for a slow run
-        out, start = [], None
-        for i in range(len(f) + 1):
-            if i < len(f) and rest[i]:
-                start = i if start is None else start
+        out = []
+        ends = np.flatnonzero(np.diff(np.concatenate([[0], rest.astype(np.int8), [0]])))  # each run's start, stop
+        for start, i in zip(ends[::2].tolist(), ends[1::2].tolist()):
+            if i - start < frames:
                 continue
-            if start is not None and i - start >= frames:
-                mid, L = (start + i - 1) // 2, 2 * frames
-                # slow beside the motions on either side (not the slow start of a slow motion), and
-                # not the rest at the grasp or at the release
-                before, after = speed[max(0, start - L) : start], speed[i : i + L]
-                beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
-                if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside:
-                    away = self._away(n, objs, a, b, f) if away is None else away
-                    if away[mid] > DWELL_FRACTION * np.nanmax(away):
-                        out.append((int(f[start]), int(f[i - 1])))
-            start = None
+            mid, L = (start + i - 1) // 2, 2 * frames
+            # slow beside the motions on either side (not the slow start of a slow motion), and
+            # not the rest at the grasp or at the release
+            before, after = speed[max(0, start - L) : start], speed[i : i + L]
+            beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
+            if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside:
+                away = self._away(n, objs, a, b, f) if away is None else away
+                if away[mid] > DWELL_FRACTION * np.nanmax(away):
+                    out.append((int(f[start]), int(f[i - 1])))
         return out
 
     def _away(self, n: int, objs, a: int, b: int, f: np.ndarray) -> np.ndarray:
