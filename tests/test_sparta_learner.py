@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scenes import TOAST_REFERENCE, toast, two_hand_carry
 from sparta_learner import SpartaLearner, mi, segment
 
@@ -128,6 +130,73 @@ def test_the_direction_bound_is_never_below_the_mi(kind):
         if floor_scale:
             exact = mi.mi_bound(mi.unpack(packed, 6), floor, iu, ju)
             assert np.mean(bound[loud] < exact[loud]) > 0.8
+
+
+def test_the_direction_bound_holds_for_any_direction():
+    """tr(G_i G_j) <= F for random whitened windows and any unit vector v, near the main direction or
+    far from it (where the cross term c and the spread off v, beta, carry the bound), with the
+    partner's exact spectrum or the bounds a quiet window gets, and partners that move with i."""
+    rng = np.random.default_rng(7)
+    w, d = 8, 6
+    slack = []
+    for trial in range(400):
+        Yi = rng.normal(size=(w, d)) * rng.uniform(0.01, 3.0, size=d) ** 2
+        Yj = rng.normal(size=(w, d)) * rng.uniform(0.01, 1.0, size=d) ** 2
+        Yi, Yj = Yi - Yi.mean(axis=0), Yj - Yj.mean(axis=0)
+        Gi = Yi @ np.linalg.solve(np.eye(d) + Yi.T @ Yi, Yi.T)
+        gi, U = np.linalg.eigh(Gi)
+        if trial % 5 == 0:  # the partner moves with i's main direction (a carried object): high MI
+            Yj = np.outer(U[:, -1], rng.normal(size=d)) + 0.01 * Yj
+        Gj = Yj @ np.linalg.solve(np.eye(d) + Yj.T @ Yj, Yj.T)
+        v = rng.normal(size=w) if trial % 2 else U[:, -1] + rng.normal(scale=0.3 * (trial % 7) / 7, size=w)
+        v /= np.linalg.norm(v)
+        alpha = v @ Gi @ v
+        c = np.linalg.norm(Gi @ v - alpha * v)
+        beta = gi[-2] + max(gi[-1] - alpha, 0.0)
+        M = Yj.T @ Yj
+        lam = np.clip(np.linalg.eigvalsh(M), 0, None)
+        if trial % 3:  # the partner's exact spectrum
+            g1j, gtrj = lam[-1] / (1 + lam[-1]), np.sum(lam / (1 + lam))
+        else:  # the bounds of a quiet window (spectra)
+            f, tau = np.linalg.norm(M), np.trace(M)
+            g1j, gtrj = f / (1 + f), d * tau / (d + tau)
+        a = min(np.sum((Yj.T @ v) ** 2), g1j, gtrj)
+        F = mi._trace_bound(alpha, c, beta, a, g1j, gtrj)
+        slack.append(F - np.trace(Gi @ Gj))
+    assert min(slack) >= -1e-12
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(
+    seed=st.integers(0, 2**31),
+    kinds=st.lists(st.sampled_from(["line", "circle", "shaken", "carried"]), min_size=1, max_size=3),
+    floor_scale=st.sampled_from([1.0, 3.0, 10.0, 30.0]),
+    hidden=st.booleans(),
+    positions_only=st.booleans(),
+)
+def test_pruning_never_changes_a_window_that_reaches_the_threshold(seed, kinds, floor_scale, hidden, positions_only):
+    """Every bound at once, on generated scenes: several hands that move along lines, round circles,
+    shaken or carrying, objects that turn, hidden stretches, floors from 1x to 30x the noise; the
+    pruned MI has exactly the windows at or above alpha_MI of the MI of every window, with the same values."""
+    rng = np.random.default_rng(seed)
+    T, O = 240, 7
+    x = sum(_moving_scene(rng, T, O, kind) for kind in kinds) / len(kinds)
+    x[:, 3:, 3:] += np.cumsum(rng.normal(scale=0.02, size=(T, O - 3, 3)), axis=0)  # turning objects
+    mask = np.ones((T, O), bool)
+    if hidden:
+        for o in rng.choice(O, 3, replace=False):
+            a = int(rng.integers(0, T - 20))
+            mask[a : a + int(rng.integers(1, 20)), o] = False
+    if positions_only:
+        x = x[..., :3]
+    x = np.where(mask[..., None], x, 0.0)
+    floor = mi.noise_floor(x, mask, floor_scale=floor_scale)
+    pairs = np.stack(np.triu_indices(O, 1), axis=1)
+    every = mi.windowed_mi(x, mask, floor, 8, pairs)
+    pruned = mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18)
+    high = every >= 0.18
+    assert np.array_equal(pruned >= 0.18, high)
+    assert np.array_equal(pruned[high], every[high])
 
 
 def test_a_perfectly_still_object_is_pruned_from_every_pair():

@@ -533,12 +533,19 @@ def direction_bound(x, floor, w: int, sp: dict, k, i, j) -> np.ndarray:
     e = np.sum(np.einsum("ntd,nt->nd", xb, vc[inv]) ** 2, axis=1)  # |Y_j^T v|^2
     g1b, gtrb = sp["g1"][kk, b_of], sp["gtr"][kk, b_of]
     a = np.minimum(np.minimum(e, g1b), gtrb)
-    F = np.maximum(alpha - beta, 0.0)[inv] * a + 2 * c[inv] * np.sqrt(g1b * a) + beta[inv] * gtrb
+    F = _trace_bound(alpha[inv], c[inv], beta[inv], a, g1b, gtrb)
     r = np.clip(np.minimum(g1[inv] * g1b, F), 1e-300, 1 - 1e-12)
     n = np.floor(F / r)
     rest = np.clip(F - n * r, 0.0, 1 - 1e-12)
     np.minimum.at(out, at, -0.5 * (n * np.log1p(-r) + np.log1p(-rest)) * (1 + 1e-9))
     return out
+
+
+def _trace_bound(alpha, c, beta, a, g1j, gtrj):
+    """F of :func:`direction_bound`, never below tr(G_i G_j): ``alpha = v^T G_i v``, ``c = |Q G_i v|``,
+    ``beta`` at least ``|Q G_i Q|``, ``a`` at least ``v^T G_j v``, ``g1j`` and ``gtrj`` at least G_j's largest
+    eigenvalue and trace."""
+    return np.maximum(alpha - beta, 0.0) * a + 2 * c * np.sqrt(g1j * a) + beta * gtrj
 
 
 def _solve_shifted(M: np.ndarray, b: np.ndarray) -> np.ndarray:
