@@ -84,16 +84,18 @@ def test_mi_pruning_keeps_exactly_the_windows_of_the_exact_bounds():
         every = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1))
         pruned = mi.windowed_mi(x, mask, floor, 8, np.stack([iu, ju], 1), threshold=0.18)
         kept = np.zeros_like(every, bool)
-        kept[7:] = full[:, iu] & full[:, ju] & (bound >= 0.18) & (direction >= 0.18)
+        margin = 1 + mi.BOUND_MARGIN
+        kept[7:] = full[:, iu] & full[:, ju] & (bound * margin >= 0.18) & (direction * margin >= 0.18)
         assert np.array_equal(pruned, np.where(kept, every, 0.0))
-        more.append((kept[7:] != (full[:, iu] & full[:, ju] & (bound >= 0.18))).sum())
+        more.append((kept[7:] != (full[:, iu] & full[:, ju] & (bound * margin >= 0.18))).sum())
     assert more[0] > 0  # it prunes windows that the exact bound keeps (at the minimum floor every MI is high)
 
 
 def _moving_scene(rng, T, O, kind):
     """Samples ``(T, O, 6)`` of objects that move in ways the direction bound finds hard: along one
     direction, round a circle (two equal main directions), shaken in every direction for a while
-    (no main direction at all), or carried together (two loud windows with one motion)."""
+    (no main direction at all), carried together (two loud windows with one motion), or a hand and
+    an object that sways a little with it (a quiet partner whose own samples decide the bound)."""
     t = np.linspace(0, 4, T)[:, None]
     x = rng.normal(scale=0.003, size=(T, O, 6))
     if kind == "line":
@@ -102,15 +104,19 @@ def _moving_scene(rng, T, O, kind):
         x[:, 0, :2] += 0.2 * np.concatenate([np.cos(8 * t), np.sin(8 * t)], axis=1)
     elif kind == "shaken":  # a tenth of the frames: the noise estimate (a median) stays that of the rest
         x[T // 4 : T // 4 + T // 10, 0] += rng.normal(scale=0.2, size=(T // 10, 6))
+    elif kind == "coupled":  # an object that sways a little with the hand, a little behind it (MI near the bound)
+        x[:, 0, :3] += 0.2 * np.sin(6 * t) * [1.0, 0.5, -0.5]
+        x[:, 1, :3] += 0.03 * np.sin(6 * t + 1.0) * [0.3, -1.0, 0.6]
     else:  # carried
         x[:, :2, :3] += (t * [1.5, -1.0, 0.5])[:, None] + 0.01 * np.sin(20 * t)[:, None]
     return x
 
 
-@pytest.mark.parametrize("kind", ["line", "circle", "shaken", "carried"])
+@pytest.mark.parametrize("kind", ["line", "circle", "shaken", "carried", "coupled"])
 def test_the_direction_bound_is_never_below_the_mi(kind):
     """On every window with a loud member, for hands that move along a line, round a circle, shaken in
-    every direction, or carrying an object (both members loud), with and without the floor at its minimum;
+    every direction, carrying an object (both members loud), or swaying an object a little, with and
+    without the floor at its minimum;
     and with the floor, below the exact bound on most of them (what it is for)."""
     rng = np.random.default_rng(len(kind))
     x = _moving_scene(rng, 400, 6, kind)
@@ -135,41 +141,56 @@ def test_the_direction_bound_is_never_below_the_mi(kind):
 def test_the_direction_bound_holds_for_any_direction():
     """tr(G_i G_j) <= F for random whitened windows and any unit vector v, near the main direction or
     far from it (where the cross term c and the spread off v, beta, carry the bound), with the
-    partner's exact spectrum or the bounds a quiet window gets, and partners that move with i."""
+    partner's exact spectrum or the bounds a quiet window gets, and partners that move with i; and
+    for a loud window of two directions and a partner along the first, v turned from one to the other."""
     rng = np.random.default_rng(7)
     w, d = 8, 6
+
+    def whitened_gram(Y):
+        return Y @ np.linalg.solve(np.eye(d) + Y.T @ Y, Y.T)
+
+    def check(Yi, Yj, v, exact_partner=True):
+        Gi, Gj = whitened_gram(Yi), whitened_gram(Yj)
+        gi = np.linalg.eigvalsh(Gi)
+        alpha = v @ Gi @ v
+        c = np.linalg.norm(Gi @ v - alpha * v)
+        M = Yj.T @ Yj
+        lam = np.clip(np.linalg.eigvalsh(M), 0, None)
+        if exact_partner:
+            g1j, gtrj = lam[-1] / (1 + lam[-1]), np.sum(lam / (1 + lam))
+        else:  # the bounds of a quiet window (spectra)
+            f, tau = np.linalg.norm(M), np.trace(M)
+            g1j, gtrj = f / (1 + f), d * tau / (d + tau)
+        F = mi._trace_bound(alpha, c, gi[-1], gi[-2], np.sum((Yj.T @ v) ** 2), g1j, gtrj)
+        return F - np.trace(Gi @ Gj)
+
     slack = []
     for trial in range(400):
         Yi = rng.normal(size=(w, d)) * rng.uniform(0.01, 3.0, size=d) ** 2
         Yj = rng.normal(size=(w, d)) * rng.uniform(0.01, 1.0, size=d) ** 2
         Yi, Yj = Yi - Yi.mean(axis=0), Yj - Yj.mean(axis=0)
-        Gi = Yi @ np.linalg.solve(np.eye(d) + Yi.T @ Yi, Yi.T)
-        gi, U = np.linalg.eigh(Gi)
+        U = np.linalg.eigh(whitened_gram(Yi))[1]
         if trial % 5 == 0:  # the partner moves with i's main direction (a carried object): high MI
             Yj = np.outer(U[:, -1], rng.normal(size=d)) + 0.01 * Yj
-        Gj = Yj @ np.linalg.solve(np.eye(d) + Yj.T @ Yj, Yj.T)
         v = rng.normal(size=w) if trial % 2 else U[:, -1] + rng.normal(scale=0.3 * (trial % 7) / 7, size=w)
-        v /= np.linalg.norm(v)
-        alpha = v @ Gi @ v
-        c = np.linalg.norm(Gi @ v - alpha * v)
-        beta = gi[-2] + max(gi[-1] - alpha, 0.0)
-        M = Yj.T @ Yj
-        lam = np.clip(np.linalg.eigvalsh(M), 0, None)
-        if trial % 3:  # the partner's exact spectrum
-            g1j, gtrj = lam[-1] / (1 + lam[-1]), np.sum(lam / (1 + lam))
-        else:  # the bounds of a quiet window (spectra)
-            f, tau = np.linalg.norm(M), np.trace(M)
-            g1j, gtrj = f / (1 + f), d * tau / (d + tau)
-        a = min(np.sum((Yj.T @ v) ** 2), g1j, gtrj)
-        F = mi._trace_bound(alpha, c, beta, a, g1j, gtrj)
-        slack.append(F - np.trace(Gi @ Gj))
+        slack.append(check(Yi, Yj, v / np.linalg.norm(v), exact_partner=bool(trial % 3)))
+    # G_i = g1 s1 s1^T + g2 s2 s2^T, G_j = gj s1 s1^T, v = cos(t) s1 + sin(t) s2
+    s12 = np.linalg.qr(np.column_stack([np.ones(w), rng.normal(size=(w, 2))]))[0][:, 1:]  # centred, orthonormal
+    b = np.linalg.qr(rng.normal(size=(d, 3)))[0]
+    for l1 in (10.0, 150.0):
+        for l2 in (0.0, 0.1, 5.0, 50.0):
+            for lj in (1.0, 400.0):
+                Yi = np.sqrt(l1) * np.outer(s12[:, 0], b[:, 0]) + np.sqrt(l2) * np.outer(s12[:, 1], b[:, 1])
+                Yj = np.sqrt(lj) * np.outer(s12[:, 0], b[:, 2])
+                for t in np.linspace(0, np.pi / 2, 31):
+                    slack.append(check(Yi, Yj, np.cos(t) * s12[:, 0] + np.sin(t) * s12[:, 1]))
     assert min(slack) >= -1e-12
 
 
 @settings(max_examples=30, deadline=None, derandomize=True)
 @given(
     seed=st.integers(0, 2**31),
-    kinds=st.lists(st.sampled_from(["line", "circle", "shaken", "carried"]), min_size=1, max_size=3),
+    kinds=st.lists(st.sampled_from(["line", "circle", "shaken", "carried", "coupled"]), min_size=1, max_size=3),
     floor_scale=st.sampled_from([1.0, 3.0, 10.0, 30.0]),
     hidden=st.booleans(),
     positions_only=st.booleans(),

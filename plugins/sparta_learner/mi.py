@@ -381,12 +381,19 @@ def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
         return np.where((piv > 0).all(axis=0), np.log(piv).sum(axis=0), np.nan)
 
 
+# relative: a bound this close below the threshold counts as reaching it. The bounds come from window
+# covariances made of window sums, whose rounding grows with an object's distance from its mean position
+# over the recording (parts in 1e6 for an object metres from it under a 1 mm floor)
+BOUND_MARGIN = 1e-4
+
+
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
     With a threshold, a pair's window is computed only where :func:`mi_bound` and
-    :func:`direction_bound` (exact bounds) reach it; each is evaluated only where the one
-    before it does, after the cheaper :func:`_prescreen`, which is never below the first.
+    :func:`direction_bound` (exact bounds) reach it, to ``BOUND_MARGIN``; each is evaluated
+    only where the one before it does, after the cheaper :func:`_prescreen`, which is never
+    below the first.
     """
     T, O, d = x.shape
     pairs = np.asarray(pairs, dtype=int).reshape(-1, 2)
@@ -400,13 +407,17 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     seen = np.ascontiguousarray(full.T)  # (O, K)
     cand = seen[i] & seen[j]  # (P, K)
     if threshold is not None:
+
+        def reaches(bound):  # NaN (degenerate input) too
+            return ~(bound * (1 + BOUND_MARGIN) < threshold)
+
         spt = _spectra_t(cov, floor)
-        cand &= _prescreen_t(spt, i, j) >= threshold
+        cand &= reaches(_prescreen_t(spt, i, j))
         p, k = np.nonzero(cand)
         sp = {key: v.T for key, v in spt.items()}
-        keep = pair_bound(sp, k, i[p], j[p]) >= threshold
+        keep = reaches(pair_bound(sp, k, i[p], j[p]))
         k, p = k[keep], p[keep]
-        keep = direction_bound(xc, floor, w, sp, k, i[p], j[p]) >= threshold
+        keep = reaches(direction_bound(xc, floor, w, sp, k, i[p], j[p]))
         k, p = k[keep], p[keep]
     else:
         p, k = np.nonzero(cand)
@@ -480,16 +491,17 @@ def direction_bound(x, floor, w: int, sp: dict, k, i, j) -> np.ndarray:
     with alpha = v^T G_i v, a = v^T G_j v and c = |Q G_i v|. The middle term is at most
     2 c sqrt(g1_j a) (Cauchy-Schwarz); |Q G_i Q| <= beta = g2_i + (g1_i - alpha) (for x
     orthogonal to v, x^T G_i x <= g2_i + (g1_i - g2_i)(x.u1)^2, and (x.u1)^2 <= 1 - (v.u1)^2
-    <= (g1_i - alpha) / (g1_i - g2_i) for the main eigenvector u1); tr(Q G_j Q) <= tr G_j. And
-    a <= min(v^T Y_j Y_j^T v, g1_j, tr G_j), as G_j = Y_j (I + Y_j^T Y_j)^-1 Y_j^T <= Y_j Y_j^T:
-    the partner's own whitened samples along v. So
+    <= (g1_i - alpha) / (g1_i - g2_i) for the main eigenvector u1), so the last term is at most
+    beta tr(Q G_j Q) = beta (tr G_j - a). Together: (alpha - beta) a + 2 c sqrt(g1_j a) + beta tr G_j,
+    which grows with a where alpha >= beta. And a <= min(v^T Y_j Y_j^T v, g1_j, tr G_j), as
+    G_j = Y_j (I + Y_j^T Y_j)^-1 Y_j^T <= Y_j Y_j^T: the partner's own whitened samples along v. So
 
-        F = max(alpha - beta, 0) a + 2 c sqrt(g1_j a) + beta tr G_j >= sum_k rho_k^2,
+        F = max(alpha - beta, 0) a + 2 c sqrt(g1_j a) + beta tr G_j >= sum_k rho_k^2
 
     every rho_k^2 is at most r = min(g1_i g1_j, F), and the MI at most that of floor(F / r)
     values at r plus the remainder (as in :func:`mi_bound`). A pair of two loud windows takes
-    the lower of its two bounds. A relative margin of 1e-9 covers rounding (the spectra come
-    from the window sums, the directions from the samples).
+    the lower of its two bounds. A relative margin of 1e-9 covers the rounding of its own sums
+    (:data:`BOUND_MARGIN` that of the window sums).
     """
     k, i, j = np.asarray(k), np.asarray(i), np.asarray(j)
     out = np.full(len(k), np.inf)
@@ -525,15 +537,13 @@ def direction_bound(x, floor, w: int, sp: dict, k, i, j) -> np.ndarray:
     alpha = np.sum(v * gv, axis=0)
     c = np.linalg.norm(gv - alpha * v, axis=0)
     g1 = sp["g1"][ku, ou]
-    beta = sp["g2"][ku, ou] + np.maximum(g1 - alpha, 0.0)
     # the partners' samples along v: v is orthogonal to 1 (Y is centred), so after taking off the
     # rounding of its mean it meets each window's samples as it meets them centred
     vc = (v - v.mean(axis=0)).T
     xb = np.take(rows, (kk[:, None] + np.arange(w)) * O + b_of[:, None], axis=0)  # (n, w, d)
     e = np.sum(np.einsum("ntd,nt->nd", xb, vc[inv]) ** 2, axis=1)  # |Y_j^T v|^2
     g1b, gtrb = sp["g1"][kk, b_of], sp["gtr"][kk, b_of]
-    a = np.minimum(np.minimum(e, g1b), gtrb)
-    F = _trace_bound(alpha[inv], c[inv], beta[inv], a, g1b, gtrb)
+    F = _trace_bound(alpha[inv], c[inv], g1[inv], sp["g2"][ku, ou][inv], e, g1b, gtrb)
     r = np.clip(np.minimum(g1[inv] * g1b, F), 1e-300, 1 - 1e-12)
     n = np.floor(F / r)
     rest = np.clip(F - n * r, 0.0, 1 - 1e-12)
@@ -541,10 +551,12 @@ def direction_bound(x, floor, w: int, sp: dict, k, i, j) -> np.ndarray:
     return out
 
 
-def _trace_bound(alpha, c, beta, a, g1j, gtrj):
-    """F of :func:`direction_bound`, never below tr(G_i G_j): ``alpha = v^T G_i v``, ``c = |Q G_i v|``,
-    ``beta`` at least ``|Q G_i Q|``, ``a`` at least ``v^T G_j v``, ``g1j`` and ``gtrj`` at least G_j's largest
-    eigenvalue and trace."""
+def _trace_bound(alpha, c, g1, g2, e, g1j, gtrj):
+    """F of :func:`direction_bound`, never below tr(G_i G_j): ``alpha = v^T G_i v`` and ``c = |Q G_i v|`` for
+    the unit vector v, ``g1 >= g2`` at least G_i's two largest eigenvalues, ``e = |Y_j^T v|^2``, and ``g1j`` and
+    ``gtrj`` at least G_j's largest eigenvalue and its trace."""
+    beta = g2 + np.maximum(g1 - alpha, 0.0)  # at least |Q G_i Q|
+    a = np.minimum(np.minimum(e, g1j), gtrj)  # at least v^T G_j v
     return np.maximum(alpha - beta, 0.0) * a + 2 * c * np.sqrt(g1j * a) + beta * gtrj
 
 

@@ -270,7 +270,8 @@ class Extractor:
                 oks.append(np.isfinite(rel).all(axis=(2, 3, 4)))  # (M, L)
             for row, c in enumerate(members):
                 keys = [(o, int(l)) for o, ok in zip(sorted(objs), oks) for l in R[ok[row]]]
-                out[c] = (keys, np.concatenate([rel[row][ok[row]] for rel, ok in zip(rels, oks)]))
+                parts = [rel[row][ok[row]] for rel, ok in zip(rels, oks)]
+                out[c] = (keys, np.concatenate(parts) if parts else np.zeros((0, N, 4, 4)))
         return out
 
     def _entropies_of(self, combos, objs, refs=None) -> list[dict]:
