@@ -37,7 +37,8 @@ class Backend(Protocol):
     """The control period in seconds: the tree is ticked once per period."""
 
     def joint_state(self) -> dict[str, float]:
-        """Joint positions by name (rad, or m for prismatic joints)."""
+        """Joint positions by name (rad, or m for prismatic joints); a joint the robot does not measure
+        now (a failed encoder) is absent (:func:`positions` of the joints a node needs says so)."""
 
     def joint_velocities(self) -> dict[str, float]:
         """Joint velocities by name (rad/s or m/s)."""
@@ -72,3 +73,13 @@ class Backend(Protocol):
 
     def close(self) -> None:
         """Release what the backend holds (a simulator, sockets); the backend is unusable after."""
+
+
+def positions(backend: Backend, names) -> np.ndarray:
+    """The measured positions of the joints ``names``, or :class:`BackendLost` naming one the robot does not
+    measure now: the run halts (a joint it does not use, such as the head's, may be unmeasured)."""
+    js = backend.joint_state()
+    try:
+        return np.array([js[n] for n in names], dtype=float)
+    except KeyError as exc:
+        raise BackendLost(f"joint {exc.args[0]} is not measured: the robot reports no position for it") from None

@@ -746,6 +746,35 @@ def test_a_lagging_joint_gets_there_at_its_velocity_limit_and_a_blocked_one_is_n
         server.close()
 
 
+def test_an_unmeasured_joint_is_left_out_of_the_state_and_the_client_drives_the_others(robot):
+    """A joint whose encoder fails (NaN) is absent from the published state, which stays all numbers: the
+    client goes on (it refused the whole state before), commands to the other joints still move them, and
+    what needs the lost joint gets a BackendLost that names it; once measured again, it is back and driven."""
+    from sparta_bt.backend import BackendLost, positions
+
+    adapter = robot.server.adapter
+    b = BridgeBackend(robot.address)
+    try:
+        adapter.q[3] = np.nan
+        for _ in range(3):
+            b.step()
+        assert set(b.joint_state()) == {f"j{k}" for k in range(8) if k != 3}
+        assert "j3" not in b.joint_velocities()
+        b.command(["j0", "j3"], positions=[0.05, 0.2])
+        for _ in range(3):
+            b.step()
+        assert abs(b.joint_state()["j0"] - 0.05) < 1e-9 and np.isnan(adapter.q[3])  # j3 is not moved
+        assert positions(b, ["j0", "j1"]).tolist() == [b.joint_state()["j0"], 0.0]
+        with pytest.raises(BackendLost, match="joint j3 is not measured"):
+            positions(b, ["j2", "j3"])
+        adapter.q[3] = 0.0
+        for _ in range(3):
+            b.step()
+        assert b.joint_state()["j3"] == 0.2  # measured again: the standing command moves it (within its limits)
+    finally:
+        b.close()
+
+
 def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):
     server, port = robot.server, robot.port
     code = (

@@ -228,3 +228,38 @@ def test_a_toast_run_keeps_to_the_limits_at_every_tick(tmp_path):
     modes = {json.loads(line)["mode"] for line in (tmp_path / "run" / "motion.jsonl").read_text().splitlines()}
     assert modes == {"online", "hold"}
     assert_motion_within_limits(tmp_path / "run" / "motion.jsonl", task)
+
+
+class Unmeasured(Injecting):
+    """A simulated backend whose robot stops measuring the joints ``lost(t)`` names (failed encoders):
+    they are absent from its joint state, as a robot side leaves them out."""
+
+    def __init__(self, sim, lost):
+        super().__init__(sim, lambda sim: None)
+        self.lost = lost
+
+    def joint_state(self):
+        gone = self.lost(self.sim.time())
+        return {n: v for n, v in self.sim.joint_state().items() if n not in gone}
+
+
+def test_a_joint_the_run_does_not_use_may_go_unmeasured_and_one_it_does_halts_the_run_naming_it(tmp_path):
+    """The left arm's encoders fail from the start of a toast run (a right-arm task): the run succeeds. The right
+    elbow's fails 3 s in: the run halts there with one line that names the joint (it used to end in a KeyError)."""
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    skeleton = _skeleton(task)
+    left = {n for n in ("l_shoulder_pan_joint", "l_elbow_flex_joint", "l_wrist_roll_joint")}
+    for name, lost in (("left", lambda t: left), ("elbow", lambda t: {"r_elbow_flex_joint"} if t > 3.0 else set())):
+        sim = make_sim(task, load_robot(task.robot_config), seed=0)
+        try:
+            report = run_task(task, skeleton=skeleton, backend=Unmeasured(sim, lost), out_dir=tmp_path / name)
+        finally:
+            sim.close()
+        trace = [json.loads(line) for line in (tmp_path / name / "trace.jsonl").read_text().splitlines()]
+        halted = [r for r in trace if r.get("event") == "halted"]
+        if name == "left":
+            assert report.success and not halted, report.reason
+        else:
+            message = "joint r_elbow_flex_joint is not measured: the robot reports no position for it"
+            assert not report.success and report.reason == f"halted: {message}"
+            assert [r["message"] for r in halted] == [message] and 3.0 < halted[0]["t"] < 3.1

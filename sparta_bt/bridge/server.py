@@ -496,6 +496,11 @@ class RobotServer:
         s = self.owner
         self.seq += 1
         st = self.adapter.state()
+        # a joint not measured now (NaN: a failed encoder) is left out: the client then knows it is not, and a
+        # run that does not use it goes on (the message's numbers are all finite)
+        q = {n: v for n, v in st["q"].items() if math.isfinite(v)}
+        qd = {n: v for n, v in st["qd"].items() if n in q and math.isfinite(v)}
+        st = {**st, "q": q, "qd": qd}
         self.pub.send(
             P.encode(
                 "state",

@@ -61,7 +61,7 @@ from scipy.spatial.transform import Rotation
 from scipy.stats import chi2
 
 from .. import geometry
-from ..backend import SOMETHING
+from ..backend import SOMETHING, positions
 from .likelihood import AttachedObject, Goal, Term
 from .qp import LikelihoodQP, goal_errors
 from .smoothing import Stream, Trajectory, retime
@@ -176,9 +176,8 @@ class Arm:
         return self.controller.chain
 
     def q(self) -> np.ndarray:
-        """The measured positions of the chain's joints."""
-        js = self.backend.joint_state()
-        return np.array([js[n] for n in self.chain.joints])
+        """The measured positions of the chain's joints (:class:`~sparta_bt.backend.BackendLost` if one is not)."""
+        return positions(self.backend, self.chain.joints)
 
     def refs(self) -> dict:
         """The world poses a goal may refer to: ``world`` and every object."""

@@ -157,7 +157,11 @@ def _tick_until_done(
     status, shown = getattr(backend, "status", None), -1.0
     while True:
         ctx.publish_poses()
-        tree.tick()
+        try:
+            tree.tick()
+        except BackendLost as exc:  # a node needs what the robot no longer gives (a joint it does not measure)
+            trace.event({"t": round(backend.time(), 3), "event": "halted", "message": str(exc), "wall": _wall(run)})
+            return str(exc)
         t = backend.time()
         if on_tick:
             on_tick(t, tree.tip())
@@ -171,24 +175,16 @@ def _tick_until_done(
         try:
             backend.step()
         except BackendLost as exc:
-            trace.event(
-                {
-                    "t": round(t, 3),
-                    "event": "halted",
-                    "message": str(exc),
-                    "wall": round(time.perf_counter() - run.started, 3),
-                }
-            )
+            trace.event({"t": round(t, 3), "event": "halted", "message": str(exc), "wall": _wall(run)})
             if resume_wait > 0 and exc.recoverable and backend.reconnect(resume_wait):
-                trace.event(
-                    {
-                        "t": round(backend.time(), 3),
-                        "event": "resumed",
-                        "wall": round(time.perf_counter() - run.started, 3),
-                    }
-                )
+                trace.event({"t": round(backend.time(), 3), "event": "resumed", "wall": _wall(run)})
                 continue
             return str(exc)
+
+
+def _wall(run: Prepared) -> float:
+    """Wall-clock seconds since the run started, for the trace."""
+    return round(time.perf_counter() - run.started, 3)
 
 
 def _close_recording(recording, report: Report) -> None:

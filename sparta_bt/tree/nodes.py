@@ -32,7 +32,7 @@ from py_trees.common import Status
 from py_trees.ports import PortsMixin
 
 from .. import geometry
-from ..backend import Backend
+from ..backend import Backend, positions
 from ..control import skills
 from ..control.likelihood import Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP
@@ -181,9 +181,8 @@ class Context:
         return self._arms[key]
 
     def q(self, arm: str) -> np.ndarray:
-        """The joint positions of ``arm``'s chain."""
-        js = self.backend.joint_state()
-        return np.array([js[n] for n in self.chain(arm).joints])
+        """The joint positions of ``arm``'s chain (:class:`~sparta_bt.backend.BackendLost` if one is not measured)."""
+        return positions(self.backend, self.chain(arm).joints)
 
     def refs(self) -> dict:
         """The world poses a goal may refer to: ``world`` and every object."""
