@@ -23,7 +23,8 @@ class BackendLost(RuntimeError):
 
     ``recoverable`` says whether waiting may bring it back (a robot side that stopped
     answering may return; one that another client took over will not): the run then calls
-    :meth:`Backend.reconnect` and goes on where it stopped.
+    :meth:`Backend.reconnect` and goes on where it stopped. One raised during a tick
+    (:func:`positions`) halts the run for good.
     """
 
     recoverable = False
@@ -79,7 +80,8 @@ def positions(backend: Backend, names) -> np.ndarray:
     """The measured positions of the joints ``names``, or :class:`BackendLost` naming one the robot does not
     measure now: the run halts (a joint it does not use, such as the head's, may be unmeasured)."""
     js = backend.joint_state()
-    try:
-        return np.array([js[n] for n in names], dtype=float)
-    except KeyError as exc:
-        raise BackendLost(f"joint {exc.args[0]} is not measured: the robot reports no position for it") from None
+    q = np.array([js.get(n, np.nan) for n in names], dtype=float)
+    if not np.isfinite(q).all():
+        name = list(names)[int(np.flatnonzero(~np.isfinite(q))[0])]
+        raise BackendLost(f"joint {name} is not measured: the robot reports no position for it")
+    return q

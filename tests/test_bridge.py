@@ -101,7 +101,8 @@ class Robot:
     def __init__(self, **kw):
         self.port = free_port()
         kw = {"rate": 200.0, "watchdog": 0.1, "lease": 0.5, **kw}
-        self.server = RobotServer(NullAdapter(dt=1.0 / kw["rate"]), port=self.port, **kw)
+        adapter = kw.pop("adapter", None) or NullAdapter(dt=1.0 / kw["rate"])
+        self.server = RobotServer(adapter, port=self.port, **kw)
         self.thread = threading.Thread(target=self.server.serve, daemon=True)
         self.thread.start()
         self.address = f"tcp://127.0.0.1:{self.port}"
@@ -404,7 +405,7 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
 
         adapter.apply = apply
         try:
-            for _ in range(50):
+            for seq in range(50):
                 holds[:] = [x for x in adapter.names if rng.random() < 0.1]
                 if rng.random() < 0.1:  # a stop: the next command starts from where the joints are
                     server.sent[:] = server.applied[:] = np.nan
@@ -419,7 +420,7 @@ def test_the_limited_targets_are_the_numpy_rules_bit_for_bit():
                 pool = [*adapter.names, "unknown"]
                 names = [pool[int(i)] for i in rng.integers(len(pool), size=int(rng.integers(1, 2 * n + 2)))]
                 values = [float(choose(0.0, -0.0, rng.normal(0, 2))) for _ in names]
-                m = {"mode": choose("position", "velocity"), "names": names, "values": values}
+                m = {"seq": seq, "mode": choose("position", "velocity"), "names": names, "values": values}
                 want_names, want, want_sent, want_applied = _targets_by_numpy(server, m)
                 server.pending, period_end = m, bool(rng.random() < 0.5)
                 server._apply(period_end=period_end)
@@ -716,7 +717,7 @@ def test_a_lagging_joint_gets_there_at_its_velocity_limit_and_a_blocked_one_is_n
     adapter = LaggingAdapter()
     server = RobotServer(adapter, port=free_port(), realtime=False, watchdog=0.1)
     server.owner = Session(heard=time.monotonic())
-    go = {"type": "command", "mode": "position", "names": ["j0"], "values": [1.0]}
+    go = {"type": "command", "seq": 1, "mode": "position", "names": ["j0"], "values": [1.0]}
     try:
         targets, ticks = [0.0], 0
         while adapter.q[0] < 0.99 and ticks < 400:
@@ -749,7 +750,8 @@ def test_a_lagging_joint_gets_there_at_its_velocity_limit_and_a_blocked_one_is_n
 def test_an_unmeasured_joint_is_left_out_of_the_state_and_the_client_drives_the_others(robot):
     """A joint whose encoder fails (NaN) is absent from the published state, which stays all numbers: the
     client goes on (it refused the whole state before), commands to the other joints still move them, and
-    what needs the lost joint gets a BackendLost that names it; once measured again, it is back and driven."""
+    what needs the lost joint gets a BackendLost that names it; once measured again, it is back, and a command
+    newer than the one it missed moves it."""
     from sparta_bt.backend import BackendLost, positions
 
     adapter = robot.server.adapter
@@ -770,9 +772,45 @@ def test_an_unmeasured_joint_is_left_out_of_the_state_and_the_client_drives_the_
         adapter.q[3] = 0.0
         for _ in range(3):
             b.step()
-        assert b.joint_state()["j3"] == 0.2  # measured again: the standing command moves it (within its limits)
+        assert b.joint_state()["j3"] == 0.0  # measured again: the command it missed does not move it
+        b.command(["j0", "j3"], positions=[0.05, 0.2])
+        for _ in range(3):
+            b.step()
+        assert b.joint_state()["j3"] == 0.2  # a newer one does
+        adapter.qd[5] = np.nan  # a velocity that is not a number: the joint's velocity is left out
+        b.step()
+        b.step()
+        assert "j5" in b.joint_state() and "j5" not in b.joint_velocities()
     finally:
         b.close()
+
+
+class _Tracked(NullAdapter):
+    """A NullAdapter that sees a cup, at ``self.pose``."""
+
+    pose = np.eye(4)
+
+    def state(self):
+        st = super().state()
+        st["objects"] = {"cup": {"pose": self.pose.reshape(-1).tolist(), "stamp": self.t, "valid": True}}
+        return st
+
+
+def test_an_object_pose_that_is_not_finite_is_left_out_of_the_state():
+    """A tracker that gives NaN for a pose: the object is out of sight for the client (it refused the whole
+    state before, which halted every run)."""
+    r = Robot(adapter=_Tracked(dt=1.0 / 200.0))
+    b = BridgeBackend(r.address)
+    try:
+        b.step()
+        assert set(b.object_poses()) == {"cup"}
+        r.server.adapter.pose = np.full((4, 4), np.nan)
+        b.step()
+        b.step()
+        assert b.object_poses() == {}
+    finally:
+        b.close()
+        r.stop()
 
 
 def test_killing_the_client_stops_the_robot_within_the_watchdog(robot):

@@ -192,6 +192,36 @@ class KinematicBackend:
 
 
 @pytest.mark.parametrize("mode", ["plan", "online", "smooth", "direct"])
+def test_a_skill_run_sends_nothing_once_a_joint_of_its_chain_is_not_measured(mode):
+    """An elbow encoder fails 0.2 s into a planned (or online, smoothed, direct) motion: the next tick
+    raises a BackendLost that names the joint and sends no command (a planned motion read no joints, and kept
+    commanding the chain for the rest of its phase)."""
+    from sparta_bt.backend import BackendLost
+    from sparta_bt.control.skills import Arm, Phase, SkillRun
+
+    box = CHAIN.fk(HOME + np.r_[0.0, 0.2, 0.1, -0.1, 0.2, 0.0, 0.1, 0.0])
+    backend = KinematicBackend({"box": box})
+    dt = backend.control_dt
+    ctl = LikelihoodQP(CHAIN, ControllerConfig(dt=dt), a_max=np.full(8, 3.0))
+    stream = Stream(8, dt, ctl.v_max, np.full(8, 3.0), np.full(8, 100.0))
+    stream.reset(np.full(8, np.nan))
+    arm = Arm("right", backend, ctl, stream, np.eye(4))
+    T_above = box.copy()
+    T_above[2, 3] += 0.3
+    run = SkillRun(arm, [Phase("above", goal=lambda: world_goal(T_above), obj=arm.tool)], mode=mode, timeout=30.0)
+    for _ in range(12):
+        assert run.tick()[0] == "running"
+        backend.t += dt
+    assert backend.commands > 0
+    lost = CHAIN.joints[3]
+    del backend.q[lost]
+    sent = backend.commands
+    with pytest.raises(BackendLost, match=f"joint {lost} is not measured"):
+        run.tick()
+    assert backend.commands == sent
+
+
+@pytest.mark.parametrize("mode", ["plan", "online", "smooth", "direct"])
 def test_a_skill_run_moves_within_the_limits_in_every_mode(mode):
     from sparta_bt.control.skills import Arm, Phase, SkillRun
 

@@ -29,9 +29,10 @@ client:
   more than ``MAX_LEAD`` seconds at the velocity limit (a blocked joint is not pushed ever
   harder) and stays within the joint limits; velocity commands are clipped to the velocity
   limits and integrated the same way; a joint whose measured position is not a number (a
-  failed encoder, a joint state with NaN) is not commanded at all (``unmeasured`` counts it),
-  and a joint the adapter held instead of moving (its ``apply`` returns the joints it
-  commanded) starts its next target from where it is;
+  failed encoder, a joint state with NaN) is not commanded at all (``unmeasured`` counts it)
+  nor published (the state leaves it out), and once measured again it waits for a command
+  newer than the last one it missed; a joint the adapter held instead of moving (its
+  ``apply`` returns the joints it commanded) starts its next target from where it is;
 - malformed messages are counted and dropped; every request gets exactly one reply (an
   ``error`` for a malformed or refused one), whatever its frames;
 - a peer that does not finish the ZeroMQ handshake within ``handshake`` seconds (default 1)
@@ -44,6 +45,7 @@ keygen``) the server uses ZeroMQ CURVE and refuses every client whose public key
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import secrets
@@ -270,6 +272,9 @@ class RobotServer:
         self.hi = np.where(np.isfinite(adapter.upper), adapter.upper, np.inf)
         self.index = {n: k for k, n in enumerate(adapter.names)}
         self.sent = np.full(len(adapter.names), np.nan)  # each joint's target at the last period (NaN: a stop since)
+        # per joint, the seq of the last command it went unmeasured under: measured again, it waits for a newer
+        # one (the executive halts when a joint it needs is lost, so an older target would be stale)
+        self.lost_seq = np.full(len(adapter.names), -1, np.int64)
         self.applied = np.full(len(adapter.names), np.nan)  # the last target sent at all (a period's or between)
 
     def _bind(self, kind, host, port, secure):
@@ -298,6 +303,7 @@ class RobotServer:
         """Hold the arms where they are and forget the pending command."""
         self.pending = None
         self.sent[:] = self.applied[:] = np.nan
+        self.lost_seq[:] = -1
         self.adapter.stop()
 
     def _owner_sent(self, m) -> Session:
@@ -438,6 +444,9 @@ class RobotServer:
             if not math.isfinite(qk):  # not measured: where the joint is is unknown, so it is not moved
                 self.unmeasured += 1
                 self.sent[k] = self.applied[k] = np.nan  # once measured again, the next target starts there
+                self.lost_seq[k] = m["seq"]
+                continue
+            if m["seq"] <= self.lost_seq[k]:  # measured again, but this target came while it was not
                 continue
             vmax = vmax if math.isfinite(vmax) else 3.0
             step = vmax * dt
@@ -485,6 +494,7 @@ class RobotServer:
                 self.adapter.stop()
             self.pending = None
             self.sent[:] = self.applied[:] = np.nan
+            self.lost_seq[:] = -1
         elif not (self.estop or self.stop_latched):
             self._apply()
         self.adapter.step()
@@ -496,11 +506,16 @@ class RobotServer:
         s = self.owner
         self.seq += 1
         st = self.adapter.state()
-        # a joint not measured now (NaN: a failed encoder) is left out: the client then knows it is not, and a
-        # run that does not use it goes on (the message's numbers are all finite)
-        q = {n: v for n, v in st["q"].items() if math.isfinite(v)}
-        qd = {n: v for n, v in st["qd"].items() if n in q and math.isfinite(v)}
-        st = {**st, "q": q, "qd": qd}
+        # a joint not measured now (NaN: a failed encoder) is left out, and so is an object whose pose is not
+        # finite: the client then knows they are not, a run that does not use them goes on, and the message's
+        # numbers are all finite (it refuses a state that has others)
+        q, qd, objects = st["q"], st["qd"], st["objects"]
+        if not all(map(math.isfinite, itertools.chain(q.values(), qd.values()))):
+            q = {n: v for n, v in q.items() if math.isfinite(v)}
+            qd = {n: v for n, v in qd.items() if n in q and math.isfinite(v)}
+            st = {**st, "q": q, "qd": qd}
+        if not all(all(map(math.isfinite, o["pose"])) for o in objects.values()):
+            st = {**st, "objects": {n: o for n, o in objects.items() if all(map(math.isfinite, o["pose"]))}}
         self.pub.send(
             P.encode(
                 "state",

@@ -198,7 +198,9 @@ class Arm:
             self.stream.reset(q)
 
     def send(self, qd_target) -> None:
-        """One command: the stream's next state towards the velocities ``qd_target``."""
+        """One command: the stream's next state towards the velocities ``qd_target``; never for a chain with a joint
+        the robot does not measure now (:class:`~sparta_bt.backend.BackendLost`: a planned motion reads no joints)."""
+        positions(self.backend, self.chain.joints)
         q, qd = self.stream.track(qd_target)
         self.backend.command(self.chain.joints, positions=q, velocities=qd)
 

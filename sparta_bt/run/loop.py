@@ -3,7 +3,8 @@
 The run ends when the root finishes, when the task's time limit (simulated seconds) passes,
 or when the backend is lost: then no more commands go out (a robot side's watchdog stops the
 arms) and, with ``resume_wait``, the loop waits that long for the backend to come back and
-goes on where it stopped. Whatever ends it (Ctrl-C and errors included), ``report.json`` is
+goes on where it stopped. A loss during a tick (a joint a node needs is not measured) is
+never waited out: the tick stopped half-way. Whatever ends it (Ctrl-C and errors included), ``report.json`` is
 written before :func:`execute` returns or raises, and the trace is on disk up to the last tick.
 """
 
@@ -160,8 +161,9 @@ def _tick_until_done(
         try:
             tree.tick()
         except BackendLost as exc:  # a node needs what the robot no longer gives (a joint it does not measure)
-            trace.event({"t": round(backend.time(), 3), "event": "halted", "message": str(exc), "wall": _wall(run)})
-            return str(exc)
+            trace.finalise()  # the nodes as the tick left them, before the halt (py_trees' post-tick did not run)
+            trace.event({"t": round(trace.now, 3), "event": "halted", "message": str(exc), "wall": _wall(run)})
+            return str(exc)  # never resumed: the tick stopped half-way
         t = backend.time()
         if on_tick:
             on_tick(t, tree.tip())
