@@ -83,5 +83,7 @@ def positions(backend: Backend, names) -> np.ndarray:
     q = np.array([js.get(n, np.nan) for n in names], dtype=float)
     if not np.isfinite(q).all():
         name = list(names)[int(np.flatnonzero(~np.isfinite(q))[0])]
+        if name not in backend.velocity_limits():  # not a lost encoder: a robot description that does not match
+            raise BackendLost(f"joint {name} is not a joint of this robot: the robot's description has no such joint")
         raise BackendLost(f"joint {name} is not measured: the robot reports no position for it")
     return q

@@ -769,6 +769,8 @@ def test_an_unmeasured_joint_is_left_out_of_the_state_and_the_client_drives_the_
         assert positions(b, ["j0", "j1"]).tolist() == [b.joint_state()["j0"], 0.0]
         with pytest.raises(BackendLost, match="joint j3 is not measured"):
             positions(b, ["j2", "j3"])
+        with pytest.raises(BackendLost, match="joint r_elbow is not a joint of this robot"):  # a mismatched description
+            positions(b, ["j2", "r_elbow"])
         adapter.q[3] = 0.0
         for _ in range(3):
             b.step()
@@ -1051,7 +1053,7 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     assert published == []
     names = ["torso_lift_joint", *robot.groups["right_arm"], *robot.groups["left_arm"]]
     first["state"] = Msg(name=names, position=[0.1] * len(names), velocity=[0.0] * len(names))
-    ad = RosAdapter(robot, topics={"joint_states": "/js"}, horizon=0.25)
+    ad = RosAdapter(robot, topics={"joint_states": "/js"}, horizon=0.25, stale_s=60.0)  # no joint goes stale here
     assert set(subscribers) == {"/js", "/sparta_bt/object_poses"}
     subscribers["/js"](Msg(name=["r_elbow_flex_joint", "x"], position=[-1.0, 3.0], velocity=[0.1, 0.0]))
     assert ad.state()["q"]["r_elbow_flex_joint"] == -1.0
@@ -1103,6 +1105,18 @@ def test_ros_adapter_against_a_fake_rospy(monkeypatch):
     subscribers["/js"](Msg(name=["r_elbow_flex_joint"], position=[-1.0], velocity=[0.0]))  # measured again
     assert ad.apply(["r_shoulder_pan_joint"], [0.3]) == ["r_shoulder_pan_joint"]
     assert published[-1][0] == "/r_arm_controller/command" and published[-1][1].points[0].positions[3] == -1.0
+    # fewer velocities than names (or none): every named joint is still measured
+    subscribers["/js"](Msg(name=["r_elbow_flex_joint", "r_wrist_roll_joint"], position=[-0.9, 0.4], velocity=[0.5]))
+    assert ad.state()["q"]["r_wrist_roll_joint"] == 0.4 and ad.state()["qd"]["r_wrist_roll_joint"] == 0.0
+    # joint states stop naming the right arm's joints (its driver died): after stale_s they are not measured,
+    # so the arm is held and nothing is sent to it; the left arm goes on
+    for j in robot.groups["right_arm"]:
+        ad.heard[j] -= 2 * ad.stale_s
+    q = ad.state()["q"]
+    assert all(np.isnan(q[j]) for j in robot.groups["right_arm"]) and np.isfinite(q["l_shoulder_pan_joint"])
+    del published[:]
+    assert ad.apply(["r_shoulder_pan_joint", "l_shoulder_pan_joint"], [0.3, 0.2]) == ["l_shoulder_pan_joint"]
+    assert [(t, m.points) for t, m in published][0] == ("/r_arm_controller/command", [])
 
 
 def test_the_executive_plans_with_the_velocity_limits_of_the_robot_it_drives():

@@ -177,6 +177,9 @@ class KinematicBackend:
     def joint_state(self):
         return dict(self.q)
 
+    def velocity_limits(self):
+        return {n: np.inf for n in JOINTS}
+
     def object_poses(self):
         return {k: v.copy() for k, v in self.objects.items()}
 

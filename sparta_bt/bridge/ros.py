@@ -102,7 +102,8 @@ class RosAdapter:
 
     Subscribes to joint states and object poses, publishes arm trajectories and gripper commands (topics:
     :data:`TOPICS`, overridden by ``topics``); ``rate`` Hz is the control rate, ``stale_s`` seconds how old an object
-    pose may be and still count as seen, ``horizon`` seconds each command's ``time_from_start`` (default one
+    pose may be and still count as seen, and a joint's position still as measured (a joint that joint states stop
+    naming, a driver that died, is then NaN: not commanded, its arm held), ``horizon`` seconds each command's ``time_from_start`` (default one
     period), ``first_state_s`` how long to wait for the first joint state; ``sim_speeds`` describes the
     simulation's velocity limits (``sim_velocity_scale``), for a simulated PR2 such as the stand-in.
     """
@@ -145,6 +146,7 @@ class RosAdapter:
         self.q = {n: 0.0 for n in self.names}
         self.qd = {n: 0.0 for n in self.names}
         self.known: set[str] = set()  # the joints a joint state has named: nothing is commanded before all are
+        self.heard = {n: -math.inf for n in self.names}  # when a joint state last named each joint (monotonic s)
         self.poses: dict[str, tuple[np.ndarray, float]] = {}
         self.closed = {side: False for side in robot.arms}  # the last gripper command was close
         self.gap: dict[str, tuple[float, float]] = {}  # side -> (finger gap m, effort N) from joint states
@@ -179,10 +181,14 @@ class RosAdapter:
     def _joints(self, msg):
         efforts = list(getattr(msg, "effort", None) or [0.0] * len(msg.name))
         gaps = {j: side for side, j in GAP_JOINTS.items()}
-        for n, p, v, e in zip(msg.name, msg.position, msg.velocity or [0.0] * len(msg.name), efforts):
+        velocities = list(msg.velocity or ())
+        velocities += [0.0] * (len(msg.name) - len(velocities))  # none (or too few): not a reason to drop a joint
+        now = time.monotonic()
+        for n, p, v, e in zip(msg.name, msg.position, velocities, efforts):
             if n in self.q:
                 self.q[n], self.qd[n] = float(p), float(v)
                 self.known.add(n)
+                self.heard[n] = now
             if n in gaps:
                 self.gap[gaps[n]] = (float(p), float(e))
 
@@ -222,9 +228,10 @@ class RosAdapter:
             for n, (T, stamp) in self.poses.items()
         }
         held = {side: self.holding(side) for side in self.closed}
+        q = self._measured()
         return {
-            "q": dict(self.q),
-            "qd": dict(self.qd),
+            "q": q,
+            "qd": {n: v if math.isfinite(q[n]) else math.nan for n, v in self.qd.items()},
             "held": held,
             "objects": objects,
             "sim_time": time.monotonic() - self.started,
@@ -243,6 +250,7 @@ class RosAdapter:
             return []
         self.stopped = False
         target = dict(zip(names, positions))
+        q = self._measured()
         taken: list = []
         if "torso_lift_joint" in target:
             if self._send(self.torso_pub, "torso", ["torso_lift_joint"], [float(target["torso_lift_joint"])]):
@@ -250,7 +258,7 @@ class RosAdapter:
         for side, joints in self.arm_joints.items():
             if not any(j in target for j in joints):
                 continue
-            goal = [float(target.get(j, self.q[j])) for j in joints]
+            goal = [float(target.get(j, q[j])) for j in joints]
             if self._send(self.arm_pub[side], side, joints, goal):
                 taken += [j for j in joints if j in target]
         return taken
@@ -285,8 +293,14 @@ class RosAdapter:
 
     def stop(self):
         """Hold the arms where they are now (commands their current positions; nothing before the first joint state)."""
-        self.apply(self.names, [self.q[n] for n in self.names])
+        q = self._measured()
+        self.apply(self.names, [q[n] for n in self.names])
         self.stopped = True
+
+    def _measured(self) -> dict:
+        """The latest joint positions, NaN for a joint no joint state has named for ``stale_s`` seconds."""
+        old = time.monotonic() - self.stale_s
+        return {n: v if self.heard[n] >= old else math.nan for n, v in self.q.items()}
 
     def step(self):
         """Sleep until the next control period."""
