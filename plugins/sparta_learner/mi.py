@@ -445,7 +445,10 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     # whitened samples (w x d) of an object-window, S + D = D^1/2 (I + Y^T Y) D^1/2 and
     # det(I_2d + Y_ij^T Y_ij) = det(I_w + Y_i Y_i^T + Y_j Y_j^T): a w x w matrix per pair from
     # each object-window's Gram matrix, computed once, instead of a 2d x 2d covariance.
-    y = _whitened(np.ascontiguousarray(x.transpose(2, 0, 1)), floor, w, kk, oo)
+    xt = np.ascontiguousarray(x.transpose(2, 0, 1))  # (d, T, O)
+    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]  # (d, w, m): each object-window's samples
+    y -= y.mean(axis=1, keepdims=True)  # centred
+    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]  # Y
     at = [s * (s + 1) // 2 for s in range(w)]
     gram = np.empty((w * (w + 1) // 2, len(kk)))  # Y Y^T on and below the diagonal, row by row
     for s in range(w):
@@ -460,15 +463,6 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
     return out
-
-
-def _whitened(xt: np.ndarray, floor: np.ndarray, w: int, kk: np.ndarray, oo: np.ndarray) -> np.ndarray:
-    """``Y = X_c D^-1/2 / sqrt(w - 1)`` ``(d, w, m)`` of the object-windows ``(kk, oo)`` (window start, object):
-    each window's samples, centred on their mean and whitened by the floor; ``xt (d, T, O)`` are the samples."""
-    y = xt[:, kk[None, :] + np.arange(w)[:, None], oo[None, :]]
-    y -= y.mean(axis=1, keepdims=True)
-    y /= np.sqrt(floor[oo].T * (w - 1))[:, None, :]
-    return y
 
 
 POWER_STEPS = 6  # power-iteration steps towards a loud window's main direction (any direction keeps the bound)
