@@ -14,7 +14,7 @@ from conftest import ROOT
 
 from sparta_bt import learn
 from sparta_bt.robot import load_robot
-from sparta_bt.run import run_task
+from sparta_bt.run import read_motion, run_task
 from sparta_bt.sim.backend import make_sim
 from sparta_bt.task import load_task
 
@@ -181,8 +181,6 @@ def test_objects_grasped_together_ride_on_the_support(task_file):
 def assert_motion_within_limits(motion, task):
     """Every command of the run, arm by arm and tick by tick, within the robot's velocity, acceleration and
     jerk limits, from one phase to the next as well; at rest wherever the commands pause."""
-    from sparta_bt.run import read_motion
-
     robot = load_robot(task.robot_config)
     records = read_motion(motion)
     assert {r["mode"] for r in records} <= {"plan", "online", "hold"}  # smoothed, all of them
@@ -263,3 +261,24 @@ def test_a_joint_the_run_does_not_use_may_go_unmeasured_and_one_it_does_halts_th
             message = "joint r_elbow_flex_joint is not measured: the robot reports no position for it"
             assert not report.success and report.reason == f"halted: {message}"
             assert [r["message"] for r in halted] == [message] and 3.0 < halted[0]["t"] < 3.1
+            # the phase under way when the run halted wrote its commands too, up to the halt
+            records = read_motion(tmp_path / name / "motion.jsonl")
+            last = max(r["t"] + (len(r["q"]) - 1) * r["dt"] for r in records)
+            assert halted[0]["t"] - 0.05 < last <= halted[0]["t"] + 1e-6, (last, halted[0]["t"])
+
+
+def test_a_run_out_of_time_writes_the_motion_under_way_and_halts_its_nodes(tmp_path):
+    """A toast run whose time limit ends it mid-task: the motion phase under way is in motion.jsonl up to the last
+    tick, and the trace ends with the running nodes halted (INVALID), as BehaviorTree.CPP's haltTree leaves them."""
+    task = load_task(ROOT / "tasks" / "toast.yaml")
+    task.time_limit = 4.0
+    report = run_task(task, skeleton=_skeleton(task), out_dir=tmp_path, seed=0)
+    assert not report.success and report.reason == "time limit of 4 s reached" and report.tree_status == "running"
+    records = read_motion(tmp_path / "motion.jsonl")
+    last = max(r["t"] + (len(r["q"]) - 1) * r["dt"] for r in records)
+    assert 3.9 < last <= report.sim_time_s + 1e-6, (last, report.sim_time_s)
+    trace = [json.loads(line) for line in (tmp_path / "trace.jsonl").read_text().splitlines()]
+    final: dict = {}
+    for r in trace:
+        final[r["node"]] = r["status"]
+    assert "RUNNING" not in final.values(), final

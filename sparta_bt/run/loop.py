@@ -201,7 +201,12 @@ def _close_recording(recording, report: Report) -> None:
 
 
 def _finish(report: Report, run: Prepared, trace: TraceWriter | None) -> None:
-    """Close the trace, add the steps and the times to ``report`` and write ``report.json``."""
+    """Halt what still runs, close the trace, add the steps and the times to ``report`` and write ``report.json``."""
+    if run.root.status == Status.RUNNING:  # halted, out of time or interrupted: each running node's terminate()
+        try:  # runs, so a skill under way writes its motion so far, and the trace says which nodes were halted
+            run.root.stop(Status.INVALID)
+        except Exception as exc:  # the report is still written
+            report.notes.append(f"halting the tree failed: {type(exc).__name__}: {exc}")
     if trace is not None:
         report.steps = trace.steps
         trace.close()
