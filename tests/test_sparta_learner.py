@@ -357,6 +357,33 @@ def test_back_propagation_finds_the_grasp_onset_and_pruning_the_release():
     assert [e.key() for e in seg.events] == [e.key() for e in d.events]
 
 
+def _pick_place(rate: float, slow: float = 1.0) -> Demonstration:
+    """One pick-and-place, 2 mm / 1 degree tracking noise, recorded at ``rate`` Hz, ``slow`` times slower than usual."""
+    s = Script(rate=rate, noise_pos=0.002, noise_rot=np.deg2rad(1.0), seed=1)
+    s.add("block", [0.5, -0.15, 0.77]).add("plate", [0.65, 0.1, 0.76]).add_hand("right_hand", [0.3, -0.38, 1.0])
+    s.wait(0.5).move("right_hand", [0.5, -0.15, 0.82], slow).wait(0.3 * slow).grasp("right_hand", "block")
+    s.wait(0.1 * slow).move("right_hand", [0.5, -0.15, 0.92], 0.5 * slow)
+    s.move("right_hand", [0.65, 0.1, 0.94], 1.2 * slow).move("right_hand", [0.65, 0.1, 0.84], 0.55 * slow)
+    s.wait(0.2 * slow).release("right_hand").wait(0.15 * slow).move("right_hand", [0.3, -0.38, 1.0], slow).wait(0.5)
+    return s.demonstration()
+
+
+@pytest.mark.parametrize("rate, slow, lost_before", [(30, 1, 0), (120, 1, 0), (240, 1, 1), (500, 1, 1), (120, 3, 1)])
+def test_the_same_motion_recorded_at_any_rate_gives_the_same_events(rate, slow, lost_before):
+    """alpha_w counts frames: at 240 Hz (or 120 Hz, shown slowly) eight frames held less motion than the noise
+    floor and no event was found. What is recorded faster than max_rate (30 Hz) is resampled to it; the events
+    come back in the recording's own frames and times."""
+    d = _pick_place(rate, slow)
+    gen = learn.create("sparta").segment(d)
+    assert eds(d.events, gen) == 1 and sd(d.events, gen) == 0, [str(e) for e in gen]
+    for e, want in zip(gen, d.events):
+        assert e.t == d.t[e.frame] and abs(e.t - want.t) < 0.5 * slow, (str(e), str(want))
+    if lost_before:  # without the resampling: nothing found, as before it
+        assert not learn.create("sparta", max_rate=None).segment(d)
+    sk = learn.create("sparta").fit([_pick_place(rate, slow), d])
+    assert [(st.objects, st.to) for st in sk.steps] == [(("block",), "right_hand"), (("block",), "world")]
+
+
 def test_merge_and_split_from_a_two_hand_carry():
     d = two_hand_carry()
     gen = segment(d).events

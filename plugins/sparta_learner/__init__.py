@@ -35,7 +35,10 @@ class SpartaLearner(EventLearner):
       tracking glitches (positions this many noise levels off a quadratic through their
       neighbours, not explained by the motion's curvature, and jumping back) are treated as unseen frames (0 turns it off).
     - the shared ones of :class:`~sparta_bt.learn.EventLearner`: ``matching``, ``minimize``,
-      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``, ``waypoints``, ``dwell``.
+      ``goal_floor_pos`` / ``goal_floor_rot``, ``rate``, ``n_jobs``, ``waypoints``, ``dwell``, and ``max_rate``,
+      30 Hz here: alpha_w counts frames, which the paper's recordings took at 20-30 Hz; a recording at 240 Hz
+      would put 33 ms of motion in a window, often less than the noise floor (no edges at all), so what was
+      recorded faster is resampled to 30 Hz first.
     """
 
     name = "sparta"
@@ -90,6 +93,7 @@ class SpartaLearner(EventLearner):
         n_jobs: int | None = None,
         waypoints: bool = True,
         dwell: float = 0.4,
+        max_rate: float | None = 30.0,
     ):
         super().__init__(
             alpha_A=alpha_A,
@@ -101,6 +105,7 @@ class SpartaLearner(EventLearner):
             n_jobs=n_jobs,
             waypoints=waypoints,
             dwell=dwell,
+            max_rate=max_rate,
         )
         self.alpha_w = alpha_w
         self.alpha_Z = alpha_Z

@@ -19,7 +19,8 @@ hyperparameters in its constructor (with the shared ones below) and implements
 Shared hyperparameters: ``alpha_A`` (fraction of demonstrations that must show a step),
 ``matching`` (k-assignment solver), ``minimize`` (keep only the lowest-entropy world
 reference), ``goal_floor_pos`` / ``goal_floor_rot`` (variance floors of the goals),
-``rate`` (resample to this rate first), ``n_jobs`` (demonstrations segmented in parallel
+``rate`` (resample to this rate first), ``max_rate`` (resample only what was recorded
+faster, to it; a window of frames then spans the same time at any recording rate), ``n_jobs`` (demonstrations segmented in parallel
 threads; None uses every core; results do not depend on it), ``waypoints`` (find the
 places where a held object dwells, beyond the paper; :mod:`.extraction`, 7) and ``dwell``
 (the shortest dwell, seconds).
@@ -27,9 +28,12 @@ places where a held object dwells, beyond the paper; :mod:`.extraction`, 7) and 
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import os
 from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
 
 from .extraction import fit_skeleton
 from .graphs import graph_events
@@ -45,6 +49,7 @@ class EventLearner:
         "goal_floor_pos": (1e-12, 1.0),
         "goal_floor_rot": (1e-12, 10.0),
         "rate": (1e-3, 1e4),
+        "max_rate": (1e-3, 1e4),
         "n_jobs": (1, 1024),
         "dwell": (0.01, 60.0),
     }
@@ -56,6 +61,7 @@ class EventLearner:
         "goal_floor_pos": ("variance floor of a goal's position spread", "m^2"),
         "goal_floor_rot": ("variance floor of a goal's rotation spread", "rad^2"),
         "rate": ("resample every demonstration to this rate first (none: as recorded)", "Hz"),
+        "max_rate": ("resample a demonstration recorded faster than this to it (none: never; rate overrides)", "Hz"),
         "n_jobs": ("demonstrations segmented in parallel threads (none: every core; results do not change)", "threads"),
         "waypoints": ("find where a held object dwells on its way (a waypoint step, beyond the paper)", "true/false"),
         "dwell": ("the shortest dwell that makes a waypoint", "s"),
@@ -72,6 +78,7 @@ class EventLearner:
         n_jobs: int | None = None,
         waypoints: bool = True,
         dwell: float = 0.4,
+        max_rate: float | None = None,
     ):
         self.alpha_A = alpha_A
         self.matching = matching
@@ -79,6 +86,7 @@ class EventLearner:
         self.goal_floor_pos = goal_floor_pos
         self.goal_floor_rot = goal_floor_rot
         self.rate = rate
+        self.max_rate = max_rate
         self.n_jobs = n_jobs
         self.waypoints = waypoints
         self.dwell = dwell
@@ -106,8 +114,13 @@ class EventLearner:
 
     # -- the plugin's part ------------------------------------------------------------------------
     def prepare(self, demo):
-        """The demonstration as segmentation sees it: resampled to ``rate`` when one is set."""
-        return demo.resample(self.rate) if self.rate else demo
+        """The demonstration as segmentation sees it: resampled to ``rate`` when one is set, else to ``max_rate``
+        when it was recorded faster (its median frame interval shorter by more than 2%)."""
+        if self.rate:
+            return demo.resample(self.rate)
+        if self.max_rate and demo.rate > 1.02 * self.max_rate:
+            return demo.resample(self.max_rate)
+        return demo
 
     def edges(self, demo) -> list:
         """Object pairs connected over frame spans (objects with ``i, j, start, end``)."""
@@ -118,8 +131,22 @@ class EventLearner:
         return graph_events(demo, self.edges(demo))[1]
 
     def segment(self, demo) -> list:
-        """The events this learner finds in one demonstration."""
-        return self.events(self.prepare(demo))
+        """The events this learner finds in one demonstration, their ``frame`` and ``t`` those of ``demo``'s
+        frame nearest the event (a resampled demonstration has frames of its own)."""
+        prepared = self.prepare(demo)
+        events = self.events(prepared)
+        if prepared.t is demo.t or (len(prepared.t) == len(demo.t) and np.array_equal(prepared.t, demo.t)):
+            return events
+        out = []
+        for e in events:
+            t = prepared.t[e.frame] if e.frame is not None else e.t
+            if t is None:
+                out.append(e)
+                continue
+            k = int(np.clip(np.searchsorted(demo.t, t), 1, len(demo.t) - 1))
+            k -= int(t - demo.t[k - 1] <= demo.t[k] - t)  # the nearer of the two frames around t
+            out.append(dataclasses.replace(e, frame=k, t=float(demo.t[k])))
+        return out
 
     # -- the shared pipeline ------------------------------------------------------------------------
     def fit(self, demos, progress=None):
