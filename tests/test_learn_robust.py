@@ -157,6 +157,48 @@ def test_one_failed_recording_is_set_aside_and_changes_nothing(sparta):
     assert metrics.structural_accuracy(with_bad, reference("one_failed").reference) == 1
 
 
+def _three_placements(k: int, lost: bool) -> Script:
+    """Block onto plate, cup onto coaster, bowl onto mat; with ``lost``, the block's marker is lost while carried."""
+    r = np.random.default_rng(SEED + k)
+    s = Script(rate=30, noise_pos=0.002, noise_rot=np.deg2rad(1.0), seed=SEED + k)
+    for name, xyz in [("block", [0.5, -0.15, 0.77]), ("plate", [0.65, 0.1, 0.76]), ("cup", [0.45, 0.25, 0.8])]:
+        s.add(name, np.add(xyz, [*r.uniform(-0.03, 0.03, 2), 0.0]))
+    for name, xyz in [("coaster", [0.75, -0.2, 0.755]), ("bowl", [0.35, 0.0, 0.78]), ("mat", [0.85, 0.05, 0.752])]:
+        s.add(name, np.add(xyz, [*r.uniform(-0.03, 0.03, 2), 0.0]))
+    s.add_hand("right_hand", [0.3, -0.38, 1.0]).wait(0.5)
+    for obj, ref, dz in [("block", "plate", 0.03), ("cup", "coaster", 0.045), ("bowl", "mat", 0.04)]:
+        o, g = s.current[obj][:3, 3], s.current[ref][:3, 3] + [0, 0, dz]
+        s.move("right_hand", o + [0, 0, 0.05], 1.0).wait(0.3).grasp("right_hand", obj).wait(0.1)
+        s.move("right_hand", o + [0, 0, 0.15], 0.5).move("right_hand", g + [0, 0, 0.15], 1.2)
+        s.move("right_hand", g + [0, 0, 0.05], 0.55).wait(0.2).release("right_hand").wait(0.15)
+        s.move("right_hand", g + [0, 0, 0.13], 0.45)
+    s.wait(0.5)
+    if lost:
+        s.hide("block", s.labels[0].t + 0.3, s.labels[1].t - 0.2)
+    return s
+
+
+def test_a_recording_that_missed_one_step_is_not_the_template(sparta):
+    """Five recordings; in one the block's marker is lost while it is carried, so it has the fewest events
+    (4 of 6). As the template (the paper's E^-, the fewest events) it dropped the block's two steps, which the
+    other four show. The block ends on the plate in that recording too, so its segmentation missed the steps (not
+    so a distractor that some recordings move and others leave: tasks/handover keeps its template)."""
+    demos = [_three_placements(k, lost=k == 1).demonstration() for k in range(5)]
+    assert [len(sparta.segment(d)) for d in demos] == [6, 4, 6, 6, 6]
+    sk = sparta.fit(demos)
+    assert [(s.objects, s.to) for s in sk.steps] == [
+        (("block",), "right_hand"),
+        (("block",), "world"),
+        (("cup",), "right_hand"),
+        (("cup",), "world"),
+        (("bowl",), "right_hand"),
+        (("bowl",), "world"),
+    ]
+    assert sk.report["template"] != "demonstration 1"
+    goals = {g.reference: g for g in sk.steps[1].goals if g.object == "block"}
+    assert "plate" in goals and abs(goals["plate"].mean[2] - 0.03) < 0.015, [g.reference for g in sk.steps[1].goals]
+
+
 def test_more_demonstrations_never_make_the_skeleton_worse(sparta):
     for name in ("one_failed", "two_hands"):
         ref = reference(name).reference

@@ -353,8 +353,13 @@ class Extractor:
 
         A demonstration can be the template when, for more than alpha_A of the others, it
         has at least alpha_A of their Adds; among those, the one with the fewest events is
-        the template (the paper's E^-). Without any such demonstration,
-        the one that shares most with the others is.
+        the template (the paper's E^-: a step that some demonstrations do without is not
+        part of the task). Before that, the fewest *missed* Adds: an Add that more than
+        alpha_A of all demonstrations show is missed by one that lacks it although its
+        objects end up displaced there by at least half as much as where it is shown
+        (:meth:`_missed`): that recording's segmentation lost a step it did (a tracker
+        lost for one carry), and as the template it would drop the step. Without any
+        valid demonstration, the one that shares most with the others is.
         """
         adds = [self._adds(n) for n in range(self.N)]
         sizes = [sum(a.values()) for a in adds]
@@ -372,13 +377,41 @@ class Extractor:
             if self.N == 1 or sum(has_most(n, m) for m in range(self.N) if m != n) / others > self.alpha_A
         ]
         score = [sum(shared(n, m) / max(sizes[n], sizes[m], 1) for m in range(self.N) if m != n) for n in range(self.N)]
+        missed = self._missed(adds)
         if valid:
-            tpl = min(valid, key=lambda n: (len(self.gevents[n]), -score[n], n))
+            tpl = min(valid, key=lambda n: (missed[n], len(self.gevents[n]), -score[n], n))
         else:
             tpl = min(range(self.N), key=lambda n: (-score[n], len(self.gevents[n]), n)) if self.N else 0
         K = sizes[tpl] if self.N else 0
         cover = [1.0 if K == 0 else shared(n, tpl) / K for n in range(self.N)]
         return tpl, cover
+
+    def _missed(self, adds: list[Counter]) -> list[int]:
+        """Per demonstration, the Adds that more than alpha_A of the demonstrations show and it lacks, although
+        every object of the Add is displaced in it (first to last seen position) by at least half the median
+        displacement of the demonstrations that show the Add."""
+        seen = Counter(key for a in adds for key in a)
+        common = [key for key, c in seen.items() if c / max(self.N, 1) > self.alpha_A]
+        shift: dict = {}
+
+        def displaced(n: int, g: int) -> float:
+            if (n, g) not in shift:
+                d, k = self.demos[n], int(self.phi[g, n])
+                vis = np.flatnonzero(d.visible[:, k])
+                shift[n, g] = (
+                    float(np.linalg.norm(d.poses[vis[-1], k, :3, 3] - d.poses[vis[0], k, :3, 3])) if len(vis) else 0.0
+                )
+            return shift[n, g]
+
+        out = [0] * self.N
+        for key in common:
+            shown = [n for n in range(self.N) if key in adds[n]]
+            for n in range(self.N):
+                if key not in adds[n] and all(
+                    displaced(n, g) >= 0.5 * float(np.median([displaced(m, g) for m in shown])) > 0 for g in key[0]
+                ):
+                    out[n] += 1
+        return out
 
     def _goals(self, ents: dict, objs, gname: dict, world: bool) -> list:
         """Each object's goals: the references whose entropy is at most the mean over its references
