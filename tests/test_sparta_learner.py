@@ -384,6 +384,21 @@ def test_the_same_motion_recorded_at_any_rate_gives_the_same_events(rate, slow, 
     assert [(st.objects, st.to) for st in sk.steps] == [(("block",), "right_hand"), (("block",), "world")]
 
 
+@pytest.mark.parametrize("noise_mm", [2.0, 0.5])
+def test_an_object_turned_in_place_is_grasped_and_released(noise_mm):
+    """A knob grasped, turned a quarter about the vertical and let go: neither its position nor the hand's moves,
+    so the pair's test of moving together (positions only) refused every run of high MI and nothing was found.
+    Turns count in it now: the knob turns with the hand and not in the hand's frame."""
+    s = Script(rate=30, noise_pos=noise_mm / 1000, noise_rot=np.deg2rad(noise_mm / 2), seed=3)
+    s.add("knob", [0.5, 0.0, 0.77]).add("panel", [0.5, 0.2, 0.77]).add_hand("right_hand", [0.3, -0.38, 1.0])
+    s.wait(0.5).move("right_hand", [0.5, 0.0, 0.82], 1.0).wait(0.3).grasp("right_hand", "knob").wait(0.1)
+    s.move("right_hand", [0.5, 0.0, 0.82], 1.5, rotvec=[0, 0, np.pi / 2])
+    s.wait(0.2).release("right_hand").wait(0.15).move("right_hand", [0.3, -0.38, 1.0], 1.0).wait(0.5)
+    d = s.demonstration()
+    gen = segment(d).events
+    assert eds(d.events, gen) == 1 and sd(d.events, gen) == 0, [str(e) for e in gen]
+
+
 def test_merge_and_split_from_a_two_hand_carry():
     d = two_hand_carry()
     gen = segment(d).events

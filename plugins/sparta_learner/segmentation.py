@@ -165,7 +165,17 @@ def _spread(v: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=-1))))
 
 
-def together(rel: np.ndarray, centre: np.ndarray) -> bool:
+TURN_LENGTH = 0.1  # m: in together(), a turn of 1 rad counts as 0.1 m of motion
+
+
+def _turn(R: np.ndarray) -> float:
+    """The RMS angle (rad) of rotations ``R (n, 3, 3)`` from the middle one."""
+    Rm = R[len(R) // 2]
+    cos = 0.5 * (np.einsum("ij,nij->n", Rm, R) - 1.0)  # tr(Rm^T R) = 1 + 2 cos(angle)
+    return float(np.sqrt(np.mean(np.arccos(np.clip(cos, -1.0, 1.0)) ** 2)))
+
+
+def together(rel: np.ndarray, centre: np.ndarray, rel_rot=None, rot=None) -> bool:
     """Whether a pair moved more together than apart over the frames of Z.
 
     ``rel`` is one object's position in the other's frame, ``centre`` the pair's midpoint
@@ -175,14 +185,25 @@ def together(rel: np.ndarray, centre: np.ndarray) -> bool:
     other hand carries, or past it, moves in its frame as fast as the two move. High MI
     alone says only that both moved; without this test such a pair gets a connectivity
     model so wide (tens of centimetres) that its edge never ends.
+
+    With ``rel_rot`` (the one object's rotation in the other's frame) and ``rot`` (the
+    other's world rotation, both (n, 3, 3)), turns count too, each radian as
+    ``TURN_LENGTH``: a knob turned in place moves neither its position nor the midpoint,
+    but it turns with the hand and not in the hand's frame.
     """
     ok = np.isfinite(rel).all(axis=-1) & np.isfinite(centre).all(axis=-1)
     if ok.sum() < 2:
         return True
-    return _spread(rel[ok]) < _spread(centre[ok])
+    apart, moved = _spread(rel[ok]) ** 2, _spread(centre[ok]) ** 2
+    if rel_rot is not None and rot is not None:
+        apart += (TURN_LENGTH * _turn(rel_rot[ok])) ** 2
+        moved += (TURN_LENGTH * _turn(rot[ok])) ** 2
+    return apart < moved
 
 
-def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, rel=None) -> list[Edge]:
+def pair_edges(
+    mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, rel=None, rel_rot=None, rot=None
+) -> list[Edge]:
     """The edges of one object pair from its MI signal and its distances (NaN where hidden).
 
     The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
@@ -190,8 +211,16 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, r
     the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
     With ``centre`` and ``rel`` (the pair's midpoints and j's position in i's frame, (T, 3)),
     a run of high MI whose pair did not move more together than apart (:func:`together`)
-    forms no edge and refines none.
+    forms no edge and refines none; ``rel_rot`` and ``rot`` ((T, 3, 3): j's rotation in i's
+    frame, i's in the world) let turns count in that test.
     """
+
+    def apart(a, b):
+        if centre is None:
+            return False
+        turns = (rel_rot[a:b], rot[a:b]) if rel_rot is not None and rot is not None else (None, None)
+        return not together(rel[a:b], centre[a:b], *turns)
+
     z_dist = dist
     dist = dist if scored is None else scored
     hi = mi_p >= prm.alpha_MI
@@ -204,7 +233,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, r
         k += 1
         if s <= prev_end or (e - s) <= prm.alpha_Z:
             continue
-        if centre is not None and not together(rel[s:e], centre[s:e]):
+        if apart(s, e):
             continue
         z = [z_dist[s:e]]
         mu, sigma = _fit(z[0], prm.min_edge_std)
@@ -212,7 +241,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, r
         while k < len(runs) and runs[k][0] <= b:  # later high-MI runs inside the edge refine it
             r0, r1 = runs[k]
             k += 1
-            if centre is not None and not together(rel[r0:r1], centre[r0:r1]):
+            if apart(r0, r1):
                 continue
             z.append(z_dist[r0:r1])
             mu, sigma = _fit(np.concatenate(z), prm.min_edge_std)
@@ -352,7 +381,14 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         Ri = demo.poses[at, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (len(at), 3, 3))
         rel = np.full((T, 3), np.nan)
         rel[at] = np.einsum("tji,tj->ti", Ri, pos[at, j] - pos[at, i])
-        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel)
+        turns: tuple = None, None
+        if not prm.positions_only:  # and how j turns in i's frame, and i in the world
+            rel_rot, rot = np.full((T, 3, 3), np.nan), np.full((T, 3, 3), np.nan)
+            rel_rot[at], rot[at] = np.einsum("tji,tjk->tik", Ri, demo.poses[at, j, :3, :3]), Ri
+            turns = rel_rot, rot
+        edges += pair_edges(
+            mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel, *turns
+        )
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]
