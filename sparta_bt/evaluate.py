@@ -10,6 +10,7 @@ the CLI (documented in ``docs/formats.md``).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from scipy.optimize import linear_sum_assignment
 from . import geometry, learn, metrics
 from .events import WORLD
 from .features import similarity
+from .learn.extraction import goal_frames
 
 
 @dataclass
@@ -93,13 +95,17 @@ def heldout_loglik(skeleton, demo, learner) -> float | None:
 
     Each skeleton step is matched, in order, to the first later event of the demonstration's
     own segmentation with the same moved objects and receiving graph; goals are evaluated
-    at that event's frame. None when no step can be matched.
+    at that event's goal frame, as the learner takes them (:func:`~sparta_bt.learn.extraction.goal_frames`).
+    None when no step can be matched.
     """
     omap = _object_map(skeleton, demo)
     if not omap:
         return None
     inv = {v: k for k, v in omap.items()}
-    events = [e for e in learner.segment(demo) if e.type == "add"]
+    found = learner.segment(demo)
+    events = [
+        dataclasses.replace(e, frame=f) for e, f in zip(found, goal_frames(found, demo.n_frames)) if f is not None
+    ]
     logs, pos = [], 0
     for step in skeleton.steps:
         want = (frozenset(step.objects), step.to)

@@ -9,9 +9,9 @@
    as multisets of (objects, receiving graph) (order is left to step 7). A demonstration
    may be the template only if, for more than alpha_A of the others, it has at least
    alpha_A of their Adds; among those, the one with the fewest events is the template (the
-   paper's rule), so one that failed (few or no events) is not taken for the task. (By
-   counts alone, a demonstration that lost exactly half of its events cannot be told from
-   a minimal one beside demonstrations with an extra, optional pick; it may be taken.)
+   paper's rule), so one that failed (few or no events) is not taken for the task; before
+   that, the one that missed the fewest Adds most demonstrations show (:meth:`Extractor.
+   _missed`: its objects end up displaced there anyway, so its segmentation lost them).
    With three or more demonstrations, one that has no more than alpha_A of the
    template's Adds is set aside: it disagrees with the rest (a failed recording or
    segmentation), and the skeleton is fitted without it (:func:`fit_skeleton` matches
@@ -34,6 +34,12 @@
    normal CDF; the combination with the lowest mean CDF wins (it holds the most
    distinctly low-entropy relations). Beyond ``max_combinations`` the combination is found
    by coordinate descent on the mean entropy instead.
+   The relative poses of an Add are taken at its *goal frame* (:func:`goal_frames`), not at
+   the event's: the middle of the span up to the demonstration's next event, over which the
+   state the Add makes lasts (the object rests where it was set down, or sits still in the
+   hand). The event's own frame lies where the segmentation's tolerance ends, while the hand
+   still comes in: a goal taken there was off towards the approach by about twice the
+   tracking noise, the same way in every demonstration.
 6. The step keeps, per moved object, the references whose entropy is at most the mean over
    its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
    A step seen in no more than alpha_A of the demonstrations is dropped (when there are
@@ -89,6 +95,28 @@ class GEvent:
     graph: frozenset
     demo: int
     frame: int
+    at: int | None = None  # the frame its goals' poses come from (:func:`goal_frames`; None: ``frame``)
+
+    @property
+    def goal_frame(self) -> int:
+        """The frame whose poses the event's goals use."""
+        return self.frame if self.at is None else self.at
+
+
+def goal_frames(events, n_frames: int) -> list[int | None]:
+    """Per event of one demonstration (in order), the frame whose poses its goals use: for an Add, the middle of
+    the frames from it to the next event's (or the last frame), over which what it made lasts; for any other
+    event, or one without a frame, None (its own frame)."""
+    frames = sorted({e.frame for e in events if e.frame is not None})
+    out: list[int | None] = []
+    for e in events:
+        if e.type != "add" or e.frame is None:
+            out.append(None)
+            continue
+        k = int(np.searchsorted(frames, e.frame, side="right"))
+        end = frames[k] if k < len(frames) else n_frames
+        out.append((e.frame + end) // 2 if end - e.frame > 1 else e.frame)
+    return out
 
 
 def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
@@ -100,14 +128,14 @@ def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
     manipulators are matched.
     """
     out = []
-    for e in events:
+    for e, at in zip(events, goal_frames(events, demo.n_frames)):
         objs = frozenset(gid[demo.index(o)] for o in e.objects if demo.index(o) in gid)
         graph = frozenset(gid[demo.index(o)] for o in e.graph if demo.index(o) in gid)
         if e.type == "add":
             to = WORLD if e.to == WORLD else gid.get(demo.index(e.to))
             if to is None or not objs:
                 continue
-            out.append(GEvent("add", objs, to, frozenset(), graph, n, e.frame))
+            out.append(GEvent("add", objs, to, frozenset(), graph, n, e.frame, at))
         else:
             ms = frozenset(gid[demo.index(m)] for m in e.manipulators if demo.index(m) in gid)
             if len(ms) == 2:
@@ -201,7 +229,7 @@ class Extractor:
                     if not objs:
                         continue
                     graph = e.graph if e.to == WORLD else (e.graph & keep)
-                    e = GEvent("add", objs, e.to, e.manipulators, graph, e.demo, e.frame)
+                    e = GEvent("add", objs, e.to, e.manipulators, graph, e.demo, e.frame, e.at)
                 new.append(e)
             out.append(new)
         self.gevents = out
@@ -260,7 +288,9 @@ class Extractor:
                 continue
             R = np.array(r, dtype=int)
             events: dict = {}  # each event once, in order
-            at = np.array([[events.setdefault((e.demo, e.frame), len(events)) for e in combos[c]] for c in members])
+            at = np.array(
+                [[events.setdefault((e.demo, e.goal_frame), len(events)) for e in combos[c]] for c in members]
+            )
             P = np.stack([self._poses(n, f) for n, f in events])  # (U, G, 4, 4)
             inv_refs = geometry.inverse(P[:, R])  # (U, L, 4, 4)
             rels, oks = [], []
