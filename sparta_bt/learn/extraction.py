@@ -34,12 +34,12 @@
    normal CDF; the combination with the lowest mean CDF wins (it holds the most
    distinctly low-entropy relations). Beyond ``max_combinations`` the combination is found
    by coordinate descent on the mean entropy instead.
-   The relative poses of an Add are taken at its *goal frame* (:func:`goal_frames`), not at
-   the event's: the middle of the span up to the demonstration's next event, over which the
-   state the Add makes lasts (the object rests where it was set down, or sits still in the
-   hand). The event's own frame lies where the segmentation's tolerance ends, while the hand
-   still comes in: a goal taken there was off towards the approach by about twice the
-   tracking noise, the same way in every demonstration.
+   The relative poses of a placement (an Add to the world) are taken at its *goal frame*
+   (:func:`goal_frames`), not at the event's: the middle of the span up to the
+   demonstration's next event, over which the objects rest where they were set down. The
+   release's own frame lies where the segmentation's tolerance ends, while the hand still
+   lowers the object: a goal taken there was off towards the approach by about twice the
+   tracking noise, the same way in every demonstration. A grasp keeps its frame.
 6. The step keeps, per moved object, the references whose entropy is at most the mean over
    its references; with ``minimize`` a world step keeps only the lowest-entropy reference.
    A step seen in no more than alpha_A of the demonstrations is dropped (when there are
@@ -104,13 +104,16 @@ class GEvent:
 
 
 def goal_frames(events, n_frames: int) -> list[int | None]:
-    """Per event of one demonstration (in order), the frame whose poses its goals use: for an Add, the middle of
-    the frames from it to the next event's (or the last frame), over which what it made lasts; for any other
-    event, or one without a frame, None (its own frame)."""
+    """Per event of one demonstration (in order), the frame whose poses its goals use: for an Add to the world (a
+    placement), the middle of the frames from it to the next event's (or the last frame), over which the objects
+    rest where they were set down; for any other event, or one without a frame, None (its own frame).
+
+    A grasp keeps its own frame: in the hand the object can shift once it is carried (a plate sagging under its
+    load), and the grasp is how the hand took it."""
     frames = sorted({e.frame for e in events if e.frame is not None})
     out: list[int | None] = []
     for e in events:
-        if e.type != "add" or e.frame is None:
+        if e.type != "add" or e.to != WORLD or e.frame is None:
             out.append(None)
             continue
         k = int(np.searchsorted(frames, e.frame, side="right"))
