@@ -84,6 +84,19 @@ def test_run_in_the_simulation(tmp_path):
     # an edited tree is not lost to the next run: it is kept beside the new one, and the run says so
     edited = (out / "tree.xml").read_text().replace('num_attempts="3"', 'num_attempts="4"', 1)
     (out / "tree.xml").write_text(edited)
+    # run as edited first (the README's loop): the folder's tree is still the user's, not sparta-bt's
+    r = run(
+        "run",
+        str(ROOT / "tasks" / "stack.yaml"),
+        "--sim",
+        "--seed",
+        "2",
+        "--tree",
+        str(out / "tree.xml"),
+        "-o",
+        str(out),
+    )
+    assert r.returncode == 0 and (out / "tree.xml").read_text() == edited, r.stdout + r.stderr
     r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
     assert r.returncode == 0 and "kept the edit as" in r.stdout, r.stdout
     assert (out / "tree.edited.xml").read_text() == edited and (out / "tree.xml").read_text() != edited

@@ -142,7 +142,10 @@ def prepare(
     notes = [note] if (note := keep_edited_tree(out / "tree.xml", text, tree_file)) else []
     skeleton.save(out / "skeleton.yaml")
     tree_xml.save(text, out / "tree.xml")
-    stamp(out / "tree.xml")
+    if tree_file is None:
+        stamp(out / "tree.xml")
+    else:  # the user's tree: not what sparta-bt wrote, so a later compile keeps it aside (tree.edited.xml)
+        (out / "tree.sha256").unlink(missing_ok=True)
     owned = contextlib.ExitStack()
     if backend is None:
         from ..sim.backend import make_sim
