@@ -111,6 +111,17 @@ def test_eval_run_streams_resumes_and_judges(tmp_path, capsys):
     both = json.loads(out.read_text())
     assert [e["seed"] for e in both["episodes"]] == [5000, 5001]
     assert both["episodes"][0] == first["episodes"][0]  # kept, not run again
+    # --resume refuses a file it would lose episodes of, and leaves it as it is: another task's sweep, a shorter
+    # sweep (seed 5001 would go), what is no sweep at all
+    toast, bad = tmp_path / "toast.json", tmp_path / "bad.json"
+    toast.write_text(json.dumps({**both, "task": "toast"}))
+    bad.write_text('{"task": "stack", "episodes": [1, 2]}')
+    capsys.readouterr()
+    for f, n, says in [(toast, "2", "a sweep of task 'toast'"), (out, "1", "seeds 5001..5001"), (bad, "2", "expected")]:
+        before = f.read_bytes()
+        assert main([*args, "--episodes", n, "--json", str(f), "--resume", "--workers", "1"]) == 2
+        err = capsys.readouterr().err
+        assert says in err and str(f) in err and f.read_bytes() == before, err
     tree = tmp_path / "tree.xml"  # an edited tree that does nothing: every seed fails its predicates
     tree.write_text(
         '<root BTCPP_format="4" main_tree_to_execute="stack"><BehaviorTree ID="stack">'
@@ -147,3 +158,7 @@ def test_eval_in_processes_and_on_a_dask_cluster_equals_the_serial_run(tmp_path,
     resumed = json.loads(part.read_text())
     assert resumed["jobs"][0]["model"]["structural_accuracy_by_n"]["8"] == -1.0  # reused, not run again
     assert resumed["jobs"][1] == out["serial"]["jobs"][1]
+    # a sweep of fewer sets would drop the other set's job from the file: refused, the file as it was
+    before = part.read_bytes()
+    assert main(["eval", sources[0], "--repeats", "2", "--json", str(part), "--resume", "--workers", "1"]) == 2
+    assert part.read_bytes() == before

@@ -214,6 +214,31 @@ def cmd_skeleton_show(args) -> int:
     return 0
 
 
+def _resumed_jobs(path: Path, keys: set) -> dict[str, dict]:
+    """The finished jobs of the sweep in ``path``, by key, for ``--resume``; a file that is not an eval sweep's, or
+    that holds jobs this sweep does not run (they would be dropped from it), is refused and left as it is."""
+    import json
+
+    from ..files import LocatedError, read_text
+
+    try:
+        jobs = json.loads(read_text(path, "sweep file"))["jobs"]
+        old = {j["key"]: j for j in jobs}
+        if not all(isinstance(j, dict) and {"rows", "model"} <= set(j) for j in jobs):
+            raise TypeError
+    except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+        raise LocatedError(path, None, "--resume: expected the JSON an eval --json writes ({jobs: [...]})") from None
+    other = [k for k in old if k not in keys]
+    if other:
+        raise LocatedError(
+            path,
+            None,
+            f"--resume: this file holds {len(other)} job(s) of sets or learners this sweep does not run "
+            "(resuming would drop them); give the same sets and learners, or another --json file",
+        )
+    return old
+
+
 def cmd_eval(args) -> int:
     """EDS / SD per demonstration; structural accuracy, partial order and held-out likelihood per set."""
     import json
@@ -243,7 +268,7 @@ def cmd_eval(args) -> int:
 
     finished: dict[int, dict] = {}
     if args.resume and Path(args.json).exists():
-        old = {j["key"]: j for j in json.loads(Path(args.json).read_text()).get("jobs", [])}
+        old = _resumed_jobs(Path(args.json), {key(job) for job in jobs})
         finished = {i: old[key(job)] for i, job in enumerate(jobs) if key(job) in old}
 
     def record(i, res) -> None:

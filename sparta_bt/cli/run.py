@@ -78,6 +78,40 @@ def cmd_run(args) -> int:
     return 0 if report.success else 1
 
 
+def _resumed_episodes(path: Path, task: str, seeds: list[int]) -> dict[int, dict]:
+    """The episodes of the sweep in ``path`` that ``--resume`` keeps (all but those that ended in an error), by
+    seed; a file that is not this sweep's, or whose episodes it would drop, is refused (it is left as it is)."""
+    import json
+
+    from ..files import LocatedError, read_text
+
+    try:
+        old = json.loads(read_text(path, "sweep file"))
+        episodes = old["episodes"]
+        by_seed = {int(e["seed"]): e for e in episodes}
+        if not isinstance(old["task"], str) or not all(isinstance(e, dict) and "tree_status" in e for e in episodes):
+            raise TypeError
+    except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+        raise LocatedError(
+            path, None, "--resume: expected the JSON an eval-run --json writes ({task, seeds, episodes})"
+        ) from None
+    if old["task"] != task:
+        raise LocatedError(
+            path,
+            None,
+            f"--resume: this file holds a sweep of task {old['task']!r}, not {task!r}; give another --json file",
+        )
+    dropped = sorted(set(by_seed) - set(seeds))
+    if dropped:
+        raise LocatedError(
+            path,
+            None,
+            f"--resume: this file holds episodes of seeds {dropped[0]}..{dropped[-1]} outside this sweep's "
+            f"{seeds[0]}..{seeds[-1]} (resuming would drop them); give the same --first-seed and --episodes, or another file",
+        )
+    return {k: e for k, e in by_seed.items() if e["tree_status"] != "error"}
+
+
 def cmd_eval_run(args) -> int:
     """Run a task on ``--episodes`` seeds from ``--first-seed`` and report the success rate (and the failures)."""
     import json
@@ -93,17 +127,13 @@ def cmd_eval_run(args) -> int:
     task = load_task(args.task)
     if args.tree:
         tree_xml.load(args.tree, {o.name for o in task.objects})  # a bad tree is refused before any episode
+    seeds = [args.first_seed + k for k in range(args.episodes)]
+    episodes: dict[int, dict] = {}
+    if args.resume and Path(args.json).exists():  # refused before anything is learned or run
+        episodes = _resumed_episodes(Path(args.json), task.name, seeds)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     if skeleton is None and not args.tree:
         skeleton = learn_task(task)
-    seeds = [args.first_seed + k for k in range(args.episodes)]
-    episodes: dict[int, dict] = {}
-    if args.resume and Path(args.json).exists():
-        old = json.loads(Path(args.json).read_text())
-        if old.get("task") == task.name:
-            episodes = {
-                e["seed"]: e for e in old.get("episodes", []) if e["seed"] in seeds and e["tree_status"] != "error"
-            }
 
     def write() -> None:
         done = [episodes[s] for s in seeds if s in episodes]
