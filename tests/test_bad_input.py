@@ -283,6 +283,64 @@ def test_tree_port_values_are_checked(tmp_path, old, new, expect):
     refused(["check", p], f"{p}:", expect)
 
 
+def _trees(bodies: dict, main: str = "main") -> str:
+    return (
+        f'<root BTCPP_format="4" main_tree_to_execute="{main}">'
+        + "".join(f'<BehaviorTree ID="{k}">{v}</BehaviorTree>' for k, v in bodies.items())
+        + "</root>"
+    )
+
+
+@pytest.mark.parametrize(
+    "case, expect",
+    [
+        ("fan-out", "more than 10000 nodes with its SubTrees expanded"),  # 10^8 nodes: it hung
+        ("chain", "nested deeper than 64 levels with the SubTrees expanded"),  # a RecursionError
+        ("duplicate", "a second <BehaviorTree ID='main'>"),  # the second was built, the first checked
+    ],
+)
+def test_a_tree_that_subtrees_make_huge_or_that_hides_a_second_main_tree_is_refused(tmp_path, case, expect):
+    if case == "fan-out":  # eight trees, each of ten SubTrees of the next: 2 KB of XML
+        fan = "<Sequence>" + '<SubTree ID="t{}"/>' * 10 + "</Sequence>"
+        text = _trees(
+            {
+                "main": '<SubTree ID="t1"/>',
+                **{f"t{k}": fan.format(*[k + 1] * 10) for k in range(1, 8)},
+                "t8": "<AlwaysSuccess/>",
+            }
+        )
+    elif case == "chain":  # forty trees, each ten Sequences deep around a SubTree of the next
+        deep = lambda inner: "<Sequence>" * 10 + inner + "</Sequence>" * 10  # noqa: E731
+        text = _trees(
+            {
+                "main": '<SubTree ID="t1"/>',
+                **{f"t{k}": deep(f'<SubTree ID="t{k + 1}"/>') for k in range(1, 40)},
+                "t40": "<AlwaysSuccess/>",
+            }
+        )
+    else:
+        text = _trees({"main": "<AlwaysSuccess/>"}).replace(
+            "</root>", '<BehaviorTree ID="main"><Sleep msec="-5"/></BehaviorTree></root>'
+        )
+    p = tmp_path / "tree.xml"
+    p.write_text(text)
+    refused(["check", p], f"{p}:", expect)
+
+
+def test_a_parallel_count_from_the_blackboard_is_left_to_the_run(tmp_path):
+    p = tmp_path / "tree.xml"
+    p.write_text(
+        _trees(
+            {
+                "main": '<Sequence><Script code="n := 2"/><Parallel success_count="{n}"><AlwaysSuccess/>'
+                "<AlwaysSuccess/></Parallel></Sequence>"
+            }
+        )
+    )
+    rc, out, err = run_cli(["check", str(p)])
+    assert rc == 0 and "Traceback" not in err, err
+
+
 # ---- 11. output paths ----------------------------------------------------------------------------
 
 

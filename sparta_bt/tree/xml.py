@@ -28,7 +28,8 @@ from .nodes import NODE_TYPES
 from .ports import ARM, ObjectName, Port, PortError
 from .standard import CHILDREN, STANDARD
 
-MAX_DEPTH = 64  # nesting of tree elements
+MAX_DEPTH = 64  # nesting of tree elements, SubTrees expanded too
+MAX_NODES = 10000  # nodes of the tree with its SubTrees expanded (a few SubTrees of SubTrees can make billions)
 
 
 _DECL_ENCODING = re.compile(r"""^(<\?xml[^>]*?)\s+encoding\s*=\s*["'][^"']*["']""")
@@ -117,9 +118,17 @@ def parse(text: str, path="<tree>") -> TreeNode:
     return root[0]
 
 
-def _check_node(el: TreeNode, path, objects: set | None, trees: dict, nodes: dict | None, seen: tuple = ()) -> None:
+def _check_node(
+    el: TreeNode, path, objects: set | None, trees: dict, nodes: dict | None, seen: tuple = (), walk=None, depth=0
+) -> None:
+    walk = [0] if walk is None else walk  # the nodes seen so far, SubTrees expanded
+    walk[0] += 1
+    if walk[0] > MAX_NODES:
+        raise TreeFileError(path, el.line, f"the tree has more than {MAX_NODES} nodes with its SubTrees expanded")
+    if depth >= MAX_DEPTH:
+        raise TreeFileError(path, el.line, f"nodes nested deeper than {MAX_DEPTH} levels with the SubTrees expanded")
     if el.tag == SUBTREE:
-        _check_subtree(el, path, objects, trees, nodes, seen)
+        _check_subtree(el, path, objects, trees, nodes, seen, walk, depth)
         return
     try:
         cls = node_class(el.tag, nodes)
@@ -170,14 +179,16 @@ def _check_node(el: TreeNode, path, objects: set | None, trees: dict, nodes: dic
         raise TreeFileError(path, el.line, f"<{el.tag}> takes no children")
     if el.tag == "Parallel" and standard:
         for k in ("success_count", "failure_count"):
+            if KEY.match(el.attrs.get(k, "")):
+                continue  # read from the blackboard when the node runs
             c = ports[k].parse(el.attrs.get(k, ports[k].default_value), k)
-            if not KEY.match(el.attrs.get(k, "")) and (c == 0 or abs(c) > n + (1 if c < 0 else 0)):
+            if c == 0 or abs(c) > n + (1 if c < 0 else 0):
                 raise TreeFileError(path, el.line, f"<Parallel>: {k} {c}: expected 1..{n} or -1..-{n + 1}")
     for c in el.children:
-        _check_node(c, path, objects, trees, nodes, seen)
+        _check_node(c, path, objects, trees, nodes, seen, walk, depth + 1)
 
 
-def _check_subtree(el: TreeNode, path, objects, trees: dict, nodes, seen: tuple) -> None:
+def _check_subtree(el: TreeNode, path, objects, trees: dict, nodes, seen: tuple, walk, depth: int) -> None:
     """A ``<SubTree ID=...>``: the tree it names exists and is valid; the other attributes remap its ports."""
     sub = el.attrs.get("ID")
     if sub is None:
@@ -192,7 +203,7 @@ def _check_subtree(el: TreeNode, path, objects, trees: dict, nodes, seen: tuple)
     if auto not in ("true", "false"):
         raise TreeFileError(path, el.line, f"<SubTree>: _autoremap {brief(auto)}: expected true or false")
     body = trees[sub]
-    _check_node(body.children[0], path, objects, trees, nodes, (*seen, sub))
+    _check_node(body.children[0], path, objects, trees, nodes, (*seen, sub), walk, depth + 1)
 
 
 def validate(text: str, path="<tree>", objects: set | None = None, nodes: dict | None = None) -> str | None:
@@ -214,7 +225,11 @@ def _validated(text: str, path, objects: set | None, nodes: dict | None = None) 
     for t in trees:
         if len(t.children) != 1:
             raise TreeFileError(path, t.line, "a <BehaviorTree> holds exactly one root node")
-    by_id = {t.attrs.get("ID"): t for t in trees}
+    by_id: dict = {}
+    for t in trees:
+        if t.attrs.get("ID") in by_id:  # BT.CPP refuses it; py_trees would build the last, which was not checked
+            raise TreeFileError(path, t.line, f"a second <BehaviorTree ID={brief(t.attrs.get('ID'))}>: IDs are unique")
+        by_id[t.attrs.get("ID")] = t
     _check_node(tree.children[0], path, objects, by_id, nodes, (main,))
     return main, tree
 
