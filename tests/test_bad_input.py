@@ -404,6 +404,73 @@ def test_a_refused_tree_does_not_replace_the_runs_tree(tmp_path):
     assert (out / "tree.xml").read_text() == TREE_TEXT
 
 
+@pytest.mark.parametrize(
+    "old, new, expect",
+    [
+        ('object="green_block"', 'object="{nokey}"', "port 'object': nothing on the blackboard"),  # NoDataAvailable
+        ('object="green_block"', 'object="{who}"', "port 'object': unknown object 'ghost'"),  # a KeyError in a skill
+        ('timeout="40"', 'timeout="{who}"', "port 'timeout'"),  # a PortError, a ValueError
+    ],
+)
+def test_a_port_value_from_the_blackboard_that_cannot_be_used_stops_the_run_in_one_line(tmp_path, old, new, expect):
+    """``check`` cannot know what a ``{key}`` will hold; when the node runs, a value it cannot use stops the run
+    with one line naming the node and the port (it ended in a traceback), and report.json says why."""
+    grasp = (
+        '<Grasp name="Grasp green_block with right arm" object="green_block" arm="right" timeout="40"'
+        ' mean="0 0 0.094 3.13 -0.03 -0.01" sd="0.005 0.005 0.005 0.025 0.025 0.02"/>'
+    )
+    body = f"""<Sequence name="s"><Script code="who := 'ghost'"/>{grasp.replace(old, new, 1)}</Sequence>"""
+    tree = tmp_path / "tree.xml"
+    tree.write_text(
+        f'<root BTCPP_format="4" main_tree_to_execute="stack"><BehaviorTree ID="stack">{body}</BehaviorTree></root>'
+    )
+    out = tmp_path / "run"
+    line = refused(["run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--tree", tree, "-o", out], expect)
+    assert "Grasp green_block" in line
+    assert expect in json.loads((out / "report.json").read_text())["reason"]
+
+
+def test_scripts_that_overflow_nest_or_mix_types_fail_as_scripts():
+    from sparta_bt.tree import script
+
+    class Board(dict):
+        def set(self, k, v):
+            self[k] = v
+
+    for code, says in [
+        ("-'a'", "unary"),
+        ("9" * 400 + " * 1.5", "too large"),
+        ("'a' * 99999999999999999999", "longer than"),
+        ("-" * 5000 + "1", "nested too deeply"),
+        ("1+" * 20000 + "1", "nested too deeply"),
+    ]:
+        with pytest.raises(script.ScriptError, match=says):
+            script.run(code, Board())
+    assert script.run("x := 3; x * 2", Board()) == 6
+
+
+def test_trace_show_prints_what_the_run_wrote_as_text(tmp_path):
+    """A halt line, a node whose name holds rich markup, a message that is not text: shown, not a MarkupError."""
+    trace = tmp_path / "trace.jsonl"
+    rows = [
+        {"t": 0.0, "uid": 2, "node": "Grasp [/] green", "type": "Grasp", "status": "RUNNING", "message": "[red]"},
+        {"t": 1.0, "uid": 2, "node": "x", "type": "Grasp", "status": "FAILURE", "message": 5},
+        {"t": 5.0, "event": "halted", "message": "the robot side is gone [/]"},
+    ]
+    trace.write_text("\n".join(json.dumps(r) for r in rows) + "\n")
+    rc, out, err = run_cli(["trace", "show", str(trace)])
+    assert rc == 0 and "Traceback" not in err, err
+    assert "Grasp [/] green" in out and "HALTED" in out and "the robot side is gone [/]" in out
+
+
+def test_a_goal_rotation_beyond_two_pi_is_refused(tmp_path):
+    import re
+
+    p = tmp_path / "tree.xml"
+    p.write_text(re.sub(r'mean="([^ ]+ [^ ]+ [^ ]+) [^"]+"', r'mean="\1 1e200 0 0"', TREE_TEXT, count=1))
+    refused(["check", p], f"{p}:", "rotation of at most 2 pi")
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_an_interrupted_run_keeps_its_trace(tmp_path, sig):
     out = tmp_path / "run"

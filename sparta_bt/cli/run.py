@@ -37,6 +37,8 @@ def cmd_run(args) -> int:
             say(f"learning {task.name} from {task.demo_dir} ...")
             skeleton = learn_task(task)
         backend = BridgeBackend(args.bridge, keys=args.keys, takeover=args.takeover)
+    from rich.markup import escape  # names and reasons are the user's text, not markup
+
     out = Path(args.output) if args.output else Path("runs") / task.name
     con = console()
     state = {"last": -1.0}
@@ -46,7 +48,7 @@ def cmd_run(args) -> int:
             state["last"] = t
             node = tip.name.rsplit(".", 1)[-1] if tip is not None else "-"
             msg = tip.feedback_message if tip is not None and tip.feedback_message else ""
-            con.print(f"[dim]t={t:6.1f} s[/dim]  {node}  [dim]{msg.rsplit(': ', 1)[-1][:60]}[/dim]")
+            con.print(f"[dim]t={t:6.1f} s[/dim]  {escape(node)}  [dim]{escape(msg.rsplit(': ', 1)[-1][:60])}[/dim]")
 
     if skeleton is None and args.tree is None:
         say(f"learning {task.name} from {task.demo_dir} ...")
@@ -66,15 +68,17 @@ def cmd_run(args) -> int:
         monitor=(lambda url: con.print(f"monitor: {url}")) if args.monitor == 0 else args.monitor,
     )
     for pred, ok in report.predicates.items():
-        con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {pred}")
+        con.print(f"  {'[green]✓[/green]' if ok else '[red]✕[/red]'} {escape(pred)}")
     for st in report.steps:
-        con.print(f"  {st['name']}: {st['status']} in {st['duration_s']:.1f} s {st['reason']}")
-    verdict = "[green]task achieved[/green]" if report.success else f"[red]task not achieved[/red] {report.reason}"
+        con.print(f"  {escape(st['name'])}: {st['status']} in {st['duration_s']:.1f} s {escape(st['reason'])}")
+    verdict = (
+        "[green]task achieved[/green]" if report.success else f"[red]task not achieved[/red] {escape(report.reason)}"
+    )
     for note in report.notes:
-        con.print(f"[yellow]note:[/yellow] {note}")
+        con.print(f"[yellow]note:[/yellow] {escape(note)}")
     if report.video:
-        con.print(f"recorded {report.video} (and the last frame, {Path(report.video).parent / 'last.png'})")
-    con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {out}/")
+        con.print(escape(f"recorded {report.video} (and the last frame, {Path(report.video).parent / 'last.png'})"))
+    con.print(f"{verdict}  (sim {report.sim_time_s:.1f} s, wall {report.wall_time_s:.1f} s); wrote {escape(str(out))}/")
     return 0 if report.success else 1
 
 

@@ -95,6 +95,7 @@ def cmd_trace_replay(args) -> int:
 def cmd_trace_show(args) -> int:
     """A timeline of a run's node statuses (``trace.jsonl``), with the run's halts and resumptions; each node's
     type, and its ports from the run's ``tree.xml`` beside the trace."""
+    from rich.markup import escape  # node names and messages are the user's text, not markup
     from rich.table import Table
 
     from ..run import read_trace
@@ -112,8 +113,9 @@ def cmd_trace_show(args) -> int:
         own = f"{r['node']}: "  # a node's message starts with its own dotted name: keep what it says
         if own in msg:
             msg = msg[msg.index(own) + len(own) :]
-        status = f"[{colours.get(r['status'], '')}]{r['status']}[/]"
-        table.add_row(f"{r['t']:.2f}", r["node"], r.get("type", ""), ports.get(r["node"], ""), status, msg[:100])
+        status = f"[{colours[r['status']]}]{r['status']}[/]" if r["status"] in colours else escape(r["status"])
+        cells = (r["node"], r.get("type", ""), ports.get(r["node"], ""))
+        table.add_row(f"{r['t']:.2f}", *(escape(c) for c in cells), status, escape(msg[:100]))
     console().print(table)
     if args.json:
         shown = [r for r in records if args.all or r["status"] != "INVALID"]

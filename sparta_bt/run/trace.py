@@ -145,7 +145,7 @@ def read_trace(path) -> list[dict]:
                     "node": str(r["node"]),
                     "type": str(r.get("type") or ""),
                     "status": str(r["status"]),
-                    "message": r.get("message") or "",
+                    "message": str(r.get("message") or ""),
                 }
             )
         except (ValueError, KeyError, TypeError, AttributeError, RecursionError):

@@ -37,6 +37,7 @@ from ..control import skills
 from ..control.likelihood import Goal, Term
 from ..control.qp import ControllerConfig, LikelihoodQP
 from ..control.smoothing import Stream
+from ..files import LocatedError, brief
 from ..robot import ChainUnion, RobotModel
 from .ports import (
     ARM,
@@ -51,7 +52,9 @@ from .ports import (
     TEXT,
     TOLERANCE,
     Choice,
+    ObjectName,
     Port,
+    PortError,
     Vector,
     correlation_matrix,
     port,
@@ -87,8 +90,28 @@ class TypedNode(PortsMixin):
         super().__init_subclass__(**kwargs)
 
     def port(self, name: str) -> Any:
-        """The value of port ``name``, parsed by the port's declared type."""
-        return self.PORTS[name].parse(read(self, name), f"{self.name}: {name}")
+        """The value of port ``name``, parsed by the port's declared type.
+
+        A value that is not of the port's type (one a ``{key}`` found on the blackboard: a file's own values are
+        checked when it is read), or an object the scene does not have, is a :class:`NodeError`: the run stops
+        with it, as BT.CPP's tick throws."""
+        info = self.PORTS[name]
+        try:
+            value = info.parse(read(self, name), f"port {name!r}")
+        except PortError as exc:
+            raise NodeError(None, None, f"tree node {short_name(self.name)!r}: {exc}") from None
+        objects = getattr(getattr(self, "context", None), "objects", None)
+        if objects is not None and isinstance(info.kind, ObjectName):
+            for obj in info.kind.names(read(self, name)):
+                if obj not in objects and obj != "world":
+                    raise NodeError(
+                        None, None, f"tree node {short_name(self.name)!r}: port {name!r}: unknown object {brief(obj)}"
+                    )
+        return value
+
+
+class NodeError(LocatedError):
+    """A port a node cannot use when it runs (a ``{key}``'s value of another type, an object not in the scene)."""
 
 
 @dataclass

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from py_trees.ports import PortInformation
+from py_trees.ports import NoDataAvailable, PortInformation
 
 from ..files import brief
 
@@ -91,6 +91,19 @@ class Vector(Text):
     def format(self, value: Any) -> str:
         """Each number with six significant digits."""
         return " ".join(f"{float(x):.6g}" for x in value)
+
+
+class Pose(Vector):
+    """A relative pose ``x y z rx ry rz`` (m, rotation vector in rad): within 100 m, turned at most 2 pi."""
+
+    def parse(self, text: str, what: str = "value") -> np.ndarray:
+        """The six numbers."""
+        v = super().parse(text, what)
+        if np.abs(v[:3]).max() > 100.0 or np.abs(v[3:]).max() > 2 * np.pi or np.linalg.norm(v[3:]) > 2 * np.pi:
+            raise PortError(
+                f"{what}: expected a position within 100 m and a rotation of at most 2 pi, got {brief(text)}"
+            )
+        return v
 
 
 @dataclass(frozen=True)
@@ -230,7 +243,7 @@ def port(kind: Text, description: str = "", default: str | None = None) -> Port:
 OBJECT = ObjectName()
 OBJECTS = ObjectNames()
 ARM = Choice(("right", "left"))
-POSE = Vector(6)
+POSE = Pose(6)
 SPREADS = Spreads(6)
 CORRELATIONS = Correlations()
 TERMS = Terms()
@@ -247,5 +260,7 @@ def read(node, name: str) -> str:
         value = node.get_input(name)
     except TypeError:  # a blackboard entry of another type than text (a number a Script wrote)
         value = node.blackboard_client.get(name)
+    except NoDataAvailable:
+        raise PortError(f"port {name!r}: nothing on the blackboard under its {{key}}") from None
     info = node.PORTS[name]
     return value if isinstance(value, str) else info.format(value)

@@ -23,6 +23,7 @@ class ScriptError(ValueError):
 _TOKEN = re.compile(
     r"\s*(?:(\d+\.\d*|\.\d+|\d+)|('[^']*')|([A-Za-z_][A-Za-z0-9_]*)|(:=|==|!=|<=|>=|&&|\|\||[-+*/<>()!=]))"
 )
+MAX_TEXT = 100_000  # characters a script's text may grow to (a repeated text)
 _BIN = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv}
 _CMP = {
     ast.Eq: operator.eq,
@@ -62,11 +63,19 @@ def _value(node: ast.AST, read):
         return read(node.id)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.Not, ast.USub, ast.UAdd)):
         v = _value(node.operand, read)
-        return (not v) if isinstance(node.op, ast.Not) else (-v if isinstance(node.op, ast.USub) else +v)
-    if isinstance(node, ast.BinOp) and type(node.op) in _BIN:
         try:
-            return _BIN[type(node.op)](_value(node.left, read), _value(node.right, read))
-        except (TypeError, ZeroDivisionError) as exc:
+            return (not v) if isinstance(node.op, ast.Not) else (-v if isinstance(node.op, ast.USub) else +v)
+        except TypeError as exc:
+            raise ScriptError(str(exc)) from None
+    if isinstance(node, ast.BinOp) and type(node.op) in _BIN:
+        a, b = _value(node.left, read), _value(node.right, read)
+        if isinstance(node.op, ast.Mult) and any(isinstance(v, str) for v in (a, b)):
+            n = b if isinstance(a, str) else a
+            if isinstance(n, int) and len(a if isinstance(a, str) else b) * max(n, 0) > MAX_TEXT:
+                raise ScriptError(f"a text longer than {MAX_TEXT} characters")
+        try:
+            return _BIN[type(node.op)](a, b)
+        except (TypeError, ZeroDivisionError, OverflowError, ValueError) as exc:
             raise ScriptError(str(exc)) from None
     if isinstance(node, ast.BoolOp):
         values = (_value(v, read) for v in node.values)
@@ -95,17 +104,27 @@ def run(code: str, blackboard=None):
             tree = ast.parse(text, mode="exec")
         except SyntaxError:
             raise ScriptError(f"cannot read {statement.strip()[:60]!r}") from None
+        except (RecursionError, MemoryError):  # nested thousands deep
+            raise ScriptError(f"nested too deeply to read: {statement.strip()[:60]!r}") from None
         if len(tree.body) != 1:
             raise ScriptError(f"one statement at a time: {statement.strip()[:60]!r}")
         node = tree.body[0]
-        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
-            result = _value(node.value, storage.get)
-            storage.set(node.targets[0].id, result)
-        elif isinstance(node, ast.Expr):
-            result = _value(node.value, storage.get)
-        else:
-            raise ScriptError(f"not an assignment or an expression: {statement.strip()[:60]!r}")
+        try:
+            result = _statement(node, storage, statement)
+        except RecursionError:
+            raise ScriptError(f"nested too deeply to run: {statement.strip()[:60]!r}") from None
     return result
+
+
+def _statement(node: ast.AST, storage, statement: str):
+    """Run one parsed statement; its value."""
+    if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name):
+        result = _value(node.value, storage.get)
+        storage.set(node.targets[0].id, result)
+        return result
+    if isinstance(node, ast.Expr):
+        return _value(node.value, storage.get)
+    raise ScriptError(f"not an assignment or an expression: {statement.strip()[:60]!r}")
 
 
 class _PyTreesBlackboard:
