@@ -196,9 +196,50 @@ def test_fuzzed_sockets_never_take_the_server_down(robot):
     robot.ticks(5)
     client = BridgeBackend(robot.address)
     assert client.request("hello")["version"] == P.VERSION  # still serving
-    assert server.rejected >= 550
+    assert server.rejected + server.refused >= 550  # turned away (a malformed command of no session: refused)
     client.close()
     raw.close()
+
+
+def test_a_flood_of_large_commands_from_another_client_does_not_stall_the_loop():
+    """A client without the robot pushes a hundred commands of 1 MB (33,000 names). Each was read whole before its
+    session was looked at, up to 256 a tick: one tick took most of a second, the watchdog stood still with it. Now
+    a command from anyone but the owner is read no further than its envelope, and a tick reads commands for at
+    most a quarter of a period; the next ticks read the rest, and every one is turned away."""
+    port = free_port()
+    server = RobotServer(NullAdapter(dt=1.0 / 60.0), port=port, rate=60.0)
+    raw = Raw(port)
+    try:
+        names = ["j0"] * 33000
+        big = msgpack.packb(
+            {
+                "v": P.VERSION,
+                "type": "command",
+                "seq": 1,
+                "t": 0.0,
+                "mode": "position",
+                "names": names,
+                "values": [0.0] * len(names),
+                "session": "x" * 32,
+            },
+            use_bin_type=True,
+        )
+        assert len(big) < P.MAX_BYTES
+        for _ in range(100):
+            raw.push.send(big)
+        time.sleep(0.5)  # all of them queued at the server
+        longest, ticks = 0.0, 0
+        while server.refused + server.rejected < 100 and ticks < 1000:
+            t = time.perf_counter()
+            server.tick()
+            longest, ticks = max(longest, time.perf_counter() - t), ticks + 1
+        assert server.refused == 100 and server.rejected == 0
+        assert longest < 0.1, (  # a stall of the loop, not a slow machine
+            f"one tick took {longest * 1e3:.0f} ms, the period is {server.period * 1e3:.0f} ms"
+        )
+    finally:
+        raw.close()
+        server.close()
 
 
 def test_every_request_gets_exactly_one_reply_whatever_its_frames(robot):

@@ -152,8 +152,10 @@ CHECKS = {
 }
 
 
-def decode(data: bytes, expect=None) -> dict:
-    """A validated message, or :class:`ProtocolError` saying what is wrong with it."""
+def decode(data: bytes, expect=None, body: bool = True) -> dict:
+    """A validated message, or :class:`ProtocolError` saying what is wrong with it; with ``body=False`` only its
+    envelope (version, type, seq, time, session), the rest left to :func:`check_body` (a server checks who sent
+    a command before it pays for reading thousands of values)."""
     if not isinstance(data, (bytes, bytearray, memoryview)) or len(data) > MAX_BYTES:
         raise ProtocolError("expected at most 1 MiB of msgpack")
     try:
@@ -178,7 +180,12 @@ def decode(data: bytes, expect=None) -> dict:
         m.get("session") is None or (isinstance(m["session"], str) and len(m["session"]) <= 64),
         "session: expected a session token",
     )
-    check = CHECKS.get(kind)
+    return check_body(m) if body else m
+
+
+def check_body(m: dict) -> dict:
+    """``m`` (a :func:`decode` of its envelope) with its type's own fields validated, or :class:`ProtocolError`."""
+    check = CHECKS.get(m["type"])
     if check:
         check(m)
     return m

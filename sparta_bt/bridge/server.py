@@ -221,7 +221,7 @@ class RobotServer:
 
     WAITS = ("spin", "poll")
 
-    BUDGET = 256  # messages read per socket per tick: a flood cannot stall the loop
+    BUDGET = 256  # messages read per socket per tick, in at most a quarter of a period: a flood cannot stall the loop
     MAX_LEAD = 0.2  # s at the velocity limit: how far a target may lead the measured joints
 
     def __init__(
@@ -315,29 +315,33 @@ class RobotServer:
         return s
 
     def _commands(self) -> bool:
-        """Read the commands waiting; whether one of the owner's was accepted (to apply at once)."""
+        """Read the commands waiting, for at most a quarter of a period; whether one of the owner's was accepted (to
+        apply at once). A command is read whole only once its envelope says it comes from the owner (or is a stop):
+        a flood of large commands from anyone else costs their unpacking only."""
         accepted = False
+        deadline = time.monotonic() + self.period / 4
         for _ in range(self.BUDGET):
-            if not _waiting(self.pull):
+            if not _waiting(self.pull) or time.monotonic() > deadline:
                 return accepted
             raw = self.pull.recv(zmq.NOBLOCK)
             try:
-                m = P.decode(raw, expect=P.COMMANDS)
+                m = P.decode(raw, expect=P.COMMANDS, body=False)
+                kind = m["type"]
+                if kind not in ("stop", "estop"):
+                    s = self._owner_sent(m)
+                P.check_body(m)
             except P.ProtocolError:
                 self.rejected += 1
                 continue
-            kind = m["type"]
+            except Refused:
+                self.refused += 1
+                continue
             if kind in ("stop", "estop"):  # from anyone, whatever its seq: a stop button always works
                 if kind == "estop":
                     self.estop = True
                 else:
                     self.stop_latched = True
                 self._hold()
-                continue
-            try:
-                s = self._owner_sent(m)
-            except Refused:
-                self.refused += 1
                 continue
             if not s.seq < m["seq"] <= s.seq + P.MAX_JUMP:  # stale, repeated or a jump
                 self.refused += 1
@@ -353,8 +357,9 @@ class RobotServer:
         return accepted
 
     def _requests(self):
+        deadline = time.monotonic() + self.period / 4
         for _ in range(self.BUDGET):
-            if not _waiting(self.router):
+            if not _waiting(self.router) or time.monotonic() > deadline:
                 return
             frames = self.router.recv_multipart(zmq.NOBLOCK)
             # REQ peers put an empty delimiter after the envelope; a DEALER may not: then the envelope is the id
