@@ -233,7 +233,9 @@ def demo_figure(demo, window_s: float = SPEED_WINDOW_S):
     """
     plt = pyplot()
     O = demo.n_objects
-    timed = [e for e in demo.events if e.t is not None]
+    t1 = demo.t[-1] if demo.n_frames > 1 else demo.t[0] + 1
+    timed = [e for e in demo.events if e.t is not None and demo.t[0] <= e.t <= t1]  # outside: counted, not drawn
+    outside = sum(e.t is not None for e in demo.events) - len(timed)
     vis_in = max(0.9, 0.2 * O)
     fixed_in = 3.4 + vis_in + 0.9
     fig, (axe, ax, axv) = plt.subplots(
@@ -281,7 +283,18 @@ def demo_figure(demo, window_s: float = SPEED_WINDOW_S):
             a.axvline(ev.t, color=LABELLED, lw=0.8, alpha=0.7)
     if not timed:
         axe.text(0.5, 0.5, "no labelled events", ha="center", va="center", fontsize=7, transform=axe.transAxes)
-    ax.set_xlim(demo.t[0], demo.t[-1] if demo.n_frames > 1 else demo.t[0] + 1)
+    if outside:
+        axe.text(
+            1.0,
+            1.0,
+            f"{outside} label(s) outside the recording's time span",
+            ha="right",
+            va="bottom",
+            fontsize=7,
+            color="tab:red",
+            transform=axe.transAxes,
+        )
+    ax.set_xlim(demo.t[0], t1)
     xs = [float(e.t) for e in timed]
     texts = [event_label(e) for e in timed]
     if timed:
@@ -384,7 +397,8 @@ def segmentation_figure(seg, labelled=None, max_pairs: int = 8):
     timed: list = []
     for e, j in zip(labelled, pairing):
         if e.t is not None:
-            timed.append((e, j))
+            if t[0] <= e.t <= t[-1]:  # a label outside the recording is counted, not drawn
+                timed.append((e, j))
         elif j is not None:
             timed.append((_at(e, generated[j].t), j))
     untimed = len(labelled) - len(timed)
@@ -412,7 +426,7 @@ def segmentation_figure(seg, labelled=None, max_pairs: int = 8):
     fig.suptitle(
         f"{name}: {score}{len(labelled) - missed}/{len(labelled)} labelled events found, "
         f"{len(generated) - len(paired)} generated without a label"
-        + (f" ({untimed} labels without a time not drawn)" if untimed else ""),
+        + (f" ({untimed} labels without a time or outside the recording not drawn)" if untimed else ""),
         fontsize=10,
     )
     handles = [

@@ -449,6 +449,48 @@ def test_scripts_that_overflow_nest_or_mix_types_fail_as_scripts():
     assert script.run("x := 3; x * 2", Board()) == 6
 
 
+@pytest.mark.parametrize("command", ["demos plot", "segment"])
+def test_a_label_outside_the_recording_is_counted_not_drawn(tmp_path, command):
+    """A label at t = 1e6 s in a recording of seconds (or labels left relative to a recording on a tracker's
+    epoch clock): matplotlib's text layout failed with a raster overflow; now it is counted in the figure."""
+    from sparta_bt.demo import write_csv
+
+    p = tmp_path / "demo_00.csv"
+    write_csv(DEMO, p)
+    p.with_suffix(".events.yaml").write_text("events:\n- {type: add, objects: [block], to: right_hand, t: 1000000.0}\n")
+    out = tmp_path / "plot.png"
+    rc, _, err = run_cli([*command.split(), str(p), "-o", str(out)])
+    assert rc == 0 and out.stat().st_size > 0 and "Traceback" not in err, err
+
+
+@pytest.mark.parametrize(
+    "body, reason",
+    [
+        ("""<Script name="bad" code="x := -'a'"/>""", "bad: bad operand type for unary -: 'str'"),
+        ('<Timeout name="t" msec="300"><Sleep name="z" msec="5000"/></Timeout>', "t: its child ran past 300 ms"),
+    ],
+)
+def test_a_script_or_timeout_that_fails_the_run_says_why(tmp_path, body, reason):
+    """The report's reason named only skill nodes' failures: a run that a Script or a Timeout failed said nothing."""
+    tree = tmp_path / "tree.xml"
+    tree.write_text(
+        f'<root BTCPP_format="4" main_tree_to_execute="stack"><BehaviorTree ID="stack"><Sequence name="s">{body}'
+        "</Sequence></BehaviorTree></root>"
+    )
+    rc, out, err = run_cli(
+        ["run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--tree", str(tree), "-o", str(tmp_path / "r")]
+    )
+    assert rc == 1 and "Traceback" not in err, err
+    assert json.loads((tmp_path / "r" / "report.json").read_text())["reason"] == reason
+
+
+@pytest.mark.parametrize("name", ["..", "."])
+def test_a_task_named_by_dots_alone_is_refused(tmp_path, name):
+    """``runs/NAME`` would be the working folder's parent (or itself)."""
+    p = task_file(tmp_path, "name: toast", f'name: "{name}"')
+    refused(["check", p], f"{p}:", "not dots alone")
+
+
 def test_trace_show_prints_what_the_run_wrote_as_text(tmp_path):
     """A halt line, a node whose name holds rich markup, a message that is not text: shown, not a MarkupError."""
     trace = tmp_path / "trace.jsonl"

@@ -46,12 +46,14 @@ class Report:
 
 
 def failure_reason(node) -> str:
-    """The last failure a sparta-bt node reported under ``node`` (composites' messages say less)."""
+    """The last failure a sparta-bt node, a Script or a Timeout reported under ``node`` (composites' messages say
+    less)."""
     from ..tree.nodes import NODE_TYPES
 
     best = node.feedback_message or ""
     for n in node.iterate():
-        if type(n).__name__ in NODE_TYPES and n.status == Status.FAILURE and n.feedback_message:
+        own = type(n).__name__ in NODE_TYPES or type(n).__name__ in ("Script", "Timeout")
+        if own and n.status == Status.FAILURE and n.feedback_message:
             msg = n.feedback_message
             prefix = f"{n.name}: "  # the node's full (dotted) name, then what it says
             best = f"{n.name.rsplit('.', 1)[-1]}: {msg[len(prefix) :]}" if msg.startswith(prefix) else msg

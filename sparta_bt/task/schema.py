@@ -466,8 +466,11 @@ def load_task(path) -> Task:
         r.fail(1, "expected a mapping with name, table, objects, robot, demos, learner, success")
     r.only(raw, TASK_FIELDS, "a task file")
     name = r.text(raw, "name", "the task's name")
-    if not re.fullmatch(r"[\w.-]+", name):
-        r.fail(line_of(raw, "name"), f"field 'name': expected letters, digits, '_', '-' or '.', got {brief(name)}")
+    if not re.fullmatch(r"[\w.-]+", name) or set(name) == {"."}:  # runs/NAME: not '.' or '..'
+        r.fail(
+            line_of(raw, "name"),
+            f"field 'name': expected letters, digits, '_', '-' or '.' (not dots alone), got {brief(name)}",
+        )
     table = r.need(raw, "table", dict, "a mapping with size [x, y, height] and center [x, y]")
     r.only(table, ("size", "center"), "'table'")
     r.need(table, "size", list, "[x, y, height] in metres")

@@ -404,13 +404,14 @@ class Timeout(_Decorator):
 
     def fresh(self) -> None:
         """Reset the state of a new run."""
-        msec = self.port("msec")
-        self.until = self.now() + msec / 1000.0 if msec > 0 else None
+        self.msec = self.port("msec")
+        self.until = self.now() + self.msec / 1000.0 if self.msec > 0 else None
 
     def step(self):
         """One tick, as the class says."""
         if self.until is not None and self.now() >= self.until and self.decorated.status == Status.RUNNING:
             _halt(self.decorated)
+            self.feedback_message = f"{self.name}: its child ran past {self.msec} ms"
             return Status.FAILURE
         return (yield from _run(self.decorated))
 
