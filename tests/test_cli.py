@@ -38,12 +38,9 @@ def test_version():
 
 def test_run_in_the_simulation(tmp_path):
     out = tmp_path / "stack"
+    stack = ("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2")
     r = run(
-        "run",
-        str(ROOT / "tasks" / "stack.yaml"),
-        "--sim",
-        "--seed",
-        "2",
+        *stack,
         "-o",
         str(out),
         "--record",
@@ -85,22 +82,12 @@ def test_run_in_the_simulation(tmp_path):
     edited = (out / "tree.xml").read_text().replace('num_attempts="3"', 'num_attempts="4"', 1)
     (out / "tree.xml").write_text(edited)
     # run as edited first (the README's loop): the folder's tree is still the user's, not sparta-bt's
-    r = run(
-        "run",
-        str(ROOT / "tasks" / "stack.yaml"),
-        "--sim",
-        "--seed",
-        "2",
-        "--tree",
-        str(out / "tree.xml"),
-        "-o",
-        str(out),
-    )
+    r = run(*stack, "--tree", str(out / "tree.xml"), "-o", str(out))
     assert r.returncode == 0 and (out / "tree.xml").read_text() == edited, r.stdout + r.stderr
-    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    r = run(*stack, "-o", str(out))
     assert r.returncode == 0 and "kept the edit as" in r.stdout, r.stdout
     assert (out / "tree.edited.xml").read_text() == edited and (out / "tree.xml").read_text() != edited
-    r = run("run", str(ROOT / "tasks" / "stack.yaml"), "--sim", "--seed", "2", "-o", str(out))
+    r = run(*stack, "-o", str(out))
     assert "kept the edit" not in r.stdout and not (out / "tree.edited.2.xml").exists()  # what it wrote itself
 
 
