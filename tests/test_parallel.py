@@ -133,6 +133,10 @@ def test_eval_run_streams_resumes_and_judges(tmp_path, capsys):
     assert (
         code == 1 and "0/1 episodes achieved" in printed and "seed 5000: on(green_block, red_block) is false" in printed
     )
+    # a sweep of one tree is not resumed with another: its episodes would be counted for the new tree
+    before = out.read_bytes()
+    assert main([*args, "--episodes", "2", "--tree", str(tree), "--json", str(out), "--resume", "--workers", "1"]) == 2
+    assert "ran another tree" in capsys.readouterr().err and out.read_bytes() == before
 
 
 def test_eval_in_processes_and_on_a_dask_cluster_equals_the_serial_run(tmp_path, cluster):

@@ -82,9 +82,10 @@ def cmd_run(args) -> int:
     return 0 if report.success else 1
 
 
-def _resumed_episodes(path: Path, task: str, seeds: list[int]) -> dict[int, dict]:
+def _resumed_episodes(path: Path, task: str, seeds: list[int], tree: str | None) -> dict[int, dict]:
     """The episodes of the sweep in ``path`` that ``--resume`` keeps (all but those that ended in an error), by
-    seed; a file that is not this sweep's, or whose episodes it would drop, is refused (it is left as it is)."""
+    seed; a file that is not this sweep's (another task, another ``--tree``: ``tree`` is its SHA-256), or whose
+    episodes it would drop, is refused (it is left as it is)."""
     import json
 
     from ..files import LocatedError, read_text
@@ -105,6 +106,12 @@ def _resumed_episodes(path: Path, task: str, seeds: list[int]) -> dict[int, dict
             None,
             f"--resume: this file holds a sweep of task {old['task']!r}, not {task!r}; give another --json file",
         )
+    if old.get("tree_sha256", tree) != tree:  # (a file written before it was recorded cannot tell)
+        raise LocatedError(
+            path,
+            None,
+            "--resume: this file's episodes ran another tree than --tree gives now; give another --json file",
+        )
     dropped = sorted(set(by_seed) - set(seeds))
     if dropped:
         raise LocatedError(
@@ -118,6 +125,7 @@ def _resumed_episodes(path: Path, task: str, seeds: list[int]) -> dict[int, dict
 
 def cmd_eval_run(args) -> int:
     """Run a task on ``--episodes`` seeds from ``--first-seed`` and report the success rate (and the failures)."""
+    import hashlib
     import json
 
     from ..run import learn_task, run_episodes
@@ -133,8 +141,9 @@ def cmd_eval_run(args) -> int:
         tree_xml.load(args.tree, {o.name for o in task.objects})  # a bad tree is refused before any episode
     seeds = [args.first_seed + k for k in range(args.episodes)]
     episodes: dict[int, dict] = {}
+    tree = hashlib.sha256(Path(args.tree).read_bytes()).hexdigest() if args.tree else None
     if args.resume and Path(args.json).exists():  # refused before anything is learned or run
-        episodes = _resumed_episodes(Path(args.json), task.name, seeds)
+        episodes = _resumed_episodes(Path(args.json), task.name, seeds, tree)
     skeleton = TaskSkeleton.load(args.skeleton) if args.skeleton else None
     if skeleton is None and not args.tree:
         skeleton = learn_task(task)
@@ -142,7 +151,8 @@ def cmd_eval_run(args) -> int:
     def write() -> None:
         done = [episodes[s] for s in seeds if s in episodes]
         rate = sum(e["success"] for e in done) / len(done) if done else 0.0
-        body = {"task": task.name, "seeds": [seeds[0], seeds[-1]], "success_rate": rate, "episodes": done}
+        body = {"task": task.name, "seeds": [seeds[0], seeds[-1]], "success_rate": rate, "tree_sha256": tree}
+        body["episodes"] = done
         atomic_write(args.json, json.dumps(body, indent=2))
 
     todo = [s for s in seeds if s not in episodes]
