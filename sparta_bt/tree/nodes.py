@@ -52,13 +52,13 @@ from .ports import (
     TEXT,
     TOLERANCE,
     Choice,
-    ObjectName,
     Port,
     PortError,
     Vector,
     correlation_matrix,
     port,
     read,
+    unknown_object,
 )
 
 
@@ -97,16 +97,15 @@ class TypedNode(PortsMixin):
         with it, as BT.CPP's tick throws."""
         info = self.PORTS[name]
         try:
-            value = info.parse(read(self, name), f"port {name!r}")
+            text = read(self, name)
+            value = info.parse(text, f"port {name!r}")
         except PortError as exc:
             raise NodeError(None, None, f"tree node {short_name(self.name)!r}: {exc}") from None
         objects = getattr(getattr(self, "context", None), "objects", None)
-        if objects is not None and isinstance(info.kind, ObjectName):
-            for obj in info.kind.names(read(self, name)):
-                if obj not in objects and obj != "world":
-                    raise NodeError(
-                        None, None, f"tree node {short_name(self.name)!r}: port {name!r}: unknown object {brief(obj)}"
-                    )
+        if objects is not None and (obj := unknown_object(info, text, objects)) is not None:
+            raise NodeError(
+                None, None, f"tree node {short_name(self.name)!r}: port {name!r}: unknown object {brief(obj)}"
+            )
         return value
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from py_trees.ports import NoDataAvailable, PortInformation
 
 from ..files import brief
+from ..skeleton import MEAN_BOUND
 
 
 class PortError(ValueError):
@@ -94,14 +95,15 @@ class Vector(Text):
 
 
 class Pose(Vector):
-    """A relative pose ``x y z rx ry rz`` (m, rotation vector in rad): within 100 m, turned at most 2 pi."""
+    """A relative pose ``x y z rx ry rz`` (m, rotation vector in rad): within a skeleton's bound on a goal's mean
+    position (100 m), turned at most 2 pi."""
 
     def parse(self, text: str, what: str = "value") -> np.ndarray:
         """The six numbers."""
         v = super().parse(text, what)
-        if np.abs(v[:3]).max() > 100.0 or np.abs(v[3:]).max() > 2 * np.pi or np.linalg.norm(v[3:]) > 2 * np.pi:
+        if np.abs(v[:3]).max() > MEAN_BOUND or np.abs(v[3:]).max() > 2 * np.pi or np.linalg.norm(v[3:]) > 2 * np.pi:
             raise PortError(
-                f"{what}: expected a position within 100 m and a rotation of at most 2 pi, got {brief(text)}"
+                f"{what}: expected a position within {MEAN_BOUND:g} m and a rotation of at most 2 pi, got {brief(text)}"
             )
         return v
 
@@ -251,6 +253,14 @@ SECONDS = Number(1e-3, 1e6, "seconds")
 TOLERANCE = Number(1e-9, 1e6, "a tolerance")
 BOOL = Bool()
 TEXT = Text()
+
+
+def unknown_object(info: Port, text: str, objects: set) -> str | None:
+    """The first object that ``text``, port ``info``'s value, names and ``objects`` (the scene's) lacks; None if
+    none does or the port names no objects (``world`` is every scene's)."""
+    if isinstance(info.kind, ObjectName):
+        return next((o for o in info.kind.names(text) if o not in objects and o != "world"), None)
+    return None
 
 
 def read(node, name: str) -> str:

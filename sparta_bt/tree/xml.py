@@ -25,7 +25,7 @@ import py_trees
 
 from ..files import LocatedError, atomic_write, brief, read_text
 from .nodes import NODE_TYPES
-from .ports import ARM, ObjectName, Port, PortError
+from .ports import ARM, Port, PortError, unknown_object
 from .standard import CHILDREN, STANDARD
 
 MAX_DEPTH = 64  # nesting of tree elements, SubTrees expanded too
@@ -162,10 +162,8 @@ def _check_node(
             info.parse(value, f"port {k!r}")
         except PortError as exc:
             raise TreeFileError(path, el.line, f"<{el.tag}>: {exc}") from None
-        if objects is not None and isinstance(info.kind, ObjectName):
-            for name in info.kind.names(value):
-                if name not in objects and name != "world":
-                    raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(name)}")
+        if objects is not None and (name := unknown_object(info, value, objects)) is not None:
+            raise TreeFileError(path, el.line, f"<{el.tag}>: port {k!r}: unknown object {brief(name)}")
     kind, n = _kind(cls), len(el.children)
     if el.tag in CHILDREN and standard:
         lo, hi = CHILDREN[el.tag]
