@@ -218,8 +218,8 @@ def pair_edges(
     def apart(a, b):
         if centre is None:
             return False
-        turns = (rel_rot[a:b], rot[a:b]) if rel_rot is not None and rot is not None else (None, None)
-        return not together(rel[a:b], centre[a:b], *turns)
+        turned = rel_rot is not None and rot is not None
+        return not together(rel[a:b], centre[a:b], rel_rot[a:b] if turned else None, rot[a:b] if turned else None)
 
     z_dist = dist
     dist = dist if scored is None else scored
@@ -381,13 +381,12 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         Ri = demo.poses[at, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (len(at), 3, 3))
         rel = np.full((T, 3), np.nan)
         rel[at] = np.einsum("tji,tj->ti", Ri, pos[at, j] - pos[at, i])
-        turns: tuple = None, None
+        rel_rot = rot = None
         if not prm.positions_only:  # and how j turns in i's frame, and i in the world
             rel_rot, rot = np.full((T, 3, 3), np.nan), np.full((T, 3, 3), np.nan)
             rel_rot[at], rot[at] = np.einsum("tji,tjk->tik", Ri, demo.poses[at, j, :3, :3]), Ri
-            turns = rel_rot, rot
         edges += pair_edges(
-            mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel, *turns
+            mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel, rel_rot, rot
         )
 
     held = manipulated(edges, manip, T)
