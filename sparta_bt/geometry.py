@@ -30,6 +30,7 @@ __all__ = [
     "relative",
     "rotation_log",
     "rotation_log_numpy",
+    "rotation_log_between",
     "quaternion_numpy",
     "rotvec_from_quaternion",
     "matrix_from_rotvec_numpy",
@@ -174,14 +175,43 @@ def rotation_log_numpy(rotations) -> np.ndarray:
     return rotvec_from_quaternion(q)
 
 
+def rotation_log_between(A, B) -> np.ndarray:
+    """:func:`rotation_log_numpy` of ``A^T B``, for stacks of rotations ``(..., 3, 3)`` that broadcast.
+
+    The products' nine entries are formed one at a time over the whole stack (three
+    products and two sums each), which is what the quaternion step reads, rather than as
+    matrices: for the learner's tens of thousands of frames that is about half the time of a
+    matrix product and the logarithm of its result. The same values to rounding.
+    """
+    A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
+    lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2])
+    e = np.empty((9, *lead))
+    for a in range(3):
+        for b in range(3):
+            out = e[3 * a + b]
+            np.multiply(A[..., 0, a], B[..., 0, b], out=out)
+            out += A[..., 1, a] * B[..., 1, b]
+            out += A[..., 2, a] * B[..., 2, b]
+    e = e.reshape(9, -1)
+    q = _quaternion_entries(e) if e.shape[1] and np.isfinite(e).all() else None
+    if q is None:  # not finite, empty or not a rotation: as scipy has them (or refuses them)
+        return rotation_log_numpy(np.swapaxes(A, -1, -2) @ B)
+    return rotvec_from_quaternion(q).reshape(lead + (3,))
+
+
 def quaternion_numpy(rotations) -> np.ndarray | None:
     """Unit quaternions ``(..., 4)`` (x, y, z, w; either sign) of finite ``(..., 3, 3)`` matrices,
     by scipy's ``Rotation.from_matrix`` steps (see :func:`rotation_log_numpy`); None if some
     matrix has a non-positive determinant (which scipy refuses)."""
     rotations = np.asarray(rotations, dtype=float)
     lead = rotations.shape[:-2]
-    m = rotations.reshape(-1, 9)
-    e = m.T.copy()  # the nine entries, row-major, each contiguous
+    q = _quaternion_entries(rotations.reshape(-1, 9).T.copy())
+    return None if q is None else q.reshape(lead + (4,))
+
+
+def _quaternion_entries(e: np.ndarray) -> np.ndarray | None:
+    """:func:`quaternion_numpy` ``(n, 4)`` of matrices given by their nine entries ``e (9, n)``, row-major, each
+    row contiguous (overwritten where a matrix is made orthogonal first)."""
     rows = (e[0:3], e[3:6], e[6:9])
     det = (
         rows[0][0] * (rows[1][1] * rows[2][2] - rows[1][2] * rows[2][1])
@@ -190,7 +220,7 @@ def quaternion_numpy(rotations) -> np.ndarray | None:
     )
     if (det <= 0).any():
         return None
-    orthogonal = np.ones(len(m), bool)
+    orthogonal = np.ones(e.shape[1], bool)
     for r in range(3):
         for c in range(r, 3):
             a, b = rows[r], rows[c]
@@ -198,7 +228,7 @@ def quaternion_numpy(rotations) -> np.ndarray | None:
             orthogonal &= (np.abs(g - 1.0) <= 1e-12 + 1e-5) if r == c else (np.abs(g) <= 1e-12)
     if not orthogonal.all():
         bad = np.flatnonzero(~orthogonal)
-        U, _, Vt = np.linalg.svd(m[bad].reshape(-1, 3, 3))
+        U, _, Vt = np.linalg.svd(e[:, bad].T.reshape(-1, 3, 3))
         e[:, bad] = (U @ Vt).reshape(-1, 9).T
     m00, m01, m02, m10, m11, m12, m20, m21, m22 = e
     tr = m00 + m11 + m22
@@ -220,7 +250,7 @@ def quaternion_numpy(rotations) -> np.ndarray | None:
         pick = np.argmax(np.stack([m00, m11, m22, tr], axis=-1), axis=-1)
         x, y, z, w = (np.choose(pick, list(c)) for c in cols)
     norm = np.sqrt(x * x + y * y + z * z + w * w)
-    return np.stack([x / norm, y / norm, z / norm, w / norm], axis=-1).reshape(lead + (4,))
+    return np.stack([x / norm, y / norm, z / norm, w / norm], axis=-1)
 
 
 def rotvec_from_quaternion(quat) -> np.ndarray:

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
-from sparta_bt.geometry import rotation_log_numpy
+from sparta_bt.geometry import rotation_log_between
 from sparta_bt.learn.stats import median
 
 POS_MIN_FLOOR = 1e-6  # m^2: (1 mm)^2
@@ -183,12 +183,7 @@ def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray
     T, O = mask.shape
     first = np.argmax(mask, axis=0)  # each object's first visible frame
     R0 = poses[first, np.arange(O), :3, :3]  # (O, 3, 3)
-    # R_0^T R_t: one matrix product per object (R_0^T times every frame's R_t side by side), not one
-    # per frame, which is the same numbers but a BLAS call per 3x3 product: under the learner's
-    # threads those calls contend for OpenBLAS's lock, and two threads took four times as long as one
-    Rt = np.ascontiguousarray(poses[..., :3, :3].transpose(1, 2, 0, 3)).reshape(O, 3, 3 * T)
-    rel = np.ascontiguousarray((np.swapaxes(R0, -1, -2) @ Rt).reshape(O, 3, T, 3).transpose(2, 0, 1, 3))
-    rv = rotation_log_numpy(rel)  # scipy's Rotation.as_rotvec, in numpy (faster on this many)
+    rv = rotation_log_between(R0, poses[..., :3, :3])  # log(R_0^T R_t), (T, O, 3)
     rv = unwrap_rotvec(rv, mask)
     x = np.concatenate([pos, rv], axis=-1)
     return np.where(mask[..., None], x, 0.0), mask
@@ -211,10 +206,34 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
     whole = np.flatnonzero(seen)  # objects seen throughout: one median for all of them
     if len(whole) and T - 2 >= 3:
         out[whole] = (median(dd[whole]) / 0.6745) ** 2 / 6.0
-    for o in np.flatnonzero(~seen & (ok.sum(axis=0) >= 3)):
-        mad = median(dd[o][:, ok[:, o]])
-        out[o] = (mad / 0.6745) ** 2 / 6.0
+    some = np.flatnonzero(~seen & (ok.sum(axis=0) >= 3))
+    if len(some):
+        out[some] = (_median_where(dd[some], ok[:, some].T) / 0.6745) ** 2 / 6.0
     return out
+
+
+def _median_where(a: np.ndarray, ok: np.ndarray) -> np.ndarray:
+    """The median of each row of ``a (m, d, n)`` over the entries ``ok (m, n)`` marks (each row has some), by one partition.
+
+    The entries left out become -inf and +inf, half each (one more +inf for an odd count), so
+    that every row's median entries sit within a position or two of the middle; one partition
+    at those few positions finds them all. The same values as :func:`~sparta_bt.learn.stats.median`
+    of each row's marked entries.
+    """
+    a = a.copy()
+    out_ = ~ok
+    n_out = out_.sum(axis=1)
+    low = out_ & (np.cumsum(out_, axis=1) <= (n_out // 2)[:, None])  # the first half of those left out
+    a[np.broadcast_to(low[:, None], a.shape)] = -np.inf
+    a[np.broadcast_to((out_ & ~low)[:, None], a.shape)] = np.inf
+    n_in, below = a.shape[-1] - n_out, n_out // 2
+    # the median's entries: one for an odd count, two next to each other for an even one
+    lo, hi = below + (n_in - 1) // 2, below + n_in // 2
+    part = np.partition(a, np.unique(np.concatenate([lo, hi])), axis=-1)
+    rows = np.arange(len(a))[:, None]
+    dims = np.arange(a.shape[1])[None, :]
+    at_lo, at_hi = part[rows, dims, lo[:, None]], part[rows, dims, hi[:, None]]
+    return np.where((n_in % 2 == 1)[:, None], at_hi, (at_lo + at_hi) / 2)
 
 
 def noise_floor(

@@ -161,65 +161,73 @@ def smooth(dist: np.ndarray, w: int) -> np.ndarray:
     return np.where(ok, num / np.maximum(cnt, 1.0), np.nan)
 
 
-def _spread(v: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=-1))))
-
-
 TURN_LENGTH = 0.1  # m: in together(), a turn of 1 rad counts as 0.1 m of motion
 
 
-def _turn(R: np.ndarray) -> float:
-    """The RMS angle (rad) of rotations ``R (n, 3, 3)`` from the middle one."""
-    Rm = R[len(R) // 2]
-    cos = 0.5 * (np.einsum("ij,nij->n", Rm, R) - 1.0)  # tr(Rm^T R) = 1 + 2 cos(angle)
-    return float(np.sqrt(np.mean(np.arccos(np.clip(cos, -1.0, 1.0)) ** 2)))
+def together(poses, visible, runs, positions_only: bool = False) -> np.ndarray:
+    """Whether each pair moved more together than apart over a run of its frames, ``(R,)`` bool.
 
+    ``runs`` is ``(R, 4)``: objects i and j and the frames ``a..b-1`` (of high MI, where Z
+    comes from); ``poses (T, O, 4, 4)`` and ``visible (T, O)`` are the demonstration's. Over
+    the frames where both are seen, the spread of j's position in i's frame must be below
+    the spread of the pair's midpoint's path (both RMS about their means): a carried object
+    sits still in the hand's frame to millimetres while both travel centimetres; a hand
+    walking away from an object that the other hand carries, or past it, moves in its frame
+    as fast as the two move. High MI alone says only that both moved; without this test such
+    a pair gets a connectivity model so wide (tens of centimetres) that its edge never ends.
 
-def together(rel: np.ndarray, centre: np.ndarray, rel_rot=None, rot=None) -> bool:
-    """Whether a pair moved more together than apart over the frames of Z.
-
-    ``rel`` is one object's position in the other's frame, ``centre`` the pair's midpoint
-    (both (n, 3)). The spread of ``rel`` must be below the spread of the midpoint's path
-    (both RMS about their means): a carried object sits still in the hand's frame to
-    millimetres while both travel centimetres; a hand walking away from an object that the
-    other hand carries, or past it, moves in its frame as fast as the two move. High MI
-    alone says only that both moved; without this test such a pair gets a connectivity
-    model so wide (tens of centimetres) that its edge never ends.
-
-    With ``rel_rot`` (the one object's rotation in the other's frame) and ``rot`` (the
-    other's world rotation, both (n, 3, 3)), turns count too, each radian as
-    ``TURN_LENGTH``: a knob turned in place moves neither its position nor the midpoint,
-    but it turns with the hand and not in the hand's frame.
+    Turns count too (unless ``positions_only``), each radian as ``TURN_LENGTH``: j's RMS
+    angle in i's frame from the run's middle frame against i's in the world. A knob turned
+    in place moves neither its position nor the midpoint, but it turns with the hand and not
+    in the hand's frame. A run with fewer than two frames where both are seen is together.
+    Every run at once: a few array operations over all their frames.
     """
-    ok = np.isfinite(rel).all(axis=-1) & np.isfinite(centre).all(axis=-1)
-    if ok.sum() < 2:
-        return True
-    apart, moved = _spread(rel[ok]) ** 2, _spread(centre[ok]) ** 2
-    if rel_rot is not None and rot is not None:
-        apart += (TURN_LENGTH * _turn(rel_rot[ok])) ** 2
-        moved += (TURN_LENGTH * _turn(rot[ok])) ** 2
-    return apart < moved
+    runs = np.asarray(runs, dtype=int).reshape(-1, 4)
+    R = len(runs)
+    out = np.ones(R, bool)
+    if not R:
+        return out
+    n = runs[:, 3] - runs[:, 2]
+    rid = np.repeat(np.arange(R), n)
+    f = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n) + np.repeat(runs[:, 2], n)
+    i, j = runs[rid, 0], runs[rid, 1]
+    seen = visible[f, i] & visible[f, j]
+    rid, f, i, j = rid[seen], f[seen], i[seen], j[seen]
+    count = np.bincount(rid, minlength=R)
+    pi, pj = poses[f, i, :3, 3], poses[f, j, :3, 3]
+    Ri = np.broadcast_to(np.eye(3), (len(f), 3, 3)) if positions_only else poses[f, i, :3, :3]
+    per = np.maximum(count, 1)
+
+    def spread2(v):  # per run: the mean squared distance from the run's mean
+        mean = np.stack([np.bincount(rid, v[:, d], R) for d in range(3)], axis=1) / per[:, None]
+        return np.bincount(rid, np.sum((v - mean[rid]) ** 2, axis=1), R) / per
+
+    def turn2(Rs):  # per run: the mean squared angle from the run's middle frame
+        mid = (np.cumsum(count) - count + count // 2)[rid]
+        cos = 0.5 * (np.einsum("nij,nij->n", Rs[mid], Rs) - 1.0)  # tr(Rm^T R) = 1 + 2 cos(angle)
+        return np.bincount(rid, np.arccos(np.clip(cos, -1.0, 1.0)) ** 2, R) / per
+
+    apart = spread2(np.einsum("nji,nj->ni", Ri, pj - pi))
+    moved = spread2(0.5 * (pi + pj))
+    if not positions_only:
+        apart += TURN_LENGTH**2 * turn2(np.einsum("nji,njk->nik", Ri, poses[f, j, :3, :3]))
+        moved += TURN_LENGTH**2 * turn2(Ri)
+    return np.where(count >= 2, apart < moved, True)
 
 
-def pair_edges(
-    mi_p, dist, i, j, prm: SegmentParams, scored=None, centre=None, rel=None, rel_rot=None, rot=None
-) -> list[Edge]:
+def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, joint=None) -> list[Edge]:
     """The edges of one object pair from its MI signal and its distances (NaN where hidden).
 
     The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
     ``scored``, the distances averaged over a centred window (the windowed observation of
     the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
-    With ``centre`` and ``rel`` (the pair's midpoints and j's position in i's frame, (T, 3)),
-    a run of high MI whose pair did not move more together than apart (:func:`together`)
-    forms no edge and refines none; ``rel_rot`` and ``rot`` ((T, 3, 3): j's rotation in i's
-    frame, i's in the world) let turns count in that test.
+    With ``joint``, a mapping from each run of high MI ``(a, b)`` (frames a..b-1) to whether
+    the pair moved more together than apart over it (:func:`together`), a run that did not
+    forms no edge and refines none.
     """
 
     def apart(a, b):
-        if centre is None:
-            return False
-        turned = rel_rot is not None and rot is not None
-        return not together(rel[a:b], centre[a:b], rel_rot[a:b] if turned else None, rot[a:b] if turned else None)
+        return joint is not None and not joint[(a, b)]
 
     z_dist = dist
     dist = dist if scored is None else scored
@@ -372,22 +380,14 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     I, J = pairs[hp, 0], pairs[hp, 1]
     both_all = mask[:, I] & mask[:, J]
     dist_all = np.where(both_all, np.linalg.norm(pos[:, I] - pos[:, J], axis=-1), np.nan)
-    centre_all = np.where(both_all[..., None], 0.5 * (pos[:, I] + pos[:, J]), np.nan)
+    runs = {int(p): _runs(high[:, p]) for p in hp}
+    every = [(*pairs[p], a, b) for p in hp for a, b in runs[p]]
+    joint = iter(together(demo.poses, mask, every, prm.positions_only).tolist())
     for q, p in enumerate(hp):
         i, j = pairs[p]
-        both, dist = both_all[:, q], dist_all[:, q]
-        # j's position in i's frame, only where pair_edges looks at it: the frames of high MI
-        at = np.flatnonzero(high[:, p] & both)
-        Ri = demo.poses[at, i, :3, :3] if not prm.positions_only else np.broadcast_to(np.eye(3), (len(at), 3, 3))
-        rel = np.full((T, 3), np.nan)
-        rel[at] = np.einsum("tji,tj->ti", Ri, pos[at, j] - pos[at, i])
-        rel_rot = rot = None
-        if not prm.positions_only:  # and how j turns in i's frame, and i in the world
-            rel_rot, rot = np.full((T, 3, 3), np.nan), np.full((T, 3, 3), np.nan)
-            rel_rot[at], rot[at] = np.einsum("tji,tjk->tik", Ri, demo.poses[at, j, :3, :3]), Ri
-        edges += pair_edges(
-            mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), centre_all[:, q], rel, rel_rot, rot
-        )
+        dist = dist_all[:, q]
+        moved = {r: next(joint) for r in runs[p]}
+        edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), moved)
 
     held = manipulated(edges, manip, T)
     resting = mask & ~held & ~manip[None, :]

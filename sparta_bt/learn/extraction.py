@@ -130,17 +130,21 @@ def translate(events, demo, n: int, gid: dict) -> list[GEvent]:
     outside the match) is dropped, and a Merge or Split is kept only while both of its
     manipulators are matched.
     """
+    index = {name: k for k, name in enumerate(demo.names)}  # a KeyError for a name the recording lacks
+
+    def matched(names) -> frozenset:
+        return frozenset(gid[index[o]] for o in names if index[o] in gid)
+
     out = []
     for e, at in zip(events, goal_frames(events, demo.n_frames)):
-        objs = frozenset(gid[demo.index(o)] for o in e.objects if demo.index(o) in gid)
-        graph = frozenset(gid[demo.index(o)] for o in e.graph if demo.index(o) in gid)
+        objs, graph = matched(e.objects), matched(e.graph)
         if e.type == "add":
-            to = WORLD if e.to == WORLD else gid.get(demo.index(e.to))
+            to = WORLD if e.to == WORLD else gid.get(index[e.to])
             if to is None or not objs:
                 continue
             out.append(GEvent("add", objs, to, frozenset(), graph, n, e.frame, at))
         else:
-            ms = frozenset(gid[demo.index(m)] for m in e.manipulators if demo.index(m) in gid)
+            ms = matched(e.manipulators)
             if len(ms) == 2:
                 out.append(GEvent(e.type, frozenset(), None, ms, graph, n, e.frame))
     return out
