@@ -380,13 +380,13 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     I, J = pairs[hp, 0], pairs[hp, 1]
     both_all = mask[:, I] & mask[:, J]
     dist_all = np.where(both_all, np.linalg.norm(pos[:, I] - pos[:, J], axis=-1), np.nan)
-    runs = {int(p): _runs(high[:, p]) for p in hp}
-    every = [(*pairs[p], a, b) for p in hp for a, b in runs[p]]
+    runs = [_runs(high[:, p]) for p in hp]
+    every = [(*pairs[p], a, b) for p, rs in zip(hp, runs) for a, b in rs]
     joint = iter(together(demo.poses, mask, every, prm.positions_only).tolist())
     for q, p in enumerate(hp):
         i, j = pairs[p]
         dist = dist_all[:, q]
-        moved = {r: next(joint) for r in runs[p]}
+        moved = {r: next(joint) for r in runs[q]}
         edges += pair_edges(mi[:, p], dist, int(i), int(j), prm, smooth(dist, prm.alpha_w), moved)
 
     held = manipulated(edges, manip, T)
