@@ -215,25 +215,22 @@ def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
 def _median_where(a: np.ndarray, ok: np.ndarray) -> np.ndarray:
     """The median of each row of ``a (m, d, n)`` over the entries ``ok (m, n)`` marks (each row has some), by one partition.
 
-    The entries left out become -inf and +inf, half each (one more +inf for an odd count), so
-    that every row's median entries sit within a position or two of the middle; one partition
-    at those few positions finds them all. The same values as :func:`~sparta_bt.learn.stats.median`
-    of each row's marked entries.
+    The entries left out become -inf and +inf, as many -inf as put every row's median (or the
+    upper of its two middle entries) at position n // 2; one partition there finds them all,
+    and the lower middle entry is the largest before it. The same values as
+    :func:`~sparta_bt.learn.stats.median` of each row's marked entries.
     """
-    a = a.copy()
+    n = a.shape[-1]
+    n_in = ok.sum(axis=1)
     out_ = ~ok
-    n_out = out_.sum(axis=1)
-    low = out_ & (np.cumsum(out_, axis=1) <= (n_out // 2)[:, None])  # the first half of those left out
-    a[np.broadcast_to(low[:, None], a.shape)] = -np.inf
-    a[np.broadcast_to((out_ & ~low)[:, None], a.shape)] = np.inf
-    n_in, below = a.shape[-1] - n_out, n_out // 2
-    # the median's entries: one for an odd count, two next to each other for an even one
-    lo, hi = below + (n_in - 1) // 2, below + n_in // 2
-    part = np.partition(a, np.unique(np.concatenate([lo, hi])), axis=-1)
-    rows = np.arange(len(a))[:, None]
-    dims = np.arange(a.shape[1])[None, :]
-    at_lo, at_hi = part[rows, dims, lo[:, None]], part[rows, dims, hi[:, None]]
-    return np.where((n_in % 2 == 1)[:, None], at_hi, (at_lo + at_hi) / 2)
+    low = out_ & (np.cumsum(out_, axis=1) <= (n // 2 - n_in // 2)[:, None])
+    a = np.where(low[:, None], -np.inf, np.where(ok[:, None], a, np.inf))
+    part = np.partition(a, n // 2, axis=-1)
+    hi = part[..., n // 2]
+    if not (n_in % 2 == 0).any():
+        return hi.copy()
+    lo = part[..., : n // 2].max(axis=-1)
+    return np.where((n_in % 2 == 1)[:, None], hi, (lo + hi) / 2)
 
 
 def noise_floor(
@@ -297,15 +294,21 @@ def window_sums(v: np.ndarray, w: int) -> np.ndarray:
     return out
 
 
-def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
+def _centre(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Each object's mean ``(O, d)`` over its visible frames (0 where it is never seen; hidden frames hold 0)."""
+    return x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None]
+
+
+def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int, centre: np.ndarray | None = None):
     """:func:`window_stats_packed` with time last: ``cov (O, n, T-w+1)``, and ``full (T-w+1, O)``.
 
-    Every sum runs along contiguous frames.
+    Every sum runs along contiguous frames. The samples are centred on ``centre`` (by
+    default :func:`_centre` of ``x``) first.
     """
     T, O, d = x.shape
     a, _ = packing(d)
     n = len(a)
-    xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
+    xm = x - (_centre(x, mask) if centre is None else centre)[None]
     xm = np.where(mask[..., None], xm, 0.0)
     full = sliding_window_view(mask, w, axis=0).all(axis=-1)
     K = max(T - w + 1, 0)
@@ -406,6 +409,9 @@ def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
 BOUND_MARGIN = 1e-4
 
 
+WINDOW_BLOCK = 512  # windows that windowed_mi computes at once
+
+
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
@@ -413,13 +419,29 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     :func:`direction_bound` (exact bounds) reach it, to ``BOUND_MARGIN``; each is evaluated
     only where the one before it does, after the cheaper :func:`_prescreen`, which is never
     below the first.
+
+    The windows go in blocks of ``WINDOW_BLOCK``, each from its own frames and the samples
+    centred as for the whole recording: the same values as all windows at once, in arrays
+    of a megabyte or two. All at once, a recording of a few thousand frames took arrays of
+    tens of megabytes, which the allocator gave back to the system after each recording and
+    the next one had faulted in again, a page at a time (a fifth of the learner's time).
     """
     T, O, d = x.shape
     pairs = np.asarray(pairs, dtype=int).reshape(-1, 2)
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    cov, full = _window_stats_t(x, mask, w)  # (O, n, K), time last
+    centre = _centre(x, mask)
+    for k0 in range(0, T - w + 1, WINDOW_BLOCK):
+        f = slice(k0, min(k0 + WINDOW_BLOCK, T - w + 1) + w - 1)  # the frames of windows k0.. of the block
+        _windowed_mi_block(x[f], mask[f], floor, w, pairs, threshold, centre, out[f])
+    return out
+
+
+def _windowed_mi_block(x, mask, floor, w: int, pairs, threshold, centre, out) -> None:
+    """:func:`windowed_mi` of the frames of one block, into ``out`` (those frames' rows), samples centred on ``centre``."""
+    O, d = x.shape[1:]
+    cov, full = _window_stats_t(x, mask, w, centre)  # (O, n, K), time last
     xc = np.ascontiguousarray(x)
     K = cov.shape[-1]
     i, j = pairs[:, 0], pairs[:, 1]
@@ -441,7 +463,7 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     else:
         p, k = np.nonzero(cand)
     if not len(k):
-        return out
+        return
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
@@ -481,7 +503,6 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
         ldj = _joint_logdet(x, floor, w, kk, oo, ri, rj, i[p], j[p])
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
-    return out
 
 
 POWER_STEPS = 6  # power-iteration steps towards a loud window's main direction (any direction keeps the bound)

@@ -164,24 +164,31 @@ def _pose_at(demo, frame: int, o: int):
     return demo.poses[int(vis[np.argmin(np.abs(vis - frame))]), o]
 
 
-def batch_entropy(rel: np.ndarray, floor) -> np.ndarray:
-    """Entropies ``(L,)`` of the tangent Gaussians of L sets of N poses ``(L, N, 4, 4)``.
+def batch_entropies(rel: np.ndarray, floor) -> tuple[np.ndarray, np.ndarray]:
+    """Entropies ``(L,)`` of the tangent Gaussians of L sets of N poses ``(L, N, 4, 4)``, and of the sets of their inverses.
 
     The same model as :func:`sparta_bt.skeleton.fit_gaussian` (mean position, chordal mean
-    rotation, residual covariance plus the floor), vectorised over the L sets.
+    rotation, residual covariance plus the floor), vectorised over the L sets. The inverses'
+    chordal mean is the transpose of the poses' and each of their residual rotations is a
+    residual of the poses turned by the mean and negated (``log(Rm R^T) = -Rm log(Rm^T R)``),
+    so one SVD and one logarithm serve both.
     """
     L, N = rel.shape[:2]
-    pos = rel[..., :3, 3]
-    dp = pos - pos.mean(axis=1, keepdims=True)
-    U, _, Vt = np.linalg.svd(rel[..., :3, :3].sum(axis=1))  # chordal mean: project the sum onto SO(3)
+    R, pos = rel[..., :3, :3], rel[..., :3, 3]
+    U, _, Vt = np.linalg.svd(R.sum(axis=1))  # chordal mean: project the sum onto SO(3)
     D = np.ones((L, 3))
     D[:, 2] = np.sign(np.linalg.det(U @ Vt))
     Rm = U @ (D[:, :, None] * Vt)
-    dR = np.einsum("lji,lnjk->lnik", Rm, rel[..., :3, :3])
-    dr = geometry.rotation_log_numpy(dR)
-    r = np.concatenate([dp, dr], axis=-1)
-    cov = np.einsum("lni,lnj->lij", r, r) / max(N - 1, 1) + np.diag([floor[0]] * 3 + [floor[1]] * 3)
-    return 0.5 * (6 * (1 + np.log(2 * np.pi)) + np.linalg.slogdet(cov)[1])
+    dr = geometry.rotation_log_between(Rm[:, None], R)  # log(Rm^T R), (L, N, 3)
+    floor_ = np.diag([floor[0]] * 3 + [floor[1]] * 3)
+
+    def entropy(p, r):
+        x = np.concatenate([p - p.mean(axis=1, keepdims=True), r], axis=-1)
+        cov = np.einsum("lni,lnj->lij", x, x) / max(N - 1, 1) + floor_
+        return 0.5 * (6 * (1 + np.log(2 * np.pi)) + np.linalg.slogdet(cov)[1])
+
+    inv_pos = -np.einsum("lnji,lnj->lni", R, pos)  # the inverses' positions, -R^T p
+    return entropy(pos, dr), entropy(inv_pos, -np.einsum("lij,lnj->lni", Rm, dr))
 
 
 class Extractor:
@@ -324,8 +331,7 @@ class Extractor:
                 by_size.setdefault(rel.shape[1], []).append(c)
         for group in by_size.values():
             rel = np.concatenate([sets[c][1] for c in group])
-            h = batch_entropy(np.concatenate([rel, geometry.inverse(rel)]), self.floor)
-            h1, h2 = h[: len(rel)], h[len(rel) :]
+            h1, h2 = batch_entropies(rel, self.floor)
             start = 0
             for c in group:
                 keys, rels = sets[c]
@@ -559,14 +565,16 @@ class Extractor:
 
     def _dwells_many(self, asks) -> list[list[tuple[int, int]]]:
         """:meth:`_dwells` of each ``(n, objs, a, b)`` in ``asks``; the rotations of all of them in one batch."""
-        parts, rots = [], []
+        parts, before, after = [], [], []
         for n, objs, a, b in asks:
             part = self._motion(n, objs, a, b)
             parts.append(part)
-            rots += [dR for _, _, _, _, dR in part[1]] if part else []
-        if not rots:
+            for _, _, _, _, (R0, R1) in part[1] if part else ():
+                before.append(R0)
+                after.append(R1)
+        if not before:
             return [[] for _ in asks]
-        turns = np.linalg.norm(geometry.rotation_log(np.concatenate(rots)), axis=1)
+        turns = np.linalg.norm(geometry.rotation_log_between(np.concatenate(before), np.concatenate(after)), axis=1)
         out: list[list[tuple[int, int]]] = []
         at = 0
         for (n, objs, a, b), part in zip(asks, parts):
@@ -575,9 +583,9 @@ class Extractor:
                 continue
             f, motions = part
             speed = np.zeros(len(f))
-            for o, ok, v, dt, dR in motions:
-                w = turns[at : at + len(dR)] / dt
-                at += len(dR)
+            for o, ok, v, dt, _ in motions:
+                w = turns[at : at + len(dt)] / dt
+                at += len(dt)
                 u = np.where(ok, v + REACH * w, np.nan)  # unseen: neither moving nor at rest
                 speed = np.fmax(speed, u) if o != min(objs) else u
             out.append(self._dwell_runs(n, objs, a, b, f, speed))
@@ -585,8 +593,8 @@ class Extractor:
 
     def _motion(self, n: int, objs, a: int, b: int):
         """The frames ``f`` of ``a..b`` and, per held object, what its pose speed is made of over the
-        shortest dwell around each: ``(o, seen, position speed, time, relative rotation)``; None if
-        ``a..b`` is too short for a dwell strictly inside it."""
+        shortest dwell around each: ``(o, seen, position speed, time, (rotation before, rotation after))``;
+        None if ``a..b`` is too short for a dwell strictly inside it."""
         d = self.demos[n]
         frames = max(3, int(np.ceil(self.dwell * self._rate(n))))  # the shortest dwell, in this one's frames
         if b - a < 3 * frames:
@@ -603,8 +611,7 @@ class Extractor:
             P0[~ok] = P1[~ok] = np.eye(4)
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
             v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
-            dR = np.einsum("nji,njk->nik", P0[:, :3, :3], P1[:, :3, :3])
-            motions.append((o, ok, v, dt, dR))
+            motions.append((o, ok, v, dt, (P0[:, :3, :3], P1[:, :3, :3])))
         return f, motions
 
     def _dwell_runs(self, n: int, objs, a: int, b: int, f: np.ndarray, speed: np.ndarray) -> list[tuple[int, int]]:
