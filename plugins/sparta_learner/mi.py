@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
-from sparta_bt.geometry import rotation_log_between
+from sparta_bt.geometry import norm3, rotation_log_between
 from sparta_bt.learn.stats import median
 
 POS_MIN_FLOOR = 1e-6  # m^2: (1 mm)^2
@@ -49,7 +49,7 @@ def unwrap_rotvec(rv: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """
     out = rv.copy()
     T = rv.shape[0]
-    big = np.linalg.norm(rv, axis=-1) > 2.0  # only angles this close to pi can wrap
+    big = norm3(rv) > 2.0  # only angles this close to pi can wrap
     objs = np.flatnonzero((big & mask).any(axis=0))
     if T < 2 or not len(objs):
         return out
@@ -108,7 +108,7 @@ class _Branches:
         self.prev[1:] = self.last[:-1]  # the frame whose choice frame t follows
         self.cols = np.arange(O)
         self.rv, self.mask = rv, mask
-        self.ang = np.linalg.norm(rv, axis=-1, keepdims=True)
+        self.ang = norm3(rv, keepdims=True)
         self.axis = np.where(self.ang > 1e-9, rv / np.maximum(self.ang, 1e-12), 0.0)
         a_prev, ang_prev = self.axis[self.prev, self.cols], self.ang[self.prev, self.cols][..., 0]
         self.s = np.where(np.sum(self.axis * a_prev, axis=-1) < 0, -1.0, 1.0)
@@ -133,11 +133,11 @@ def _choice(v: np.ndarray, seen: np.ndarray, last: np.ndarray) -> np.ndarray:
     """Each vector of ``v`` ``(..., 3)`` as it is unwrapped after ``last``: the equivalent vector
     ``axis (angle + 2 pi k)`` closest to it, where ``seen``; ``v`` itself elsewhere. The one step of
     the loop (:func:`_unwrap_frames`) and of every pass over whole arrays (:func:`_unwrap_step`)."""
-    ang = np.linalg.norm(v, axis=-1, keepdims=True)
+    ang = norm3(v, keepdims=True)
     axis = np.where(ang > 1e-9, v / np.maximum(ang, 1e-12), 0.0)
     k = np.round((np.sum(axis * last, axis=-1, keepdims=True) - ang) / (2 * np.pi))
     cand = v + axis * (2 * np.pi * k)
-    better = np.linalg.norm(cand - last, axis=-1) < np.linalg.norm(v - last, axis=-1)
+    better = norm3(cand - last) < norm3(v - last)
     return np.where((better & seen)[..., None], cand, v)
 
 
@@ -185,21 +185,31 @@ def features(demo, positions_only: bool = False) -> tuple[np.ndarray, np.ndarray
     R0 = poses[first, np.arange(O), :3, :3]  # (O, 3, 3)
     rv = rotation_log_between(R0, poses[..., :3, :3])  # log(R_0^T R_t), (T, O, 3)
     rv = unwrap_rotvec(rv, mask)
-    x = np.concatenate([pos, rv], axis=-1)
-    return np.where(mask[..., None], x, 0.0), mask
+    x = np.empty((T, O, 6))
+    x[..., :3], x[..., 3:] = pos, rv
+    if not mask.all():
+        x[~mask] = 0.0
+    return x, mask
 
 
-def noise_variance(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
+def second_differences(x: np.ndarray) -> np.ndarray:
+    """|x[t+1] - 2 x[t] + x[t-1]| ``(O, d, T - 2)`` of ``x (T, O, d)``, frames last (each median runs along them)."""
+    xt = np.ascontiguousarray(x.transpose(1, 2, 0))
+    return np.abs(xt[..., 2:] - 2 * xt[..., 1:-1] + xt[..., :-2])
+
+
+def noise_variance(x: np.ndarray, mask: np.ndarray, dd: np.ndarray | None = None) -> np.ndarray:
     """Robust per-object, per-dimension observation-noise variance ``(O, d)``.
 
     For white noise of variance s^2, the second difference x[t+1] - 2 x[t] + x[t-1] has
     variance 6 s^2; its median absolute value / 0.6745 estimates its standard deviation.
+    ``dd`` is :func:`second_differences` of ``x``, where the caller has it already (for
+    another ``mask``).
     """
     T, O, d = x.shape
     if T < 3:
         return np.zeros((O, d))
-    xt = np.ascontiguousarray(x.transpose(1, 2, 0))  # (O, d, T): each median runs along contiguous frames
-    dd = np.abs(xt[..., 2:] - 2 * xt[..., 1:-1] + xt[..., :-2])
+    dd = second_differences(x) if dd is None else dd
     ok = mask[2:] & mask[1:-1] & mask[:-2]
     out = np.zeros((O, d))
     seen = ok.all(axis=0)

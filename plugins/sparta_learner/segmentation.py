@@ -53,6 +53,7 @@ import numpy as np
 from scipy.stats import chi2
 
 from sparta_bt.events import Event
+from sparta_bt.geometry import norm3
 from sparta_bt.learn.graphs import graph_events, manipulated
 
 from . import mi as mi_mod
@@ -367,7 +368,8 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     T, O = demo.visible.shape
     manip = np.asarray(demo.manipulator)
     x, mask = mi_mod.features(demo, prm.positions_only)
-    noise = mi_mod.noise_variance(x, mask)
+    dd = mi_mod.second_differences(x)
+    noise = mi_mod.noise_variance(x, mask, dd)
     floor = mi_mod.noise_floor(x, mask, prm.floor_scale, (prm.min_floor_pos, prm.min_floor_rot), var=noise)
     iu, ju = np.triu_indices(O, 1)
     keep = ~(manip[iu] & manip[ju])
@@ -379,7 +381,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     hp = np.flatnonzero(high.any(axis=0))  # the pairs with high MI somewhere, all at once
     I, J = pairs[hp, 0], pairs[hp, 1]
     both_all = mask[:, I] & mask[:, J]
-    dist_all = np.where(both_all, np.linalg.norm(pos[:, I] - pos[:, J], axis=-1), np.nan)
+    dist_all = np.where(both_all, norm3(pos[:, I] - pos[:, J]), np.nan)
     runs = [_runs(high[:, p]) for p in hp]
     every = [(*pairs[p], a, b) for p, rs in zip(hp, runs) for a, b in rs]
     joint = iter(together(demo.poses, mask, every, prm.positions_only).tolist())
@@ -394,14 +396,14 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     # the resting noise, never below the whole trajectory's robust estimate: an object that
     # rests only briefly (picked up at once, carried to the end) has too few resting frames
     # for its own estimate, which is then often far too small
-    rest_var = np.maximum(mi_mod.noise_variance(x, resting), noise)
+    rest_var = np.maximum(mi_mod.noise_variance(x, resting, dd), noise)
     d = x.shape[-1]
     sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
     limit = chi2.isf(prm.alpha_rest, d)
 
     def distance(e):
         both = mask[:, e.i] & mask[:, e.j]
-        return np.where(both, np.linalg.norm(pos[:, e.i] - pos[:, e.j], axis=-1), np.nan)
+        return np.where(both, norm3(pos[:, e.i] - pos[:, e.j]), np.nan)
 
     hand_edges = [e for e in edges if manip[e.i] != manip[e.j]]
     moving_of = {}

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from ..geometry import norm3
 from .stats import nanmedian
 
 MIN_NOISE = 1e-3  # m: the noise level is taken to be at least this
@@ -44,7 +45,7 @@ def _residuals(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     m3, m2, p2, p3 = xp[:-6], xp[1:-5], xp[5:-1], xp[6:]
     pred = 0.9 * (m2 + p2) - 0.4 * (m3 + p3)
     left, right = 3 * m2 - 2 * m3, 3 * p2 - 2 * p3
-    return np.linalg.norm(x - pred, axis=-1), np.linalg.norm(left - right, axis=-1)
+    return norm3(x - pred), norm3(left - right)
 
 
 def _local_curvature(x: np.ndarray, at: tuple[np.ndarray, ...] | None = None) -> np.ndarray:
@@ -54,7 +55,7 @@ def _local_curvature(x: np.ndarray, at: tuple[np.ndarray, ...] | None = None) ->
     """
     T, O = x.shape[:2]
     curv = np.full((T, O), np.nan)
-    curv[1:-1] = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=-1)
+    curv[1:-1] = norm3(x[2:] - 2 * x[1:-1] + x[:-2])
     cpad = np.concatenate([np.full((4, O), np.nan), curv, np.full((4, O), np.nan)])
     if at is None:
         return nanmedian(sliding_window_view(cpad, 9, axis=0))

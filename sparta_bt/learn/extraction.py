@@ -574,7 +574,7 @@ class Extractor:
                 after.append(R1)
         if not before:
             return [[] for _ in asks]
-        turns = np.linalg.norm(geometry.rotation_log_between(np.concatenate(before), np.concatenate(after)), axis=1)
+        turns = geometry.norm3(geometry.rotation_log_between(np.concatenate(before), np.concatenate(after)))
         out: list[list[tuple[int, int]]] = []
         at = 0
         for (n, objs, a, b), part in zip(asks, parts):
@@ -610,7 +610,7 @@ class Extractor:
             P0, P1 = d.poses[lo, k].copy(), d.poses[hi, k].copy()
             P0[~ok] = P1[~ok] = np.eye(4)
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
-            v = np.linalg.norm(P1[:, :3, 3] - P0[:, :3, 3], axis=1) / dt
+            v = geometry.norm3(P1[:, :3, 3] - P0[:, :3, 3]) / dt
             motions.append((o, ok, v, dt, (P0[:, :3, :3], P1[:, :3, :3])))
         return f, motions
 
@@ -648,8 +648,8 @@ class Extractor:
             T = d.poses[f, k]
             ends = np.stack([_pose_at(d, a, k), _pose_at(d, b, k)])
             Rt = np.nan_to_num(T[:, :3, :3]) + (~np.isfinite(T[:, :3, :3])) * np.eye(3)
-            turn = np.linalg.norm(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)), axis=-1)
-            dist = np.linalg.norm(T[None, :, :3, 3] - ends[:, None, :3, 3], axis=-1) + REACH * turn  # (2, n)
+            turn = geometry.norm3(geometry.rotation_log(np.einsum("eji,njk->enik", ends[:, :3, :3], Rt)))
+            dist = geometry.norm3(T[None, :, :3, 3] - ends[:, None, :3, 3]) + REACH * turn  # (2, n)
             away = np.fmax(away, np.minimum(dist[0], dist[1]))
         return away
 
@@ -727,7 +727,7 @@ class Extractor:
             k = int(self.phi[o, n])
             p = d.poses[a : b + 1, k, :3, 3][d.visible[a : b + 1, k]]
             if len(p):
-                out = max(out, float(np.nanmax(np.linalg.norm(p - p[0], axis=1))))
+                out = max(out, float(np.nanmax(geometry.norm3(p - p[0]))))
         return out
 
     def _held_until(self, n: int, objs, a: int, b: int) -> int:
