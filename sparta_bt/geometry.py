@@ -262,14 +262,14 @@ def _quaternion_entries(e: np.ndarray) -> np.ndarray | None:
     else:
         s01, s02, s12 = m10 + m01, m20 + m02, m21 + m12
         one = 1 - tr
-        cols = (
+        every = (
             (one + 2 * m00, s01, s02, x),
             (s01, one + 2 * m11, s12, y),
             (s02, s12, one + 2 * m22, z),
             (x, y, z, w),
         )  # x, y, z, w of each of the four columns
         pick = np.argmax(np.stack([m00, m11, m22, tr], axis=-1), axis=-1)
-        x, y, z, w = (np.choose(pick, list(c)) for c in cols)
+        x, y, z, w = (np.choose(pick, list(c)) for c in every)
     norm = np.sqrt(x * x + y * y + z * z + w * w)
     return np.stack([x / norm, y / norm, z / norm, w / norm], axis=-1)
 
