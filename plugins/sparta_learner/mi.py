@@ -304,21 +304,15 @@ def window_sums(v: np.ndarray, w: int) -> np.ndarray:
     return out
 
 
-def _centre(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Each object's mean ``(O, d)`` over its visible frames (0 where it is never seen; hidden frames hold 0)."""
-    return x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None]
-
-
-def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int, centre: np.ndarray | None = None):
+def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
     """:func:`window_stats_packed` with time last: ``cov (O, n, T-w+1)``, and ``full (T-w+1, O)``.
 
-    Every sum runs along contiguous frames. The samples are centred on ``centre`` (by
-    default :func:`_centre` of ``x``) first.
+    Every sum runs along contiguous frames.
     """
     T, O, d = x.shape
     a, _ = packing(d)
     n = len(a)
-    xm = x - (_centre(x, mask) if centre is None else centre)[None]
+    xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
     xm = np.where(mask[..., None], xm, 0.0)
     full = sliding_window_view(mask, w, axis=0).all(axis=-1)
     K = max(T - w + 1, 0)
@@ -419,9 +413,6 @@ def logdet_ldl(L: np.ndarray, m: int) -> np.ndarray:
 BOUND_MARGIN = 1e-4
 
 
-WINDOW_BLOCK = 512  # windows that windowed_mi computes at once
-
-
 def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -> np.ndarray:
     """MI ``(T, P)`` for the object ``pairs`` (P, 2), 0 where undefined (or provably below threshold).
 
@@ -429,29 +420,13 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
     :func:`direction_bound` (exact bounds) reach it, to ``BOUND_MARGIN``; each is evaluated
     only where the one before it does, after the cheaper :func:`_prescreen`, which is never
     below the first.
-
-    The windows go in blocks of ``WINDOW_BLOCK``, each from its own frames and the samples
-    centred as for the whole recording: the same values as all windows at once, in arrays
-    of a megabyte or two. All at once, a recording of a few thousand frames took arrays of
-    tens of megabytes, which the allocator gave back to the system after each recording and
-    the next one had faulted in again, a page at a time (a fifth of the learner's time).
     """
     T, O, d = x.shape
     pairs = np.asarray(pairs, dtype=int).reshape(-1, 2)
     out = np.zeros((T, len(pairs)))
     if T < w or not len(pairs):
         return out
-    centre = _centre(x, mask)
-    for k0 in range(0, T - w + 1, WINDOW_BLOCK):
-        f = slice(k0, min(k0 + WINDOW_BLOCK, T - w + 1) + w - 1)  # the frames of windows k0.. of the block
-        _windowed_mi_block(x[f], mask[f], floor, w, pairs, threshold, centre, out[f])
-    return out
-
-
-def _windowed_mi_block(x, mask, floor, w: int, pairs, threshold, centre, out) -> None:
-    """:func:`windowed_mi` of the frames of one block, into ``out`` (those frames' rows), samples centred on ``centre``."""
-    O, d = x.shape[1:]
-    cov, full = _window_stats_t(x, mask, w, centre)  # (O, n, K), time last
+    cov, full = _window_stats_t(x, mask, w)  # (O, n, K), time last
     xc = np.ascontiguousarray(x)
     K = cov.shape[-1]
     i, j = pairs[:, 0], pairs[:, 1]
@@ -473,7 +448,7 @@ def _windowed_mi_block(x, mask, floor, w: int, pairs, threshold, centre, out) ->
     else:
         p, k = np.nonzero(cand)
     if not len(k):
-        return
+        return out
     need = np.zeros((K, O), bool)  # the object-windows of the pairs computed
     need[k, i[p]] = need[k, j[p]] = True
     kk, oo = np.nonzero(need)
@@ -513,6 +488,7 @@ def _windowed_mi_block(x, mask, floor, w: int, pairs, threshold, centre, out) ->
         ldj = _joint_logdet(x, floor, w, kk, oo, ri, rj, i[p], j[p])
     mi = 0.5 * (ld_i[k, i[p]] + ld_i[k, j[p]] - ldj)
     out[k + w - 1, p] = np.maximum(mi, 0.0)
+    return out
 
 
 POWER_STEPS = 6  # power-iteration steps towards a loud window's main direction (any direction keeps the bound)
