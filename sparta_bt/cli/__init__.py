@@ -62,6 +62,9 @@ def main(argv=None) -> int:
     """Run ``sparta-bt`` with ``argv`` (default: the process's arguments); the exit status."""
     import threading
 
+    from ..memory import keep_freed_memory
+
+    keep_freed_memory()  # the learner's arrays reuse freed memory (sparta_bt.memory)
     if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
         signal.signal(signal.SIGTERM, _interrupt)  # a terminated run still writes its report
     parser = build_parser()
