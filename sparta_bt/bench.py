@@ -31,7 +31,11 @@ def figure(name: str, value: float, unit: str, target: str | None = None, refere
     return f
 
 
-def _median_time(fn, repeats: int) -> float:
+def _median_time(fn, repeats: int, warm: bool = False) -> float:
+    """The median of ``repeats`` timed calls of ``fn``, after one untimed call with ``warm`` (a process's first
+    call pays for its imports and for the memory it first takes)."""
+    if warm:
+        fn()
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -118,9 +122,9 @@ def bench_learn(small: bool) -> dict:
     n_demos, n_objects, n_frames = (3, 8, 600) if small else (8, 20, 3000)
     demos = [pick_place_demo(n_objects, n_frames, seed=s) for s in range(n_demos)]
     learner = learn.create("sparta")
-    reps = 1 if small else 3
-    fit_s = _median_time(lambda: learner.fit(demos), reps)
-    serial_s = _median_time(lambda: learn.create("sparta", n_jobs=1).fit(demos), reps)
+    reps = 1 if small else 5
+    fit_s = _median_time(lambda: learner.fit(demos), reps, warm=not small)
+    serial_s = _median_time(lambda: learn.create("sparta", n_jobs=1).fit(demos), reps, warm=not small)
     found = np.mean([eds(d.events, learner.segment(d)) for d in demos])
 
     from sparta_learner import mi
@@ -136,7 +140,7 @@ def bench_learn(small: bool) -> dict:
     naive_s = _median_time(lambda: mi.windowed_mi_naive(x, mask, floor, 8, pairs), 1)
     exact_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs), 3)
     pruned_s = _median_time(lambda: mi.windowed_mi(x, mask, floor, 8, pairs, threshold=0.18), 3)
-    real = _boxed_segmentation(small, reps)
+    real = _boxed_segmentation(small, 1 if small else 3)
     r = {
         "demos": n_demos,
         "objects": n_objects,
@@ -166,7 +170,7 @@ def bench_learn(small: bool) -> dict:
     }
     print(
         f"learn: sparta fit of {n_demos} demonstrations x {n_objects} objects x {n_frames} frames"
-        f" (median of {reps}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 0.5 s at 8 x 20 x 3000),"
+        f" (median of {reps}{', after one untimed' if not small else ''}): {fit_s:.2f} s on {os.cpu_count()} cores (target <= 0.5 s at 8 x 20 x 3000),"
         f" {serial_s:.2f} s serial (n_jobs=1); EDS on them {found:.2f}"
     )
     print(f"  windowed MI on {windows} windows ({len(pairs)} pairs x {cut - 7} windows):")

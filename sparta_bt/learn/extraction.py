@@ -226,6 +226,11 @@ class Extractor:
         self.gevents = [translate(ev, d, n, self.gid[n]) for n, (ev, d) in enumerate(zip(events, demos))]
         self._pose_cache: dict = {}
         self._filter_activated()
+        # each event's index in its demonstration's list (the first of equal ones, as list.index finds it)
+        self._index = [{} for _ in self.gevents]
+        for at, evs in zip(self._index, self.gevents):
+            for j, e in enumerate(evs):
+                at.setdefault(e, j)
 
     # -- 2. activated objects -----------------------------------------------------------------
     def _filter_activated(self):
@@ -541,7 +546,7 @@ class Extractor:
             return None
         combo = [e, *[o[0] for o in options]]
         for f in combo:
-            used[f.demo].add(self.gevents[f.demo].index(f))
+            used[f.demo].add(self._index[f.demo][f])
         if hand is None:  # a Split: the hand that moves away from the objects lets go
             hand = max(pair, key=lambda m: sum(self._moved_apart(f, m, objs) for f in combo))
             refs = {g for g in range(len(self.phi)) if g not in self.gmanip and g not in objs}
@@ -605,10 +610,10 @@ class Extractor:
         motions = []
         for o in objs:
             k = int(self.phi[o, n])
-            ok = d.visible[lo, k] & d.visible[hi, k] & np.isfinite(d.poses[lo, k]).all(axis=(1, 2))
-            ok &= np.isfinite(d.poses[hi, k]).all(axis=(1, 2))
-            P0, P1 = d.poses[lo, k].copy(), d.poses[hi, k].copy()
-            P0[~ok] = P1[~ok] = np.eye(4)
+            ok = d.visible[lo, k] & d.visible[hi, k]  # a visible pose is finite (Demonstration checks it)
+            P0, P1 = d.poses[lo, k], d.poses[hi, k]
+            if not ok.all():
+                P0[~ok] = P1[~ok] = np.eye(4)
             dt = np.maximum(d.t[hi] - d.t[lo], 1e-9)
             v = geometry.norm3(P1[:, :3, 3] - P0[:, :3, 3]) / dt
             motions.append((o, ok, v, dt, (P0[:, :3, :3], P1[:, :3, :3])))
@@ -631,8 +636,8 @@ class Extractor:
             # slow beside the motions on either side (not the slow start of a slow motion), and
             # not the rest at the grasp or at the release
             before, after = speed[max(0, start - L) : start], speed[i : i + L]
-            beside = min(np.nanmax(before, initial=0.0), np.nanmax(after, initial=0.0))
-            if np.nanmean(speed[start:i]) < DWELL_FRACTION * beside:
+            beside = min(np.fmax.reduce(before, initial=0.0), np.fmax.reduce(after, initial=0.0))  # unseen left out
+            if speed[start:i].mean() < DWELL_FRACTION * beside:  # a run at rest is seen throughout
                 away = self._away(n, objs, a, b, f) if away is None else away
                 if away[mid] > DWELL_FRACTION * np.nanmax(away):
                     out.append((int(f[start]), int(f[i - 1])))
@@ -780,7 +785,7 @@ class Extractor:
                 continue
             combo, ents = self._choose(e, options, objs)
             for f in combo:
-                used[f.demo].add(self.gevents[f.demo].index(f))
+                used[f.demo].add(self._index[f.demo][f])
             samples.append(self._goal_samples(ents, objs, gname, world=e.to == WORLD))
             to = WORLD if e.to == WORLD else gname[e.to]
             steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, (), support))
