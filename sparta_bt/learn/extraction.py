@@ -287,20 +287,22 @@ class Extractor:
             self._pose_cache[key] = P
         return self._pose_cache[key]
 
-    def _relative_poses(self, combos, objs, refs=None) -> list[tuple[list, np.ndarray]]:
-        """Per combination, the pairs ``[(o, l), ...]`` and samples ``(S, N, 4, 4)`` of l_T_o, over the
-        references its events share (or ``refs``); pairs with an unseen sample are left out.
+    def _relative_poses(self, asks, refs=None) -> list[tuple[list, np.ndarray]]:
+        """Per combination of ``asks`` ``[(combination, objects), ...]``, the pairs ``[(o, l), ...]`` and samples
+        ``(S, N, 4, 4)`` of l_T_o for its objects o, over the references its events share (or ``refs``); pairs
+        with an unseen sample are left out.
 
         The combinations of :meth:`_choose` are choices among a few events per demonstration:
-        those with the same references and length take their samples from one batch over
-        the events they share.
+        those with the same references, length and objects take their samples from one batch
+        over the events they share.
         """
+        combos = [combo for combo, _ in asks]
         groups: dict = {}
-        for c, combo in enumerate(combos):
+        for c, (combo, objs) in enumerate(asks):
             r = tuple(self._references(combo, objs) if refs is None else sorted(refs))
-            groups.setdefault((r, len(combo)), []).append(c)
+            groups.setdefault((r, len(combo), frozenset(objs)), []).append(c)
         out: list = [None] * len(combos)
-        for (r, N), members in groups.items():
+        for (r, N, objs), members in groups.items():
             if not r:
                 for c in members:
                     out[c] = ([], np.zeros((0, N, 4, 4)))
@@ -312,43 +314,50 @@ class Extractor:
             )
             P = np.stack([self._poses(n, f) for n, f in events])  # (U, G, 4, 4)
             inv_refs = geometry.inverse(P[:, R])  # (U, L, 4, 4)
-            rels, oks = [], []
-            for o in sorted(objs):
-                rel = geometry.compose(inv_refs, P[:, o][:, None])[at].swapaxes(1, 2)  # (M, L, N, 4, 4)
-                rels.append(rel)
-                oks.append(np.isfinite(rel).all(axis=(2, 3, 4)))  # (M, L)
+            objects = sorted(objs)
+            # (M, objects x references, N, 4, 4): each combination's samples of every pair, objects first
+            rel = np.stack([geometry.compose(inv_refs, P[:, o][:, None])[at].swapaxes(1, 2) for o in objects], axis=1)
+            rel = rel.reshape(len(members), len(objects) * len(R), N, 4, 4)
+            ok = np.isfinite(rel).all(axis=(2, 3, 4))  # (M, pairs)
+            every = [(o, int(l)) for o in objects for l in R]
             for row, c in enumerate(members):
-                keys = [(o, int(l)) for o, ok in zip(sorted(objs), oks) for l in R[ok[row]]]
-                parts = [rel[row][ok[row]] for rel, ok in zip(rels, oks)]
-                out[c] = (keys, np.concatenate(parts) if parts else np.zeros((0, N, 4, 4)))
+                if ok[row].all():
+                    out[c] = (every, rel[row])
+                else:
+                    keep = np.flatnonzero(ok[row])
+                    out[c] = ([every[q] for q in keep], rel[row][keep])
         return out
 
-    def _entropies_of(self, combos, objs, refs=None) -> list[dict]:
-        """:meth:`_entropies` of each combination, their entropies computed in one batch."""
-        sets = self._relative_poses(combos, objs, refs)
-        counts = [len(keys) for keys, _ in sets]
-        out: list[dict] = [{} for _ in combos]
-        if not sum(counts):
-            return out
+    def _entropy_sets(self, asks, refs=None) -> list[tuple[list, np.ndarray, np.ndarray, np.ndarray]]:
+        """Per combination of ``asks`` ``[(combination, objects), ...]``: its pairs ``[(o, l), ...]``, their
+        entropies of l_T_o and of o_T_l ``(S,)`` each, and their samples ``(S, N, 4, 4)``
+        (:meth:`_relative_poses`); the entropies of all of them in one batch."""
+        sets = self._relative_poses(asks, refs)
+        none = np.zeros(0)
+        out: list = [(keys, none, none, rel) for keys, rel in sets]
         by_size: dict = {}  # combinations of one size (all of them, in _choose) share a batch
         for c, (keys, rel) in enumerate(sets):
             if len(keys):
                 by_size.setdefault(rel.shape[1], []).append(c)
         for group in by_size.values():
-            rel = np.concatenate([sets[c][1] for c in group])
-            h1, h2 = batch_entropies(rel, self.floor)
+            h1, h2 = batch_entropies(np.concatenate([sets[c][1] for c in group]), self.floor)
             start = 0
             for c in group:
                 keys, rels = sets[c]
-                for k, key in enumerate(keys):
-                    out[c][key] = (float(h1[start + k]), float(h2[start + k]), rels[k])
+                out[c] = (keys, h1[start : start + len(keys)], h2[start : start + len(keys)], rels)
                 start += len(keys)
         return out
+
+    @staticmethod
+    def _as_dict(entropy_set) -> dict:
+        """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} of one of :meth:`_entropy_sets`."""
+        keys, h1, h2, rels = entropy_set
+        return {key: (float(h1[k]), float(h2[k]), rels[k]) for k, key in enumerate(keys)}
 
     def _entropies(self, combo, objs, refs=None) -> dict:
         """{(o, l): (entropy of l_T_o, entropy of o_T_l, samples)} for the combination, over the
         references its events share (or ``refs``)."""
-        return self._entropies_of([combo], objs, refs)[0]
+        return self._as_dict(self._entropy_sets([(combo, objs)], refs)[0])
 
     def _choose(self, e: GEvent, options: list[list[GEvent]], objs, refs=None):
         if not options:
@@ -359,17 +368,17 @@ class Extractor:
                 combos = [[e, *c] for c in itertools.product(*options)]
             else:
                 return self._descend(e, options, objs, refs)
-        ents = self._entropies_of(combos, objs, refs)
-        pool = np.array([s for en in ents for v in en.values() for s in v[:2]])
+        sets = self._entropy_sets([(c, objs) for c in combos], refs)
+        values = [np.stack([h1, h2], axis=1).ravel() for _, h1, h2, _ in sets]  # each pair's two, in turn
+        pool = np.concatenate(values)
         if len(combos) == 1 or len(pool) < 2:
-            return combos[0], ents[0]
+            return combos[0], self._as_dict(sets[0])
         mu, sd = pool.mean(), max(pool.std(), 1e-9)
-        values = [np.array([s for v in en.values() for s in v[:2]]) for en in ents]
-        cdf = norm.cdf(np.minimum(0.0, (np.concatenate(values) - mu) / sd))  # every combination's at once
+        cdf = norm.cdf(np.minimum(0.0, (pool - mu) / sd))  # every combination's at once
         ends = np.cumsum([len(v) for v in values])
         scores = [float(np.mean(cdf[b - len(v) : b])) if len(v) else np.inf for v, b in zip(values, ends)]
         best = int(np.argmin(scores))
-        return combos[best], ents[best]
+        return combos[best], self._as_dict(sets[best])
 
     def _descend(self, e, options, objs, refs=None):
         choice = [o[0] for o in options]
@@ -762,6 +771,7 @@ class Extractor:
         held: set = set()
         hands: dict = {m: set() for m in self.gmanip}  # manipulator -> the objects it holds
         steps, frames, samples = [], [], []  # the goals' samples, per step: fitted in one batch after the loop
+        later: list = []  # (step, combination, objects, to the world) of the steps whose samples come after the loop
         for e in self.gevents[nminus] if self.N else []:
             if e.type != "add":
                 step = self._two_hand_step(e, nminus, used, hands, gname)
@@ -783,10 +793,15 @@ class Extractor:
             support = 1 + len(options)
             if self.N > 1 and support / self.N <= self.alpha_A:
                 continue
-            combo, ents = self._choose(e, options, objs)
+            if all(len(o) == 1 for o in options):  # one combination: its entropies later, with the others'
+                combo = [e, *(o[0] for o in options)]
+                later.append((len(samples), combo, objs, e.to == WORLD))
+                samples.append(None)
+            else:
+                combo, ents = self._choose(e, options, objs)
+                samples.append(self._goal_samples(ents, objs, gname, world=e.to == WORLD))
             for f in combo:
                 used[f.demo].add(self._index[f.demo][f])
-            samples.append(self._goal_samples(ents, objs, gname, world=e.to == WORLD))
             to = WORLD if e.to == WORLD else gname[e.to]
             steps.append(Step(tuple(gname[o] for o in sorted(objs, key=lambda g: gname[g])), to, (), support))
             frames.append({f.demo: f.frame for f in combo})
@@ -797,6 +812,8 @@ class Extractor:
             else:
                 held |= objs
                 hands.setdefault(e.to, set()).update(objs)
+        for (at, _, objs, world), ents in zip(later, self._entropy_sets([(c, o) for _, c, o, _ in later])):
+            samples[at] = self._goal_samples(self._as_dict(ents), objs, gname, world=world)
         steps = [dataclasses.replace(s, goals=tuple(g)) for s, g in zip(steps, self._fit_goals(samples))]
         if self.waypoints:
             steps, frames = self._waypoint_steps(steps, frames, gname)
