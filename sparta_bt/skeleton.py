@@ -131,8 +131,9 @@ class RelativePoseGoal:
         rel_poses = np.asarray(rel_poses, float)
         means, covs = fit_gaussians(rel_poses, floor)
         imeans, icovs = fit_gaussians(geometry.inverse(rel_poses), floor)
+        h, ih = (0.5 * (6 * (1 + LOG_2PI) + np.linalg.slogdet(c)[1]) for c in (covs, icovs))  # entropy() of each
         return [
-            cls(o, ref, means[k], covs[k], imeans[k], icovs[k], 0.5 * (entropy(covs[k]) + entropy(icovs[k])))
+            cls(o, ref, means[k], covs[k], imeans[k], icovs[k], 0.5 * (float(h[k]) + float(ih[k])))
             for k, (o, ref) in enumerate(pairs)
         ]
 

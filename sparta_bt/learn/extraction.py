@@ -615,7 +615,7 @@ class Extractor:
             return None
         s = max(1, frames // 2)  # the speed over the shortest dwell (less noise than frame to frame)
         f = np.arange(a, b + 1)
-        lo, hi = np.clip(f - s, a, b), np.clip(f + s, a, b)
+        lo, hi = np.maximum(f - s, a), np.minimum(f + s, b)  # within a..b
         motions = []
         for o in objs:
             k = int(self.phi[o, n])
@@ -671,10 +671,8 @@ class Extractor:
         """``steps`` and ``frames`` with the waypoint steps inserted after each grasp (module docstring, 7)."""
         world = {g for g in range(len(self.phi)) if g not in self.gmanip}
         ids = {v: k for k, v in gname.items()}
-        out_s, out_f = [], []
+        held: dict = {}  # per grasp step: its objects, and the frames it holds them in each demonstration
         for i, step in enumerate(steps):
-            out_s.append(step)
-            out_f.append(frames[i])
             if step.type != "add" or step.to == WORLD:
                 continue
             objs = frozenset(ids[o] for o in step.objects)
@@ -682,9 +680,18 @@ class Extractor:
             if j is None:
                 continue
             demos = sorted(set(frames[i]) & set(frames[j]))
-            ends = {n: (frames[i][n], self._held_until(n, objs, frames[i][n], frames[j][n])) for n in demos}
-            found = self._dwells_many([(n, objs, *ends[n]) for n in demos])
-            dwells = dict(zip(demos, found))
+            held[i] = objs, {n: (frames[i][n], self._held_until(n, objs, frames[i][n], frames[j][n])) for n in demos}
+        asks = [(n, objs, *ab) for objs, ends in held.values() for n, ab in ends.items()]
+        found = iter(self._dwells_many(asks))  # every grasp's in one batch
+        out_s, out_f = [], []
+        for i, step in enumerate(steps):
+            out_s.append(step)
+            out_f.append(frames[i])
+            if i not in held:
+                continue
+            objs, ends = held[i]
+            demos = list(ends)
+            dwells = {n: next(found) for n in demos}
             travel = {n: self._travel(n, objs, *ends[n]) for n in demos}
             counts = sorted(len(v) for v in dwells.values())
             if not counts or counts[len(counts) // 2] == 0:
@@ -864,11 +871,19 @@ def partial_order(steps, frames) -> tuple:
     demonstrations never showed.
     """
     K = len(steps)
+    shown = sorted({n for f in frames for n in f})
+    F = np.zeros((K, len(shown)), np.int64)  # each step's frame per demonstration that shows it
+    seen = np.zeros((K, len(shown)), bool)
+    for i, f in enumerate(frames):
+        for c, n in enumerate(shown):
+            if n in f:
+                F[i, c], seen[i, c] = f[n], True
+    both = seen[:, None] & seen[None]
+    # free: some demonstration shows i before j, and some other j before i
+    free_of = (both & (F[:, None] < F[None])).any(axis=-1) & (both & (F[:, None] > F[None])).any(axis=-1)
 
     def free(i, j):
-        common = set(frames[i]) & set(frames[j])
-        before = [frames[i][n] < frames[j][n] for n in common if frames[i][n] != frames[j][n]]
-        return any(before) and not all(before)
+        return bool(free_of[i, j])
 
     spans = sorted([i, j] for i in range(K) for j in range(i + 1, K) if free(i, j))
     blocks: list[list[int]] = []
