@@ -47,6 +47,7 @@ The pipeline, per demonstration:
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,6 +56,7 @@ from scipy.stats import chi2
 from sparta_bt.events import Event
 from sparta_bt.geometry import norm3
 from sparta_bt.learn.graphs import graph_events, manipulated
+from sparta_bt.learn.stats import median
 
 from . import mi as mi_mod
 
@@ -118,9 +120,22 @@ class Segmentation:
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The runs ``(first, stop)`` of True in a bool array."""
     m = np.concatenate([[False], mask, [False]]).astype(np.int8)
     d = np.diff(m)
     return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist()))
+
+
+def _runs_of_columns(mask: np.ndarray) -> list[list[tuple[int, int]]]:
+    """:func:`_runs` of each column of ``mask (T, C)``, from one difference over them all."""
+    C = mask.shape[1]
+    d = np.diff(np.concatenate([np.zeros((1, C), np.int8), mask.astype(np.int8), np.zeros((1, C), np.int8)]), axis=0)
+    col, at = np.nonzero(d.T)  # column by column, in frame order
+    up = d.T[col, at] == 1
+    out: list[list[tuple[int, int]]] = [[] for _ in range(C)]
+    for c, a, b in zip(col[up].tolist(), at[up].tolist(), at[~up].tolist()):  # a run's start and stop alternate
+        out[c].append((a, b))
+    return out
 
 
 def _fit(z: np.ndarray, min_std: float) -> tuple[float, float]:
@@ -222,7 +237,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, joint=None) ->
     The connectivity model is fitted to the per-frame distances ``dist`` of Z and scores
     ``scored``, the distances averaged over a centred window (the windowed observation of
     the paper's p_e, centred so that it neither lags nor leads), by default ``dist`` itself.
-    With ``joint``, a mapping from each run of high MI ``(a, b)`` (frames a..b-1) to whether
+    With ``joint``, a mapping from every run of high MI ``(a, b)`` (frames a..b-1), in order, to whether
     the pair moved more together than apart over it (:func:`together`), a run that did not
     forms no edge and refines none.
     """
@@ -232,8 +247,7 @@ def pair_edges(mi_p, dist, i, j, prm: SegmentParams, scored=None, joint=None) ->
 
     z_dist = dist
     dist = dist if scored is None else scored
-    hi = mi_p >= prm.alpha_MI
-    runs = _runs(hi)
+    runs = _runs(mi_p >= prm.alpha_MI) if joint is None else list(joint)
     edges: list[Edge] = []
     prev_end = -1
     k = 0
@@ -363,6 +377,11 @@ def _resolve_hands(edges: list[Edge], manip: np.ndarray, T: int, evidence, dista
     return final
 
 
+@functools.lru_cache(maxsize=64)
+def _chi2_isf(p: float, d: int) -> float:
+    return float(chi2.isf(p, d))
+
+
 def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     """Segment ``demo`` into edges, G_s and events (see the module docstring)."""
     T, O = demo.visible.shape
@@ -382,7 +401,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     I, J = pairs[hp, 0], pairs[hp, 1]
     both_all = mask[:, I] & mask[:, J]
     dist_all = np.where(both_all, norm3(pos[:, I] - pos[:, J]), np.nan)
-    runs = [_runs(high[:, p]) for p in hp]
+    runs = _runs_of_columns(high[:, hp])
     every = [(*pairs[p], a, b) for p, rs in zip(hp, runs) for a, b in rs]
     joint = iter(together(demo.poses, mask, every, prm.positions_only).tolist())
     for q, p in enumerate(hp):
@@ -399,7 +418,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
     rest_var = np.maximum(mi_mod.noise_variance(x, resting, dd), noise)
     d = x.shape[-1]
     sig2 = np.maximum(rest_var, np.where(np.arange(d) < 3, prm.min_floor_pos, prm.min_floor_rot))
-    limit = chi2.isf(prm.alpha_rest, d)
+    limit = _chi2_isf(prm.alpha_rest, d)
 
     def distance(e):
         both = mask[:, e.i] & mask[:, e.j]
@@ -413,7 +432,7 @@ def segment(demo, prm: SegmentParams = SegmentParams()) -> Segmentation:
         tail = np.flatnonzero(mask[seg, o])[-prm.alpha_w :] + e.start
         if not len(tail):
             continue
-        ref = np.median(x[tail, o], axis=0)  # the final pose, robust to one noisy frame
+        ref = median(x[tail, o].T)  # the final pose, robust to one noisy frame
         dev = np.sum((x[seg, o] - ref) ** 2 / sig2[o], axis=-1)
         moving_of[id(e)] = mask[seg, o] & (dev > limit)  # hidden frames are not evidence of motion
 
