@@ -188,19 +188,21 @@ def rotation_log_between(A, B) -> np.ndarray:
     """:func:`rotation_log_numpy` of ``A^T B``, for stacks of rotations ``(..., 3, 3)`` that broadcast.
 
     The products' nine entries are formed one at a time over the whole stack (three
-    products and two sums each), which is what the quaternion step reads, rather than as
-    matrices: for the learner's tens of thousands of frames that is about half the time of a
-    matrix product and the logarithm of its result. The same values to rounding.
+    products and two sums each, from copies of the factors laid out entry by entry), which is
+    what the quaternion step reads, rather than as matrices: for the learner's tens of
+    thousands of frames that is about half the time of a matrix product and the logarithm of
+    its result. The same values to rounding.
     """
     A, B = np.asarray(A, dtype=float), np.asarray(B, dtype=float)
     lead = np.broadcast_shapes(A.shape[:-2], B.shape[:-2])
+    At, Bt = (np.ascontiguousarray(np.moveaxis(M, (-2, -1), (0, 1))) for M in (A, B))  # entry by entry, each contiguous
     e = np.empty((9, *lead))
     for a in range(3):
         for b in range(3):
             out = e[3 * a + b]
-            np.multiply(A[..., 0, a], B[..., 0, b], out=out)
-            out += A[..., 1, a] * B[..., 1, b]
-            out += A[..., 2, a] * B[..., 2, b]
+            np.multiply(At[0, a], Bt[0, b], out=out)
+            out += At[1, a] * Bt[1, b]
+            out += At[2, a] * Bt[2, b]
     e = e.reshape(9, -1)
     q = _quaternion_entries(e) if e.shape[1] and np.isfinite(e).all() else None
     if q is None:  # not finite, empty or not a rotation: as scipy has them (or refuses them)
