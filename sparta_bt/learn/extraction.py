@@ -226,11 +226,15 @@ class Extractor:
         self.gevents = [translate(ev, d, n, self.gid[n]) for n, (ev, d) in enumerate(zip(events, demos))]
         self._pose_cache: dict = {}
         self._filter_activated()
-        # each event's index in its demonstration's list (the first of equal ones, as list.index finds it)
+        # each event's index in its demonstration's list (the first of equal ones, as list.index finds it), and
+        # each demonstration's Adds by where they go, in order: the only events a template Add can be matched with
         self._index = [{} for _ in self.gevents]
-        for at, evs in zip(self._index, self.gevents):
+        self._adds_to: list[dict] = [{} for _ in self.gevents]
+        for at, to, evs in zip(self._index, self._adds_to, self.gevents):
             for j, e in enumerate(evs):
                 at.setdefault(e, j)
+                if e.type == "add":
+                    to.setdefault(e.to, []).append((j, e))
 
     # -- 2. activated objects -----------------------------------------------------------------
     def _filter_activated(self):
@@ -794,7 +798,8 @@ class Extractor:
             for n in range(self.N):
                 if n == nminus:
                     continue
-                opts = [f for j, f in enumerate(self.gevents[n]) if j not in used[n] and self._psi(e, f, objs, held)]
+                adds = self._adds_to[n].get(e.to, ())
+                opts = [f for j, f in adds if j not in used[n] and self._psi(e, f, objs, held)]
                 if opts:
                     options.append(opts)
             support = 1 + len(options)
