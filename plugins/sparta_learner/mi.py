@@ -313,8 +313,9 @@ def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
     a, _ = packing(d)
     n = len(a)
     xm = x - (x.sum(axis=0) / np.maximum(mask.sum(axis=0), 1)[:, None])[None]
-    xm = np.where(mask[..., None], xm, 0.0)
-    full = sliding_window_view(mask, w, axis=0).all(axis=-1)
+    if not mask.all():
+        xm[~mask] = 0.0
+    full = _all_in_windows(mask, w)
     K = max(T - w + 1, 0)
     if not K:
         return np.empty((O, n, 0)), full
@@ -332,6 +333,15 @@ def _window_stats_t(x: np.ndarray, mask: np.ndarray, w: int):
         np.subtract(ws[:, d:], c, out=c)
         c /= w - 1
     return cov, full
+
+
+def _all_in_windows(mask: np.ndarray, w: int) -> np.ndarray:
+    """``(T - w + 1, O)``: whether every frame of the window of ``w`` frames starting at each is set in ``mask (T, O)``."""
+    if len(mask) < w:
+        return np.zeros((0, mask.shape[1]), bool)
+    seen = np.zeros((len(mask) + 1, mask.shape[1]), np.int64)
+    np.cumsum(mask, axis=0, out=seen[1:])
+    return seen[w:] - seen[:-w] == w
 
 
 def _packed_products(v: np.ndarray, out: np.ndarray) -> None:
