@@ -121,9 +121,7 @@ class Segmentation:
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     """The runs ``(first, stop)`` of True in a bool array."""
-    m = np.concatenate([[False], mask, [False]]).astype(np.int8)
-    d = np.diff(m)
-    return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist()))
+    return _runs_of_columns(np.asarray(mask)[:, None])[0]
 
 
 def _runs_of_columns(mask: np.ndarray) -> list[list[tuple[int, int]]]:
