@@ -3,9 +3,9 @@
 The learner works in whole-recording numpy arrays, megabytes each, made and dropped many
 times per demonstration. glibc's malloc gives large freed blocks back to the system (each
 block above its mmap threshold, and the top of the heap once more than its trim threshold
-is free there), so the next array of that size is faulted in again a page at a time; under
-two threads every block given back also costs the other core a TLB flush. On this
-project's 2-core virtual machine that was about a tenth of a fit (``sparta-bt bench learn``:
+is free there), so the next array of that size is faulted in again a page at a time
+(3,345 page faults in one benchmark demonstration's segmentation). On this project's 2-core
+virtual machine that was about a tenth of a fit (``sparta-bt bench learn``:
 ``docs/performance.md``).
 
 :func:`keep_freed_memory` raises both thresholds so that freed blocks stay in the process
