@@ -29,8 +29,15 @@ class Physics:
     ``cone_friction`` (PyBullet's implicit friction cone; False: the pyramid of two directions, the
     common approximation), ``spinning_friction`` (about a contact's normal) on ``"all"`` objects or
     only on ``"round"`` ones (with a cylinder or sphere part), and ``rolling_friction`` on ``"all"``
-    objects, on ``"round"`` ones or only on ``"spheres"`` (with a sphere part), and ``contact_breaking``: how far apart (m)
-    two bodies' contact points persist, and how far their bounding boxes reach beyond their shapes.
+    objects, on ``"round"`` ones or only on ``"spheres"`` (with a sphere part), ``contact_breaking``: how far apart (m)
+    two bodies' contact points persist, and how far their bounding boxes reach beyond their shapes, and
+    ``rigid_bodies``: whether the scene's single-body things (objects, beads, table, floor, hands) are
+    Bullet's rigid bodies (``useMaximalCoordinates``) rather than one-link multibodies.
+
+    A one-link multibody is the same rigid body, but each of its contacts goes through
+    the multibody solver's setup (a Jacobian row per contact and friction direction), which
+    costs about twice a rigid body's: the toast scene's step 0.15 ms against 0.10 ms.
+    The robot stays a multibody (its joints), and its links meet rigid bodies in the same solver.
 
     A flat face resting on several contact points resists spinning and rolling through the
     points' own friction, and the extra rows PyBullet adds for it bound the same motion again:
@@ -49,6 +56,7 @@ class Physics:
     spinning_friction: str = "round"
     rolling_friction: str = "spheres"
     contact_breaking: float = 0.01
+    rigid_bodies: bool = True
 
     def __post_init__(self):
         if not self.dt > 0:
@@ -76,4 +84,6 @@ class Physics:
 
 
 ROBOT = Physics()
-DEMONSTRATION = Physics(cone_friction=True, spinning_friction="all", rolling_friction="all", contact_breaking=0.02)
+DEMONSTRATION = Physics(
+    cone_friction=True, spinning_friction="all", rolling_friction="all", contact_breaking=0.02, rigid_bodies=False
+)

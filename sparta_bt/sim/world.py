@@ -217,7 +217,7 @@ class World:
         self._poses: dict[str, np.ndarray] | None = None  # object_poses() since the last step
         self._joints: tuple[dict, dict] | None = None  # joint_state() since the last step or reset
         floor = p.createCollisionShape(p.GEOM_PLANE, **self.kw)
-        self.floor = p.createMultiBody(0, floor, **self.kw)
+        self.floor = p.createMultiBody(0, floor, **self._body_kw())
         tx, ty, th = task.table["size"]
         cx, cy = task.table["center"]
         self.table = self._box_body([tx, ty, 0.04], [cx, cy, th - 0.02], 0.0, (0.62, 0.48, 0.33, 1))
@@ -262,11 +262,15 @@ class World:
                 raise
 
     # ---- building ---------------------------------------------------------------------------
+    def _body_kw(self) -> dict:
+        """The keywords of ``createMultiBody`` for one of the scene's single bodies (:attr:`Physics.rigid_bodies`)."""
+        return {"useMaximalCoordinates": int(self.physics.rigid_bodies), **self.kw}
+
     def _box_body(self, size, pos, mass, colour):
         p = self.p
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[s / 2 for s in size], **self.kw)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[s / 2 for s in size], rgbaColor=colour, **self.kw)
-        return p.createMultiBody(mass, col, vis, basePosition=pos, **self.kw)
+        return p.createMultiBody(mass, col, vis, basePosition=pos, **self._body_kw())
 
     def _object(self, o, pose) -> int:
         p = self.p
@@ -328,7 +332,12 @@ class World:
             )
         xyz, q = geometry.to_xyz_quat(pose)
         body = p.createMultiBody(
-            o.mass, col, vis, basePosition=(xyz + [0, 0, 1e-3]).tolist(), baseOrientation=q.tolist(), **self.kw
+            o.mass,
+            col,
+            vis,
+            basePosition=(xyz + [0, 0, 1e-3]).tolist(),
+            baseOrientation=q.tolist(),
+            **self._body_kw(),
         )
         shapes = [part.shape for part in o.parts]
         rolling = 0.001 if self.physics.rolls(shapes) else 0.0
@@ -350,7 +359,7 @@ class World:
             layer, a = divmod(k, 3)
             local = [1.2 * r * np.cos(2 * np.pi * a / 3 + layer), 1.2 * r * np.sin(2 * np.pi * a / 3 + layer)]
             xyz = pose @ np.array([*local, floor + r * (1.1 + 2.1 * layer), 1.0])
-            b = p.createMultiBody(float(c["mass"]), col, vis, basePosition=xyz[:3].tolist(), **self.kw)
+            b = p.createMultiBody(float(c["mass"]), col, vis, basePosition=xyz[:3].tolist(), **self._body_kw())
             p.changeDynamics(b, -1, lateralFriction=0.4, rollingFriction=0.0005, restitution=0.0, **self.kw)
             beads.append(b)
         return beads
@@ -414,7 +423,7 @@ class World:
         # it collides with nothing (a person's hand only holds)
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], **self.kw)
         body = p.createMultiBody(
-            0.5, col, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw
+            0.5, col, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self._body_kw()
         )
         p.setCollisionFilterGroupMask(body, -1, 0, 0, **self.kw)
         c = p.createConstraint(
