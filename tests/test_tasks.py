@@ -241,6 +241,18 @@ def test_the_robot_world_steps_as_its_physics_says_and_the_demonstrations_keep_t
     assert ROBOT.rolls(["box", "sphere"]) and not ROBOT.rolls(["cylinder"])
     with World(toast, with_robot=False, physics=DEMONSTRATION) as w:
         assert w.p.getDynamicsInfo(w.bodies["toast"], -1, **w.kw)[6:8] == pytest.approx((0.001, 0.001))
+    # the objects are rigid bodies here, the hands (fixed to the world by a constraint) multibodies: a hand
+    # still holds an object and carries it
+    assert ROBOT.rigid_bodies and not DEMONSTRATION.rigid_bodies
+    with World(toast, with_robot=False, hands=("right_hand",)) as w:
+        start = w.object_pose("toast")
+        w.teleport_hand("right_hand", start)
+        w.hand_attach("right_hand", "toast")
+        goal = start.copy()
+        goal[:3, 3] += [0.0, 0.0, 0.2]
+        w.move_hand("right_hand", goal)
+        w.step(240)
+        assert np.allclose(w.object_pose("toast")[:3, 3], goal[:3, 3], atol=0.01)
     with pytest.raises(ValueError, match="rolling_friction"):
         Physics(rolling_friction="boxes")
     with pytest.raises(ValueError, match="spinning_friction"):

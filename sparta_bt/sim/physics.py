@@ -3,9 +3,10 @@
 Two settings, each chosen by measurement (docs/performance.md, "The simulation"):
 
 - :data:`ROBOT` for the robot's world (``run --sim``, ``bridge serve --sim``, ``bench sim``):
-  steps of 1/240 s with pyramid friction, spinning friction only on objects with a round part,
-  rolling friction only on objects with a sphere part, and contacts that persist 1 cm apart. (Steps of 1/120 s cost half as much
-  and lose thin grasps and riders: toast and set_table 18/20 where these settings give 20/20.)
+  the scene's objects as rigid bodies, steps of 1/240 s with pyramid friction, spinning friction
+  only on objects with a round part, rolling friction only on objects with a sphere part, and
+  contacts that persist 1 cm apart. (Steps of 1/120 s cost half as much and lose thin grasps
+  and riders: toast and set_table 18/20 where these settings give 20/20.)
 - :data:`DEMONSTRATION` for the scripted demonstrations and their playback, as the shipped
   demonstrations were recorded (they regenerate byte for byte): PyBullet's implicit cone
   friction, rolling and spinning friction on every object, PyBullet's 2 cm contact distance.
@@ -31,7 +32,8 @@ class Physics:
     only on ``"round"`` ones (with a cylinder or sphere part), and ``rolling_friction`` on ``"all"``
     objects, on ``"round"`` ones or only on ``"spheres"`` (with a sphere part), ``contact_breaking``: how far apart (m)
     two bodies' contact points persist, and how far their bounding boxes reach beyond their shapes, and
-    ``rigid_bodies``: whether the scene's single-body things (objects, beads, table, floor, hands) are
+    ``rigid_bodies``: whether the scene's single-body things (objects, beads, table, floor; a demonstrator's
+    hands stay multibodies, as PyBullet fixes no rigid body to the world by a constraint) are
     Bullet's rigid bodies (``useMaximalCoordinates``) rather than one-link multibodies.
 
     A one-link multibody is the same rigid body, but each of its contacts goes through

@@ -423,8 +423,8 @@ class World:
         # it collides with nothing (a person's hand only holds)
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.02, 0.04, 0.015], **self.kw)
         body = p.createMultiBody(
-            0.5, col, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self._body_kw()
-        )
+            0.5, col, vis, basePosition=[0, -0.6 if name.startswith("right") else 0.6, 1.2], **self.kw
+        )  # a multibody in any physics: PyBullet fixes no rigid body to the world by a constraint
         p.setCollisionFilterGroupMask(body, -1, 0, 0, **self.kw)
         c = p.createConstraint(
             body,
