@@ -220,6 +220,25 @@ def test_pruning_never_changes_a_window_that_reaches_the_threshold(seed, kinds, 
     assert np.array_equal(pruned[high], every[high])
 
 
+def test_the_prescreen_runs_only_where_one_member_is_hot():
+    """A pair's prescreen is at most (rho_i lam_i + rho_j lam_j) / 4: ``windowed_mi`` evaluates it only for pairs
+    with a member whose rho lam reaches HOT_SHARE of the threshold, and every pair-window the prescreen keeps has
+    one (here thousands do, and nearly half the pair-windows have none)."""
+    for seed in range(3):
+        d = noisy_carry(6 + seed)
+        x, mask = mi.features(d)
+        floor = mi.noise_floor(x, mask)
+        iu, ju = np.triu_indices(d.n_objects, 1)
+        cov, _ = mi._window_stats_t(x, mask, 8)
+        spt = mi._spectra_t(cov, floor)
+        kept = ~(mi._prescreen_t(spt, iu, ju) * (1 + mi.BOUND_MARGIN) < 0.18)  # (P, K)
+        rho, lam = mi._screen_terms(spt)
+        hot = ~(rho * lam * (1 + 1e-6) < mi.HOT_SHARE * 0.18)
+        either = hot[iu] | hot[ju]
+        assert kept.sum() > 1000 and (~either).mean() > 0.4
+        assert not np.any(kept & ~either)
+
+
 def test_a_perfectly_still_object_is_pruned_from_every_pair():
     """An object that does not move at all in a window (a recording that repeats its pose, a BoxED object
     at rest) has MI 0 with anything there: the prescreen says 0 (for a pair of two still objects it was

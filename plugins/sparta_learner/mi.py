@@ -448,8 +448,14 @@ def windowed_mi(x, mask, floor, w: int, pairs, threshold: float | None = None) -
             return ~(bound * (1 + BOUND_MARGIN) < threshold)
 
         spt = _spectra_t(cov, floor)
-        cand &= reaches(_prescreen_t(spt, i, j))
+        rho, lam = _screen_terms(spt)
+        # the prescreen is at most (s_i + s_j) / 4 with s = rho lam: a pair neither of whose members reaches
+        # HOT_SHARE of the threshold cannot reach it (nor the prescreen, which is evaluated for the others only)
+        hot = ~(rho * lam * (1 + 1e-6) < HOT_SHARE * threshold)  # NaN too
+        cand &= hot[i] | hot[j]
         p, k = np.nonzero(cand)
+        keep = reaches(_screen(rho, lam, i[p], j[p], k))
+        p, k = p[keep], k[keep]
         sp = {key: v.T for key, v in spt.items()}
         keep = reaches(pair_bound(sp, k, i[p], j[p]))
         k, p = k[keep], p[keep]
@@ -710,15 +716,32 @@ def _prescreen(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
 
 def _prescreen_t(sp: dict, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """:func:`_prescreen` with time last: of arrays ``(O, K)``, ``(P, K)``."""
+    rho, lam = _screen_terms(sp)
+    return _screen(rho, lam, i[:, None], j[:, None], np.arange(rho.shape[1])[None, :])
+
+
+# a pair's prescreen is at most (rho_i lam_i + rho_j lam_j) / 4 (as min(a, b) (c + d) <= a c + b d); a pair
+# can reach the threshold only where one member's rho lam reaches twice it, less the margins of both bounds
+HOT_SHARE = 2.0 / ((1 + 1e-9) * (1 + BOUND_MARGIN))
+
+
+def _screen_terms(sp: dict) -> tuple[np.ndarray, np.ndarray]:
+    """rho and lambda of :func:`_prescreen` per object-window, of :func:`_spectra_t`'s arrays ``(O, K)``."""
     g1 = sp["g1"]
     with np.errstate(divide="ignore", invalid="ignore"):
         rho = np.where(g1 > 0, sp["gtr"] / g1, 0.0)  # g1 = 0: still, and so MI 0 with anything
         lam = -np.log1p(-np.minimum(g1 * g1, 1.0))
-        screen = rho[i]  # 0.25 min(rho_i, rho_j) (lam_i + lam_j), in place
-        np.minimum(screen, rho[j], out=screen)
+    return rho, lam
+
+
+def _screen(rho, lam, i, j, k) -> np.ndarray:
+    """:func:`_prescreen` of the pairs ``(i, j)`` in windows ``k`` (index arrays that broadcast), from
+    :func:`_screen_terms`."""
+    with np.errstate(invalid="ignore"):
+        screen = np.minimum(rho[i, k], rho[j, k])  # 0.25 min(rho_i, rho_j) (lam_i + lam_j), in place
         screen *= 0.25
-        both = lam[i]
-        both += lam[j]
+        both = lam[i, k]
+        both += lam[j, k]
         screen *= both
     screen[np.isnan(screen)] = np.inf  # 0 * inf (a partner's g1 rounded to 1): keep the window
     screen *= 1 + 1e-9
