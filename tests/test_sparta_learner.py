@@ -567,3 +567,32 @@ def test_too_short_and_invalid_settings():
         SpartaLearner().fit([])
     with pytest.raises(ValueError, match="alpha_w"):
         SpartaLearner(alpha_w=1).fit([d])
+
+
+def test_an_edge_is_extended_and_propagated_back_as_a_scan_of_the_whole_recording_would():
+    """``_extend`` and ``_back`` scan a growing stretch at a time; each returns the frame that one pass over
+    the whole rest of the recording gives (random distances, hidden frames and starts, on either side of SCAN)."""
+    from sparta_learner import segmentation as sg
+
+    def extend_whole(dist, s, mu, sigma, a):
+        fit, vis = sg._pe(dist[s:], mu, sigma) >= a, np.isfinite(dist[s:])
+        fails = np.flatnonzero(vis & ~fit)
+        ok = np.flatnonzero(vis[: fails[0] if len(fails) else len(vis)])
+        return s + int(ok[-1]) if len(ok) else s
+
+    def back_whole(dist, s, lo, mu, sigma, a):
+        if s <= lo + 1:
+            return s
+        seg = dist[lo + 1 : s]
+        bad = np.flatnonzero(~(np.isfinite(seg) & (sg._pe(seg, mu, sigma) >= a)))
+        return lo + 1 + (int(bad[-1]) + 1 if len(bad) else 0)
+
+    rng = np.random.default_rng(3)
+    for _ in range(3000):
+        T = int(rng.integers(1, 6 * sg.SCAN))
+        dist = rng.normal(0.1, rng.choice([0.001, 0.005, 0.05]), T)
+        dist[rng.random(T) < rng.choice([0.0, 0.05, 0.5])] = np.nan
+        s = int(rng.integers(0, T))
+        lo = int(rng.integers(-1, s + 2))
+        assert sg._extend(dist, s, 0.1, 0.01, 0.1) == extend_whole(dist, s, 0.1, 0.01, 0.1)
+        assert sg._back(dist, s, lo, 0.1, 0.01, 0.1) == back_whole(dist, s, lo, 0.1, 0.01, 0.1)

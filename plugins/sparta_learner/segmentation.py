@@ -146,24 +146,40 @@ def _pe(dist: np.ndarray, mu: float, sigma: float) -> np.ndarray:
         return np.exp(-0.5 * ((dist - mu) / sigma) ** 2)
 
 
+SCAN = 128  # frames: _extend and _back look at this many first, then twice as many at a time
+
+
 def _extend(dist, s, mu, sigma, alpha_e) -> int:
-    """Last visible frame from s on that fits the model before the first visible one that does not."""
-    pe = _pe(dist[s:], mu, sigma)
-    vis = np.isfinite(dist[s:])
-    fails = np.flatnonzero(vis & (pe < alpha_e))
-    stop = fails[0] if len(fails) else len(pe)
-    ok = np.flatnonzero(vis[:stop])
-    return s + int(ok[-1]) if len(ok) else s
+    """Last visible frame from s on that fits the model before the first visible one that does not.
+
+    Scanned forward a growing stretch at a time (an edge ends long before the recording does)."""
+    last, at, size = s, s, SCAN
+    while at < len(dist):
+        seg = dist[at : at + size]
+        vis = np.isfinite(seg)
+        fails = np.flatnonzero(vis & (_pe(seg, mu, sigma) < alpha_e))
+        ok = np.flatnonzero(vis[: fails[0]] if len(fails) else vis)
+        if len(ok):
+            last = at + int(ok[-1])
+        if len(fails):
+            break
+        at, size = at + size, 2 * size
+    return last
 
 
 def _back(dist, s, lo, mu, sigma, alpha_e) -> int:
-    """Move the start back from s while visible and fitting, never to lo or before."""
-    if s <= lo + 1:
-        return s
-    seg = dist[lo + 1 : s]
-    ok = np.isfinite(seg) & (_pe(seg, mu, sigma) >= alpha_e)
-    bad = np.flatnonzero(~ok)
-    return lo + 1 + (int(bad[-1]) + 1 if len(bad) else 0)
+    """Move the start back from s while visible and fitting, never to lo or before.
+
+    Scanned backward a growing stretch at a time, as :func:`_extend` scans forward."""
+    stop, size = s, SCAN
+    while stop > lo + 1:
+        start = max(lo + 1, stop - size)
+        seg = dist[start:stop]
+        bad = np.flatnonzero(~(np.isfinite(seg) & (_pe(seg, mu, sigma) >= alpha_e)))
+        if len(bad):
+            return start + int(bad[-1]) + 1
+        stop, size = start, 2 * size
+    return min(s, lo + 1)
 
 
 def smooth(dist: np.ndarray, w: int) -> np.ndarray:
