@@ -228,7 +228,7 @@ class RosAdapter:
             for n, (T, stamp) in self.poses.items()
         }
         held = {side: self.holding(side) for side in self.closed}
-        q = self._measured()
+        q = self.positions()
         return {
             "q": q,
             "qd": {n: v if math.isfinite(q[n]) else math.nan for n, v in self.qd.items()},
@@ -250,7 +250,7 @@ class RosAdapter:
             return []
         self.stopped = False
         target = dict(zip(names, positions))
-        q = self._measured()
+        q = self.positions()
         taken: list = []
         if "torso_lift_joint" in target:
             if self._send(self.torso_pub, "torso", ["torso_lift_joint"], [float(target["torso_lift_joint"])]):
@@ -293,11 +293,11 @@ class RosAdapter:
 
     def stop(self):
         """Hold the arms where they are now (commands their current positions; nothing before the first joint state)."""
-        q = self._measured()
+        q = self.positions()
         self.apply(self.names, [q[n] for n in self.names])
         self.stopped = True
 
-    def _measured(self) -> dict:
+    def positions(self) -> dict:
         """The latest joint positions, NaN for a joint no joint state has named for ``stale_s`` seconds."""
         old = time.monotonic() - self.stale_s
         return {n: v if self.heard[n] >= old else math.nan for n, v in self.q.items()}

@@ -63,7 +63,7 @@ sched_yield = getattr(os, "sched_yield", lambda: time.sleep(0))  # POSIX only; e
 def _waiting(sock: zmq.Socket) -> bool:
     """Whether a message waits on ``sock`` (asked of ZeroMQ directly: a refused non-blocking receive raises, which
     cost a tenth of a round trip)."""
-    return bool(int(sock.get(zmq.EVENTS)) & zmq.POLLIN)
+    return bool(int(sock.getsockopt(zmq.EVENTS)) & zmq.POLLIN)
 
 
 def _clip(x: float, lo: float, hi: float) -> float:
@@ -97,18 +97,23 @@ class SimAdapter:
         """The robot base's world pose as 16 floats, row-major."""
         return [float(x) for x in self.backend.base_pose().reshape(-1)]
 
+    def positions(self) -> dict:
+        """The measured joint positions by name (what a command is limited against)."""
+        q = self.backend.joint_state()
+        return {n: float(q[n]) for n in self.names}
+
     def state(self) -> dict:
         """Joint positions and velocities, what each arm holds, every object's pose (always valid: the simulation
         sees them all) and the simulated time.
         """
-        q, qd = self.backend.joint_state(), self.backend.joint_velocities()
+        qd = self.backend.joint_velocities()
         objects = {
             n: {"pose": [float(x) for x in T.reshape(-1)], "stamp": self.backend.time(), "valid": True}
             for n, T in self.backend.object_poses().items()
         }
         held = {side: self.backend.holding(side) for side in self.robot.arms}
         return {
-            "q": {n: float(q[n]) for n in self.names},
+            "q": self.positions(),
             "qd": {n: float(qd[n]) for n in self.names},
             "held": held,
             "objects": objects,
@@ -140,6 +145,7 @@ class NullAdapter:
 
     def __init__(self, n: int = 8, dt: float = 0.002):
         self.names = [f"j{k}" for k in range(n)]
+        self._index = {name: k for k, name in enumerate(self.names)}
         self.lower, self.upper = np.full(n, -np.pi), np.full(n, np.pi)
         self.velocity = np.full(n, 1e3)
         self.q = np.zeros(n)
@@ -162,10 +168,14 @@ class NullAdapter:
         """The identity pose as 16 floats."""
         return np.eye(4).reshape(-1).tolist()
 
+    def positions(self):
+        """Joint positions by name."""
+        return dict(zip(self.names, self.q.tolist()))
+
     def state(self):
         """Joint positions and velocities by name, nothing held, no objects, and its clock."""
         return {
-            "q": dict(zip(self.names, self.q.tolist())),
+            "q": self.positions(),
             "qd": dict(zip(self.names, self.qd.tolist())),
             "held": {},
             "objects": {},
@@ -175,10 +185,10 @@ class NullAdapter:
     def apply(self, names, positions):
         """Jump the named joints to ``positions``; their velocities become this period's motion over the period."""
         self.stopped = False
-        idx = [self.names.index(n) for n in names]
-        new = np.array(positions, float)
-        self.qd[idx] = (new - self.q_period[idx]) / self.dt
-        self.q[idx] = new
+        for name, p in zip(names, positions):  # joint by joint: a command names a few, and numpy's per-call
+            k = self._index[name]  # cost on arrays this small was most of this robot's share of a round trip
+            self.qd[k] = (float(p) - self.q_period[k]) / self.dt
+            self.q[k] = p
 
     def gripper(self, side, action):
         """Ignore a gripper command (it has no grippers)."""
@@ -433,7 +443,7 @@ class RobotServer:
         m = self.pending
         if m is None:
             return
-        q = self.adapter.state()["q"]
+        q = self.adapter.positions()  # not the whole state: a robot's objects are not needed here
         # the shorter of the robot's period and the loop's: a faster loop than the robot
         # (a real robot is not stepped) must not move a joint more than its limit allows
         dt = min(self.adapter.dt, self.period)
