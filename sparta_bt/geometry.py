@@ -313,6 +313,62 @@ def matrix_from_rotvec_numpy(rotvec) -> np.ndarray:
     return out.reshape(v.shape[:-1] + (3, 3))
 
 
+POLAR_STEPS = 12  # Newton steps of nearest_rotation at most (a sum of rotations needs 4 to 7)
+
+
+def nearest_rotation(M) -> np.ndarray:
+    """The rotations nearest to matrices ``M (..., 3, 3)`` in the Frobenius norm (``U diag(1, 1, det) V^T`` of
+    each one's SVD), such as the chordal mean of rotations from their sum.
+
+    Where det M > 0 this is M's orthogonal polar factor, found by Newton's iteration
+    X <- (g X + (g X)^-T) / 2 with g = |det X|^(-1/3) (Higham's scaling), entry by entry over
+    the whole stack (X^-T is the cofactor matrix over the determinant): 5 to 7 steps reach
+    rounding, several times faster than a LAPACK SVD per 3 x 3 matrix. A matrix not done in
+    :data:`POLAR_STEPS` steps, or whose determinant is not positive (the nearest rotation is
+    then not the polar factor), takes the SVD.
+    """
+    M = np.asarray(M, dtype=float)
+    lead = M.shape[:-2]
+    flat = M.reshape(-1, 3, 3)
+    X = np.empty_like(flat)
+    e = [[flat[:, r, c].copy() for c in range(3)] for r in range(3)]  # the entries, each contiguous
+    ok = np.isfinite(flat).all(axis=(1, 2))
+    done = np.zeros(len(flat), bool)
+    for _ in range(POLAR_STEPS):  # (a zero determinant divides by zero here, and leaves by the SVD)
+        cof = [
+            [
+                e[(r + 1) % 3][(c + 1) % 3] * e[(r + 2) % 3][(c + 2) % 3]
+                - e[(r + 1) % 3][(c + 2) % 3] * e[(r + 2) % 3][(c + 1) % 3]
+                for c in range(3)
+            ]
+            for r in range(3)
+        ]
+        det = e[0][0] * cof[0][0] + e[0][1] * cof[0][1] + e[0][2] * cof[0][2]
+        ok &= det > 0  # and it stays positive: each step is X's polar factor times a positive definite matrix
+        change = np.zeros(len(flat))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            g = np.cbrt(1.0 / det)
+            h = 0.5 / (g * det)
+            for r in range(3):
+                for c in range(3):
+                    z = 0.5 * g * e[r][c] + h * cof[r][c]
+                    np.maximum(change, np.abs(z - e[r][c]), out=change)
+                    e[r][c] = z
+        done = change <= 1e-15
+        if (done | ~ok).all():
+            break
+    for r in range(3):
+        for c in range(3):
+            X[:, r, c] = e[r][c]
+    ok &= done
+    if not ok.all():
+        U, _, Vt = np.linalg.svd(flat[~ok])
+        D = np.ones((len(U), 3))
+        D[:, 2] = np.sign(np.linalg.det(U @ Vt))
+        X[~ok] = U @ (D[:, :, None] * Vt)
+    return X.reshape(lead + (3, 3))
+
+
 def to_6d(poses) -> np.ndarray:
     """The 6D form ``(x, y, z, rx, ry, rz)`` of poses ``(..., 4, 4)``."""
     poses = np.asarray(poses, dtype=float)

@@ -165,3 +165,29 @@ def test_one_matrix_paths_give_scipys_answer_on_ties_and_imperfect_matrices():
             g.rotation_log(bad[None])
         with pytest.raises(ValueError), np.errstate(invalid="ignore"):
             g.rotation_log(bad)
+
+
+def test_the_nearest_rotation_is_the_svd_projection():
+    """``nearest_rotation`` (Newton's polar iteration where det > 0, the SVD elsewhere) gives U diag(1, 1, det) V^T:
+    for sums of rotations from tight to scattered, random matrices of either sign of determinant, a singular one
+    and stacked shapes."""
+
+    def by_svd(M):
+        U, _, Vt = np.linalg.svd(M)
+        D = np.ones(U.shape[:-1])
+        D[..., 2] = np.sign(np.linalg.det(U @ Vt))
+        return U @ (D[..., :, None] * Vt)
+
+    rng = np.random.default_rng(0)
+    R0 = Rotation.random(500, random_state=1).as_matrix()
+    for spread in (0.0, 0.01, 0.5, 3.0):
+        turns = [Rotation.from_rotvec(rng.normal(scale=spread, size=(500, 3))).as_matrix() for _ in range(8)]
+        M = sum(R0 @ T for T in turns)
+        assert np.abs(g.nearest_rotation(M) - by_svd(M)).max() < 1e-13
+    M = rng.standard_normal((4, 50, 3, 3))
+    assert (np.linalg.det(M) < 0).any()
+    R = g.nearest_rotation(M)
+    assert R.shape == M.shape and np.abs(R - by_svd(M)).max() < 1e-13
+    assert np.allclose(np.linalg.det(R), 1.0)
+    assert np.allclose(g.nearest_rotation(np.diag([1.0, 1.0, 0.0])[None]), np.eye(3))
+    assert g.nearest_rotation(np.zeros((0, 3, 3))).shape == (0, 3, 3)

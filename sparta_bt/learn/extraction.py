@@ -175,10 +175,7 @@ def batch_entropies(rel: np.ndarray, floor) -> tuple[np.ndarray, np.ndarray]:
     """
     L, N = rel.shape[:2]
     R, pos = rel[..., :3, :3], rel[..., :3, 3]
-    U, _, Vt = np.linalg.svd(R.sum(axis=1))  # chordal mean: project the sum onto SO(3)
-    D = np.ones((L, 3))
-    D[:, 2] = np.sign(np.linalg.det(U @ Vt))
-    Rm = U @ (D[:, :, None] * Vt)
+    Rm = geometry.nearest_rotation(R.sum(axis=1))  # chordal mean: project the sum onto SO(3)
     dr = geometry.rotation_log_between(Rm[:, None], R)  # log(Rm^T R), (L, N, 3)
     floor_ = np.diag([floor[0]] * 3 + [floor[1]] * 3)
 
