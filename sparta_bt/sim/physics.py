@@ -37,8 +37,8 @@ class Physics:
     Bullet's rigid bodies (``useMaximalCoordinates``) rather than one-link multibodies.
 
     A one-link multibody is the same rigid body, but each of its contacts goes through
-    the multibody solver's setup (a Jacobian row per contact and friction direction), which
-    costs about twice a rigid body's: the toast scene's step 0.15 ms against 0.10 ms.
+    the multibody solver's setup (a Jacobian row per contact and friction direction): the
+    resting toast scene's step costs 0.15 ms so, against 0.10 ms with rigid bodies.
     The robot stays a multibody (its joints), and its links meet rigid bodies in the same solver.
 
     A flat face resting on several contact points resists spinning and rolling through the
