@@ -173,7 +173,7 @@ def batch_entropies(rel: np.ndarray, floor) -> tuple[np.ndarray, np.ndarray]:
     residual of the poses turned by the mean and negated (``log(Rm R^T) = -Rm log(Rm^T R)``),
     so one SVD and one logarithm serve both.
     """
-    L, N = rel.shape[:2]
+    N = rel.shape[1]
     R, pos = rel[..., :3, :3], rel[..., :3, 3]
     Rm = geometry.nearest_rotation(R.sum(axis=1))  # chordal mean: project the sum onto SO(3)
     dr = geometry.rotation_log_between(Rm[:, None], R)  # log(Rm^T R), (L, N, 3)
